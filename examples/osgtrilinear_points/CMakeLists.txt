@@ -1,0 +1,2 @@
+add_executable(osgtrilinear_points osgtrilinear_points.cpp)
+target_link_libraries(osgtrilinear_points PRIVATE osgTrilinear::osgTrilinear)

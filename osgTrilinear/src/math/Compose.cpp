@@ -1,0 +1,137 @@
+#include <osgTrilinear/math/Compose>
+
+#include <algorithm>
+#include <cmath>
+
+namespace osgTrilinear
+{
+namespace math
+{
+
+Status compose(const Mat4& g, const Grid& l, Grid& out)
+{
+    if (!isFinite(g))
+        return Status::error("composition matrix is not finite");
+    Grid c = l;
+    c.transform(g);
+    out = std::move(c);
+    return Status();
+}
+
+Status composeRefined(const Grid& g, const Grid& l, const IVec3& factors, Grid& out)
+{
+    Grid c;
+    if (Status s = l.refine(factors, c); !s)
+        return s;
+    std::vector<Vec3> pts(c.points().size());
+    g.evaluate(c.points().data(), pts.data(), pts.size());
+    for (const Vec3& p : pts)
+        if (!isFinite(p))
+            return Status::error("composition produced a non-finite control point");
+    if (Status s = c.setPoints(pts); !s)
+        return s;
+    out = std::move(c);
+    return Status();
+}
+
+IVec3 requiredResolution(const Grid& g, const Grid& l)
+{
+    const Vec3 cellsPerUnit = Vec3(g.resolution()) / g.domain().size();
+    const IVec3 n = l.resolution();
+    IVec3 required(1);
+    for (int axis = 0; axis < 3; ++axis)
+    {
+        // Step along this axis; iterate over every lattice line parallel to it.
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        double longest = 0.0;
+        for (int v = 0; v <= n[a2]; ++v)
+            for (int w = 0; w <= n[a1]; ++w)
+            {
+                double crossed = 0.0;
+                IVec3 idx(0);
+                idx[a1] = w;
+                idx[a2] = v;
+                Vec3 prev = l.point(idx.x, idx.y, idx.z);
+                for (int s = 1; s <= n[axis]; ++s)
+                {
+                    idx[axis] = s;
+                    const Vec3 cur = l.point(idx.x, idx.y, idx.z);
+                    const Vec3 d = glm::abs(cur - prev) * cellsPerUnit;
+                    crossed += std::max({d.x, d.y, d.z});
+                    prev = cur;
+                }
+                longest = std::max(longest, crossed);
+            }
+        const double cells = std::ceil(longest - 1e-9);
+        required[axis] = int(std::min(double(Grid::MaxResolutionPerAxis), std::max(1.0, cells)));
+    }
+    return required;
+}
+
+double compositionError(const Grid& g, const Grid& l, const Grid& c)
+{
+    const IVec3 n = c.resolution();
+    double worst = 0.0;
+    for (int k = 0; k < n.z; ++k)
+        for (int j = 0; j < n.y; ++j)
+            for (int i = 0; i < n.x; ++i)
+            {
+                const Vec3 u((i + 0.5) / n.x, (j + 0.5) / n.y, (k + 0.5) / n.z);
+                const Vec3 q = c.domain().fromUnit(u);
+                worst = std::max(worst, glm::length(c.evaluateUnit(u) - g.evaluate(l.evaluate(q))));
+            }
+    return worst;
+}
+
+Status compose(const Grid& g, const Grid& l, const ComposeOptions& options, ComposeResult& out)
+{
+    if (!(options.relativeTolerance > 0.0) || !std::isfinite(options.relativeTolerance))
+        return Status::error("composition tolerance must be positive and finite");
+    if (options.maxResolution < 1 || options.maxResolution > Grid::MaxResolutionPerAxis)
+        return Status::error("composition maxResolution must be in 1.." + std::to_string(Grid::MaxResolutionPerAxis));
+
+    Mat4 affine;
+    if (g.isAffine(Cuboid::DefaultLinearTolerance, &affine))
+    {
+        ComposeResult r;
+        if (Status s = compose(affine, l, r.grid); !s)
+            return s;
+        r.tolerance = options.relativeTolerance * r.grid.bounds().diagonal();
+        out = std::move(r);
+        return Status();
+    }
+
+    const IVec3 n = l.resolution();
+    // The largest factor per axis that keeps the refined resolution within the cap (L's own
+    // resolution is kept when it already exceeds the cap).
+    IVec3 maxFactor;
+    for (int a = 0; a < 3; ++a)
+        maxFactor[a] = std::max(1, options.maxResolution / n[a]);
+    const IVec3 required = requiredResolution(g, l);
+    IVec3 factors;
+    for (int a = 0; a < 3; ++a)
+        factors[a] = std::min(maxFactor[a], std::max(1, (required[a] + n[a] - 1) / n[a]));
+
+    ComposeResult r;
+    for (;;)
+    {
+        if (Status s = composeRefined(g, l, factors, r.grid); !s)
+            return s;
+        r.tolerance = options.relativeTolerance * r.grid.bounds().diagonal();
+        r.error = compositionError(g, l, r.grid);
+        if (r.error <= r.tolerance)
+            break;
+        const IVec3 next = glm::min(factors * 2, maxFactor);
+        if (next == factors)
+        {
+            r.capped = true;
+            break;
+        }
+        factors = next;
+    }
+    out = std::move(r);
+    return Status();
+}
+
+} // namespace math
+} // namespace osgTrilinear

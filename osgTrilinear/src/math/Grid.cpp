@@ -1,0 +1,319 @@
+#include <osgTrilinear/math/Grid>
+
+#include <algorithm>
+#include <sstream>
+
+namespace osgTrilinear
+{
+namespace math
+{
+
+namespace
+{
+
+// Cell index along one axis and the coordinate within it; NaN goes to cell 0 (no UB).
+inline int locateAxis(double u, int n, double& t)
+{
+    const double s = u * double(n);
+    double f = std::floor(s);
+    if (!(f >= 0.0))
+        f = 0.0;
+    if (f > double(n - 1))
+        f = double(n - 1);
+    t = s - f;
+    return int(f);
+}
+
+inline Vec3 lerp(const Vec3& a, const Vec3& b, double t)
+{
+    return a + (b - a) * t;
+}
+
+} // namespace
+
+Grid::Grid()
+{
+    resetToIdentity();
+}
+
+Status Grid::checkResolution(const IVec3& res)
+{
+    if (res.x < 1 || res.y < 1 || res.z < 1)
+    {
+        std::ostringstream msg;
+        msg << "grid resolution " << res.x << "x" << res.y << "x" << res.z << " has an axis below 1";
+        return Status::error(msg.str());
+    }
+    if (res.x > MaxResolutionPerAxis || res.y > MaxResolutionPerAxis || res.z > MaxResolutionPerAxis)
+    {
+        std::ostringstream msg;
+        msg << "grid resolution " << res.x << "x" << res.y << "x" << res.z << " exceeds the cap of "
+            << MaxResolutionPerAxis << " cells per axis";
+        return Status::error(msg.str());
+    }
+    // At most 1025^3 here, which fits std::size_t comfortably.
+    const std::size_t count = std::size_t(res.x + 1) * std::size_t(res.y + 1) * std::size_t(res.z + 1);
+    if (count > MaxControlPoints)
+    {
+        std::ostringstream msg;
+        msg << "grid resolution " << res.x << "x" << res.y << "x" << res.z << " needs " << count
+            << " control points, more than the cap of " << MaxControlPoints;
+        return Status::error(msg.str());
+    }
+    return Status();
+}
+
+Status Grid::create(const IVec3& res, const Box& domain, Grid& out)
+{
+    if (Status s = checkResolution(res); !s)
+        return s;
+    if (Status s = domain.checkDomain(); !s)
+        return s;
+    out._res = res;
+    out._domain = domain;
+    out.resetToIdentity();
+    return Status();
+}
+
+Status Grid::fromCuboid(const Cuboid& cuboid, const Box& domain, Grid& out)
+{
+    if (Status s = cuboid.check(); !s)
+        return s;
+    if (Status s = domain.checkDomain(); !s)
+        return s;
+    out._res = IVec3(1);
+    out._domain = domain;
+    out._points.assign(cuboid.corners().begin(), cuboid.corners().end());
+    return Status();
+}
+
+Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Grid& out)
+{
+    if (!f)
+        return Status::error("no function to sample");
+    Grid g;
+    if (Status s = create(res, domain, g); !s)
+        return s;
+    for (Vec3& p : g._points)
+    {
+        const Vec3 q = p;
+        p = f(q);
+        if (!isFinite(p))
+        {
+            std::ostringstream msg;
+            msg << "sampled function is not finite at (" << q.x << ", " << q.y << ", " << q.z << ")";
+            return Status::error(msg.str());
+        }
+    }
+    out = std::move(g);
+    return Status();
+}
+
+Status Grid::setDomain(const Box& domain)
+{
+    if (Status s = domain.checkDomain(); !s)
+        return s;
+    _domain = domain;
+    return Status();
+}
+
+Status Grid::setResolution(const IVec3& res)
+{
+    if (Status s = checkResolution(res); !s)
+        return s;
+    _res = res;
+    resetToIdentity();
+    return Status();
+}
+
+void Grid::resetToIdentity()
+{
+    _points.resize(std::size_t(_res.x + 1) * std::size_t(_res.y + 1) * std::size_t(_res.z + 1));
+    for (int k = 0; k <= _res.z; ++k)
+        for (int j = 0; j <= _res.y; ++j)
+            for (int i = 0; i <= _res.x; ++i)
+                _points[index(i, j, k)] = latticePoint(i, j, k);
+}
+
+Vec3 Grid::latticePoint(int i, int j, int k) const
+{
+    return _domain.fromUnit(Vec3(double(i) / _res.x, double(j) / _res.y, double(k) / _res.z));
+}
+
+Status Grid::setPoint(int i, int j, int k, const Vec3& p)
+{
+    if (!isValidIndex(i, j, k))
+    {
+        std::ostringstream msg;
+        msg << "control point (" << i << ", " << j << ", " << k << ") is outside the " << _res.x + 1 << "x"
+            << _res.y + 1 << "x" << _res.z + 1 << " lattice";
+        return Status::error(msg.str());
+    }
+    if (!isFinite(p))
+        return Status::error("control point is not finite");
+    _points[index(i, j, k)] = p;
+    return Status();
+}
+
+Status Grid::setPoints(const std::vector<Vec3>& points)
+{
+    if (points.size() != _points.size())
+    {
+        std::ostringstream msg;
+        msg << "got " << points.size() << " control points, the resolution needs " << _points.size();
+        return Status::error(msg.str());
+    }
+    for (const Vec3& p : points)
+        if (!isFinite(p))
+            return Status::error("a control point is not finite");
+    _points = points;
+    return Status();
+}
+
+Cuboid Grid::cell(int i, int j, int k) const
+{
+    Cuboid::Corners c;
+    for (int n = 0; n < 8; ++n)
+        c[n] = point(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+    return Cuboid(c);
+}
+
+void Grid::locate(const Vec3& u, IVec3& c, Vec3& t) const
+{
+    c.x = locateAxis(u.x, _res.x, t.x);
+    c.y = locateAxis(u.y, _res.y, t.y);
+    c.z = locateAxis(u.z, _res.z, t.z);
+}
+
+Vec3 Grid::evaluateUnit(const Vec3& u) const
+{
+    IVec3 c;
+    Vec3 t;
+    locate(u, c, t);
+    // The trilinear polynomial of the cell as nested lerps: the same map as the direct form.
+    const std::size_t sx = 1, sy = std::size_t(_res.x + 1), sz = sy * std::size_t(_res.y + 1);
+    const Vec3* p = _points.data() + index(c.x, c.y, c.z);
+    const Vec3 a = lerp(p[0], p[sx], t.x), b = lerp(p[sy], p[sy + sx], t.x);
+    const Vec3 d = lerp(p[sz], p[sz + sx], t.x), e = lerp(p[sz + sy], p[sz + sy + sx], t.x);
+    return lerp(lerp(a, b, t.y), lerp(d, e, t.y), t.z);
+}
+
+void Grid::evaluate(const Vec3* in, Vec3* out, std::size_t count) const
+{
+    const Vec3 lo = _domain.min;
+    const Vec3 scale = Vec3(_res) / _domain.size();
+    const std::size_t sy = std::size_t(_res.x + 1), sz = sy * std::size_t(_res.y + 1);
+    const double mx = _res.x - 1, my = _res.y - 1, mz = _res.z - 1;
+    const Vec3* pts = _points.data();
+    for (std::size_t n = 0; n < count; ++n)
+    {
+        const Vec3 s = (in[n] - lo) * scale;
+        double fx = std::floor(s.x), fy = std::floor(s.y), fz = std::floor(s.z);
+        fx = fx >= 0.0 ? (fx > mx ? mx : fx) : 0.0;
+        fy = fy >= 0.0 ? (fy > my ? my : fy) : 0.0;
+        fz = fz >= 0.0 ? (fz > mz ? mz : fz) : 0.0;
+        const double tx = s.x - fx, ty = s.y - fy, tz = s.z - fz;
+        const Vec3* p = pts + (std::size_t(fx) + sy * std::size_t(fy) + sz * std::size_t(fz));
+        const Vec3 a = lerp(p[0], p[1], tx), b = lerp(p[sy], p[sy + 1], tx);
+        const Vec3 d = lerp(p[sz], p[sz + 1], tx), e = lerp(p[sz + sy], p[sz + sy + 1], tx);
+        out[n] = lerp(lerp(a, b, ty), lerp(d, e, ty), tz);
+    }
+}
+
+Mat3 Grid::jacobian(const Vec3& q) const
+{
+    IVec3 c;
+    Vec3 t;
+    locate(_domain.toUnit(q), c, t);
+    const Mat3 ju = cell(c.x, c.y, c.z).jacobian(t);
+    // du_cell/dq = n / extent per axis: scale column a by that factor.
+    const Vec3 s = Vec3(_res) / _domain.size();
+    return Mat3(ju[0] * s.x, ju[1] * s.y, ju[2] * s.z);
+}
+
+Box Grid::bounds() const
+{
+    Box b = Box::empty();
+    for (const Vec3& p : _points)
+        b.expand(p);
+    return b;
+}
+
+double Grid::size() const
+{
+    const Vec3 e = bounds().size();
+    return std::max({e.x, e.y, e.z});
+}
+
+bool Grid::isAffine(double relativeTolerance, Mat4* matrix) const
+{
+    // The affine map through the origin node and the three axis-end nodes, in local space.
+    const Vec3 p0 = point(0, 0, 0);
+    const Vec3 ex = (point(_res.x, 0, 0) - p0) / _domain.size().x;
+    const Vec3 ey = (point(0, _res.y, 0) - p0) / _domain.size().y;
+    const Vec3 ez = (point(0, 0, _res.z) - p0) / _domain.size().z;
+    Mat4 m(glm::dvec4(ex, 0.0), glm::dvec4(ey, 0.0), glm::dvec4(ez, 0.0), glm::dvec4(0, 0, 0, 1));
+    m[3] = glm::dvec4(p0 - Mat3(m) * _domain.min, 1.0);
+    const double tol = relativeTolerance * size();
+    for (int k = 0; k <= _res.z; ++k)
+        for (int j = 0; j <= _res.y; ++j)
+            for (int i = 0; i <= _res.x; ++i)
+                if (glm::length(transformPoint(m, latticePoint(i, j, k)) - point(i, j, k)) > tol)
+                    return false;
+    if (matrix)
+        *matrix = m;
+    return true;
+}
+
+Status Grid::refine(const IVec3& factors, Grid& out) const
+{
+    if (factors.x < 1 || factors.y < 1 || factors.z < 1)
+        return Status::error("refinement factors must be at least 1");
+    const glm::i64vec3 wide = glm::i64vec3(_res) * glm::i64vec3(factors);
+    if (wide.x > MaxResolutionPerAxis || wide.y > MaxResolutionPerAxis || wide.z > MaxResolutionPerAxis)
+        return Status::error("refined resolution exceeds the cap of " + std::to_string(MaxResolutionPerAxis) +
+                             " cells per axis");
+    const IVec3 res = _res * factors;
+    Grid g;
+    if (Status s = create(res, _domain, g); !s)
+        return s;
+    for (int k = 0; k <= res.z; ++k)
+        for (int j = 0; j <= res.y; ++j)
+            for (int i = 0; i <= res.x; ++i)
+            {
+                // Evaluate in the old cell that holds the new node (exact: no extrapolation).
+                const IVec3 c(std::min(i / factors.x, _res.x - 1), std::min(j / factors.y, _res.y - 1),
+                              std::min(k / factors.z, _res.z - 1));
+                const Vec3 t(double(i - c.x * factors.x) / factors.x, double(j - c.y * factors.y) / factors.y,
+                             double(k - c.z * factors.z) / factors.z);
+                g._points[g.index(i, j, k)] = cell(c.x, c.y, c.z).evaluateDirect(t);
+            }
+    out = std::move(g);
+    return Status();
+}
+
+void Grid::transform(const Mat4& m)
+{
+    for (Vec3& p : _points)
+        p = transformPoint(m, p);
+}
+
+std::vector<IVec3> Grid::foldedCells() const
+{
+    std::vector<IVec3> folded;
+    for (int k = 0; k < _res.z; ++k)
+        for (int j = 0; j < _res.y; ++j)
+            for (int i = 0; i < _res.x; ++i)
+            {
+                const Coefficients c = cell(i, j, k).coefficients();
+                bool bad = !(glm::determinant(c.jacobian(Vec3(0.5))) > 0.0);
+                for (int n = 0; n < 8 && !bad; ++n)
+                    bad = !(glm::determinant(c.jacobian(Cuboid::unitCorner(n))) > 0.0);
+                if (bad)
+                    folded.emplace_back(i, j, k);
+            }
+    return folded;
+}
+
+} // namespace math
+} // namespace osgTrilinear
