@@ -5,22 +5,53 @@ set(OSGTRILINEAR_MATH_HEADERS
     include/osgTrilinear/math/Compose
     include/osgTrilinear/math/Inverse
     include/osgTrilinear/math/Deformations
+    include/osgTrilinear/math/Bounds
 )
 set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/Export
     include/osgTrilinear/Version
+    include/osgTrilinear/DeformationNode
+    include/osgTrilinear/TrilinearTransform
+    include/osgTrilinear/DeformationGrid
+    include/osgTrilinear/Shaders
+    include/osgTrilinear/Statistics
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
+    src/DeformationNode.cpp
+    src/TrilinearTransform.cpp
+    src/DeformationGrid.cpp
+    src/DeformationCache.cpp
+    src/Shaders.cpp
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp
     src/math/Compose.cpp
     src/math/Inverse.cpp
     src/math/Deformations.cpp
+    src/math/Bounds.cpp
 )
 
-add_library(osgTrilinear SHARED ${OSGTRILINEAR_SOURCES} ${OSGTRILINEAR_HEADERS} ${OSGTRILINEAR_MATH_HEADERS})
+# The GLSL files of shaders/ are compiled into the library (see Shaders.cpp for the override).
+set(OSGTRILINEAR_SHADER_FILES
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_precise.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_hardware.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_deform.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_lighting.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_default.vert
+)
+set(OSGTRILINEAR_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedShaders.cpp)
+add_custom_command(OUTPUT ${OSGTRILINEAR_EMBEDDED_SHADERS}
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${OSGTRILINEAR_EMBEDDED_SHADERS}
+            "-DSHADERS=${OSGTRILINEAR_SHADER_FILES}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+    DEPENDS ${OSGTRILINEAR_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+    COMMENT "Embedding the GLSL shaders"
+    VERBATIM)
+
+add_library(osgTrilinear SHARED ${OSGTRILINEAR_SOURCES} ${OSGTRILINEAR_EMBEDDED_SHADERS}
+    ${OSGTRILINEAR_HEADERS} ${OSGTRILINEAR_MATH_HEADERS})
+target_include_directories(osgTrilinear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(osgTrilinear::osgTrilinear ALIAS osgTrilinear)
 target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_LIBRARY
     OSGTRILINEAR_VERSION_STRING="${PROJECT_VERSION}")

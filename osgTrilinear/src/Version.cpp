@@ -1,14 +1,15 @@
 #include <osgTrilinear/Version>
 
-extern "C" {
-
-const char* osgTrilinearGetVersion()
+extern "C"
 {
-    return OSGTRILINEAR_VERSION_STRING;
-}
 
-const char* osgTrilinearGetLibraryName()
-{
-    return "osgTrilinear Library";
-}
+    const char* osgTrilinearGetVersion()
+    {
+        return OSGTRILINEAR_VERSION_STRING;
+    }
+
+    const char* osgTrilinearGetLibraryName()
+    {
+        return "osgTrilinear Library";
+    }
 }

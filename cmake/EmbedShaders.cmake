@@ -1,0 +1,20 @@
+# Writes a C++ source that holds the GLSL files given in SHADERS (a ;-list) as raw string
+# literals, so that the library carries its shaders and they stay reviewable as real files.
+# Usage: cmake -DOUTPUT=<file.cpp> -DSHADERS=<a;b> -P EmbedShaders.cmake
+set(content "// Generated from the files in shaders/ by cmake/EmbedShaders.cmake: do not edit.\n")
+string(APPEND content "#include \"EmbeddedShaders.h\"\n\nnamespace osgTrilinear\n{\nnamespace embedded\n{\n\n")
+string(APPEND content "const ShaderFile shaderFiles[] = {\n")
+set(count 0)
+foreach(file IN LISTS SHADERS)
+    get_filename_component(name "${file}" NAME)
+    file(READ "${file}" source)
+    string(FIND "${source}" ")osgt_glsl\"" clash)
+    if(NOT clash EQUAL -1)
+        message(FATAL_ERROR "${file} contains the raw string delimiter")
+    endif()
+    string(APPEND content "    {\"${name}\", R\"osgt_glsl(${source})osgt_glsl\"},\n")
+    math(EXPR count "${count} + 1")
+endforeach()
+string(APPEND content "};\n\nconst unsigned int shaderFileCount = ${count};\n\n} // namespace embedded\n} // namespace osgTrilinear\n")
+file(WRITE "${OUTPUT}.tmp" "${content}")
+file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)

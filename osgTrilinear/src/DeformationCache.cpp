@@ -1,0 +1,426 @@
+#include "DeformationCache.h"
+
+#include <osgTrilinear/Shaders>
+#include <osgTrilinear/Statistics>
+#include <osgTrilinear/math/Compose>
+
+#include "Convert.h"
+
+#include <osg/LightModel>
+#include <osg/Material>
+#include <osg/Notify>
+#include <osgUtil/CullVisitor>
+
+#include <OpenThreads/Mutex>
+#include <OpenThreads/ScopedLock>
+
+#include <algorithm>
+#include <atomic>
+
+namespace osgTrilinear
+{
+
+using namespace convert;
+
+namespace
+{
+
+// One lock for every deformation cache: cull threads of several cameras may meet on the same
+// path (its parent entries belong to other nodes), and composing is rare.
+OpenThreads::Mutex& cacheMutex()
+{
+    static OpenThreads::Mutex mutex;
+    return mutex;
+}
+
+std::atomic<unsigned int> g_compositions{0};
+std::atomic<unsigned int> g_uploads{0};
+
+// The non-linear deformations entered by the cull visitors of this thread, innermost last.
+struct Active
+{
+    const osgUtil::CullVisitor* cv;
+    std::shared_ptr<DeformationPath> path;
+};
+thread_local std::vector<Active> t_active;
+
+std::shared_ptr<DeformationPath> activeParent(const osgUtil::CullVisitor* cv)
+{
+    for (auto it = t_active.rbegin(); it != t_active.rend(); ++it)
+        if (it->cv == cv)
+            return it->path;
+    return nullptr;
+}
+
+// Paths unseen for this many frames are dropped.
+const unsigned int PruneAfterFrames = 240;
+
+// The fixed-function lighting state that reaches the deformation node, resolved from the
+// StateSets the cull visitor has pushed (OVERRIDE and PROTECTED as osg::State applies them).
+struct Lighting
+{
+    bool enabled = false;
+    int mask = 0;
+    int colorMode = 0;
+    bool localViewer = false;
+    bool twoSided = false;
+};
+
+bool overrides(unsigned int current, unsigned int incoming)
+{
+    return !((current & osg::StateAttribute::OVERRIDE) &&
+             !(incoming & osg::StateAttribute::PROTECTED));
+}
+
+Lighting resolveLighting(const osgUtil::StateGraph* sg)
+{
+    std::vector<const osg::StateSet*> chain;
+    for (; sg; sg = sg->_parent)
+        if (sg->_stateset)
+            chain.push_back(sg->_stateset);
+    std::reverse(chain.begin(), chain.end());
+
+    const osg::StateAttribute::GLMode modes[9] = {GL_LIGHTING, GL_LIGHT0, GL_LIGHT1,
+                                                  GL_LIGHT2,   GL_LIGHT3, GL_LIGHT4,
+                                                  GL_LIGHT5,   GL_LIGHT6, GL_LIGHT7};
+    unsigned int values[9];
+    std::fill(values, values + 9, osg::StateAttribute::OFF);
+    const osg::Material* material = nullptr;
+    unsigned int materialValue = osg::StateAttribute::OFF;
+    const osg::LightModel* lightModel = nullptr;
+    unsigned int lightModelValue = osg::StateAttribute::OFF;
+    for (const osg::StateSet* ss : chain)
+    {
+        for (int m = 0; m < 9; ++m)
+        {
+            const unsigned int v = ss->getMode(modes[m]);
+            if (!(v & osg::StateAttribute::INHERIT) && overrides(values[m], v))
+                values[m] = v;
+        }
+        if (const osg::StateSet::RefAttributePair* p =
+                ss->getAttributePair(osg::StateAttribute::MATERIAL))
+            if (overrides(materialValue, p->second))
+            {
+                material = static_cast<const osg::Material*>(p->first.get());
+                materialValue = p->second;
+            }
+        if (const osg::StateSet::RefAttributePair* p =
+                ss->getAttributePair(osg::StateAttribute::LIGHTMODEL))
+            if (overrides(lightModelValue, p->second))
+            {
+                lightModel = static_cast<const osg::LightModel*>(p->first.get());
+                lightModelValue = p->second;
+            }
+    }
+    Lighting l;
+    l.enabled = (values[0] & osg::StateAttribute::ON) != 0;
+    for (int i = 0; i < 8; ++i)
+        if (values[i + 1] & osg::StateAttribute::ON)
+            l.mask |= 1 << i;
+    if (material)
+    {
+        switch (material->getColorMode())
+        {
+        case osg::Material::AMBIENT_AND_DIFFUSE:
+            l.colorMode = 1;
+            break;
+        case osg::Material::AMBIENT:
+            l.colorMode = 2;
+            break;
+        case osg::Material::DIFFUSE:
+            l.colorMode = 3;
+            break;
+        case osg::Material::EMISSION:
+            l.colorMode = 4;
+            break;
+        case osg::Material::SPECULAR:
+            l.colorMode = 5;
+            break;
+        default:
+            l.colorMode = 0;
+            break;
+        }
+    }
+    if (lightModel)
+    {
+        l.localViewer = lightModel->getLocalViewer();
+        l.twoSided = lightModel->getTwoSided();
+    }
+    return l;
+}
+
+} // namespace
+
+DeformationStatistics getDeformationStatistics()
+{
+    DeformationStatistics s;
+    s.compositions = g_compositions.load();
+    s.uploads = g_uploads.load();
+    return s;
+}
+
+void resetDeformationStatistics()
+{
+    g_compositions = 0;
+    g_uploads = 0;
+}
+
+std::shared_ptr<DeformationPath> DeformationCache::find(const osg::NodePath& path,
+                                                        unsigned int frame)
+{
+    for (const std::shared_ptr<DeformationPath>& p : _paths)
+        if (p->path == path)
+        {
+            p->lastFrame = frame;
+            return p;
+        }
+    // Drop paths that no traversal has reached for a while (removed parents, closed views).
+    if (frame - _lastPrune > PruneAfterFrames)
+    {
+        _lastPrune = frame;
+        _paths.erase(std::remove_if(_paths.begin(), _paths.end(),
+                                    [frame](const std::shared_ptr<DeformationPath>& p)
+                                    { return frame - p->lastFrame > PruneAfterFrames; }),
+                     _paths.end());
+    }
+    auto p = std::make_shared<DeformationPath>();
+    p->path = path;
+    p->lastFrame = frame;
+    _paths.push_back(p);
+    return p;
+}
+
+void DeformationCache::compose(DeformationNode& node, DeformationPath& entry,
+                               const osg::Matrixd& between)
+{
+    const math::Grid& own = node.getGrid();
+    if (!entry.parent)
+    {
+        entry.composed = own;
+        entry.error = 0.0;
+        entry.capped = false;
+    }
+    else
+    {
+        // The linear transforms between the two deformations compose exactly with this grid;
+        // the parent's grid is then sampled at a resolution that bounds the error.
+        math::Grid local;
+        math::compose(toMath(between), own, local);
+        math::ComposeResult result;
+        const math::Status status =
+            math::compose(entry.parent->composed, local, math::ComposeOptions(), result);
+        if (!status)
+        {
+            OSG_WARN << "osgTrilinear: composing " << node.className() << " \"" << node.getName()
+                     << "\" with the deformations above it failed: " << status.message()
+                     << std::endl;
+            return;
+        }
+        if (result.capped && !entry.capped)
+            OSG_NOTICE << "osgTrilinear: the composition of " << node.className() << " \""
+                       << node.getName() << "\" reached the resolution cap; error " << result.error
+                       << " over tolerance " << result.tolerance << std::endl;
+        entry.composed = std::move(result.grid);
+        entry.error = result.error;
+        entry.capped = result.capped;
+    }
+    entry.mode = node.getEvaluationMode();
+    ++entry.version;
+    ++g_compositions;
+    upload(entry);
+}
+
+void DeformationCache::upload(DeformationPath& entry)
+{
+    const math::Grid& g = entry.composed;
+    const math::IVec3 n = g.resolution();
+    const int s = n.x + 1, t = n.y + 1, r = n.z + 1;
+    if (!entry.image || entry.image->s() != s || entry.image->t() != t || entry.image->r() != r)
+    {
+        entry.image = new osg::Image;
+        entry.image->allocateImage(s, t, r, GL_RGBA, GL_FLOAT);
+        entry.image->setInternalTextureFormat(GL_RGBA32F_ARB);
+        entry.image->setDataVariance(osg::Object::DYNAMIC);
+        if (!entry.texture)
+        {
+            entry.texture = new osg::Texture3D;
+            entry.texture->setDataVariance(osg::Object::DYNAMIC);
+            entry.texture->setWrap(osg::Texture::WRAP_S, osg::Texture::CLAMP_TO_EDGE);
+            entry.texture->setWrap(osg::Texture::WRAP_T, osg::Texture::CLAMP_TO_EDGE);
+            entry.texture->setWrap(osg::Texture::WRAP_R, osg::Texture::CLAMP_TO_EDGE);
+            entry.texture->setResizeNonPowerOfTwoHint(false);
+            entry.texture->setUseHardwareMipMapGeneration(false);
+            entry.texture->setUnRefImageDataAfterApply(false);
+            entry.texture->setInternalFormat(GL_RGBA32F_ARB);
+            entry.texture->setSourceFormat(GL_RGBA);
+            entry.texture->setSourceType(GL_FLOAT);
+        }
+        entry.texture->setImage(entry.image.get());
+    }
+    const osg::Texture::FilterMode filter =
+        entry.mode == DeformationNode::HARDWARE ? osg::Texture::LINEAR : osg::Texture::NEAREST;
+    entry.texture->setFilter(osg::Texture::MIN_FILTER, filter);
+    entry.texture->setFilter(osg::Texture::MAG_FILTER, filter);
+
+    float* data = reinterpret_cast<float*>(entry.image->data());
+    for (const math::Vec3& p : g.points())
+    {
+        *data++ = float(p.x);
+        *data++ = float(p.y);
+        *data++ = float(p.z);
+        *data++ = 1.0f;
+    }
+    entry.image->dirty();
+    ++g_uploads;
+
+    if (!entry.resolution)
+    {
+        entry.resolution = new osg::Uniform(osg::Uniform::INT_VEC3, "osgTrilinear_resolution");
+        entry.domainMin = new osg::Uniform("osgTrilinear_domainMin", osg::Vec3f());
+        entry.domainScale = new osg::Uniform("osgTrilinear_domainScale", osg::Vec3f());
+        for (osg::Uniform* u :
+             {entry.resolution.get(), entry.domainMin.get(), entry.domainScale.get()})
+            u->setDataVariance(osg::Object::DYNAMIC);
+    }
+    entry.resolution->set(n.x, n.y, n.z);
+    entry.domainMin->set(osg::Vec3f(toOsg(g.domain().min)));
+    entry.domainScale->set(osg::Vec3f(toOsg(math::Vec3(n) / g.domain().size())));
+}
+
+DeformationPath::View& DeformationCache::view(DeformationPath& entry,
+                                              const osgUtil::CullVisitor& cv)
+{
+    DeformationPath::View& v = entry.views[&cv];
+    if (!v.stateSet)
+    {
+        v.stateSet = new osg::StateSet;
+        // DYNAMIC: the viewer's threading models hold the next frame back until these are drawn.
+        v.stateSet->setDataVariance(osg::Object::DYNAMIC);
+        const unsigned int unit = getGridTextureUnit();
+        v.stateSet->addUniform(new osg::Uniform("osgTrilinear_grid", int(unit)));
+        v.outerModelView =
+            new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
+        v.lightingEnabled = new osg::Uniform("osgTrilinear_lightingEnabled", false);
+        v.lightMask = new osg::Uniform("osgTrilinear_lightMask", 0);
+        v.colorMode = new osg::Uniform("osgTrilinear_colorMode", 0);
+        v.localViewer = new osg::Uniform("osgTrilinear_localViewer", false);
+        for (osg::Uniform* u : {v.outerModelView.get(), v.lightingEnabled.get(), v.lightMask.get(),
+                                v.colorMode.get(), v.localViewer.get()})
+        {
+            u->setDataVariance(osg::Object::DYNAMIC);
+            v.stateSet->addUniform(u);
+        }
+    }
+    return v;
+}
+
+void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
+{
+    const unsigned int frame = cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
+    const osg::Matrixd modelView = *cv.getModelViewMatrix();
+    std::shared_ptr<DeformationPath> entry;
+    DeformationPath::View* v = nullptr;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        entry = find(cv.getNodePath(), frame);
+        std::shared_ptr<DeformationPath> parent = activeParent(&cv);
+        // Below another non-linear deformation the model-view matrix holds only the linear
+        // transforms between the two (the parent pushed an absolute identity).
+        const osg::Matrixd between = parent ? modelView : osg::Matrixd();
+        if (!entry->composedOnce || entry->parent != parent ||
+            entry->ownRevision != node.getRevision() ||
+            (parent && (entry->parentVersion != parent->version || entry->between != between)))
+        {
+            entry->parent = parent;
+            entry->parentVersion = parent ? parent->version : 0;
+            entry->ownRevision = node.getRevision();
+            entry->between = between;
+            entry->composedOnce = true;
+            compose(node, *entry, between);
+        }
+        if (!entry->texture)
+            return; // composition failed: nothing valid to draw with
+        v = &view(*entry, cv);
+        v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
+        v->stateSet->setTextureAttribute(getGridTextureUnit(), entry->texture.get());
+        for (osg::Uniform* u :
+             {entry->resolution.get(), entry->domainMin.get(), entry->domainScale.get()})
+            v->stateSet->addUniform(u);
+
+        // The outermost deformation's model-view matrix carries the camera and the linear
+        // transforms above it; inner deformations inherit it.
+        if (!entry->parent)
+            v->outerModelView->set(osg::Matrixf(modelView));
+        else
+        {
+            // Same view of the outermost path: copy its matrix.
+            DeformationPath* outer = entry->parent.get();
+            while (outer->parent)
+                outer = outer->parent.get();
+            auto it = outer->views.find(&cv);
+            if (it != outer->views.end())
+            {
+                osg::Matrixf m;
+                it->second.outerModelView->get(m);
+                v->outerModelView->set(m);
+            }
+        }
+        const Lighting lighting = resolveLighting(cv.getCurrentStateGraph());
+        v->lightingEnabled->set(lighting.enabled);
+        v->lightMask->set(lighting.mask);
+        v->colorMode->set(lighting.colorMode);
+        v->localViewer->set(lighting.localViewer);
+        v->stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, lighting.twoSided
+                                                             ? osg::StateAttribute::ON
+                                                             : osg::StateAttribute::OFF);
+    }
+
+    // Near and far planes from the deformed bound, once for the outermost deformation: below
+    // it the model-view matrices do not reach eye space.
+    const osgUtil::CullVisitor::ComputeNearFarMode nearFarMode = cv.getComputeNearFarMode();
+    if (!entry->parent && nearFarMode != osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR)
+    {
+        node.getBound();
+        const osg::BoundingBoxd& box = node.getDeformedBox();
+        if (box.valid())
+            cv.updateCalculatedNearFar(modelView, osg::BoundingBox(box._min, box._max));
+    }
+
+    // Culling below works in a space it cannot see (the shader deforms later): switch it off
+    // for the subtree; the node itself was culled against its deformed bound.
+    osg::CullingSet& projection = cv.getProjectionCullingStack().back();
+    const osg::CullingSet::Mask savedMask = projection.getCullingMask();
+    projection.setCullingMask(0);
+    cv.setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+
+    cv.pushStateSet(v->stateSet.get());
+    static const osg::ref_ptr<osg::RefMatrix> identity = new osg::RefMatrix;
+    cv.pushModelViewMatrix(identity.get(), osg::Transform::ABSOLUTE_RF);
+    t_active.push_back(Active{&cv, entry});
+
+    node.osg::Transform::traverse(cv);
+
+    t_active.pop_back();
+    cv.popModelViewMatrix();
+    cv.popStateSet();
+    cv.setComputeNearFarMode(nearFarMode);
+    projection.setCullingMask(savedMask);
+}
+
+void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    for (const std::shared_ptr<DeformationPath>& p : _paths)
+        if (p->texture)
+            p->texture->resizeGLObjectBuffers(maxSize);
+}
+
+void DeformationCache::releaseGLObjects(osg::State* state) const
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    for (const std::shared_ptr<DeformationPath>& p : _paths)
+        if (p->texture)
+            p->texture->releaseGLObjects(state);
+}
+
+} // namespace osgTrilinear

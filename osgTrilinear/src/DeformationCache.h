@@ -1,0 +1,81 @@
+// The per-path state of a non-linear deformation node: composed grids, their textures and the
+// StateSets pushed during cull (internal).
+#pragma once
+
+#include <osgTrilinear/DeformationNode>
+#include <osgTrilinear/math/Grid>
+
+#include <osg/Image>
+#include <osg/StateSet>
+#include <osg/Texture3D>
+#include <osg/Uniform>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace osgUtil
+{
+class CullVisitor;
+}
+
+namespace osgTrilinear
+{
+
+/** One path from the scene root to a non-linear deformation node. */
+struct DeformationPath
+{
+    osg::NodePath path;
+
+    /** The innermost non-linear deformation above this one on the path, if any. */
+    std::shared_ptr<DeformationPath> parent;
+
+    // What the composed grid was made from, to recompose only on change.
+    unsigned int parentVersion = 0;
+    unsigned int ownRevision = 0;
+    osg::Matrixd between;
+    bool composedOnce = false;
+
+    /** Grows each time the composed grid changes. */
+    unsigned int version = 0;
+
+    /** This node's local space -> the space of the outermost deformation's parent. */
+    math::Grid composed;
+    double error = 0.0;
+    bool capped = false;
+    DeformationNode::EvaluationMode mode = DeformationNode::PRECISE;
+
+    osg::ref_ptr<osg::Image> image;
+    osg::ref_ptr<osg::Texture3D> texture;
+    osg::ref_ptr<osg::Uniform> resolution, domainMin, domainScale;
+
+    /** The model-view matrix at the outermost deformation: per cull visitor (camera, view). */
+    struct View
+    {
+        osg::ref_ptr<osg::StateSet> stateSet;
+        osg::ref_ptr<osg::Uniform> outerModelView;
+        osg::ref_ptr<osg::Uniform> lightingEnabled, lightMask, colorMode, localViewer;
+    };
+    std::map<const osgUtil::CullVisitor*, View> views;
+
+    unsigned int lastFrame = 0;
+};
+
+class DeformationCache
+{
+public:
+    void cull(DeformationNode& node, osgUtil::CullVisitor& cv);
+    void resizeGLObjectBuffers(unsigned int maxSize);
+    void releaseGLObjects(osg::State* state) const;
+
+private:
+    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, unsigned int frame);
+    void compose(DeformationNode& node, DeformationPath& entry, const osg::Matrixd& between);
+    void upload(DeformationPath& entry);
+    DeformationPath::View& view(DeformationPath& entry, const osgUtil::CullVisitor& cv);
+
+    std::vector<std::shared_ptr<DeformationPath>> _paths;
+    unsigned int _lastPrune = 0;
+};
+
+} // namespace osgTrilinear

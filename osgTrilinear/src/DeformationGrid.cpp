@@ -1,0 +1,78 @@
+#include <osgTrilinear/DeformationGrid>
+
+#include "Convert.h"
+
+namespace osgTrilinear
+{
+
+using namespace convert;
+
+DeformationGrid::DeformationGrid() = default;
+
+DeformationGrid::DeformationGrid(const DeformationGrid& node, const osg::CopyOp& copyop)
+    : DeformationNode(node, copyop)
+{
+}
+
+void DeformationGrid::setResolution(int nx, int ny, int nz)
+{
+    math::Grid g = _grid;
+    if (report("setResolution", g.setResolution(math::IVec3(nx, ny, nz))))
+        assignGrid(g);
+}
+
+osg::Vec3i DeformationGrid::getResolution() const
+{
+    const math::IVec3 r = _grid.resolution();
+    return osg::Vec3i(r.x, r.y, r.z);
+}
+
+void DeformationGrid::setControlPoint(int i, int j, int k, const osg::Vec3d& point)
+{
+    // In place: a single point changes, the rest of the grid is kept (no copy per call).
+    if (report("setControlPoint", _grid.setPoint(i, j, k, toMath(point))))
+        gridChanged();
+}
+
+osg::Vec3d DeformationGrid::getControlPoint(int i, int j, int k) const
+{
+    if (!_grid.isValidIndex(i, j, k))
+        return osg::Vec3d();
+    return toOsg(_grid.point(i, j, k));
+}
+
+void DeformationGrid::setControlPoints(const std::vector<osg::Vec3d>& points)
+{
+    std::vector<math::Vec3> pts(points.size());
+    for (std::size_t n = 0; n < points.size(); ++n)
+        pts[n] = toMath(points[n]);
+    if (report("setControlPoints", _grid.setPoints(pts)))
+        gridChanged();
+}
+
+std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
+{
+    std::vector<osg::Vec3d> pts(_grid.pointCount());
+    for (std::size_t n = 0; n < pts.size(); ++n)
+        pts[n] = toOsg(_grid.points()[n]);
+    return pts;
+}
+
+void DeformationGrid::setDomain(const osg::BoundingBoxd& domain)
+{
+    if (report("setDomain", _grid.setDomain(toMath(domain))))
+        gridChanged();
+}
+
+void DeformationGrid::resetToIdentity()
+{
+    _grid.resetToIdentity();
+    gridChanged();
+}
+
+void DeformationGrid::setGrid(const math::Grid& grid)
+{
+    assignGrid(grid);
+}
+
+} // namespace osgTrilinear

@@ -1,0 +1,213 @@
+#include <osgTrilinear/DeformationNode>
+
+#include <osgTrilinear/math/Bounds>
+
+#include "Convert.h"
+#include "DeformationCache.h"
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <osg/ComputeBoundsVisitor>
+#include <osg/Notify>
+#include <osgUtil/CullVisitor>
+
+namespace osgTrilinear
+{
+
+using namespace convert;
+
+DeformationNode::DeformationNode() : _cache(std::make_shared<DeformationCache>())
+{
+    assignGrid(math::Grid());
+}
+
+DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp& copyop)
+    : osg::Transform(node, copyop), _grid(node._grid), _linear(node._linear), _matrix(node._matrix),
+      _evaluationMode(node._evaluationMode), _revision(node._revision),
+      _cache(std::make_shared<DeformationCache>())
+{
+}
+
+DeformationNode::~DeformationNode() = default;
+
+osg::BoundingBoxd DeformationNode::getDomain() const
+{
+    return toOsg(_grid.domain());
+}
+
+void DeformationNode::setEvaluationMode(EvaluationMode mode)
+{
+    if (mode != PRECISE && mode != HARDWARE)
+    {
+        OSG_WARN << "osgTrilinear::DeformationNode::setEvaluationMode: unknown mode " << int(mode)
+                 << ", unchanged" << std::endl;
+        return;
+    }
+    if (mode == _evaluationMode)
+        return;
+    _evaluationMode = mode;
+    ++_revision;
+}
+
+void DeformationNode::assignGrid(const math::Grid& grid)
+{
+    _grid = grid;
+    gridChanged();
+}
+
+void DeformationNode::gridChanged()
+{
+    math::Mat4 affine;
+    if (_grid.resolution() == math::IVec3(1))
+    {
+        // One cuboid: linear when its non-linear coefficients vanish relative to its largest edge.
+        const math::Cuboid c = _grid.cell(0, 0, 0);
+        _linear = c.isLinear();
+        const math::Box& d = _grid.domain();
+        // Unit coordinates of the domain, then the cuboid's affine part.
+        const math::Mat4 toUnit =
+            glm::scale(math::Mat4(1.0), 1.0 / d.size()) * glm::translate(math::Mat4(1.0), -d.min);
+        affine = c.affineMatrix() * toUnit;
+    }
+    else
+    {
+        _linear = _grid.isAffine(math::Cuboid::DefaultLinearTolerance, &affine);
+        if (!_linear)
+        {
+            const math::Cuboid c = _grid.cell(0, 0, 0);
+            const math::Box& d = _grid.domain();
+            const math::Vec3 cellSize = d.size() / math::Vec3(_grid.resolution());
+            affine = c.affineMatrix() * glm::scale(math::Mat4(1.0), 1.0 / cellSize) *
+                     glm::translate(math::Mat4(1.0), -d.min);
+        }
+    }
+    _matrix = toOsg(affine);
+    ++_revision;
+    dirtyBound();
+}
+
+bool DeformationNode::report(const char* method, const math::Status& status) const
+{
+    if (!status)
+        OSG_WARN << "osgTrilinear::" << className() << "::" << method << ": " << status.message()
+                 << "; node unchanged" << std::endl;
+    return status.ok();
+}
+
+osg::BoundingBoxd DeformationNode::computeDeformedBound(const osg::BoundingBoxd& local) const
+{
+    if (!local.valid())
+        return osg::BoundingBoxd();
+    if (_linear)
+    {
+        osg::BoundingBoxd b;
+        for (unsigned int i = 0; i < 8; ++i)
+            b.expandBy(local.corner(i) * _matrix);
+        return b;
+    }
+    const math::Box b = math::imageBounds(_grid, toMath(local));
+    return b.isEmpty() ? osg::BoundingBoxd() : toOsg(b);
+}
+
+osg::Vec3d DeformationNode::deform(const osg::Vec3d& local) const
+{
+    return toOsg(_grid.evaluate(toMath(local)));
+}
+
+bool DeformationNode::computeLocalToWorldMatrix(osg::Matrix& matrix, osg::NodeVisitor*) const
+{
+    if (!_linear)
+        return true; // the deformation itself is applied by the vertex shader
+    if (_referenceFrame == RELATIVE_RF)
+        matrix.preMult(_matrix);
+    else
+        matrix = _matrix;
+    return true;
+}
+
+bool DeformationNode::computeWorldToLocalMatrix(osg::Matrix& matrix, osg::NodeVisitor*) const
+{
+    if (!_linear)
+        return true;
+    osg::Matrixd inverse;
+    if (!inverse.invert(_matrix))
+        return false;
+    if (_referenceFrame == RELATIVE_RF)
+        matrix.postMult(inverse);
+    else
+        matrix = inverse;
+    return true;
+}
+
+namespace
+{
+
+// The children's bounding box in local space, where non-linear deformations below contribute
+// their deformed boxes (their matrices are the identity).
+class LocalBoundsVisitor : public osg::ComputeBoundsVisitor
+{
+public:
+    void apply(osg::Transform& transform) override
+    {
+        DeformationNode* d = dynamic_cast<DeformationNode*>(&transform);
+        if (!d || d->isLinear())
+        {
+            osg::ComputeBoundsVisitor::apply(transform);
+            return;
+        }
+        d->getBound();
+        const osg::BoundingBoxd& b = d->getDeformedBox();
+        if (b.valid())
+            applyBoundingBox(osg::BoundingBox(b._min, b._max));
+    }
+};
+
+} // namespace
+
+osg::BoundingSphere DeformationNode::computeBound() const
+{
+    _deformedBox.init();
+    if (_linear)
+    {
+        const osg::BoundingSphere bs = osg::Transform::computeBound();
+        if (bs.valid())
+            _deformedBox.expandBy(bs);
+        return bs;
+    }
+    LocalBoundsVisitor children;
+    for (const osg::ref_ptr<osg::Node>& child : _children)
+        child->accept(children);
+    const osg::BoundingBox& local = children.getBoundingBox();
+    if (!local.valid())
+        return osg::BoundingSphere();
+    _deformedBox = computeDeformedBound(osg::BoundingBoxd(local._min, local._max));
+    if (!_deformedBox.valid())
+        return osg::BoundingSphere();
+    return osg::BoundingSphere(osg::Vec3(_deformedBox.center()), float(_deformedBox.radius()));
+}
+
+void DeformationNode::traverse(osg::NodeVisitor& nv)
+{
+    if (!_linear && nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR)
+    {
+        if (osgUtil::CullVisitor* cv = nv.asCullVisitor())
+        {
+            _cache->cull(*this, *cv);
+            return;
+        }
+    }
+    osg::Transform::traverse(nv);
+}
+
+void DeformationNode::resizeGLObjectBuffers(unsigned int maxSize)
+{
+    osg::Transform::resizeGLObjectBuffers(maxSize);
+    _cache->resizeGLObjectBuffers(maxSize);
+}
+
+void DeformationNode::releaseGLObjects(osg::State* state) const
+{
+    osg::Transform::releaseGLObjects(state);
+    _cache->releaseGLObjects(state);
+}
+
+} // namespace osgTrilinear

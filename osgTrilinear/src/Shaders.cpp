@@ -1,0 +1,83 @@
+#include <osgTrilinear/Shaders>
+
+#include "EmbeddedShaders.h"
+
+#include <osg/Notify>
+#include <osg/Shader>
+
+#include <OpenThreads/Mutex>
+#include <OpenThreads/ScopedLock>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace osgTrilinear
+{
+
+std::string getShaderSource(const std::string& name)
+{
+    if (const char* dir = std::getenv("OSGTRILINEAR_SHADER_PATH"))
+    {
+        std::ifstream in(std::string(dir) + "/" + name);
+        if (in)
+        {
+            std::ostringstream text;
+            text << in.rdbuf();
+            OSG_INFO << "osgTrilinear: shader " << name << " read from " << dir << std::endl;
+            return text.str();
+        }
+    }
+    for (unsigned int i = 0; i < embedded::shaderFileCount; ++i)
+        if (name == embedded::shaderFiles[i].name)
+            return embedded::shaderFiles[i].source;
+    OSG_WARN << "osgTrilinear: no shader file named " << name << std::endl;
+    return std::string();
+}
+
+namespace
+{
+
+osg::Shader* vertexShader(const std::string& file)
+{
+    osg::Shader* shader = new osg::Shader(osg::Shader::VERTEX, getShaderSource(file));
+    shader->setName(file);
+    return shader;
+}
+
+} // namespace
+
+void addDeformationShaders(osg::Program* program, DeformationNode::EvaluationMode mode)
+{
+    if (!program)
+        return;
+    program->addShader(vertexShader(mode == DeformationNode::HARDWARE
+                                        ? "osgTrilinear_hardware.glsl"
+                                        : "osgTrilinear_precise.glsl"));
+    program->addShader(vertexShader("osgTrilinear_deform.glsl"));
+}
+
+osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)
+{
+    static OpenThreads::Mutex mutex;
+    static osg::ref_ptr<osg::Program> programs[2];
+    const int index = mode == DeformationNode::HARDWARE ? 1 : 0;
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    if (!programs[index])
+    {
+        osg::ref_ptr<osg::Program> program = new osg::Program;
+        program->setName(index ? "osgTrilinear_default_hardware" : "osgTrilinear_default_precise");
+        addDeformationShaders(program.get(), mode);
+        program->addShader(vertexShader("osgTrilinear_lighting.glsl"));
+        program->addShader(vertexShader("osgTrilinear_default.vert"));
+        programs[index] = program;
+    }
+    return programs[index].get();
+}
+
+unsigned int getGridTextureUnit()
+{
+    return 7;
+}
+
+} // namespace osgTrilinear

@@ -1,0 +1,62 @@
+#include <osgTrilinear/TrilinearTransform>
+
+#include "Convert.h"
+
+namespace osgTrilinear
+{
+
+using namespace convert;
+
+TrilinearTransform::TrilinearTransform() = default;
+
+TrilinearTransform::TrilinearTransform(const TrilinearTransform& node, const osg::CopyOp& copyop)
+    : DeformationNode(node, copyop)
+{
+}
+
+void TrilinearTransform::setCorner(unsigned int i, const osg::Vec3d& corner)
+{
+    if (i > 7)
+    {
+        report("setCorner",
+               math::Status::error("corner index " + std::to_string(i) + " is outside 0..7"));
+        return;
+    }
+    math::Grid g = _grid;
+    if (report("setCorner",
+               g.setPoint(int(i & 1), int((i >> 1) & 1), int((i >> 2) & 1), toMath(corner))))
+        assignGrid(g);
+}
+
+osg::Vec3d TrilinearTransform::getCorner(unsigned int i) const
+{
+    if (i > 7)
+        return osg::Vec3d();
+    return toOsg(_grid.points()[i]);
+}
+
+void TrilinearTransform::setCorners(const osg::Vec3d corners[8])
+{
+    std::vector<math::Vec3> pts(8);
+    for (int i = 0; i < 8; ++i)
+        pts[i] = toMath(corners[i]);
+    math::Grid g = _grid;
+    if (report("setCorners", g.setPoints(pts)))
+        assignGrid(g);
+}
+
+void TrilinearTransform::setDomain(const osg::BoundingBoxd& domain)
+{
+    math::Grid g = _grid;
+    if (report("setDomain", g.setDomain(toMath(domain))))
+        assignGrid(g);
+}
+
+void TrilinearTransform::resetToIdentity()
+{
+    math::Grid g = _grid;
+    g.resetToIdentity();
+    assignGrid(g);
+}
+
+} // namespace osgTrilinear
