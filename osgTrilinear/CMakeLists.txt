@@ -71,3 +71,30 @@ install(TARGETS osgTrilinear EXPORT osgTrilinearTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The headless renderer (OSMesa) of the tests, examples and benchmarks: a library of its own, so
+# that the nodekit never links OSMesa. Not installed.
+add_library(osgTrilinearHeadless SHARED
+    src/headless/HeadlessContext.cpp
+    src/headless/HeadlessViewer.cpp
+    include/osgTrilinear/HeadlessExport
+    include/osgTrilinear/HeadlessContext
+    include/osgTrilinear/Headless
+)
+add_library(osgTrilinear::Headless ALIAS osgTrilinearHeadless)
+target_compile_definitions(osgTrilinearHeadless PRIVATE OSGTRILINEAR_HEADLESS_LIBRARY)
+set_target_properties(osgTrilinearHeadless PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(osgTrilinearHeadless PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(osgTrilinearHeadless SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
+target_link_libraries(osgTrilinearHeadless PUBLIC PkgConfig::OSMESA ${OPENSCENEGRAPH_LIBRARIES})
+# OSG binds GL entry points in the global symbol scope (dlsym(RTLD_DEFAULT)), where the first
+# library loaded wins: libOSMesa must come before libGL/libOpenGL (GLVND), or every GL call goes
+# to a context-less libGL. So every executable that links this library gets libOSMesa as its
+# FIRST needed library, ahead of the objects and of everything else on its link line.
+target_link_options(osgTrilinearHeadless INTERFACE
+    "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed ${OSMESA_LINK_LIBRARIES} -Wl,--pop-state>")

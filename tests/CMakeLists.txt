@@ -7,3 +7,20 @@ add_executable(osgTrilinearMathTest
 )
 target_link_libraries(osgTrilinearMathTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearMathTest DISCOVERY_TIMEOUT 60)
+
+# Support for the GL tests: image comparison (diff PNGs land in the test's working folder).
+add_library(osgTrilinearTestSupport STATIC support/ImageCompare.cpp support/ImageCompare.h)
+target_include_directories(osgTrilinearTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(osgTrilinearTestSupport SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
+target_link_libraries(osgTrilinearTestSupport PUBLIC ${OPENSCENEGRAPH_LIBRARIES} GTest::gtest)
+
+# GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa, llvmpipe).
+add_executable(osgTrilinearHeadlessGLTest
+    headless/HeadlessGLTest.cpp
+)
+target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
+# Under AddressSanitizer, OSMesa's own small per-context leaks are suppressed.
+set(OSGTRILINEAR_GLTEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan-mesa.supp")
+gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
