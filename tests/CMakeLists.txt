@@ -8,6 +8,17 @@ add_executable(osgTrilinearMathTest
 target_link_libraries(osgTrilinearMathTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearMathTest DISCOVERY_TIMEOUT 60)
 
+# The node layer without a GL context: API, refused input, bounds, the linear matrix path.
+add_executable(osgTrilinearNodesTest
+    nodes/NodeTestUtil.h
+    nodes/TrilinearTransformTest.cpp
+    nodes/DeformationGridTest.cpp
+    nodes/LinearPathTest.cpp
+    nodes/NonLinearBoundTest.cpp
+)
+target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
+
 # Support for the GL tests: image comparison (diff PNGs land in the test's working folder).
 add_library(osgTrilinearTestSupport STATIC support/ImageCompare.cpp support/ImageCompare.h)
 target_include_directories(osgTrilinearTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
