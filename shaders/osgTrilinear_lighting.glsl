@@ -2,10 +2,12 @@
 // osgTrilinear: OpenGL's fixed-function vertex lighting (compatibility profile built-ins), for
 // deformed drawables whose vertex shader replaces the fixed pipeline. The lighting state the
 // shader cannot query (which lights are enabled, colour material) comes in uniforms that the
-// nodekit resolves during cull.
+// nodekit resolves during cull, and that StateSets below a deformation override (the nodekit
+// mirrors their lighting modes and colour material into these uniforms).
 
 uniform bool osgTrilinear_lightingEnabled;
-uniform int osgTrilinear_lightMask;      // bit i: GL_LIGHTi enabled
+uniform bool osgTrilinear_light0, osgTrilinear_light1, osgTrilinear_light2, osgTrilinear_light3,
+    osgTrilinear_light4, osgTrilinear_light5, osgTrilinear_light6, osgTrilinear_light7; // GL_LIGHTi on
 uniform int osgTrilinear_colorMode;      // 0 off, 1 ambient+diffuse, 2 ambient, 3 diffuse, 4 emission, 5 specular
 uniform bool osgTrilinear_localViewer;
 
@@ -20,9 +22,11 @@ vec4 osgTrilinear_shade(vec3 ecPos, vec3 n, vec4 color, gl_MaterialParameters m,
 
     vec3 eye = osgTrilinear_localViewer ? -normalize(ecPos) : vec3(0.0, 0.0, 1.0);
     vec4 result = emission + ambient * sceneAmbient;
+    bool enabled[8] = bool[8](osgTrilinear_light0, osgTrilinear_light1, osgTrilinear_light2, osgTrilinear_light3,
+                              osgTrilinear_light4, osgTrilinear_light5, osgTrilinear_light6, osgTrilinear_light7);
     for (int i = 0; i < 8; ++i)
     {
-        if ((osgTrilinear_lightMask & (1 << i)) == 0) continue;
+        if (!enabled[i]) continue;
         vec4 lp = gl_LightSource[i].position;
         vec3 L;
         float attenuation = 1.0;

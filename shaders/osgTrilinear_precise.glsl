@@ -32,7 +32,7 @@ vec3 osgTrilinear_evaluate(vec3 q, out mat3 J)
     vec3 cxy = p3 - p2 - cx;
     vec3 cxz = p5 - p4 - cx;
     vec3 cyz = p6 - p4 - cy;
-    vec3 cxyz = p7 - p6 - p5 + p4 - cxy - p2 + p0;
+    vec3 cxyz = p7 - p6 - p5 + p4 - cxy;
 
     J = mat3((cx + cxy * t.y + cxz * t.z + cxyz * (t.y * t.z)) * osgTrilinear_domainScale.x,
              (cy + cxy * t.x + cyz * t.z + cxyz * (t.x * t.z)) * osgTrilinear_domainScale.y,

@@ -35,3 +35,11 @@ target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
 set(OSGTRILINEAR_GLTEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan-mesa.supp")
 gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
+add_executable(osgTrilinearNodesGLTest
+    nodes/DeformationGLTest.cpp
+)
+target_link_libraries(osgTrilinearNodesGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

@@ -66,6 +66,28 @@ struct Lighting
     bool twoSided = false;
 };
 
+// The shader's code for a material's colour mode (0 when colour material is off).
+int colorModeIndex(const osg::Material* material)
+{
+    if (!material)
+        return 0;
+    switch (material->getColorMode())
+    {
+    case osg::Material::AMBIENT_AND_DIFFUSE:
+        return 1;
+    case osg::Material::AMBIENT:
+        return 2;
+    case osg::Material::DIFFUSE:
+        return 3;
+    case osg::Material::EMISSION:
+        return 4;
+    case osg::Material::SPECULAR:
+        return 5;
+    default:
+        return 0;
+    }
+}
+
 bool overrides(unsigned int current, unsigned int incoming)
 {
     return !((current & osg::StateAttribute::OVERRIDE) &&
@@ -148,6 +170,73 @@ Lighting resolveLighting(const osgUtil::StateGraph* sg)
     }
     return l;
 }
+
+// The lighting state that StateSets below a deformation change, mirrored into the uniforms of
+// the default program with the same OVERRIDE/PROTECTED flags: uniforms inherit down the graph
+// like modes, so each drawable sees the state that applies to it.
+class LightingUniformVisitor : public osg::NodeVisitor
+{
+public:
+    LightingUniformVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+
+    void apply(osg::Node& node) override
+    {
+        if (node.getStateSet())
+            mirror(*node.getStateSet());
+        traverse(node);
+    }
+
+    void apply(osg::Drawable& drawable) override
+    {
+        if (drawable.getStateSet())
+            mirror(*drawable.getStateSet());
+    }
+
+private:
+    static void setUniform(osg::StateSet& ss, const char* name, int value, unsigned int flags,
+                           bool isBool)
+    {
+        osg::Uniform* u = ss.getUniform(name);
+        if (!u)
+        {
+            u = isBool ? new osg::Uniform(name, value != 0) : new osg::Uniform(name, value);
+            ss.addUniform(u,
+                          flags & (osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED));
+        }
+        else if (isBool)
+            u->set(value != 0);
+        else
+            u->set(value);
+    }
+
+    void mirror(osg::StateSet& ss)
+    {
+        const unsigned int lighting = ss.getMode(GL_LIGHTING);
+        if (!(lighting & osg::StateAttribute::INHERIT))
+            setUniform(ss, "osgTrilinear_lightingEnabled",
+                       (lighting & osg::StateAttribute::ON) ? 1 : 0, lighting, true);
+        for (int i = 0; i < 8; ++i)
+        {
+            const unsigned int v = ss.getMode(GL_LIGHT0 + i);
+            if (!(v & osg::StateAttribute::INHERIT))
+            {
+                const std::string name = "osgTrilinear_light" + std::to_string(i);
+                setUniform(ss, name.c_str(), (v & osg::StateAttribute::ON) ? 1 : 0, v, true);
+            }
+        }
+        if (const osg::StateSet::RefAttributePair* p =
+                ss.getAttributePair(osg::StateAttribute::MATERIAL))
+            setUniform(ss, "osgTrilinear_colorMode",
+                       colorModeIndex(static_cast<const osg::Material*>(p->first.get())), p->second,
+                       false);
+        if (const osg::StateSet::RefAttributePair* p =
+                ss.getAttributePair(osg::StateAttribute::LIGHTMODEL))
+            setUniform(ss, "osgTrilinear_localViewer",
+                       static_cast<const osg::LightModel*>(p->first.get())->getLocalViewer() ? 1
+                                                                                             : 0,
+                       p->second, true);
+    }
+};
 
 } // namespace
 
@@ -301,11 +390,17 @@ DeformationPath::View& DeformationCache::view(DeformationPath& entry,
         v.outerModelView =
             new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
         v.lightingEnabled = new osg::Uniform("osgTrilinear_lightingEnabled", false);
-        v.lightMask = new osg::Uniform("osgTrilinear_lightMask", 0);
+        for (int i = 0; i < 8; ++i)
+        {
+            v.lights[i] =
+                new osg::Uniform(("osgTrilinear_light" + std::to_string(i)).c_str(), false);
+            v.lights[i]->setDataVariance(osg::Object::DYNAMIC);
+            v.stateSet->addUniform(v.lights[i].get());
+        }
         v.colorMode = new osg::Uniform("osgTrilinear_colorMode", 0);
         v.localViewer = new osg::Uniform("osgTrilinear_localViewer", false);
-        for (osg::Uniform* u : {v.outerModelView.get(), v.lightingEnabled.get(), v.lightMask.get(),
-                                v.colorMode.get(), v.localViewer.get()})
+        for (osg::Uniform* u : {v.outerModelView.get(), v.lightingEnabled.get(), v.colorMode.get(),
+                                v.localViewer.get()})
         {
             u->setDataVariance(osg::Object::DYNAMIC);
             v.stateSet->addUniform(u);
@@ -324,6 +419,8 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
         entry = find(cv.getNodePath(), frame);
         std::shared_ptr<DeformationPath> parent = activeParent(&cv);
+        if (!parent)
+            prepareSubgraph(node);
         // Below another non-linear deformation the model-view matrix holds only the linear
         // transforms between the two (the parent pushed an absolute identity).
         const osg::Matrixd between = parent ? modelView : osg::Matrixd();
@@ -367,7 +464,8 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
         }
         const Lighting lighting = resolveLighting(cv.getCurrentStateGraph());
         v->lightingEnabled->set(lighting.enabled);
-        v->lightMask->set(lighting.mask);
+        for (int i = 0; i < 8; ++i)
+            v->lights[i]->set((lighting.mask & (1 << i)) != 0);
         v->colorMode->set(lighting.colorMode);
         v->localViewer->set(lighting.localViewer);
         v->stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, lighting.twoSided
@@ -405,6 +503,20 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
     cv.popStateSet();
     cv.setComputeNearFarMode(nearFarMode);
     projection.setCullingMask(savedMask);
+}
+
+void DeformationCache::prepareSubgraph(DeformationNode& node)
+{
+    // Once, and again when the children change.
+    std::vector<const osg::Node*> children(node.getNumChildren());
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        children[i] = node.getChild(i);
+    if (children == _preparedChildren)
+        return;
+    _preparedChildren = children;
+    LightingUniformVisitor visitor;
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        node.getChild(i)->accept(visitor);
 }
 
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)

@@ -54,7 +54,8 @@ struct DeformationPath
     {
         osg::ref_ptr<osg::StateSet> stateSet;
         osg::ref_ptr<osg::Uniform> outerModelView;
-        osg::ref_ptr<osg::Uniform> lightingEnabled, lightMask, colorMode, localViewer;
+        osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer;
+        osg::ref_ptr<osg::Uniform> lights[8];
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
@@ -73,9 +74,11 @@ private:
     void compose(DeformationNode& node, DeformationPath& entry, const osg::Matrixd& between);
     void upload(DeformationPath& entry);
     DeformationPath::View& view(DeformationPath& entry, const osgUtil::CullVisitor& cv);
+    void prepareSubgraph(DeformationNode& node);
 
     std::vector<std::shared_ptr<DeformationPath>> _paths;
     unsigned int _lastPrune = 0;
+    std::vector<const osg::Node*> _preparedChildren;
 };
 
 } // namespace osgTrilinear

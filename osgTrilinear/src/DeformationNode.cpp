@@ -175,7 +175,12 @@ osg::BoundingSphere DeformationNode::computeBound() const
     }
     LocalBoundsVisitor children;
     for (const osg::ref_ptr<osg::Node>& child : _children)
+    {
+        // Computing the children's own bounds marks them valid, so that a later change below
+        // (which dirties upwards only through valid bounds) reaches this node.
+        child->getBound();
         child->accept(children);
+    }
     const osg::BoundingBox& local = children.getBoundingBox();
     if (!local.valid())
         return osg::BoundingSphere();

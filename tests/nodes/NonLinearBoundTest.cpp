@@ -273,13 +273,11 @@ TEST(NonLinearBoundTest, NestedDeformationsAreBounded)
         }
 }
 
-// BUG (osgTrilinear/src/DeformationNode.cpp, reported): a non-linear DeformationNode computes
-// its bound with a ComputeBoundsVisitor over its children and never calls getBound() on the
-// nodes between it and the content. Those nodes keep _boundingSphereComputed == false, so
-// osg::Node::dirtyBound() stops at them and the deformation node above keeps a stale bound
-// after a change below (a control point of a nested grid, a MatrixTransform's matrix, a
-// geometry's vertices). Disabled until fixed; run with --gtest_also_run_disabled_tests.
-TEST(NonLinearBoundTest, DISABLED_ChangesBelowAnIntermediateNodeDirtyTheBound)
+// A non-linear DeformationNode measures its children with a ComputeBoundsVisitor; unless it
+// also computes their own bounds, the nodes in between keep an uncomputed bound and
+// osg::Node::dirtyBound() stops at them, leaving a stale bound above after a change below (a
+// control point of a nested grid, a MatrixTransform's matrix, a geometry's vertices).
+TEST(NonLinearBoundTest, ChangesBelowAnIntermediateNodeDirtyTheBound)
 {
     Rng rng(43);
     NestedScene scene(rng, false, false);
