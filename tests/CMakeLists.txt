@@ -38,6 +38,7 @@ gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60
 
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp
+    nodes/PositionReadbackGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)

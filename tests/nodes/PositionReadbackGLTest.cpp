@@ -1,0 +1,158 @@
+// Reads the deformed vertex positions back from the GPU (one point per vertex into a float
+// render target) and compares them with the exact CPU evaluation.
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/Shaders>
+#include <osgTrilinear/math/Deformations>
+
+#include <osg/Camera>
+#include <osg/Geode>
+#include <osg/Geometry>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+using namespace osgTrilinear;
+
+namespace
+{
+
+const int Width = 64, Height = 64;
+
+// The vertex shader of the read-back: the deformed eye position goes to the pixel of the vertex.
+const char* ReadbackVertex = R"(#version 130
+vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
+out vec4 position;
+void main()
+{
+    mat3 jacobian;
+    position = osgTrilinear_deformVertex(gl_Vertex, jacobian);
+    int i = gl_VertexID;
+    vec2 pixel = vec2(float(i % 64) + 0.5, float(i / 64) + 0.5) / 64.0;
+    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+const char* ReadbackFragment = R"(#version 130
+in vec4 position;
+void main() { gl_FragColor = position; }
+)";
+
+struct Readback
+{
+    osg::ref_ptr<osg::Camera> camera;
+    osg::ref_ptr<osg::Image> image;
+};
+
+// A pre-render camera (identity view: eye space = world space) drawing the points into a float
+// image.
+Readback makeReadback(osg::Node* scene)
+{
+    Readback r;
+    r.image = new osg::Image;
+    r.image->allocateImage(Width, Height, 1, GL_RGBA, GL_FLOAT);
+    r.image->setInternalTextureFormat(GL_RGBA32F_ARB);
+    r.camera = new osg::Camera;
+    r.camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
+    r.camera->setViewMatrix(osg::Matrixd::identity());
+    r.camera->setProjectionMatrix(osg::Matrixd::identity());
+    r.camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    r.camera->setCullingActive(false);
+    r.camera->setRenderOrder(osg::Camera::PRE_RENDER);
+    r.camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
+    r.camera->setViewport(0, 0, Width, Height);
+    r.camera->setClearColor(osg::Vec4(0, 0, 0, 0));
+    r.camera->attach(osg::Camera::COLOR_BUFFER, r.image.get());
+    r.camera->addChild(scene);
+    return r;
+}
+
+double readbackError(DeformationNode::EvaluationMode mode, double& size)
+{
+    namespace m = osgTrilinear::math;
+    const m::Box box(m::Vec3(-1.0, -1.0, -0.5), m::Vec3(1.0, 1.0, 0.5));
+    m::Grid g;
+    EXPECT_TRUE(m::Grid::sample(m::IVec3(8, 8, 4), box, m::twist(box, m::Axis::Z, 1.0), g).ok());
+    m::Grid bent;
+    EXPECT_TRUE(m::Grid::sample(m::IVec3(8, 8, 4), box, m::bend(box, m::Axis::X, 0.8), bent).ok());
+    // A non-linear grid made of both, as control points (exactly what the GPU holds).
+    std::vector<m::Vec3> pts(g.pointCount());
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        pts[i] = bent.evaluate(g.points()[i]);
+    EXPECT_TRUE(g.setPoints(pts).ok());
+    osg::ref_ptr<DeformationGrid> node = new DeformationGrid;
+    node->setGrid(g);
+    node->setEvaluationMode(mode);
+    size = glm::length(box.size());
+
+    // Points inside the domain, and some outside it (PRECISE extrapolates).
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(-1.2, 1.2), uz(-0.6, 0.6);
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    for (int i = 0; i < Width * Height; ++i)
+        v->push_back(osg::Vec3(ux(rng), ux(rng), uz(rng)));
+    osg::ref_ptr<osg::Geometry> geometry = new osg::Geometry;
+    geometry->setVertexArray(v.get());
+    geometry->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
+    geometry->setCullingActive(false);
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    addDeformationShaders(program.get(), mode);
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
+    geometry->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(geometry.get());
+    node->addChild(geode.get());
+
+    Readback r = makeReadback(node.get());
+    RenderOptions o;
+    o.width = 32;
+    o.height = 32;
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+    EXPECT_TRUE(viewer->valid());
+    viewer->setSceneData(r.camera.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+
+    const bool inside = mode == DeformationNode::PRECISE;
+    double worst = 0.0;
+    int compared = 0;
+    const float* data = reinterpret_cast<const float*>(r.image->data());
+    for (int i = 0; i < Width * Height; ++i)
+    {
+        const osg::Vec3d q((*v)[i]);
+        // HARDWARE clamps outside the domain: compare it inside only.
+        if (!inside && !node->getDomain().contains(q))
+            continue;
+        const osg::Vec3d expected = node->deform(q);
+        const osg::Vec3d got(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
+        worst = std::max(worst, (got - expected).length());
+        ++compared;
+    }
+    EXPECT_GT(compared, Width * Height / 3);
+    return worst;
+}
+
+} // namespace
+
+TEST(PositionReadbackGLTest, PreciseModeMatchesCpuWithinOneHundredThousandthOfTheDomain)
+{
+    double size = 0.0;
+    const double error = readbackError(DeformationNode::PRECISE, size);
+    std::printf("PRECISE: max position error %.3g (%.3g of the domain diagonal)\n", error,
+                error / size);
+    EXPECT_LE(error, 1e-5 * size);
+}
+
+TEST(PositionReadbackGLTest, HardwareModeErrorIsReported)
+{
+    double size = 0.0;
+    const double error = readbackError(DeformationNode::HARDWARE, size);
+    std::printf(
+        "HARDWARE: max position error %.3g (%.3g of the domain diagonal) on this renderer\n", error,
+        error / size);
+    // llvmpipe filters with full float weights; real GPUs with about 8 bits (PLATFORM.md).
+    EXPECT_LE(error, 1e-2 * size);
+}
