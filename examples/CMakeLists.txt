@@ -1,1 +1,2 @@
 add_subdirectory(osgtrilinear_points)
+add_subdirectory(osgtrilinear_figure1)

@@ -14,6 +14,7 @@ cmake --build "$build" --parallel 2
 # What the demo runs, one command per line, relative to the build folder.
 DEMOS=(
     "bin/osgtrilinear_points"
+    "bin/osgtrilinear_figure1 --headless out"
 )
 
 for demo in "${DEMOS[@]}"; do
