@@ -63,14 +63,19 @@ set_target_properties(osgTrilinear PROPERTIES
 target_include_directories(osgTrilinear PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(osgTrilinear SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
-target_link_libraries(osgTrilinear PUBLIC glm::glm ${OPENSCENEGRAPH_LIBRARIES})
+# OpenSceneGraph has no imported targets: the installed package finds it again on the user's
+# machine (cmake/osgTrilinearConfig.cmake.in) instead of exporting this machine's paths.
+target_include_directories(osgTrilinear SYSTEM PUBLIC
+    "$<BUILD_INTERFACE:${OPENSCENEGRAPH_INCLUDE_DIRS}>")
+target_link_libraries(osgTrilinear PUBLIC glm::glm "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>")
 
 install(TARGETS osgTrilinear EXPORT osgTrilinearTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The headless renderer is not installed: neither are its headers.
+install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    PATTERN "Headless*" EXCLUDE)
 
 # The headless renderer (OSMesa) of the tests, examples and benchmarks: a library of its own, so
 # that the nodekit never links OSMesa. Not installed.

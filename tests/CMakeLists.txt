@@ -3,7 +3,13 @@ include(GoogleTest)
 
 # Pure tests (no GL context): one executable per library folder.
 add_executable(osgTrilinearMathTest
+    math/MathTestUtil.h
+    math/TypesTest.cpp
     math/CuboidTest.cpp
+    math/GridTest.cpp
+    math/ComposeTest.cpp
+    math/InverseTest.cpp
+    math/DeformationsTest.cpp
 )
 target_link_libraries(osgTrilinearMathTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearMathTest DISCOVERY_TIMEOUT 60)
@@ -55,3 +61,16 @@ target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
+# Installs this build into a scratch prefix, then configures, builds and runs a tiny outside
+# project that uses find_package(osgTrilinear) and osgTrilinear::osgTrilinear.
+add_test(NAME InstallTest COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+    "-DGENERATOR=${CMAKE_GENERATOR}"
+    "-DBUILD_TYPE=${CMAKE_BUILD_TYPE}"
+    "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/RunInstallTest.cmake)
+set_tests_properties(InstallTest PROPERTIES TIMEOUT 300 LABELS install)

@@ -14,6 +14,10 @@ Status compose(const Mat4& g, const Grid& l, Grid& out)
         return Status::error("composition matrix is not finite");
     Grid c = l;
     c.transform(g);
+    // A finite matrix can still overflow the points: keep the grid's finite invariant.
+    for (const Vec3& p : c.points())
+        if (!isFinite(p))
+            return Status::error("composition with the matrix overflows a control point");
     out = std::move(c);
     return Status();
 }
@@ -88,7 +92,8 @@ Status compose(const Grid& g, const Grid& l, const ComposeOptions& options, Comp
     if (!(options.relativeTolerance > 0.0) || !std::isfinite(options.relativeTolerance))
         return Status::error("composition tolerance must be positive and finite");
     if (options.maxResolution < 1 || options.maxResolution > Grid::MaxResolutionPerAxis)
-        return Status::error("composition maxResolution must be in 1.." + std::to_string(Grid::MaxResolutionPerAxis));
+        return Status::error("composition maxResolution must be in 1.." +
+                             std::to_string(Grid::MaxResolutionPerAxis));
 
     Mat4 affine;
     if (g.isAffine(Cuboid::DefaultLinearTolerance, &affine))
@@ -111,6 +116,17 @@ Status compose(const Grid& g, const Grid& l, const ComposeOptions& options, Comp
     IVec3 factors;
     for (int a = 0; a < 3; ++a)
         factors[a] = std::min(maxFactor[a], std::max(1, (required[a] + n[a] - 1) / n[a]));
+    // The point count is capped too (Grid::MaxControlPoints): a refinement past it is the
+    // cap being reached, not an error. Halve the finest axis until the start fits.
+    auto fits = [&](const IVec3& f) { return Grid::checkResolution(n * f).ok(); };
+    while (!fits(factors) && factors != IVec3(1))
+    {
+        int a = -1;
+        for (int b = 0; b < 3; ++b)
+            if (factors[b] > 1 && (a < 0 || n[b] * factors[b] > n[a] * factors[a]))
+                a = b;
+        factors[a] /= 2;
+    }
 
     ComposeResult r;
     for (;;)
@@ -122,7 +138,7 @@ Status compose(const Grid& g, const Grid& l, const ComposeOptions& options, Comp
         if (r.error <= r.tolerance)
             break;
         const IVec3 next = glm::min(factors * 2, maxFactor);
-        if (next == factors)
+        if (next == factors || !fits(next))
         {
             r.capped = true;
             break;

@@ -1,0 +1,60 @@
+# Installs a build tree into a fresh prefix, then configures, builds and runs the outside
+# project of project/ against that prefix only. Run with cmake -P and:
+#   BUILD_DIR  the osgTrilinear build tree to install
+#   WORK_DIR   a scratch folder (wiped first)
+#   GENERATOR  the CMake generator for the outside project
+#   CXX_COMPILER, CXX_FLAGS, EXE_LINKER_FLAGS, BUILD_TYPE  forwarded so that an instrumented
+#              (sanitizer) build links the same way
+cmake_minimum_required(VERSION 3.25)
+
+foreach(var BUILD_DIR WORK_DIR GENERATOR)
+    if(NOT DEFINED ${var})
+        message(FATAL_ERROR "RunInstallTest.cmake: ${var} is not set")
+    endif()
+endforeach()
+
+set(prefix ${WORK_DIR}/prefix)
+set(project_build ${WORK_DIR}/project-build)
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+function(run step)
+    execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    message(STATUS "${step}:\n${out}${err}")
+    if(NOT rc EQUAL 0)
+        message(FATAL_ERROR "${step} failed (${rc})")
+    endif()
+endfunction()
+
+run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+
+# Only the prefix may provide the package: no package registry, no build tree.
+run("configure" ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/project -B ${project_build}
+    -G ${GENERATOR}
+    -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+    -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
+    "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}")
+
+file(STRINGS ${project_build}/CMakeCache.txt dir_line REGEX "^osgTrilinear_DIR:")
+string(REGEX REPLACE "^[^=]*=" "" found_dir "${dir_line}")
+file(REAL_PATH "${found_dir}" found_dir)
+file(REAL_PATH "${prefix}" real_prefix)
+string(FIND "${found_dir}" "${real_prefix}/" at)
+if(NOT at EQUAL 0)
+    message(FATAL_ERROR "osgTrilinear was found in '${found_dir}', not in the install prefix")
+endif()
+
+run("build" ${CMAKE_COMMAND} --build ${project_build})
+
+# The executable must run against the installed library, not the build tree's.
+file(GLOB exe ${project_build}/osgtrilinear_install_check ${project_build}/*/osgtrilinear_install_check)
+run("run" ${exe})
+execute_process(COMMAND ldd ${exe} OUTPUT_VARIABLE ldd_out ERROR_QUIET)
+string(REGEX MATCH "libosgTrilinear[^\n]*" lib_line "${ldd_out}")
+message(STATUS "resolved: ${lib_line}")
+if(lib_line AND NOT lib_line MATCHES "${real_prefix}|${prefix}")
+    message(FATAL_ERROR "the outside project loaded ${lib_line}, not the installed library")
+endif()
