@@ -50,10 +50,12 @@ Status Grid::checkResolution(const IVec3& res)
     if (res.x < 1 || res.y < 1 || res.z < 1)
     {
         std::ostringstream msg;
-        msg << "grid resolution " << res.x << "x" << res.y << "x" << res.z << " has an axis below 1";
+        msg << "grid resolution " << res.x << "x" << res.y << "x" << res.z
+            << " has an axis below 1";
         return Status::error(msg.str());
     }
-    if (res.x > MaxResolutionPerAxis || res.y > MaxResolutionPerAxis || res.z > MaxResolutionPerAxis)
+    if (res.x > MaxResolutionPerAxis || res.y > MaxResolutionPerAxis ||
+        res.z > MaxResolutionPerAxis)
     {
         std::ostringstream msg;
         msg << "grid resolution " << res.x << "x" << res.y << "x" << res.z << " exceeds the cap of "
@@ -61,7 +63,8 @@ Status Grid::checkResolution(const IVec3& res)
         return Status::error(msg.str());
     }
     // At most 1025^3 here, which fits std::size_t comfortably.
-    const std::size_t count = std::size_t(res.x + 1) * std::size_t(res.y + 1) * std::size_t(res.z + 1);
+    const std::size_t count =
+        std::size_t(res.x + 1) * std::size_t(res.y + 1) * std::size_t(res.z + 1);
     if (count > MaxControlPoints)
     {
         std::ostringstream msg;
@@ -110,7 +113,8 @@ Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Grid
         if (!isFinite(p))
         {
             std::ostringstream msg;
-            msg << "sampled function is not finite at (" << q.x << ", " << q.y << ", " << q.z << ")";
+            msg << "sampled function is not finite at (" << q.x << ", " << q.y << ", " << q.z
+                << ")";
             return Status::error(msg.str());
         }
     }
@@ -154,8 +158,8 @@ Status Grid::setPoint(int i, int j, int k, const Vec3& p)
     if (!isValidIndex(i, j, k))
     {
         std::ostringstream msg;
-        msg << "control point (" << i << ", " << j << ", " << k << ") is outside the " << _res.x + 1 << "x"
-            << _res.y + 1 << "x" << _res.z + 1 << " lattice";
+        msg << "control point (" << i << ", " << j << ", " << k << ") is outside the " << _res.x + 1
+            << "x" << _res.y + 1 << "x" << _res.z + 1 << " lattice";
         return Status::error(msg.str());
     }
     if (!isFinite(p))
@@ -169,7 +173,8 @@ Status Grid::setPoints(const std::vector<Vec3>& points)
     if (points.size() != _points.size())
     {
         std::ostringstream msg;
-        msg << "got " << points.size() << " control points, the resolution needs " << _points.size();
+        msg << "got " << points.size() << " control points, the resolution needs "
+            << _points.size();
         return Status::error(msg.str());
     }
     for (const Vec3& p : points)
@@ -409,9 +414,10 @@ Status Grid::refine(const IVec3& factors, Grid& out) const
     if (factors.x < 1 || factors.y < 1 || factors.z < 1)
         return Status::error("refinement factors must be at least 1");
     const glm::i64vec3 wide = glm::i64vec3(_res) * glm::i64vec3(factors);
-    if (wide.x > MaxResolutionPerAxis || wide.y > MaxResolutionPerAxis || wide.z > MaxResolutionPerAxis)
-        return Status::error("refined resolution exceeds the cap of " + std::to_string(MaxResolutionPerAxis) +
-                             " cells per axis");
+    if (wide.x > MaxResolutionPerAxis || wide.y > MaxResolutionPerAxis ||
+        wide.z > MaxResolutionPerAxis)
+        return Status::error("refined resolution exceeds the cap of " +
+                             std::to_string(MaxResolutionPerAxis) + " cells per axis");
     const IVec3 res = _res * factors;
     Grid g;
     if (Status s = create(res, _domain, g); !s)
@@ -421,9 +427,11 @@ Status Grid::refine(const IVec3& factors, Grid& out) const
             for (int i = 0; i <= res.x; ++i)
             {
                 // Evaluate in the old cell that holds the new node (exact: no extrapolation).
-                const IVec3 c(std::min(i / factors.x, _res.x - 1), std::min(j / factors.y, _res.y - 1),
+                const IVec3 c(std::min(i / factors.x, _res.x - 1),
+                              std::min(j / factors.y, _res.y - 1),
                               std::min(k / factors.z, _res.z - 1));
-                const Vec3 t(double(i - c.x * factors.x) / factors.x, double(j - c.y * factors.y) / factors.y,
+                const Vec3 t(double(i - c.x * factors.x) / factors.x,
+                             double(j - c.y * factors.y) / factors.y,
                              double(k - c.z * factors.z) / factors.z);
                 g._points[g.index(i, j, k)] = cell(c.x, c.y, c.z).evaluateDirect(t);
             }
