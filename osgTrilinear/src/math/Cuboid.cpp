@@ -25,8 +25,9 @@ Cuboid Cuboid::fromBox(const Box& box)
 std::array<double, 8> Cuboid::weights(const Vec3& u)
 {
     const double x = u.x, y = u.y, z = u.z;
-    return {(1 - x) * (1 - y) * (1 - z), x * (1 - y) * (1 - z), (1 - x) * y * (1 - z), x * y * (1 - z),
-            (1 - x) * (1 - y) * z,       x * (1 - y) * z,       (1 - x) * y * z,       x * y * z};
+    return {
+        (1 - x) * (1 - y) * (1 - z), x * (1 - y) * (1 - z), (1 - x) * y * (1 - z), x * y * (1 - z),
+        (1 - x) * (1 - y) * z,       x * (1 - y) * z,       (1 - x) * y * z,       x * y * z};
 }
 
 Status Cuboid::setCorner(int i, const Vec3& p)
@@ -96,7 +97,8 @@ bool Cuboid::isLinear(double relativeTolerance) const
 Mat4 Cuboid::affineMatrix() const
 {
     const Coefficients c = coefficients();
-    return Mat4(glm::dvec4(c.x, 0.0), glm::dvec4(c.y, 0.0), glm::dvec4(c.z, 0.0), glm::dvec4(c.one, 1.0));
+    return Mat4(glm::dvec4(c.x, 0.0), glm::dvec4(c.y, 0.0), glm::dvec4(c.z, 0.0),
+                glm::dvec4(c.one, 1.0));
 }
 
 } // namespace math

@@ -22,7 +22,8 @@ Function twist(const Box& box, Axis axis, double angle)
 {
     const int a = int(axis), b = (a + 1) % 3, c = (a + 2) % 3;
     const Vec3 centre = box.center();
-    return [=](const Vec3& q) {
+    return [=](const Vec3& q)
+    {
         const double phi = angle * along(box, a, q);
         const double cs = std::cos(phi), sn = std::sin(phi);
         const double u = q[b] - centre[b], v = q[c] - centre[c];
@@ -37,7 +38,8 @@ Function taper(const Box& box, Axis axis, double endScale)
 {
     const int a = int(axis), b = (a + 1) % 3, c = (a + 2) % 3;
     const Vec3 centre = box.center();
-    return [=](const Vec3& q) {
+    return [=](const Vec3& q)
+    {
         const double s = 1.0 + (endScale - 1.0) * along(box, a, q);
         Vec3 r = q;
         r[b] = centre[b] + s * (q[b] - centre[b]);
@@ -54,7 +56,8 @@ Function bend(const Box& box, Axis axis, double angle)
     if (std::abs(angle) < 1e-12)
         return [](const Vec3& q) { return q; };
     const double radius = length / angle; // signed: the centre of curvature lies at mid + radius
-    return [=](const Vec3& q) {
+    return [=](const Vec3& q)
+    {
         const double theta = angle * along(box, a, q);
         const double rho = radius - (q[b] - mid); // distance from the centre of curvature
         Vec3 r = q;
@@ -66,16 +69,19 @@ Function bend(const Box& box, Axis axis, double angle)
 
 Function cylinder(const Box& box, double radius, double angle)
 {
-    return [=](const Vec3& q) {
+    return [=](const Vec3& q)
+    {
         const double phi = angle * along(box, 0, q);
         const double r = radius + (q.z - box.min.z);
         return Vec3(r * std::sin(phi), q.y, r * std::cos(phi));
     };
 }
 
-Function torus(const Box& box, double majorRadius, double minorRadius, double majorAngle, double minorAngle)
+Function torus(const Box& box, double majorRadius, double minorRadius, double majorAngle,
+               double minorAngle)
 {
-    return [=](const Vec3& q) {
+    return [=](const Vec3& q)
+    {
         const double alpha = majorAngle * along(box, 0, q);
         const double beta = minorAngle * along(box, 1, q);
         const double r = minorRadius + (q.z - box.min.z);

@@ -18,8 +18,8 @@ enum class Newton
 };
 
 // Newton's iteration for T(t) = p on one cell, from its centre; t stays within [lo, hi].
-Newton solveCell(const Coefficients& c, const Vec3& p, double tol, int maxIterations, double lo, double hi,
-                 Vec3& t, double& residual, int& iterations)
+Newton solveCell(const Coefficients& c, const Vec3& p, double tol, int maxIterations, double lo,
+                 double hi, Vec3& t, double& residual, int& iterations)
 {
     t = Vec3(0.5);
     for (iterations = 0; iterations <= maxIterations; ++iterations)
@@ -56,7 +56,8 @@ InverseResult inverse(const Grid& grid, const Vec3& p, const InverseOptions& opt
 
     // Accepts a cell solution when it lies in the cell, or beyond it only across the domain's
     // boundary (where that cell's polynomial is the one that extrapolates).
-    auto accept = [&](const IVec3& c, const Vec3& t, bool extrapolate) {
+    auto accept = [&](const IVec3& c, const Vec3& t, bool extrapolate)
+    {
         for (int a = 0; a < 3; ++a)
         {
             if (t[a] < -margin && !(extrapolate && c[a] == 0))
@@ -67,14 +68,15 @@ InverseResult inverse(const Grid& grid, const Vec3& p, const InverseOptions& opt
         return true;
     };
 
-    auto tryCell = [&](const IVec3& c, bool extrapolate) {
+    auto tryCell = [&](const IVec3& c, bool extrapolate)
+    {
         const Coefficients coeff = grid.cell(c.x, c.y, c.z).coefficients();
         Vec3 t;
         double residual = 0.0;
         int iterations = 0;
         const double range = extrapolate ? 1e6 : 2.0;
-        if (solveCell(coeff, p, tol, options.maxIterations, -range, 1.0 + range, t, residual, iterations) !=
-            Newton::Converged)
+        if (solveCell(coeff, p, tol, options.maxIterations, -range, 1.0 + range, t, residual,
+                      iterations) != Newton::Converged)
         {
             sawFailure = true;
             return false;
@@ -112,7 +114,8 @@ InverseResult inverse(const Grid& grid, const Vec3& p, const InverseOptions& opt
 
     // Outside every cell of the domain: the boundary cells extrapolate, nearest first.
     std::sort(boundary.begin(), boundary.end(),
-              [](const std::pair<double, IVec3>& a, const std::pair<double, IVec3>& b) { return a.first < b.first; });
+              [](const std::pair<double, IVec3>& a, const std::pair<double, IVec3>& b)
+              { return a.first < b.first; });
     const std::size_t tries = std::min<std::size_t>(boundary.size(), 27);
     for (std::size_t m = 0; m < tries; ++m)
         if (tryCell(boundary[m].second, true))

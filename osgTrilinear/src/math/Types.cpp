@@ -38,15 +38,15 @@ Status Box::checkDomain() const
     if (!(max.x > min.x && max.y > min.y && max.z > min.z))
     {
         std::ostringstream msg;
-        msg << "domain box is empty or of zero extent: min (" << min.x << ", " << min.y << ", " << min.z
-            << "), max (" << max.x << ", " << max.y << ", " << max.z << ")";
+        msg << "domain box is empty or of zero extent: min (" << min.x << ", " << min.y << ", "
+            << min.z << "), max (" << max.x << ", " << max.y << ", " << max.z << ")";
         return Status::error(msg.str());
     }
     // The unit mapping divides by the extent: refuse extents that underflow against the
     // box's position (they would give infinite unit coordinates).
     const Vec3 extent = max - min;
-    const double scale = std::max({std::abs(min.x), std::abs(min.y), std::abs(min.z), std::abs(max.x),
-                                   std::abs(max.y), std::abs(max.z), 1e-300});
+    const double scale = std::max({std::abs(min.x), std::abs(min.y), std::abs(min.z),
+                                   std::abs(max.x), std::abs(max.y), std::abs(max.z), 1e-300});
     if (std::min({extent.x, extent.y, extent.z}) <= scale * 1e-12 || !isFinite(1.0 / extent))
         return Status::error("domain box extent is too small for its position");
     return Status();
@@ -66,8 +66,8 @@ void Box::expand(const Vec3& p)
 
 bool Box::contains(const Vec3& p, double margin) const
 {
-    return p.x >= min.x - margin && p.y >= min.y - margin && p.z >= min.z - margin && p.x <= max.x + margin &&
-           p.y <= max.y + margin && p.z <= max.z + margin;
+    return p.x >= min.x - margin && p.y >= min.y - margin && p.z >= min.z - margin &&
+           p.x <= max.x + margin && p.y <= max.y + margin && p.z <= max.z + margin;
 }
 
 } // namespace math
