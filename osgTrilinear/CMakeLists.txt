@@ -15,6 +15,8 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/DeformationGrid
     include/osgTrilinear/Shaders
     include/osgTrilinear/Statistics
+    include/osgTrilinear/Bake
+    include/osgTrilinear/Capabilities
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
@@ -23,6 +25,8 @@ set(OSGTRILINEAR_SOURCES
     src/DeformationGrid.cpp
     src/DeformationCache.cpp
     src/Shaders.cpp
+    src/Bake.cpp
+    src/Capabilities.cpp
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp

@@ -1,14 +1,19 @@
 #include "DeformationCache.h"
 
+#include <osgTrilinear/Bake>
+#include <osgTrilinear/Capabilities>
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/math/Compose>
 
 #include "Convert.h"
 
+#include <osg/GLExtensions>
+#include <osg/Geometry>
 #include <osg/LightModel>
 #include <osg/Material>
 #include <osg/Notify>
+#include <osg/Switch>
 #include <osgUtil/CullVisitor>
 
 #include <OpenThreads/Mutex>
@@ -16,6 +21,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 
 namespace osgTrilinear
 {
@@ -238,6 +244,95 @@ private:
     }
 };
 
+// What a subgraph's CPU-deformed copy depends on: its structure, matrices, deformation
+// revisions, switch values and vertex arrays.
+class SignatureVisitor : public osg::NodeVisitor
+{
+public:
+    SignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+
+    std::size_t hash = 1469598103934665603ull;
+
+    void mix(std::size_t v) { hash = (hash ^ v) * 1099511628211ull; }
+    void mix(double d)
+    {
+        std::size_t v = 0;
+        std::memcpy(&v, &d, sizeof(v) < sizeof(d) ? sizeof(v) : sizeof(d));
+        mix(v);
+    }
+
+    void apply(osg::Node& node) override
+    {
+        mix(reinterpret_cast<std::size_t>(&node));
+        mix(std::size_t(node.getNodeMask()));
+        traverse(node);
+    }
+
+    void apply(osg::Group& group) override
+    {
+        mix(std::size_t(group.getNumChildren()));
+        apply(static_cast<osg::Node&>(group));
+    }
+
+    void apply(osg::Switch& node) override
+    {
+        for (bool on : node.getValueList())
+            mix(std::size_t(on));
+        apply(static_cast<osg::Group&>(node));
+    }
+
+    void apply(osg::Transform& transform) override
+    {
+        if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(&transform))
+            mix(std::size_t(d->getRevision()));
+        else
+        {
+            osg::Matrixd m;
+            transform.computeLocalToWorldMatrix(m, this);
+            for (int i = 0; i < 16; ++i)
+                mix(m.ptr()[i]);
+        }
+        apply(static_cast<osg::Group&>(transform));
+    }
+
+    void apply(osg::Drawable& drawable) override
+    {
+        mix(reinterpret_cast<std::size_t>(&drawable));
+        if (const osg::Geometry* g = drawable.asGeometry())
+            if (const osg::Array* v = g->getVertexArray())
+            {
+                mix(reinterpret_cast<std::size_t>(v));
+                mix(std::size_t(v->getModifiedCount()));
+                mix(std::size_t(v->getNumElements()));
+            }
+    }
+};
+
+// Whether this context runs the GPU path; warns once per context that cannot.
+bool useGpu(const osgUtil::CullVisitor& cv)
+{
+    if (getCpuDeformationForced())
+        return false;
+    const unsigned int contextID = cv.getState() ? cv.getState()->getContextID() : 0;
+    if (!osg::GLExtensions::Get(contextID, false))
+        return false; // extensions unknown yet: draw on the CPU this once
+    if (isGpuPathSupported(contextID))
+        return true;
+    static OpenThreads::Mutex mutex;
+    static std::vector<unsigned int> warned;
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    if (std::find(warned.begin(), warned.end(), contextID) == warned.end())
+    {
+        warned.push_back(contextID);
+        const osg::GLExtensions* ext = osg::GLExtensions::Get(contextID, false);
+        OSG_WARN << "osgTrilinear: the GL context " << contextID << " (OpenGL " << ext->glVersion
+                 << ", GLSL " << ext->glslLanguageVersion
+                 << ") lacks what the GPU path needs (OpenGL 3.0, GLSL 1.30, "
+                 << "3D textures); non-linear deformations are applied on the CPU" << std::endl;
+    }
+    return false;
+}
+
 } // namespace
 
 DeformationStatistics getDeformationStatistics()
@@ -409,8 +504,43 @@ DeformationPath::View& DeformationCache::view(DeformationPath& entry,
     return v;
 }
 
+void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv)
+{
+    // Everything below is deformed into this node's parent space by the exact nested
+    // evaluation; the copy is culled and drawn as plain geometry.
+    SignatureVisitor signature;
+    signature.mix(std::size_t(node.getRevision()));
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        node.getChild(i)->accept(signature);
+    osg::ref_ptr<osg::Node> baked;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        const unsigned int frame = cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
+        std::shared_ptr<DeformationPath> entry = find(cv.getNodePath(), frame);
+        if (!entry->baked || entry->bakedSignature != signature.hash)
+        {
+            osg::ref_ptr<osg::Group> group = new osg::Group;
+            osg::ref_ptr<const DeformationNode> keep = &node;
+            for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+                group->addChild(bakeDeformations(*node.getChild(i), [keep](const osg::Vec3d& x)
+                                                 { return keep->deform(x); })
+                                    .get());
+            entry->baked = group;
+            entry->bakedSignature = signature.hash;
+            ++g_compositions;
+        }
+        baked = entry->baked;
+    }
+    baked->accept(cv);
+}
+
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
 {
+    if (!useGpu(cv))
+    {
+        cullOnCpu(node, cv);
+        return;
+    }
     const unsigned int frame = cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
     std::shared_ptr<DeformationPath> entry;

@@ -60,6 +60,10 @@ struct DeformationPath
     std::map<const osgUtil::CullVisitor*, View> views;
 
     unsigned int lastFrame = 0;
+
+    // The CPU path: the children deformed on the CPU, and what they were made from.
+    osg::ref_ptr<osg::Node> baked;
+    std::size_t bakedSignature = 0;
 };
 
 class DeformationCache
@@ -75,6 +79,7 @@ private:
     void upload(DeformationPath& entry);
     DeformationPath::View& view(DeformationPath& entry, const osgUtil::CullVisitor& cv);
     void prepareSubgraph(DeformationNode& node);
+    void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);
 
     std::vector<std::shared_ptr<DeformationPath>> _paths;
     unsigned int _lastPrune = 0;

@@ -1,5 +1,6 @@
 // GL tests of the deformation nodes: rendering through the vertex shader against exact CPU
 // evaluation, the linear fast path, culling and near/far, threading models, uploads.
+#include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
@@ -424,4 +425,41 @@ TEST(DeformationGLTest, NearFarFitsDeformedContent)
     const unsigned int cpuPixels = countNonBackground(*cpu, BackgroundUB, 8);
     EXPECT_GT(cpuPixels, 1000u);
     EXPECT_NEAR(double(gpuPixels), double(cpuPixels), 0.01 * cpuPixels);
+}
+
+TEST(DeformationGLTest, CpuPathMatchesTheExactReferenceAndFollowsChanges)
+{
+    NestedScene scene;
+    const RenderOptions o = fixedView();
+    osg::ref_ptr<osg::Group> ref = scene.reference();
+    osg::ref_ptr<osg::Image> cpuReference = render(ref.get(), o);
+
+    setCpuDeformationForced(true);
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+    viewer->setSceneData(scene.root.get());
+    viewer->renderFrame();
+    FrameCapture baked = viewer->renderFrame();
+    // The CPU path bakes with the exact nested evaluation, like the reference.
+    EXPECT_TRUE(testsupport::imagesMatch(*cpuReference, *baked.color, 2, 0.001, "cpu_path"));
+
+    // A moved control point is baked again for the next frame.
+    const osg::Vec3d p = scene.outer->getControlPoint(12, 1, 1);
+    scene.outer->setControlPoint(12, 1, 1, p + osg::Vec3d(0.0, 0.0, 0.6));
+    FrameCapture moved = viewer->renderFrame();
+    setCpuDeformationForced(false);
+    EXPECT_GT(compareImages(*baked.color, *moved.color, 8, false).pixelsOverThreshold, 50u);
+
+    // And the GPU path shows the same moved state.
+    osg::ref_ptr<osg::Image> gpu = render(scene.root.get(), o);
+    EXPECT_TRUE(testsupport::imagesMatch(*moved.color, *gpu, 32, 0.005, "cpu_vs_gpu_moved"));
+}
+
+TEST(DeformationGLTest, GpuPathIsSupportedOnThisContext)
+{
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(fixedView(32, 32));
+    viewer->setSceneData(new osg::Group);
+    viewer->renderFrame();
+    const unsigned int id = viewer->getCamera()->getGraphicsContext()->getState()->getContextID();
+    EXPECT_TRUE(isGpuPathSupported(id));
+    EXPECT_FALSE(isGpuPathSupported(id + 1000)); // a context that does not exist
 }

@@ -1,0 +1,48 @@
+#include <osgTrilinear/Capabilities>
+
+#include <osg/GLExtensions>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+bool forcedFromEnvironment()
+{
+    const char* v = std::getenv("OSGTRILINEAR_FORCE_CPU");
+    return v && std::strcmp(v, "0") != 0 && *v;
+}
+
+std::atomic<bool>& forced()
+{
+    static std::atomic<bool> value{forcedFromEnvironment()};
+    return value;
+}
+
+} // namespace
+
+bool isGpuPathSupported(unsigned int contextID)
+{
+    const osg::GLExtensions* ext = osg::GLExtensions::Get(contextID, false);
+    if (!ext)
+        return false;
+    return ext->glVersion >= 3.0f && ext->isGlslSupported && ext->glslLanguageVersion >= 1.3f &&
+           ext->isTexture3DSupported;
+}
+
+void setCpuDeformationForced(bool value)
+{
+    forced() = value;
+}
+
+bool getCpuDeformationForced()
+{
+    return forced();
+}
+
+} // namespace osgTrilinear
