@@ -568,11 +568,17 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
         if (!entry->texture)
             return; // composition failed: nothing valid to draw with
         v = &view(*entry, cv);
-        v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
-        v->stateSet->setTextureAttribute(getGridTextureUnit(), entry->texture.get());
-        for (osg::Uniform* u :
-             {entry->resolution.get(), entry->domainMin.get(), entry->domainScale.get()})
-            v->stateSet->addUniform(u);
+        if (v->version != entry->version || !v->bound)
+        {
+            // The texture object and the uniforms of a path only change with a new composition.
+            v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
+            v->stateSet->setTextureAttribute(getGridTextureUnit(), entry->texture.get());
+            for (osg::Uniform* u :
+                 {entry->resolution.get(), entry->domainMin.get(), entry->domainScale.get()})
+                v->stateSet->addUniform(u);
+            v->version = entry->version;
+            v->bound = true;
+        }
 
         // The outermost deformation's model-view matrix carries the camera and the linear
         // transforms above it; inner deformations inherit it.

@@ -56,6 +56,8 @@ struct DeformationPath
         osg::ref_ptr<osg::Uniform> outerModelView;
         osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer;
         osg::ref_ptr<osg::Uniform> lights[8];
+        unsigned int version = 0; ///< the path version whose texture and uniforms are set
+        bool bound = false;
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 

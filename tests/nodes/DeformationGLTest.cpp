@@ -1,5 +1,6 @@
 // GL tests of the deformation nodes: rendering through the vertex shader against exact CPU
 // evaluation, the linear fast path, culling and near/far, threading models, uploads.
+#include <osgTrilinear/Bake>
 #include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
@@ -10,10 +11,12 @@
 
 #include <support/ImageCompare.h>
 
+#include <osg/AutoTransform>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/Material>
 #include <osg/MatrixTransform>
+#include <osg/PositionAttitudeTransform>
 
 #include <gtest/gtest.h>
 
@@ -462,4 +465,81 @@ TEST(DeformationGLTest, GpuPathIsSupportedOnThisContext)
     const unsigned int id = viewer->getCamera()->getGraphicsContext()->getState()->getContextID();
     EXPECT_TRUE(isGpuPathSupported(id));
     EXPECT_FALSE(isGpuPathSupported(id + 1000)); // a context that does not exist
+}
+
+namespace
+{
+
+// A pre-render camera with its own view drawing a subgraph into an RGBA8 image.
+osg::ref_ptr<osg::Camera> imageCamera(const osg::Matrixd& view, osg::Node* child, osg::Image* image,
+                                      int w, int h)
+{
+    image->allocateImage(w, h, 1, GL_RGBA, GL_UNSIGNED_BYTE);
+    osg::ref_ptr<osg::Camera> camera = new osg::Camera;
+    camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
+    camera->setViewMatrix(view);
+    camera->setProjectionMatrixAsPerspective(35.0, double(w) / h, 0.5, 100.0);
+    camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    camera->setRenderOrder(osg::Camera::PRE_RENDER);
+    camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
+    camera->setViewport(0, 0, w, h);
+    camera->setClearColor(Background);
+    camera->setClearMask(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    camera->attach(osg::Camera::COLOR_BUFFER, image);
+    camera->addChild(child);
+    return camera;
+}
+
+} // namespace
+
+TEST(DeformationGLTest, SeveralCamerasSeeTheSameDeformationFromTheirOwnViews)
+{
+    // One deformed subgraph shared by two cameras and by a PositionAttitudeTransform path under an
+    // AutoTransform: each path gets its own model-view matrices.
+    NestedScene scene;
+    osg::ref_ptr<osg::PositionAttitudeTransform> pat = new osg::PositionAttitudeTransform;
+    pat->setPosition(osg::Vec3d(0.0, 0.0, -1.5));
+    pat->setAttitude(osg::Quat(0.3, osg::Vec3d(0, 0, 1)));
+    pat->setScale(osg::Vec3d(0.7, 0.7, 0.7));
+    pat->addChild(scene.outer.get());
+    osg::ref_ptr<osg::AutoTransform> autoTransform = new osg::AutoTransform;
+    autoTransform->setPosition(osg::Vec3d(0.3, 0.0, 0.0));
+    autoTransform->addChild(pat.get());
+
+    osg::ref_ptr<osg::Group> gpuContent = new osg::Group;
+    gpuContent->addChild(autoTransform.get());
+    // The reference: the same transforms above a CPU-baked copy of the deformation.
+    osg::ref_ptr<osg::PositionAttitudeTransform> refPat = new osg::PositionAttitudeTransform(*pat);
+    refPat->removeChildren(0, refPat->getNumChildren());
+    refPat->addChild(bakeDeformations(*scene.outer).get());
+    osg::ref_ptr<osg::AutoTransform> refAuto = new osg::AutoTransform(*autoTransform);
+    refAuto->removeChildren(0, refAuto->getNumChildren());
+    refAuto->addChild(refPat.get());
+    // The fixed pipeline needs GL_NORMALIZE under the scaled transform (the shader normalises).
+    refAuto->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+
+    const osg::Matrixd views[2] = {
+        osg::Matrixd::lookAt(osg::Vec3d(0.0, -9.0, 5.0), osg::Vec3d(0, 0, 0), osg::Vec3d(0, 0, 1)),
+        osg::Matrixd::lookAt(osg::Vec3d(7.0, 4.0, -3.0), osg::Vec3d(0, 0, -0.5),
+                             osg::Vec3d(0, 0, 1))};
+    osg::ref_ptr<osg::Image> gpu[2] = {new osg::Image, new osg::Image};
+    osg::ref_ptr<osg::Image> cpu[2] = {new osg::Image, new osg::Image};
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    for (int i = 0; i < 2; ++i)
+    {
+        root->addChild(imageCamera(views[i], gpuContent.get(), gpu[i].get(), 160, 120).get());
+        root->addChild(imageCamera(views[i], refAuto.get(), cpu[i].get(), 160, 120).get());
+    }
+    RenderOptions o = fixedView(32, 32);
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+    viewer->setSceneData(root.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    for (int i = 0; i < 2; ++i)
+    {
+        EXPECT_GT(countNonBackground(*gpu[i], BackgroundUB, 8), 300u) << "camera " << i;
+        EXPECT_TRUE(
+            testsupport::imagesMatch(*cpu[i], *gpu[i], 32, 0.005, "camera" + std::to_string(i)));
+    }
+    EXPECT_GT(compareImages(*gpu[0], *gpu[1], 8, false).fractionOverThreshold, 0.02);
 }
