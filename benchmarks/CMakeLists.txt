@@ -1,3 +1,15 @@
 # Benchmarks (Google Benchmark); not part of the tests. Build them in Release.
 add_executable(osgtrilinear_bench_math osgtrilinear_bench_math.cpp)
 target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear benchmark::benchmark)
+
+# Frame and cull times of the nodekit on the headless renderer (plain C++ timing loop); run it in
+# Release and read the markdown table it prints.
+add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp)
+target_link_libraries(osgtrilinear_bench_render PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear)
+if(OSGTRILINEAR_BUILD_TESTS)
+    # Only that it runs: a few frames of small scenes, exit status 0.
+    add_test(NAME RenderBenchmarkSmoke COMMAND osgtrilinear_bench_render --quick)
+    set_tests_properties(RenderBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
+endif()
