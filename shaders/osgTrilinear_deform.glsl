@@ -5,6 +5,7 @@
 // matrix); osgTrilinear_outerModelView maps the composed grid's space to eye space.
 
 uniform mat4 osgTrilinear_outerModelView;
+uniform int osgTrilinear_normalMethod; // 1 DIRECT, 2 TANGENT_SPACE, 3 none (linear parts only)
 
 vec3 osgTrilinear_evaluate(vec3 q, out mat3 J);
 
@@ -19,10 +20,21 @@ vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
     return osgTrilinear_outerModelView * vec4(p, 1.0);
 }
 
-// The DIRECT normal method: the normal transformed as a vector by the Jacobian.
+// The deformed normal in eye space by the node's normal method (DESIGN.md section 5):
+// DIRECT transforms the normal as a vector, J n; TANGENT_SPACE takes the normal of the transformed
+// tangent frame, cof(J) n = det(J) J^-T n (the columns of cof(J) are cross products of J's).
 vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian)
 {
-    vec3 n = jacobian * normal;
+    vec3 n;
+    if (osgTrilinear_normalMethod == 1 || osgTrilinear_normalMethod == 0)
+        n = jacobian * normal;
+    else
+    {
+        // Without deformation the normal follows the linear parts, as the fixed pipeline's
+        // normal matrix (the cofactor is its scaled inverse transpose).
+        mat3 J = osgTrilinear_normalMethod == 2 ? jacobian : mat3(osgTrilinear_outerModelView) * mat3(gl_ModelViewMatrix);
+        n = cross(J[1], J[2]) * normal.x + cross(J[2], J[0]) * normal.y + cross(J[0], J[1]) * normal.z;
+    }
     float len = length(n);
     return len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0);
 }

@@ -45,6 +45,7 @@ gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp
     nodes/PositionReadbackGLTest.cpp
+    nodes/NormalMethodGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)

@@ -11,7 +11,23 @@ namespace osgTrilinear
 namespace
 {
 
-osg::ref_ptr<osg::Drawable> bakeDrawable(const osg::Drawable& drawable, const PointMap& map)
+// What a baked subtree's normals follow: the method, and for NO_NORMAL_DEFORMATION the linear
+// transforms alone.
+struct NormalState
+{
+    DeformationNode::NormalMethod method = DeformationNode::DIRECT;
+    osg::Matrixd linear;
+};
+
+// The cofactor matrix applied to n: cof(J) n = det(J) J^-T n, from J's columns.
+osg::Vec3d cofactorTimes(const osg::Vec3d columns[3], const osg::Vec3d& n)
+{
+    return (columns[1] ^ columns[2]) * n.x() + (columns[2] ^ columns[0]) * n.y() +
+           (columns[0] ^ columns[1]) * n.z();
+}
+
+osg::ref_ptr<osg::Drawable> bakeDrawable(const osg::Drawable& drawable, const PointMap& map,
+                                         const NormalState& normals)
 {
     const osg::Geometry* source = drawable.asGeometry();
     const osg::Vec3Array* vertices =
@@ -36,15 +52,24 @@ osg::ref_ptr<osg::Drawable> bakeDrawable(const osg::Drawable& drawable, const Po
         if (perVertexNormals)
         {
             const osg::Vec3d normal((*n)[i]);
-            osg::Vec3d jn;
-            for (int a = 0; a < 3; ++a)
-            {
-                osg::Vec3d dx;
-                dx[a] = h;
-                jn += (map(x + dx) - map(x - dx)) * (normal[a] / (2.0 * h));
-            }
-            if (jn.normalize() > 0.0)
-                (*n)[i] = osg::Vec3(jn);
+            osg::Vec3d columns[3];
+            if (normals.method == DeformationNode::NO_NORMAL_DEFORMATION)
+                for (int a = 0; a < 3; ++a)
+                    columns[a] = osg::Vec3d(normals.linear(a, 0), normals.linear(a, 1),
+                                            normals.linear(a, 2));
+            else
+                for (int a = 0; a < 3; ++a)
+                {
+                    osg::Vec3d dx;
+                    dx[a] = h;
+                    columns[a] = (map(x + dx) - map(x - dx)) / (2.0 * h);
+                }
+            osg::Vec3d result =
+                normals.method == DeformationNode::DIRECT
+                    ? columns[0] * normal.x() + columns[1] * normal.y() + columns[2] * normal.z()
+                    : cofactorTimes(columns, normal);
+            if (result.normalize() > 0.0)
+                (*n)[i] = osg::Vec3(result);
         }
         (*v)[i] = osg::Vec3(map(x));
     }
@@ -55,12 +80,14 @@ osg::ref_ptr<osg::Drawable> bakeDrawable(const osg::Drawable& drawable, const Po
     return g;
 }
 
-osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map);
+osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
+                                 const NormalState& normals);
 
-void bakeChildren(const osg::Group& from, osg::Group& to, const PointMap& map)
+void bakeChildren(const osg::Group& from, osg::Group& to, const PointMap& map,
+                  const NormalState& normals)
 {
     for (unsigned int i = 0; i < from.getNumChildren(); ++i)
-        to.addChild(bakeNode(*from.getChild(i), map).get());
+        to.addChild(bakeNode(*from.getChild(i), map, normals).get());
 }
 
 // A plain group carrying the node's name, masks and StateSet (shared).
@@ -73,13 +100,20 @@ osg::ref_ptr<osg::Group> groupLike(const osg::Node& node)
     return g;
 }
 
-osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map)
+osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
+                                 const NormalState& normals)
 {
     if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(&node))
     {
         osg::ref_ptr<osg::Group> g = groupLike(node);
         osg::ref_ptr<const DeformationNode> keep = d;
-        bakeChildren(*d, *g, [map, keep](const osg::Vec3d& x) { return map(keep->deform(x)); });
+        NormalState below = normals;
+        if (d->getNormalMethod() != DeformationNode::INHERIT_NORMAL_METHOD)
+            below.method = d->getNormalMethod();
+        if (d->isLinear())
+            below.linear = d->getLinearMatrix() * normals.linear;
+        bakeChildren(
+            *d, *g, [map, keep](const osg::Vec3d& x) { return map(keep->deform(x)); }, below);
         return g;
     }
     if (const osg::Transform* t = node.asTransform())
@@ -87,7 +121,10 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map)
         osg::Matrixd m;
         t->computeLocalToWorldMatrix(m, nullptr);
         osg::ref_ptr<osg::Group> g = groupLike(node);
-        bakeChildren(*t, *g, [map, m](const osg::Vec3d& x) { return map(x * m); });
+        NormalState below = normals;
+        below.linear = m * normals.linear;
+        bakeChildren(
+            *t, *g, [map, m](const osg::Vec3d& x) { return map(x * m); }, below);
         return g;
     }
     if (const osg::Geode* geode = node.asGeode())
@@ -95,7 +132,7 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map)
         osg::ref_ptr<osg::Geode> g = new osg::Geode(*geode, osg::CopyOp::SHALLOW_COPY);
         g->removeDrawables(0, g->getNumDrawables());
         for (unsigned int i = 0; i < geode->getNumDrawables(); ++i)
-            g->addDrawable(bakeDrawable(*geode->getDrawable(i), map).get());
+            g->addDrawable(bakeDrawable(*geode->getDrawable(i), map, normals).get());
         return g;
     }
     if (const osg::Group* group = node.asGroup())
@@ -104,24 +141,28 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map)
         osg::ref_ptr<osg::Group> g =
             static_cast<osg::Group*>(group->clone(osg::CopyOp::SHALLOW_COPY));
         g->removeChildren(0, g->getNumChildren());
-        bakeChildren(*group, *g, map);
+        bakeChildren(*group, *g, map, normals);
         return g;
     }
     if (const osg::Drawable* drawable = node.asDrawable())
-        return bakeDrawable(*drawable, map);
+        return bakeDrawable(*drawable, map, normals);
     return const_cast<osg::Node*>(&node);
 }
 
 } // namespace
 
-osg::ref_ptr<osg::Node> bakeDeformations(const osg::Node& node, const PointMap& map)
+osg::ref_ptr<osg::Node> bakeDeformations(const osg::Node& node, const PointMap& map,
+                                         DeformationNode::NormalMethod method)
 {
-    return bakeNode(node, map);
+    NormalState normals;
+    if (method != DeformationNode::INHERIT_NORMAL_METHOD)
+        normals.method = method;
+    return bakeNode(node, map, normals);
 }
 
 osg::ref_ptr<osg::Node> bakeDeformations(const osg::Node& node)
 {
-    return bakeNode(node, [](const osg::Vec3d& x) { return x; });
+    return bakeDeformations(node, [](const osg::Vec3d& x) { return x; });
 }
 
 } // namespace osgTrilinear

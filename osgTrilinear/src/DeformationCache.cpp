@@ -308,6 +308,20 @@ public:
     }
 };
 
+} // namespace
+
+DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path)
+{
+    for (auto it = path.rbegin(); it != path.rend(); ++it)
+        if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(*it))
+            if (d->getNormalMethod() != DeformationNode::INHERIT_NORMAL_METHOD)
+                return d->getNormalMethod();
+    return DeformationNode::DIRECT;
+}
+
+namespace
+{
+
 // Whether this context runs the GPU path; warns once per context that cannot.
 bool useGpu(const osgUtil::CullVisitor& cv)
 {
@@ -494,8 +508,10 @@ DeformationPath::View& DeformationCache::view(DeformationPath& entry,
         }
         v.colorMode = new osg::Uniform("osgTrilinear_colorMode", 0);
         v.localViewer = new osg::Uniform("osgTrilinear_localViewer", false);
-        for (osg::Uniform* u : {v.outerModelView.get(), v.lightingEnabled.get(), v.colorMode.get(),
-                                v.localViewer.get()})
+        v.normalMethod =
+            new osg::Uniform("osgTrilinear_normalMethod", int(DeformationNode::DIRECT));
+        for (osg::Uniform* u : {v.outerModelView.get(), v.normalMethod.get(),
+                                v.lightingEnabled.get(), v.colorMode.get(), v.localViewer.get()})
         {
             u->setDataVariance(osg::Object::DYNAMIC);
             v.stateSet->addUniform(u);
@@ -521,10 +537,12 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
         {
             osg::ref_ptr<osg::Group> group = new osg::Group;
             osg::ref_ptr<const DeformationNode> keep = &node;
+            const DeformationNode::NormalMethod method = resolveNormalMethod(cv.getNodePath());
             for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-                group->addChild(bakeDeformations(*node.getChild(i), [keep](const osg::Vec3d& x)
-                                                 { return keep->deform(x); })
-                                    .get());
+            {
+                const PointMap map = [keep](const osg::Vec3d& x) { return keep->deform(x); };
+                group->addChild(bakeDeformations(*node.getChild(i), map, method).get());
+            }
             entry->baked = group;
             entry->bakedSignature = signature.hash;
             ++g_compositions;
@@ -598,6 +616,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
                 v->outerModelView->set(m);
             }
         }
+        v->normalMethod->set(int(resolveNormalMethod(cv.getNodePath())));
         const Lighting lighting = resolveLighting(cv.getCurrentStateGraph());
         v->lightingEnabled->set(lighting.enabled);
         for (int i = 0; i < 8; ++i)
@@ -659,16 +678,30 @@ void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
     for (const std::shared_ptr<DeformationPath>& p : _paths)
+    {
         if (p->texture)
             p->texture->resizeGLObjectBuffers(maxSize);
+        for (auto& v : p->views)
+            v.second.stateSet->resizeGLObjectBuffers(maxSize);
+        if (p->baked)
+            p->baked->resizeGLObjectBuffers(maxSize);
+    }
 }
 
 void DeformationCache::releaseGLObjects(osg::State* state) const
 {
+    // The StateSets pushed in cull carry the default program and the grid textures: release
+    // them with the node, or a context created later under the same ID would meet stale names.
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
     for (const std::shared_ptr<DeformationPath>& p : _paths)
+    {
         if (p->texture)
             p->texture->releaseGLObjects(state);
+        for (const auto& v : p->views)
+            v.second.stateSet->releaseGLObjects(state);
+        if (p->baked)
+            p->baked->releaseGLObjects(state);
+    }
 }
 
 } // namespace osgTrilinear

@@ -54,7 +54,7 @@ struct DeformationPath
     {
         osg::ref_ptr<osg::StateSet> stateSet;
         osg::ref_ptr<osg::Uniform> outerModelView;
-        osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer;
+        osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer, normalMethod;
         osg::ref_ptr<osg::Uniform> lights[8];
         unsigned int version = 0; ///< the path version whose texture and uniforms are set
         bool bound = false;
@@ -67,6 +67,9 @@ struct DeformationPath
     osg::ref_ptr<osg::Node> baked;
     std::size_t bakedSignature = 0;
 };
+
+/** The normal method of the nearest deformation node on the path (from its end) that sets one. */
+DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path);
 
 class DeformationCache
 {

@@ -22,8 +22,8 @@ DeformationNode::DeformationNode() : _cache(std::make_shared<DeformationCache>()
 
 DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp& copyop)
     : osg::Transform(node, copyop), _grid(node._grid), _linear(node._linear), _matrix(node._matrix),
-      _evaluationMode(node._evaluationMode), _revision(node._revision),
-      _cache(std::make_shared<DeformationCache>())
+      _evaluationMode(node._evaluationMode), _normalMethod(node._normalMethod),
+      _revision(node._revision), _cache(std::make_shared<DeformationCache>())
 {
 }
 
@@ -45,6 +45,20 @@ void DeformationNode::setEvaluationMode(EvaluationMode mode)
     if (mode == _evaluationMode)
         return;
     _evaluationMode = mode;
+    ++_revision;
+}
+
+void DeformationNode::setNormalMethod(NormalMethod method)
+{
+    if (method < INHERIT_NORMAL_METHOD || method > NO_NORMAL_DEFORMATION)
+    {
+        OSG_WARN << "osgTrilinear::DeformationNode::setNormalMethod: unknown method " << int(method)
+                 << ", unchanged" << std::endl;
+        return;
+    }
+    if (method == _normalMethod)
+        return;
+    _normalMethod = method;
     ++_revision;
 }
 
