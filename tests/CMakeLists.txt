@@ -46,6 +46,8 @@ add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp
     nodes/PositionReadbackGLTest.cpp
     nodes/NormalMethodGLTest.cpp
+    nodes/FixedFunctionFidelityGLTest.cpp
+    nodes/UserShaderGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
