@@ -1,12 +1,14 @@
 #version 130
 // osgTrilinear: the default program's vertex shader, used where the scene has no program of
 // its own: deform, then light like the fixed pipeline. The fixed-function fragment stage stays
-// (texture environment, fog), since the program has no fragment shader.
+// (texture environment, colour sum, fog), since the program has no fragment shader.
 
 vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
 vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian);
-vec4 osgTrilinear_frontColor(vec3 ecPos, vec3 n, vec4 color);
-vec4 osgTrilinear_backColor(vec3 ecPos, vec3 n, vec4 color);
+void osgTrilinear_light(vec3 ecPos, vec3 n, vec4 vertexColor, gl_MaterialParameters mp, out vec4 primary,
+                        out vec4 secondary);
+
+uniform bool osgTrilinear_twoSided; // osg::LightModel two-sided: light the back faces too
 
 void main()
 {
@@ -18,6 +20,12 @@ void main()
     gl_FogFragCoord = abs(ec.z);
     gl_TexCoord[0] = gl_TextureMatrix[0] * gl_MultiTexCoord0;
     vec3 p = ec.xyz / ec.w;
-    gl_FrontColor = osgTrilinear_frontColor(p, n, gl_Color);
-    gl_BackColor = osgTrilinear_backColor(p, n, gl_Color);
+    osgTrilinear_light(p, n, gl_Color, gl_FrontMaterial, gl_FrontColor, gl_FrontSecondaryColor);
+    if (osgTrilinear_twoSided)
+        osgTrilinear_light(p, -n, gl_Color, gl_BackMaterial, gl_BackColor, gl_BackSecondaryColor);
+    else
+    {
+        gl_BackColor = gl_FrontColor;
+        gl_BackSecondaryColor = gl_FrontSecondaryColor;
+    }
 }

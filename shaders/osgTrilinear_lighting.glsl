@@ -1,72 +1,108 @@
 #version 130
 // osgTrilinear: OpenGL's fixed-function vertex lighting (compatibility profile built-ins), for
 // deformed drawables whose vertex shader replaces the fixed pipeline. The lighting state the
-// shader cannot query (which lights are enabled, colour material) comes in uniforms that the
-// nodekit resolves during cull, and that StateSets below a deformation override (the nodekit
-// mirrors their lighting modes and colour material into these uniforms).
+// shader cannot query (which lights are enabled, colour material, the light model's options)
+// comes in uniforms that the nodekit resolves during cull, and that StateSets below a deformation
+// override (the nodekit mirrors their lighting modes, materials and light models into them).
 
 uniform bool osgTrilinear_lightingEnabled;
 uniform bool osgTrilinear_light0, osgTrilinear_light1, osgTrilinear_light2, osgTrilinear_light3,
     osgTrilinear_light4, osgTrilinear_light5, osgTrilinear_light6, osgTrilinear_light7; // GL_LIGHTi on
 uniform int osgTrilinear_colorMode;      // 0 off, 1 ambient+diffuse, 2 ambient, 3 diffuse, 4 emission, 5 specular
 uniform bool osgTrilinear_localViewer;
+uniform bool osgTrilinear_separateSpecular; // LightModel SEPARATE_SPECULAR_COLOR (with GL_COLOR_SUM)
 
-vec4 osgTrilinear_shade(vec3 ecPos, vec3 n, vec4 color, gl_MaterialParameters m, vec4 sceneAmbient)
+// The material with colour material applied.
+struct osgTrilinear_Material
 {
-    vec4 ambient = m.ambient, diffuse = m.diffuse, specular = m.specular, emission = m.emission;
-    if (osgTrilinear_colorMode == 1) { ambient = color; diffuse = color; }
-    else if (osgTrilinear_colorMode == 2) ambient = color;
-    else if (osgTrilinear_colorMode == 3) diffuse = color;
-    else if (osgTrilinear_colorMode == 4) emission = color;
-    else if (osgTrilinear_colorMode == 5) specular = color;
+    vec4 ambient, diffuse, specular, emission;
+    float shininess;
+};
 
-    vec3 eye = osgTrilinear_localViewer ? -normalize(ecPos) : vec3(0.0, 0.0, 1.0);
-    vec4 result = emission + ambient * sceneAmbient;
-    bool enabled[8] = bool[8](osgTrilinear_light0, osgTrilinear_light1, osgTrilinear_light2, osgTrilinear_light3,
-                              osgTrilinear_light4, osgTrilinear_light5, osgTrilinear_light6, osgTrilinear_light7);
-    for (int i = 0; i < 8; ++i)
-    {
-        if (!enabled[i]) continue;
-        vec4 lp = gl_LightSource[i].position;
-        vec3 L;
-        float attenuation = 1.0;
-        if (lp.w != 0.0)
-        {
-            vec3 d = lp.xyz / lp.w - ecPos;
-            float dist = length(d);
-            L = d / dist;
-            attenuation = 1.0 / (gl_LightSource[i].constantAttenuation +
-                                 gl_LightSource[i].linearAttenuation * dist +
-                                 gl_LightSource[i].quadraticAttenuation * dist * dist);
-            if (gl_LightSource[i].spotCutoff != 180.0)
-            {
-                float spot = dot(-L, normalize(gl_LightSource[i].spotDirection));
-                attenuation *= spot < gl_LightSource[i].spotCosCutoff ? 0.0 : pow(max(spot, 0.0), gl_LightSource[i].spotExponent);
-            }
-        }
-        else
-            L = normalize(lp.xyz);
-        float nDotL = max(dot(n, L), 0.0);
-        vec4 term = ambient * gl_LightSource[i].ambient + nDotL * diffuse * gl_LightSource[i].diffuse;
-        if (nDotL > 0.0)
-        {
-            float nDotH = max(dot(n, normalize(L + eye)), 0.0);
-            term += (m.shininess > 0.0 ? pow(nDotH, m.shininess) : 1.0) * specular * gl_LightSource[i].specular;
-        }
-        result += attenuation * term;
-    }
-    result.a = diffuse.a;
-    return clamp(result, 0.0, 1.0);
+osgTrilinear_Material osgTrilinear_material(gl_MaterialParameters m, vec4 color)
+{
+    osgTrilinear_Material r = osgTrilinear_Material(m.ambient, m.diffuse, m.specular, m.emission, m.shininess);
+    if (osgTrilinear_colorMode == 1) { r.ambient = color; r.diffuse = color; }
+    else if (osgTrilinear_colorMode == 2) r.ambient = color;
+    else if (osgTrilinear_colorMode == 3) r.diffuse = color;
+    else if (osgTrilinear_colorMode == 4) r.emission = color;
+    else if (osgTrilinear_colorMode == 5) r.specular = color;
+    return r;
 }
 
+// One light's contribution; called with a constant light index (dynamic indexing of
+// gl_LightSource is slow on some implementations).
+void osgTrilinear_addLight(gl_LightSourceParameters light, osgTrilinear_Material m, vec3 ecPos, vec3 n, vec3 eye,
+                           inout vec4 color, inout vec4 specularSum)
+{
+    vec3 L;
+    float attenuation = 1.0;
+    if (light.position.w != 0.0)
+    {
+        vec3 d = light.position.xyz / light.position.w - ecPos;
+        float dist = length(d);
+        L = d / dist;
+        attenuation = 1.0 / (light.constantAttenuation + light.linearAttenuation * dist +
+                             light.quadraticAttenuation * dist * dist);
+        if (light.spotCutoff != 180.0)
+        {
+            float spot = dot(-L, normalize(light.spotDirection));
+            attenuation *= spot < light.spotCosCutoff ? 0.0 : pow(max(spot, 0.0), light.spotExponent);
+        }
+    }
+    else
+        L = normalize(light.position.xyz);
+    float nDotL = max(dot(n, L), 0.0);
+    color += attenuation * (m.ambient * light.ambient + nDotL * m.diffuse * light.diffuse);
+    if (nDotL > 0.0)
+    {
+        float nDotH = max(dot(n, normalize(L + eye)), 0.0);
+        specularSum += attenuation * (m.shininess > 0.0 ? pow(nDotH, m.shininess) : 1.0) * m.specular * light.specular;
+    }
+}
+
+// The lit colour of one side: primary receives everything but, with a separate specular
+// colour, the specular part, which goes to secondary.
+void osgTrilinear_light(vec3 ecPos, vec3 n, vec4 vertexColor, gl_MaterialParameters mp, out vec4 primary,
+                        out vec4 secondary)
+{
+    secondary = vec4(0.0, 0.0, 0.0, 1.0);
+    if (!osgTrilinear_lightingEnabled)
+    {
+        primary = vertexColor;
+        return;
+    }
+    osgTrilinear_Material m = osgTrilinear_material(mp, vertexColor);
+    vec3 eye = osgTrilinear_localViewer ? -normalize(ecPos) : vec3(0.0, 0.0, 1.0);
+    vec4 color = m.emission + m.ambient * gl_LightModel.ambient;
+    vec4 spec = vec4(0.0);
+    if (osgTrilinear_light0) osgTrilinear_addLight(gl_LightSource[0], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light1) osgTrilinear_addLight(gl_LightSource[1], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light2) osgTrilinear_addLight(gl_LightSource[2], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light3) osgTrilinear_addLight(gl_LightSource[3], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light4) osgTrilinear_addLight(gl_LightSource[4], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light5) osgTrilinear_addLight(gl_LightSource[5], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light6) osgTrilinear_addLight(gl_LightSource[6], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_light7) osgTrilinear_addLight(gl_LightSource[7], m, ecPos, n, eye, color, spec);
+    if (osgTrilinear_separateSpecular)
+        secondary = vec4(clamp(spec.rgb, 0.0, 1.0), 1.0);
+    else
+        color += spec;
+    primary = vec4(clamp(color.rgb, 0.0, 1.0), clamp(m.diffuse.a, 0.0, 1.0));
+}
+
+// The front and back colours with the fixed pipeline's conventions (the back side lit with the
+// reversed normal and the back material).
 vec4 osgTrilinear_frontColor(vec3 ecPos, vec3 n, vec4 color)
 {
-    if (!osgTrilinear_lightingEnabled) return color;
-    return osgTrilinear_shade(ecPos, n, color, gl_FrontMaterial, gl_LightModel.ambient);
+    vec4 primary, secondary;
+    osgTrilinear_light(ecPos, n, color, gl_FrontMaterial, primary, secondary);
+    return osgTrilinear_separateSpecular ? primary + vec4(secondary.rgb, 0.0) : primary;
 }
 
 vec4 osgTrilinear_backColor(vec3 ecPos, vec3 n, vec4 color)
 {
-    if (!osgTrilinear_lightingEnabled) return color;
-    return osgTrilinear_shade(ecPos, -n, color, gl_BackMaterial, gl_LightModel.ambient);
+    vec4 primary, secondary;
+    osgTrilinear_light(ecPos, -n, color, gl_BackMaterial, primary, secondary);
+    return osgTrilinear_separateSpecular ? primary + vec4(secondary.rgb, 0.0) : primary;
 }

@@ -58,6 +58,14 @@ std::shared_ptr<DeformationPath> activeParent(const osgUtil::CullVisitor* cv)
     return nullptr;
 }
 
+// Uniform::set() marks a uniform modified, and the draw applies it again: only on change.
+template <typename T> void setIfChanged(osg::Uniform& uniform, const T& value)
+{
+    T current;
+    if (!uniform.get(current) || !(current == value))
+        uniform.set(value);
+}
+
 // Paths unseen for this many frames are dropped.
 const unsigned int PruneAfterFrames = 240;
 
@@ -70,6 +78,8 @@ struct Lighting
     int colorMode = 0;
     bool localViewer = false;
     bool twoSided = false;
+    bool program = false; ///< an osg::Program of the application's reaches the node
+    bool separateSpecular = false;
 };
 
 // The shader's code for a material's colour mode (0 when colour material is off).
@@ -102,7 +112,8 @@ bool overrides(unsigned int current, unsigned int incoming)
 
 Lighting resolveLighting(const osgUtil::StateGraph* sg)
 {
-    std::vector<const osg::StateSet*> chain;
+    thread_local std::vector<const osg::StateSet*> chain;
+    chain.clear();
     for (; sg; sg = sg->_parent)
         if (sg->_stateset)
             chain.push_back(sg->_stateset);
@@ -117,6 +128,8 @@ Lighting resolveLighting(const osgUtil::StateGraph* sg)
     unsigned int materialValue = osg::StateAttribute::OFF;
     const osg::LightModel* lightModel = nullptr;
     unsigned int lightModelValue = osg::StateAttribute::OFF;
+    bool program = false;
+    unsigned int programValue = osg::StateAttribute::OFF;
     for (const osg::StateSet* ss : chain)
     {
         for (int m = 0; m < 9; ++m)
@@ -133,6 +146,13 @@ Lighting resolveLighting(const osgUtil::StateGraph* sg)
                 materialValue = p->second;
             }
         if (const osg::StateSet::RefAttributePair* p =
+                ss->getAttributePair(osg::StateAttribute::PROGRAM))
+            if (overrides(programValue, p->second))
+            {
+                program = true; // a StateSet keeps only an attribute's OVERRIDE/PROTECTED bits
+                programValue = p->second;
+            }
+        if (const osg::StateSet::RefAttributePair* p =
                 ss->getAttributePair(osg::StateAttribute::LIGHTMODEL))
             if (overrides(lightModelValue, p->second))
             {
@@ -145,34 +165,14 @@ Lighting resolveLighting(const osgUtil::StateGraph* sg)
     for (int i = 0; i < 8; ++i)
         if (values[i + 1] & osg::StateAttribute::ON)
             l.mask |= 1 << i;
-    if (material)
-    {
-        switch (material->getColorMode())
-        {
-        case osg::Material::AMBIENT_AND_DIFFUSE:
-            l.colorMode = 1;
-            break;
-        case osg::Material::AMBIENT:
-            l.colorMode = 2;
-            break;
-        case osg::Material::DIFFUSE:
-            l.colorMode = 3;
-            break;
-        case osg::Material::EMISSION:
-            l.colorMode = 4;
-            break;
-        case osg::Material::SPECULAR:
-            l.colorMode = 5;
-            break;
-        default:
-            l.colorMode = 0;
-            break;
-        }
-    }
+    l.colorMode = colorModeIndex(material);
+    l.program = program;
     if (lightModel)
     {
         l.localViewer = lightModel->getLocalViewer();
         l.twoSided = lightModel->getTwoSided();
+        l.separateSpecular =
+            lightModel->getColorControl() == osg::LightModel::SEPARATE_SPECULAR_COLOR;
     }
     return l;
 }
@@ -237,10 +237,26 @@ private:
                        false);
         if (const osg::StateSet::RefAttributePair* p =
                 ss.getAttributePair(osg::StateAttribute::LIGHTMODEL))
-            setUniform(ss, "osgTrilinear_localViewer",
-                       static_cast<const osg::LightModel*>(p->first.get())->getLocalViewer() ? 1
-                                                                                             : 0,
-                       p->second, true);
+        {
+            const osg::LightModel* model = static_cast<const osg::LightModel*>(p->first.get());
+            setUniform(ss, "osgTrilinear_localViewer", model->getLocalViewer() ? 1 : 0, p->second,
+                       true);
+            setUniform(ss, "osgTrilinear_twoSided", model->getTwoSided() ? 1 : 0, p->second, true);
+            const bool separate =
+                model->getColorControl() == osg::LightModel::SEPARATE_SPECULAR_COLOR;
+            setUniform(ss, "osgTrilinear_separateSpecular", separate ? 1 : 0, p->second, true);
+            if (ss.getMode(GL_COLOR_SUM) & osg::StateAttribute::INHERIT)
+                ss.setMode(GL_COLOR_SUM,
+                           (separate ? osg::StateAttribute::ON : osg::StateAttribute::OFF) |
+                               (p->second &
+                                (osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED)));
+            if (ss.getMode(GL_VERTEX_PROGRAM_TWO_SIDE) & osg::StateAttribute::INHERIT)
+                ss.setMode(
+                    GL_VERTEX_PROGRAM_TWO_SIDE,
+                    (model->getTwoSided() ? osg::StateAttribute::ON : osg::StateAttribute::OFF) |
+                        (p->second &
+                         (osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED)));
+        }
     }
 };
 
@@ -422,7 +438,11 @@ void DeformationCache::compose(DeformationNode& node, DeformationPath& entry,
         entry.error = result.error;
         entry.capped = result.capped;
     }
-    entry.mode = node.getEvaluationMode();
+    // One program evaluates the whole path: the outermost deformation's mode decides.
+    const DeformationPath* root = &entry;
+    while (root->parent)
+        root = root->parent.get();
+    entry.mode = root == &entry ? node.getEvaluationMode() : root->mode;
     ++entry.version;
     ++g_compositions;
     upload(entry);
@@ -489,34 +509,34 @@ DeformationPath::View& DeformationCache::view(DeformationPath& entry,
                                               const osgUtil::CullVisitor& cv)
 {
     DeformationPath::View& v = entry.views[&cv];
-    if (!v.stateSet)
+    if (v.stateSet)
+        return v;
+    v.stateSet = new osg::StateSet;
+    // DYNAMIC: the viewer's threading models hold the next frame back until these are drawn.
+    v.stateSet->setDataVariance(osg::Object::DYNAMIC);
+    auto add = [&v](osg::Uniform* u)
     {
-        v.stateSet = new osg::StateSet;
-        // DYNAMIC: the viewer's threading models hold the next frame back until these are drawn.
-        v.stateSet->setDataVariance(osg::Object::DYNAMIC);
-        const unsigned int unit = getGridTextureUnit();
-        v.stateSet->addUniform(new osg::Uniform("osgTrilinear_grid", int(unit)));
-        v.outerModelView =
-            new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
-        v.lightingEnabled = new osg::Uniform("osgTrilinear_lightingEnabled", false);
-        for (int i = 0; i < 8; ++i)
-        {
-            v.lights[i] =
-                new osg::Uniform(("osgTrilinear_light" + std::to_string(i)).c_str(), false);
-            v.lights[i]->setDataVariance(osg::Object::DYNAMIC);
-            v.stateSet->addUniform(v.lights[i].get());
-        }
-        v.colorMode = new osg::Uniform("osgTrilinear_colorMode", 0);
-        v.localViewer = new osg::Uniform("osgTrilinear_localViewer", false);
-        v.normalMethod =
-            new osg::Uniform("osgTrilinear_normalMethod", int(DeformationNode::DIRECT));
-        for (osg::Uniform* u : {v.outerModelView.get(), v.normalMethod.get(),
-                                v.lightingEnabled.get(), v.colorMode.get(), v.localViewer.get()})
-        {
-            u->setDataVariance(osg::Object::DYNAMIC);
-            v.stateSet->addUniform(u);
-        }
-    }
+        u->setDataVariance(osg::Object::DYNAMIC);
+        v.stateSet->addUniform(u);
+        return u;
+    };
+    v.normalMethod =
+        add(new osg::Uniform("osgTrilinear_normalMethod", int(DeformationNode::DIRECT)));
+    if (entry.parent)
+        return v; // a nested path inherits the rest from the outermost path's StateSet
+    v.stateSet->addUniform(new osg::Uniform("osgTrilinear_grid", int(getGridTextureUnit())));
+    v.outerModelView =
+        add(new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView"));
+    v.lightingEnabled = add(new osg::Uniform("osgTrilinear_lightingEnabled", false));
+    for (int i = 0; i < 8; ++i)
+        v.lights[i] =
+            add(new osg::Uniform(("osgTrilinear_light" + std::to_string(i)).c_str(), false));
+    v.colorMode = add(new osg::Uniform("osgTrilinear_colorMode", 0));
+    v.localViewer = add(new osg::Uniform("osgTrilinear_localViewer", false));
+    v.twoSided = add(new osg::Uniform("osgTrilinear_twoSided", false));
+    v.separateSpecular = add(new osg::Uniform("osgTrilinear_separateSpecular", false));
+    v.stateSet->setMode(GL_COLOR_SUM, osg::StateAttribute::OFF);
+    v.stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, osg::StateAttribute::OFF);
     return v;
 }
 
@@ -589,7 +609,6 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
         if (v->version != entry->version || !v->bound)
         {
             // The texture object and the uniforms of a path only change with a new composition.
-            v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
             v->stateSet->setTextureAttribute(getGridTextureUnit(), entry->texture.get());
             for (osg::Uniform* u :
                  {entry->resolution.get(), entry->domainMin.get(), entry->domainScale.get()})
@@ -598,34 +617,49 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
             v->bound = true;
         }
 
-        // The outermost deformation's model-view matrix carries the camera and the linear
-        // transforms above it; inner deformations inherit it.
+        setIfChanged(*v->normalMethod, int(resolveNormalMethod(cv.getNodePath())));
         if (!entry->parent)
-            v->outerModelView->set(osg::Matrixf(modelView));
-        else
         {
-            // Same view of the outermost path: copy its matrix.
-            DeformationPath* outer = entry->parent.get();
-            while (outer->parent)
-                outer = outer->parent.get();
-            auto it = outer->views.find(&cv);
-            if (it != outer->views.end())
+            // The outermost deformation's model-view matrix carries the camera and the linear
+            // transforms above it, and the lighting state reaching it; nested paths inherit both.
+            setIfChanged(*v->outerModelView, osg::Matrixf(modelView));
+            const Lighting lighting = resolveLighting(cv.getCurrentStateGraph());
+            setIfChanged(*v->lightingEnabled, lighting.enabled);
+            for (int i = 0; i < 8; ++i)
+                setIfChanged(*v->lights[i], (lighting.mask & (1 << i)) != 0);
+            setIfChanged(*v->colorMode, lighting.colorMode);
+            setIfChanged(*v->localViewer, lighting.localViewer);
+            // The default program only where the application has none of its own above; its
+            // own program must call the deformation functions (addDeformationShaders()).
+            const bool useDefault = !lighting.program;
+            if (useDefault != v->defaultProgram || !v->programChecked)
             {
-                osg::Matrixf m;
-                it->second.outerModelView->get(m);
-                v->outerModelView->set(m);
+                if (useDefault)
+                    v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
+                else
+                    v->stateSet->removeAttribute(osg::StateAttribute::PROGRAM);
+                v->defaultProgram = useDefault;
+                v->programChecked = true;
+            }
+            bool separate = false;
+            v->separateSpecular->get(separate);
+            if (separate != lighting.separateSpecular)
+            {
+                v->separateSpecular->set(lighting.separateSpecular);
+                v->stateSet->setMode(GL_COLOR_SUM, lighting.separateSpecular
+                                                       ? osg::StateAttribute::ON
+                                                       : osg::StateAttribute::OFF);
+            }
+            bool twoSided = false;
+            v->twoSided->get(twoSided);
+            if (twoSided != lighting.twoSided)
+            {
+                v->twoSided->set(lighting.twoSided);
+                v->stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, lighting.twoSided
+                                                                     ? osg::StateAttribute::ON
+                                                                     : osg::StateAttribute::OFF);
             }
         }
-        v->normalMethod->set(int(resolveNormalMethod(cv.getNodePath())));
-        const Lighting lighting = resolveLighting(cv.getCurrentStateGraph());
-        v->lightingEnabled->set(lighting.enabled);
-        for (int i = 0; i < 8; ++i)
-            v->lights[i]->set((lighting.mask & (1 << i)) != 0);
-        v->colorMode->set(lighting.colorMode);
-        v->localViewer->set(lighting.localViewer);
-        v->stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, lighting.twoSided
-                                                             ? osg::StateAttribute::ON
-                                                             : osg::StateAttribute::OFF);
     }
 
     // Near and far planes from the deformed bound, once for the outermost deformation: below
@@ -643,8 +677,11 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
     // for the subtree; the node itself was culled against its deformed bound.
     osg::CullingSet& projection = cv.getProjectionCullingStack().back();
     const osg::CullingSet::Mask savedMask = projection.getCullingMask();
-    projection.setCullingMask(0);
-    cv.setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    if (!entry->parent)
+    {
+        projection.setCullingMask(0);
+        cv.setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    }
 
     cv.pushStateSet(v->stateSet.get());
     static const osg::ref_ptr<osg::RefMatrix> identity = new osg::RefMatrix;
@@ -656,19 +693,31 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
     t_active.pop_back();
     cv.popModelViewMatrix();
     cv.popStateSet();
-    cv.setComputeNearFarMode(nearFarMode);
-    projection.setCullingMask(savedMask);
+    if (!entry->parent)
+    {
+        cv.setComputeNearFarMode(nearFarMode);
+        projection.setCullingMask(savedMask);
+    }
+}
+
+void DeformationCache::dirtySubgraphState()
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    _preparedChildren.clear();
+    _preparedChildren.push_back(nullptr); // matches no child list: mirrored again at the next cull
 }
 
 void DeformationCache::prepareSubgraph(DeformationNode& node)
 {
     // Once, and again when the children change.
-    std::vector<const osg::Node*> children(node.getNumChildren());
-    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        children[i] = node.getChild(i);
-    if (children == _preparedChildren)
+    bool same = _preparedChildren.size() == node.getNumChildren();
+    for (unsigned int i = 0; same && i < node.getNumChildren(); ++i)
+        same = _preparedChildren[i] == node.getChild(i);
+    if (same)
         return;
-    _preparedChildren = children;
+    _preparedChildren.resize(node.getNumChildren());
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        _preparedChildren[i] = node.getChild(i);
     LightingUniformVisitor visitor;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         node.getChild(i)->accept(visitor);

@@ -54,10 +54,14 @@ struct DeformationPath
     {
         osg::ref_ptr<osg::StateSet> stateSet;
         osg::ref_ptr<osg::Uniform> outerModelView;
-        osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer, normalMethod;
+        osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer, twoSided,
+            separateSpecular, normalMethod;
         osg::ref_ptr<osg::Uniform> lights[8];
         unsigned int version = 0; ///< the path version whose texture and uniforms are set
         bool bound = false;
+        bool defaultProgram =
+            false; ///< the default program is set (no program of the application's)
+        bool programChecked = false;
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
@@ -76,6 +80,7 @@ class DeformationCache
 public:
     void cull(DeformationNode& node, osgUtil::CullVisitor& cv);
     void resizeGLObjectBuffers(unsigned int maxSize);
+    void dirtySubgraphState();
     void releaseGLObjects(osg::State* state) const;
 
 private:

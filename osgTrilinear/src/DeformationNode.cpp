@@ -217,6 +217,11 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
     osg::Transform::traverse(nv);
 }
 
+void DeformationNode::dirtySubgraphState()
+{
+    _cache->dirtySubgraphState();
+}
+
 void DeformationNode::resizeGLObjectBuffers(unsigned int maxSize)
 {
     osg::Transform::resizeGLObjectBuffers(maxSize);

@@ -24,13 +24,15 @@
 // silhouette, where float rounding through the grid may move an edge). Measured on llvmpipe
 // (Mesa 22.3): every case differs by at most 1 in any channel, with no pixel past 2.
 //
-// Known gaps, as DISABLED_ tests in FixedFunctionFidelityKnownGapsGLTest (they fail at the time
-// of writing; run with --gtest_also_run_disabled_tests): a two-sided LightModel set only below the
-// deformation, or a one-sided one below a two-sided one above (GL_VERTEX_PROGRAM_TWO_SIDE is
-// resolved from the state above the node only); modes or materials below the deformation changed
-// after the subgraph was first drawn (mirrored into uniforms only when the children change);
-// LightModel SEPARATE_SPECULAR_COLOR (the shader adds specular into the primary colour, before
-// texturing; no built-in tells it the colour control and GL_COLOR_SUM is not enabled).
+// Also (FixedFunctionFidelityMoreGLTest): a two-sided LightModel set only below the deformation,
+// a one-sided one below a two-sided one above, LightModel SEPARATE_SPECULAR_COLOR, and modes or
+// materials changed below the deformation after the first frames when the application calls
+// DeformationNode::dirtySubgraphState().
+//
+// Known gap, as DISABLED_ tests in FixedFunctionFidelityKnownGapsGLTest (run with
+// --gtest_also_run_disabled_tests): modes or materials below the deformation changed after the
+// subgraph was first drawn WITHOUT dirtySubgraphState() (the state below is mirrored into
+// uniforms when the children change or when asked; OSG tells nobody when a StateSet changes).
 //
 // Not covered: lights whose osg::LightSource lies below the deformation (their positions are
 // taken with the model-view matrix that the deformation pushes); texture units other than 0,
@@ -180,6 +182,7 @@ struct Scene
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     osg::ref_ptr<osg::Material> material = baseMaterial();
     osg::ref_ptr<osg::LightModel> lightModel = new osg::LightModel;
+    osg::ref_ptr<DeformationGrid> deformation; // set by insertIdentityDeformation()
     bool headlight = true;
     osg::Vec3d eye = osg::Vec3d(1.5, -5.5, 2.5);
 
@@ -310,6 +313,7 @@ void insertIdentityDeformation(Scene& scene)
     scene.attach->removeChild(scene.content.get());
     grid->addChild(scene.content.get());
     scene.attach->addChild(grid.get());
+    scene.deformation = grid;
 }
 
 osg::ref_ptr<osg::Image> renderCase(const FeatureCase& c, bool feature, bool deformed)
@@ -715,12 +719,12 @@ FeatureCase twoSidedCase(const std::string& name, bool twoSidedAbove)
     return c;
 }
 
-TEST(FixedFunctionFidelityKnownGapsGLTest, DISABLED_TwoSidedLightModelBelowTheDeformation)
+TEST(FixedFunctionFidelityMoreGLTest, TwoSidedLightModelBelowTheDeformation)
 {
     checkCase(twoSidedCase("TwoSidedBelow", false));
 }
 
-TEST(FixedFunctionFidelityKnownGapsGLTest, DISABLED_OneSidedLightModelBelowTwoSidedAbove)
+TEST(FixedFunctionFidelityMoreGLTest, OneSidedLightModelBelowTwoSidedAbove)
 {
     checkCase(twoSidedCase("OneSidedBelow", true));
 }
@@ -728,7 +732,8 @@ TEST(FixedFunctionFidelityKnownGapsGLTest, DISABLED_OneSidedLightModelBelowTwoSi
 // StateSets below the deformation that change after the subgraph was first drawn: the nodekit
 // mirrors them into uniforms only when the deformation's children change
 // (DeformationCache::prepareSubgraph), so later edits of modes or materials below are missed.
-void changeBelowAfterFirstFrames(const std::function<void(Scene&)>& change)
+void changeBelowAfterFirstFrames(const std::function<void(Scene&)>& change,
+                                 bool tellTheNode = false)
 {
     Scene plain;
     directionalLight(plain);
@@ -740,10 +745,14 @@ void changeBelowAfterFirstFrames(const std::function<void(Scene&)>& change)
     insertIdentityDeformation(scene);
     osg::ref_ptr<osg::Image> changed = render(
         scene,
-        [&scene, &change](unsigned int i)
+        [&scene, &change, tellTheNode](unsigned int i)
         {
             if (i == 3)
+            {
                 change(scene);
+                if (tellTheNode)
+                    scene.deformation->dirtySubgraphState();
+            }
         },
         5);
     ASSERT_TRUE(reference && changed);
@@ -761,10 +770,23 @@ TEST(FixedFunctionFidelityKnownGapsGLTest, DISABLED_ColorMaterialSetBelowAfterFi
     changeBelowAfterFirstFrames([](Scene& s) { s.material->setColorMode(osg::Material::DIFFUSE); });
 }
 
-// SEPARATE_SPECULAR_COLOR adds specular after texturing; the shader has no way to know the
-// colour control (no built-in for it) and the nodekit neither passes it nor enables
-// GL_COLOR_SUM, which a vertex shader needs for the secondary colour.
-TEST(FixedFunctionFidelityKnownGapsGLTest, DISABLED_SeparateSpecularColor)
+// The documented way: DeformationNode::dirtySubgraphState() after changing state below.
+TEST(FixedFunctionFidelityMoreGLTest,
+     LightingSwitchedOffBelowAfterFirstFramesWithDirtySubgraphState)
+{
+    changeBelowAfterFirstFrames(
+        [](Scene& s) { s.below()->setMode(GL_LIGHTING, osg::StateAttribute::OFF); }, true);
+}
+
+TEST(FixedFunctionFidelityMoreGLTest, ColorMaterialSetBelowAfterFirstFramesWithDirtySubgraphState)
+{
+    changeBelowAfterFirstFrames([](Scene& s) { s.material->setColorMode(osg::Material::DIFFUSE); },
+                                true);
+}
+
+// SEPARATE_SPECULAR_COLOR adds specular after texturing: the nodekit passes the colour control
+// in a uniform (no built-in tells it) and enables GL_COLOR_SUM for the secondary colour.
+TEST(FixedFunctionFidelityMoreGLTest, SeparateSpecularColor)
 {
     FeatureCase c;
     c.name = "SeparateSpecular";

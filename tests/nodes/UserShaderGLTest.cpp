@@ -265,11 +265,9 @@ TEST(UserShaderGLTest, ToonProgramBelowADeformationDeformsAndKeepsItsShading)
     checkToon(false);
 }
 
-// Known gap, disabled: a program set above the deformation is replaced by the default program
-// that the cull pushes at the deformation node (DeformationCache::cull sets it on the path's
-// StateSet without looking for a Program in the state above), so the silhouette is deformed but
-// the shading is the default lighting. Run with --gtest_also_run_disabled_tests.
-TEST(UserShaderGLTest, DISABLED_ToonProgramAboveADeformationDeformsAndKeepsItsShading)
+// A program set above the deformation is kept: the nodekit's default program is used only where
+// the state reaching the deformation has no program.
+TEST(UserShaderGLTest, ToonProgramAboveADeformationDeformsAndKeepsItsShading)
 {
     checkToon(true);
 }
