@@ -36,6 +36,10 @@ endif()
 
 add_subdirectory(osgTrilinear)
 
+if(OSGTRILINEAR_BUILD_PLUGINS)
+    add_subdirectory(plugins)
+endif()
+
 if(OSGTRILINEAR_BUILD_EXAMPLES)
     add_subdirectory(examples)
 endif()

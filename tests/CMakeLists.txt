@@ -77,3 +77,8 @@ add_test(NAME InstallTest COMMAND ${CMAKE_COMMAND}
     "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/RunInstallTest.cmake)
 set_tests_properties(InstallTest PROPERTIES TIMEOUT 300 LABELS install)
+
+# The osgDB plugins (plugins/): serializers, the .deform pseudo-loader, OSG's tools.
+if(OSGTRILINEAR_BUILD_PLUGINS)
+    add_subdirectory(plugins)
+endif()

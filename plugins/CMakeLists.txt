@@ -1,0 +1,55 @@
+# The osgDB plugins: the serializers of the nodes (osgdb_serializers_osgtrilinear, for .osgt,
+# .osgb and .osgx) and the .deform pseudo-loader (osgdb_deform).
+#
+# In the build tree they land in <build>/lib/osgPlugins-<OSG version>/, where
+# OSG_LIBRARY_PATH=<build>/lib finds them; their RUNPATH finds the nodekit in <build>/lib.
+# cmake --install puts them in OSGTRILINEAR_PLUGIN_INSTALL_DIR, by default
+# <libdir>/osgPlugins-<OSG version> of the prefix: OpenSceneGraph's own plugin folder when the
+# prefix is OpenSceneGraph's (/usr on Debian), otherwise a folder for OSG_LIBRARY_PATH=<prefix>/<libdir>.
+
+set(OSGTRILINEAR_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/${OSGTRILINEAR_OSG_PLUGIN_DIR}"
+    CACHE STRING "Where cmake --install puts the osgDB plugins (relative to the prefix)")
+
+set(OSGTRILINEAR_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/${OSGTRILINEAR_OSG_PLUGIN_DIR})
+
+# The serializers, as an object library: the plugin and the fuzzer link the same objects.
+add_library(osgTrilinearSerializers OBJECT
+    serializers/osgTrilinear/SerializerUtil.h
+    serializers/osgTrilinear/DeformationNode.cpp
+    serializers/osgTrilinear/TrilinearTransform.cpp
+    serializers/osgTrilinear/DeformationGrid.cpp
+    serializers/osgTrilinear/LibraryWrapper.cpp
+)
+set_target_properties(osgTrilinearSerializers PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(osgTrilinearSerializers PUBLIC osgTrilinear::osgTrilinear)
+
+function(osgtrilinear_add_plugin target)
+    add_library(${target} MODULE ${ARGN})
+    target_link_libraries(${target} PRIVATE osgTrilinear::osgTrilinear)
+    set_target_properties(${target} PROPERTIES
+        PREFIX ""
+        LIBRARY_OUTPUT_DIRECTORY ${OSGTRILINEAR_PLUGIN_OUTPUT_DIR}
+        CXX_VISIBILITY_PRESET hidden
+        VISIBILITY_INLINES_HIDDEN ON
+        BUILD_RPATH "${CMAKE_BINARY_DIR}/lib"
+        INSTALL_RPATH "$ORIGIN/..")
+    install(TARGETS ${target} LIBRARY DESTINATION ${OSGTRILINEAR_PLUGIN_INSTALL_DIR})
+endfunction()
+
+osgtrilinear_add_plugin(osgdb_serializers_osgtrilinear
+    $<TARGET_OBJECTS:osgTrilinearSerializers>)
+# The wrappers register themselves from static constructors: every object must be linked.
+add_dependencies(osgdb_serializers_osgtrilinear osgTrilinearSerializers)
+
+osgtrilinear_add_plugin(osgdb_deform
+    deform/DeformSpec.h
+    deform/DeformSpec.cpp
+    deform/ReaderWriterDeform.cpp
+)
+
+# libFuzzer target (clang only; configure a separate build with
+# -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined).
+option(OSGTRILINEAR_BUILD_FUZZERS "Build the libFuzzer target of the serializers (clang)" OFF)
+if(OSGTRILINEAR_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
+endif()

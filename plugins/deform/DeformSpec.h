@@ -1,0 +1,46 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// The specification of the .deform pseudo-loader (internal): parsing and the grid it makes.
+#pragma once
+
+#include <osgTrilinear/math/Deformations>
+
+#include <string>
+#include <vector>
+
+namespace osgTrilinear
+{
+namespace deform
+{
+
+/** One parsed "model.<kind>(<args>).deform" name. */
+struct Spec
+{
+    std::string modelFile; ///< the file to load and wrap
+    std::string kind;      ///< bend, twist, taper, cylinder or torus
+    std::vector<double> numbers;
+    math::Axis axis = math::Axis::Z;
+    bool axisGiven = false;
+};
+
+/** The usage text of every kind (for messages and the plugin's option list). */
+const char* usage();
+
+/** Parses the file name (with or without the trailing ".deform"); error messages say what
+ *  was expected. */
+math::Status parse(const std::string& fileName, Spec& spec);
+
+/** Parses the resolution option "N" or "NX,NY,NZ". */
+math::Status parseResolution(const std::string& text, math::IVec3& res);
+
+/** The default resolution, per kind: fine along the axes the deformation bends, 1 elsewhere. */
+math::IVec3 defaultResolution(const Spec& spec);
+
+/** Samples the deformation of spec, fitted to box, into grid. */
+math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3& res,
+                      math::Grid& grid);
+
+/** The domain for a model's bounding box: axes of zero extent get a small positive one. */
+math::Box fitDomain(const math::Box& bound);
+
+} // namespace deform
+} // namespace osgTrilinear

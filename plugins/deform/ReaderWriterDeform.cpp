@@ -1,0 +1,114 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// The .deform pseudo-loader: "model.osgt.twist(180).deform" loads model.osgt and wraps it in an
+// osgTrilinear::DeformationGrid fitted to the model's bounding box. The kinds, their arguments
+// and axes are listed in DeformSpec.cpp (usage()) and plugins/README.md.
+
+#include "DeformSpec.h"
+
+#include <osgTrilinear/DeformationGrid>
+
+#include <osg/ComputeBoundsVisitor>
+#include <osg/Notify>
+#include <osgDB/FileNameUtils>
+#include <osgDB/ReadFile>
+#include <osgDB/Registry>
+
+#include <sstream>
+
+namespace
+{
+
+namespace math = osgTrilinear::math;
+namespace deform = osgTrilinear::deform;
+
+class ReaderWriterDeform : public osgDB::ReaderWriter
+{
+public:
+    ReaderWriterDeform()
+    {
+        supportsExtension("deform", "osgTrilinear deformation pseudo-loader");
+        supportsOption("DeformResolution=<n>|<nx,ny,nz>",
+                       "cells of the grid (default: per kind, fine along the bent axes)");
+        supportsOption("DeformMode=PRECISE|HARDWARE", "evaluation mode of the grid");
+    }
+
+    const char* className() const override { return "osgTrilinear deformation pseudo-loader"; }
+
+    // osgconv reads objects.
+    ReadResult readObject(const std::string& fileName, const Options* options) const override
+    {
+        return readNode(fileName, options);
+    }
+
+    ReadResult readNode(const std::string& fileName, const Options* options) const override
+    {
+        if (!acceptsExtension(osgDB::getLowerCaseFileExtension(fileName)))
+            return ReadResult::FILE_NOT_HANDLED;
+
+        deform::Spec spec;
+        math::Status s = deform::parse(fileName, spec);
+        if (!s)
+            return failure(fileName, s.message());
+
+        math::IVec3 res = deform::defaultResolution(spec);
+        std::string mode;
+        if (options)
+        {
+            std::istringstream tokens(options->getOptionString());
+            std::string token;
+            while (tokens >> token)
+            {
+                if (token.compare(0, 17, "DeformResolution=") == 0)
+                {
+                    s = deform::parseResolution(token.substr(17), res);
+                    if (!s)
+                        return failure(fileName, s.message());
+                }
+                else if (token.compare(0, 11, "DeformMode=") == 0)
+                {
+                    mode = token.substr(11);
+                    if (mode != "PRECISE" && mode != "HARDWARE")
+                        return failure(fileName,
+                                       "DeformMode '" + mode + "' is not PRECISE or HARDWARE");
+                }
+            }
+        }
+
+        osg::ref_ptr<osg::Node> model = osgDB::readRefNodeFile(spec.modelFile, options);
+        if (!model)
+            return failure(fileName, "could not load the model '" + spec.modelFile + "'");
+
+        osg::ComputeBoundsVisitor bounds;
+        model->accept(bounds);
+        const osg::BoundingBox& b = bounds.getBoundingBox();
+        if (!b.valid())
+            return failure(fileName, "the model '" + spec.modelFile + "' has no geometry");
+        const math::Box box = deform::fitDomain(math::Box(
+            math::Vec3(b.xMin(), b.yMin(), b.zMin()), math::Vec3(b.xMax(), b.yMax(), b.zMax())));
+
+        math::Grid grid;
+        s = deform::makeGrid(spec, box, res, grid);
+        if (!s)
+            return failure(fileName, s.message());
+
+        osg::ref_ptr<osgTrilinear::DeformationGrid> node = new osgTrilinear::DeformationGrid;
+        node->setGrid(grid);
+        if (mode == "HARDWARE")
+            node->setEvaluationMode(osgTrilinear::DeformationNode::HARDWARE);
+        node->setName(osgDB::getSimpleFileName(fileName));
+        node->addChild(model.get());
+        return node.release();
+    }
+
+private:
+    static ReadResult failure(const std::string& fileName, const std::string& message)
+    {
+        const std::string text = "osgdb_deform: cannot read '" + fileName + "': " + message;
+        OSG_WARN << text << std::endl;
+        return ReadResult(text);
+    }
+};
+
+} // namespace
+
+REGISTER_OSGPLUGIN(deform, ReaderWriterDeform)

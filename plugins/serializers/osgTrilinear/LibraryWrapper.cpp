@@ -1,0 +1,11 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// The wrappers of osgdb_serializers_osgtrilinear, for static linking
+// (USE_SERIALIZER_WRAPPER_LIBRARY(osgtrilinear)).
+
+#include <osgDB/Registry>
+
+USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationNode)
+USE_SERIALIZER_WRAPPER(osgTrilinear_TrilinearTransform)
+USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationGrid)
+
+extern "C" void wrapper_serializer_library_osgtrilinear(void) {}

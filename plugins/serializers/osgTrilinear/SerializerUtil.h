@@ -1,0 +1,137 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// Shared reading and writing helpers of the osgTrilinear serializers (internal).
+//
+// Every reader here validates before it allocates or changes the node, and fails the whole read
+// on bad data: it warns through osg::notify and raises the stream's exception, so that the
+// osgDB reader returns an error instead of a half-read scene. A property that follows a failed
+// one is not read at all (the first message is the one reported).
+#pragma once
+
+#include <osgTrilinear/math/Types>
+
+#include <osg/BoundingBox>
+#include <osg/Notify>
+#include <osg/Vec3d>
+#include <osgDB/InputStream>
+#include <osgDB/OutputStream>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <locale>
+#include <sstream>
+#include <string>
+
+namespace osgTrilinear
+{
+namespace serializers
+{
+
+/** The version domain of the osgTrilinear wrappers (REGISTER_CUSTOM_OBJECT_WRAPPER). Files that
+ *  carry no "#CustomDomain osgTrilinear N" header are version 0: the properties every wrapper
+ *  registers outside an UPDATE_TO_VERSION_SCOPED block. */
+constexpr const char* Domain = "osgTrilinear";
+
+/** Warns and fails the read: returns false for the serializer to return. */
+inline bool fail(osgDB::InputStream& is, const std::string& where, const std::string& message)
+{
+    const std::string text = "osgTrilinear::" + where + ": " + message;
+    OSG_WARN << text << std::endl;
+    is.throwException(text);
+    return false;
+}
+
+/** True when an earlier read (ours or osgDB's) already failed: read nothing more. */
+inline bool failedBefore(const osgDB::InputStream& is)
+{
+    return is.getException() != nullptr;
+}
+
+/** Writes a double. ASCII and XML get 17 significant digits (the stream's default precision
+ *  of 6 would lose data); binary gets the 8 bytes. */
+inline void writeDouble(osgDB::OutputStream& os, double d)
+{
+    if (os.isBinary())
+    {
+        os << d;
+        return;
+    }
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.17g", d);
+    os << std::string(text);
+}
+
+inline void writeVec3d(osgDB::OutputStream& os, const osg::Vec3d& v)
+{
+    writeDouble(os, v.x());
+    writeDouble(os, v.y());
+    writeDouble(os, v.z());
+}
+
+/** Reads a double. Text is parsed here, correctly rounded and locale-independent (osgDB's own
+ *  ASCII parser is off by an ulp now and then, which a round trip must not be). */
+inline bool readDouble(osgDB::InputStream& is, const std::string& where, double& d)
+{
+    if (is.isBinary())
+    {
+        is >> d;
+        return !failedBefore(is);
+    }
+    std::string token;
+    is >> token;
+    if (failedBefore(is))
+        return false;
+    std::istringstream in(token);
+    in.imbue(std::locale::classic());
+    in >> d;
+    if (!in.fail() && in.peek() == std::char_traits<char>::eof())
+        return true;
+    std::string lower = token;
+    for (char& c : lower)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+        return fail(is, where, "a value is not finite (NaN or infinity): '" + token + "'");
+    return fail(is, where, "'" + token.substr(0, 40) + "' is not a number");
+}
+
+/** Reads a point; false (stream exception raised) on a read error or a non-finite value. */
+inline bool readFinite(osgDB::InputStream& is, const std::string& where, osg::Vec3d& v)
+{
+    double x = 0.0, y = 0.0, z = 0.0;
+    if (!readDouble(is, where, x) || !readDouble(is, where, y) || !readDouble(is, where, z))
+        return false;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+        return fail(is, where, "a value is not finite (NaN or infinity)");
+    v.set(x, y, z);
+    return true;
+}
+
+inline void writeDomain(osgDB::OutputStream& os, const osg::BoundingBoxd& b)
+{
+    writeVec3d(os, b._min);
+    writeVec3d(os, b._max);
+    os << std::endl;
+}
+
+/** Reads a domain box and checks it (finite, positive extent on every axis). */
+inline bool readDomain(osgDB::InputStream& is, const std::string& where, osg::BoundingBoxd& b)
+{
+    osg::Vec3d lo, hi;
+    if (!readFinite(is, where, lo) || !readFinite(is, where, hi))
+        return false;
+    const math::Status s =
+        math::Box(math::Vec3(lo.x(), lo.y(), lo.z()), math::Vec3(hi.x(), hi.y(), hi.z()))
+            .checkDomain();
+    if (!s)
+        return fail(is, where, s.message());
+    b = osg::BoundingBoxd(lo, hi);
+    return true;
+}
+
+inline bool isUnitCube(const osg::BoundingBoxd& b)
+{
+    return b._min == osg::Vec3d(0.0, 0.0, 0.0) && b._max == osg::Vec3d(1.0, 1.0, 1.0);
+}
+
+} // namespace serializers
+} // namespace osgTrilinear

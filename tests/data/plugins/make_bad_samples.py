@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Makes the bad-file samples of tests/data/plugins/bad/ from valid files that the plugin tests
+write (osgTrilinearPluginsTest, in <build>/tests/plugins/roundtrip_*). Run once when the format
+changes:  python3 tests/data/plugins/make_bad_samples.py <build>/tests/plugins"""
+import os
+import struct
+import sys
+
+src = sys.argv[1]
+out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad")
+os.makedirs(out, exist_ok=True)
+
+
+def read(name):
+    with open(os.path.join(src, "roundtrip_" + name), "rb") as f:
+        return f.read()
+
+
+def write(name, data):
+    with open(os.path.join(out, name), "wb") as f:
+        f.write(data)
+
+
+def replace_once(data, old, new):
+    assert data.count(old) >= 1, (old, new)
+    return data.replace(old, new, 1)
+
+
+# ASCII, from a 2x3x4 grid with 60 control points.
+grid_t = read("DeformationGrid_ControlPoints.osgt")
+lines = grid_t.split(b"\n")
+first = next(i for i, l in enumerate(lines) if b"ControlPoints 60" in l) + 1
+write("truncated-points.osgt", b"\n".join(lines[: first + 10]) + b"\n    0.25 0.")
+write("points-short-list.osgt", b"\n".join(lines[:first] + lines[first + 5 :]))
+write("points-count-mismatch.osgt", replace_once(grid_t, b"ControlPoints 60", b"ControlPoints 8"))
+write("points-count-huge.osgt",
+      replace_once(grid_t, b"ControlPoints 60", b"ControlPoints 4294967295"))
+nan_lines = list(lines)
+nan_lines[first + 3] = b"    0.5 nan 0.25 "
+write("points-nan.osgt", b"\n".join(nan_lines))
+write("resolution-zero.osgt", replace_once(grid_t, b"Resolution 2 3 4", b"Resolution 2 0 4"))
+write("resolution-negative.osgt", replace_once(grid_t, b"Resolution 2 3 4", b"Resolution 2 -3 4"))
+write("resolution-per-axis-cap.osgt",
+      replace_once(grid_t, b"Resolution 2 3 4", b"Resolution 2 3 100000"))
+write("resolution-gigabytes.osgt",
+      replace_once(grid_t, b"Resolution 2 3 4", b"Resolution 1000 1000 1000"))
+
+domain_t = read("DeformationGrid_Domain.osgt")
+dom = b"Domain -1.5 -2.25 0.125 3 0.33333333333333331 7"
+write("domain-empty.osgt", replace_once(domain_t, dom, b"Domain 3 0.33333333333333331 7 -1.5 -2.25 0.125"))
+write("domain-zero-extent.osgt", replace_once(domain_t, dom, b"Domain -1.5 -2.25 0.125 -1.5 0.33333333333333331 7"))
+write("domain-inf.osgt", replace_once(domain_t, dom, b"Domain -1.5 -2.25 0.125 inf 0.33333333333333331 7"))
+
+tt_domain_t = read("TrilinearTransform_Domain.osgt")
+write("transform-domain-empty.osgt",
+      replace_once(tt_domain_t, dom, b"Domain -1.5 -2.25 7 3 0.33333333333333331 0.125"))
+tl = tt_domain_t.split(b"\n")
+c = next(i for i, l in enumerate(tl) if b"Corners 8" in l)
+tl[c] = tl[c].replace(b"Corners 8", b"Corners 7")
+del tl[c + 1]
+write("corners-7.osgt", b"\n".join(tl))
+
+mode_t = read("TrilinearTransform_EvaluationMode.osgt")
+write("mode-unknown.osgt", replace_once(mode_t, b"EvaluationMode HARDWARE", b"EvaluationMode FAST"))
+
+# Binary, from the same files.
+grid_b = read("DeformationGrid_ControlPoints.osgb")
+res = struct.pack("<3i", 2, 3, 4)
+count = b"\x01" + struct.pack("<I", 60)
+write("truncated-points.osgb", grid_b[: len(grid_b) * 6 // 10])
+write("points-count-mismatch.osgb", replace_once(grid_b, res + count, res + b"\x01" + struct.pack("<I", 8)))
+write("points-count-huge.osgb", replace_once(grid_b, res + count, res + b"\x01" + struct.pack("<I", 0xFFFFFFFF)))
+write("resolution-negative.osgb", replace_once(grid_b, res, struct.pack("<3i", 2, -3, 4)))
+write("resolution-gigabytes.osgb", replace_once(grid_b, res, struct.pack("<3i", 1000, 1000, 1000)))
+at = grid_b.index(res + count) + len(res + count)
+# Past the bracket of the point list: replace the x of the third point by NaN.
+p = grid_b.index(struct.pack("<d", 1.1122589405730869), at)
+write("points-nan.osgb", grid_b[:p] + struct.pack("<d", float("nan")) + grid_b[p + 8 :])
+
+domain_b = read("DeformationGrid_Domain.osgb")
+lo, hi = struct.pack("<3d", -1.5, -2.25, 0.125), struct.pack("<3d", 3.0, 1.0 / 3.0, 7.0)
+write("domain-empty.osgb", replace_once(domain_b, lo + hi, hi + lo))
+
+tt_domain_b = read("TrilinearTransform_Domain.osgb")
+corners = b"\x01" + struct.pack("<I", 8)
+write("corners-9.osgb", replace_once(tt_domain_b, hi + corners, hi + b"\x01" + struct.pack("<I", 9)))
+p = tt_domain_b.index(struct.pack("<d", 1.0), tt_domain_b.index(hi + corners))
+write("corners-inf.osgb", tt_domain_b[:p] + struct.pack("<d", float("inf")) + tt_domain_b[p + 8 :])
+
+mode_b = read("TrilinearTransform_EvaluationMode.osgb")
+mode = b"\x01" + struct.pack("<i", 1) + b"\x00\x01" + struct.pack("<I", 8)
+write("mode-unknown.osgb", replace_once(mode_b, mode, b"\x01" + struct.pack("<i", 7) + b"\x00\x01" + struct.pack("<I", 8)))
+print("wrote", len(os.listdir(out)), "samples into", out)

@@ -1,0 +1,85 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// Every class of bad file has a committed sample (tests/data/plugins/bad/, made from valid
+// files by tests/data/plugins/make_bad_samples.py): each is a failed read with an osg::notify
+// message that names the problem; none crashes, hangs or allocates past
+// math::Grid::MaxControlPoints.
+
+#include "PluginTestUtil.h"
+
+#include <osgDB/FileUtils>
+
+using namespace plugintest;
+
+namespace
+{
+
+struct BadFile
+{
+    std::string file;     // in tests/data/plugins/bad/
+    std::string expected; // a part of the message
+};
+
+class BadFileRead : public ::testing::TestWithParam<BadFile>
+{
+protected:
+    void SetUp() override { usePluginsOfThisBuild(); }
+};
+
+} // namespace
+
+TEST_P(BadFileRead, FailsWithAMessage)
+{
+    const BadFile& bad = GetParam();
+    const std::string path = dataDir() + "/bad/" + bad.file;
+    ASSERT_TRUE(osgDB::fileExists(path)) << path;
+    NotifyCapture notes;
+    osgDB::ReaderWriter::ReadResult rr =
+        osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
+    EXPECT_FALSE(rr.validNode()) << bad.file << " read as a scene";
+    EXPECT_TRUE(notes.contains(bad.expected) ||
+                rr.message().find(bad.expected) != std::string::npos)
+        << bad.file << ": expected '" << bad.expected << "' in\n"
+        << notes.text() << "\nread result: " << rr.message();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Samples, BadFileRead,
+    ::testing::Values(
+        // Truncated files.
+        BadFile{"truncated-points.osgt", "Failed to read from stream"},
+        BadFile{"truncated-points.osgb", "Failed to read from stream"},
+        // Wrong array lengths.
+        BadFile{"corners-7.osgt", "7 corners in the file, a cuboid has 8"},
+        BadFile{"corners-9.osgb", "9 corners in the file, a cuboid has 8"},
+        BadFile{"points-short-list.osgt", "ControlPoints"},
+        // A point count that does not match the resolution.
+        BadFile{"points-count-mismatch.osgt", "resolution 2x3x4 needs 60"},
+        BadFile{"points-count-mismatch.osgb", "resolution 2x3x4 needs 60"},
+        BadFile{"points-count-huge.osgt", "4294967295 points in the file"},
+        BadFile{"points-count-huge.osgb", "4294967295 points in the file"},
+        // NaN and infinity.
+        BadFile{"points-nan.osgt", "not finite"}, BadFile{"points-nan.osgb", "not finite"},
+        BadFile{"corners-inf.osgb", "not finite"}, BadFile{"domain-inf.osgt", "not finite"},
+        // Resolutions of 0, negative, past the caps.
+        BadFile{"resolution-zero.osgt", "has an axis below 1"},
+        BadFile{"resolution-negative.osgt", "has an axis below 1"},
+        BadFile{"resolution-negative.osgb", "has an axis below 1"},
+        BadFile{"resolution-per-axis-cap.osgt", "exceeds the cap of 1024 cells per axis"},
+        BadFile{"resolution-gigabytes.osgt", "more than the cap of 4194304"},
+        BadFile{"resolution-gigabytes.osgb", "more than the cap of 4194304"},
+        // Empty and zero-extent domains.
+        BadFile{"domain-empty.osgt", "empty or of zero extent"},
+        BadFile{"domain-zero-extent.osgt", "empty or of zero extent"},
+        BadFile{"domain-empty.osgb", "empty or of zero extent"},
+        BadFile{"transform-domain-empty.osgt", "empty or of zero extent"},
+        // An evaluation mode that does not exist.
+        BadFile{"mode-unknown.osgt", "unknown mode 'FAST'"},
+        BadFile{"mode-unknown.osgb", "unknown mode 7"}),
+    [](const ::testing::TestParamInfo<BadFile>& info)
+    {
+        std::string name = info.param.file;
+        for (char& c : name)
+            if (!std::isalnum(static_cast<unsigned char>(c)))
+                c = '_';
+        return name;
+    });

@@ -1,0 +1,49 @@
+# Tests of the osgDB plugins (plugins/): serializers, the .deform pseudo-loader, a reader that
+# survives bad files, OSG's own tools (osgconv; osgviewer under Xvfb in the GL test).
+
+# An instrumented build's plugins need the sanitizer runtimes preloaded into OSG's tools.
+set(tool_preload "")
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=[^ ]*address")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+        OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND tool_preload ${asan})
+endif()
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=[^ ]*undefined" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
+        OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND tool_preload ${ubsan})
+endif()
+string(REPLACE ";" ":" tool_preload "${tool_preload}")
+
+set(plugin_test_definitions
+    OSGTRILINEAR_PLUGIN_LIB_DIR="${PROJECT_BINARY_DIR}/lib"
+    OSGTRILINEAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    OSGTRILINEAR_FUZZ_SEED_DIR="${PROJECT_BINARY_DIR}/fuzz-seeds"
+    OSGTRILINEAR_TOOL_PRELOAD="${tool_preload}")
+set(plugin_test_env "OSG_LIBRARY_PATH=${PROJECT_BINARY_DIR}/lib")
+
+# Pure tests (no GL context).
+add_executable(osgTrilinearPluginsTest
+    PluginTestUtil.h
+    SerializerRoundTripTest.cpp
+    BadFileTest.cpp
+    DeformLoaderTest.cpp
+    ToolsTest.cpp
+)
+target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
+target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+add_dependencies(osgTrilinearPluginsTest osgdb_serializers_osgtrilinear osgdb_deform)
+gtest_discover_tests(osgTrilinearPluginsTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${plugin_test_env}")
+
+# osgviewer under Xvfb against the nodekit's own headless render of the same file.
+add_executable(osgTrilinearPluginsGLTest
+    PluginTestUtil.h
+    OsgviewerGLTest.cpp
+)
+target_compile_definitions(osgTrilinearPluginsGLTest PRIVATE ${plugin_test_definitions})
+target_link_libraries(osgTrilinearPluginsGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+add_dependencies(osgTrilinearPluginsGLTest osgdb_serializers_osgtrilinear osgdb_deform)
+gtest_discover_tests(osgTrilinearPluginsGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}" TIMEOUT 240)

@@ -1,0 +1,246 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// The .deform pseudo-loader: each kind makes the grid of its analytic function over the model's
+// bounding box (checked against formulas written here from the documentation), and bad
+// specifications are failed reads with a message that says what was expected.
+
+#include "PluginTestUtil.h"
+
+#include <osg/ComputeBoundsVisitor>
+#include <osg/MatrixTransform>
+
+#include <cmath>
+#include <functional>
+
+using namespace plugintest;
+using osgTrilinear::DeformationGrid;
+
+namespace
+{
+
+constexpr double Pi = 3.14159265358979323846;
+constexpr double Deg = Pi / 180.0;
+
+// The model: a 4 x 1 x 0.5 box whose minimum corner is at (1, 2, 3).
+const osg::Vec3d Min(1.0, 2.0, 3.0), Size(4.0, 1.0, 0.5);
+
+class DeformLoader : public ::testing::Test
+{
+protected:
+    void SetUp() override
+    {
+        usePluginsOfThisBuild();
+        osg::ref_ptr<osg::MatrixTransform> at = new osg::MatrixTransform;
+        at->setMatrix(osg::Matrix::translate(Min));
+        at->addChild(makeBoxGeode(osg::Vec3(Size), 1).get());
+        ASSERT_TRUE(osgDB::writeNodeFile(*at, "deform_model.osgt"));
+    }
+
+    // Loads the spec and checks every control point against f (of the lattice point).
+    void expectGrid(const std::string& spec, const std::function<osg::Vec3d(osg::Vec3d)>& f,
+                    const osgDB::Options* options = nullptr)
+    {
+        NotifyCapture notes;
+        osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile("deform_model.osgt." + spec, options);
+        auto* grid = dynamic_cast<DeformationGrid*>(node.get());
+        ASSERT_NE(grid, nullptr) << spec << ": " << notes.text();
+        EXPECT_EQ(grid->getNumChildren(), 1u);
+        const osg::BoundingBoxd d = grid->getDomain();
+        EXPECT_NEAR((d._min - Min).length(), 0.0, 1e-6) << spec;
+        EXPECT_NEAR((d._max - (Min + Size)).length(), 0.0, 1e-6) << spec;
+        const osg::Vec3i n = grid->getResolution();
+        EXPECT_GT(n.x() * n.y() * n.z(), 1) << spec;
+        double worst = 0.0;
+        for (int k = 0; k <= n.z(); ++k)
+            for (int j = 0; j <= n.y(); ++j)
+                for (int i = 0; i <= n.x(); ++i)
+                {
+                    const osg::Vec3d q(d.xMin() + (d.xMax() - d.xMin()) * i / n.x(),
+                                       d.yMin() + (d.yMax() - d.yMin()) * j / n.y(),
+                                       d.zMin() + (d.zMax() - d.zMin()) * k / n.z());
+                    worst = std::max(worst, (grid->getControlPoint(i, j, k) - f(q)).length());
+                }
+        EXPECT_LT(worst, 1e-5) << spec; // the domain is the model's float bounding box
+        last = grid;
+    }
+
+    osg::ref_ptr<DeformationGrid> last;
+};
+
+double along(const osg::Vec3d& q, int a)
+{
+    return (q[a] - Min[a]) / Size[a];
+}
+
+osg::Vec3d centre()
+{
+    return Min + Size * 0.5;
+}
+
+} // namespace
+
+TEST_F(DeformLoader, TwistRotatesAboutTheAxisThroughTheCentre)
+{
+    for (int a = 0; a < 3; ++a)
+    {
+        const double angle = 180.0;
+        const std::string axis = a == 0 ? "x" : a == 1 ? "y" : "z";
+        auto f = [&](osg::Vec3d q)
+        {
+            const int b = (a + 1) % 3, c = (a + 2) % 3;
+            const double phi = angle * Deg * along(q, a);
+            const double u = q[b] - centre()[b], v = q[c] - centre()[c];
+            q[b] = centre()[b] + std::cos(phi) * u - std::sin(phi) * v;
+            q[c] = centre()[c] + std::sin(phi) * u + std::cos(phi) * v;
+            return q;
+        };
+        expectGrid("twist(180," + axis + ").deform", f);
+        if (a == 2)
+            expectGrid("twist(180).deform", f); // z by default
+    }
+}
+
+TEST_F(DeformLoader, TaperScalesTheCrossSection)
+{
+    auto f = [](osg::Vec3d q)
+    {
+        const double s = 1.0 + (0.25 - 1.0) * along(q, 2);
+        q.x() = centre().x() + s * (q.x() - centre().x());
+        q.y() = centre().y() + s * (q.y() - centre().y());
+        return q;
+    };
+    expectGrid("taper(0.25).deform", f);
+    expectGrid("taper(0.25,z).deform", f);
+}
+
+TEST_F(DeformLoader, BendKeepsTheCentreLineLength)
+{
+    // Along x (default), curving towards y: the centre line becomes an arc of radius L / angle.
+    const double angle = 90.0 * Deg, radius = Size.x() / angle, mid = centre().y();
+    auto f = [&](osg::Vec3d q)
+    {
+        const double theta = angle * along(q, 0);
+        const double rho = radius - (q.y() - mid);
+        return osg::Vec3d(Min.x() + rho * std::sin(theta), mid + radius - rho * std::cos(theta),
+                          q.z());
+    };
+    expectGrid("bend(90).deform", f);
+    // The centre line's end lies on the arc a quarter turn on.
+    const osg::Vec3d end = last->getControlPoint(last->getResolution().x(), 0, 0);
+    EXPECT_NEAR(end.x(), Min.x() + (radius - (Min.y() - mid)), 1e-5);
+}
+
+TEST_F(DeformLoader, CylinderWrapsXAroundY)
+{
+    const double angle = 270.0 * Deg;
+    auto wrap = [&](double radius)
+    {
+        return [=](osg::Vec3d q)
+        {
+            const double phi = angle * along(q, 0), r = radius + (q.z() - Min.z());
+            return osg::Vec3d(r * std::sin(phi), q.y(), r * std::cos(phi));
+        };
+    };
+    expectGrid("cylinder(270).deform", wrap(Size.x() / angle)); // length kept on the inside
+    expectGrid("cylinder(270,3.5).deform", wrap(3.5));
+}
+
+TEST_F(DeformLoader, TorusWrapsXAndY)
+{
+    auto wrap = [](double major, double minor, double bigR, double smallR)
+    {
+        return [=](osg::Vec3d q)
+        {
+            const double a = major * along(q, 0), b = minor * along(q, 1);
+            const double r = smallR + (q.z() - Min.z()), ring = bigR + r * std::cos(b);
+            return osg::Vec3d(ring * std::cos(a), ring * std::sin(a), r * std::sin(b));
+        };
+    };
+    expectGrid("torus(360,360).deform",
+               wrap(2 * Pi, 2 * Pi, Size.x() / (2 * Pi), Size.y() / (2 * Pi)));
+    expectGrid("torus(180,90,3,0.5).deform", wrap(Pi, Pi / 2, 3.0, 0.5));
+}
+
+TEST_F(DeformLoader, OptionsSetResolutionAndMode)
+{
+    osg::ref_ptr<osgDB::Options> options =
+        new osgDB::Options("DeformResolution=5,6,7 DeformMode=HARDWARE");
+    auto identity = [](osg::Vec3d q) { return q; };
+    expectGrid("taper(1).deform", identity, options.get());
+    ASSERT_TRUE(last.valid());
+    EXPECT_EQ(last->getResolution(), osg::Vec3i(5, 6, 7));
+    EXPECT_EQ(last->getEvaluationMode(), osgTrilinear::DeformationNode::HARDWARE);
+}
+
+TEST_F(DeformLoader, LoadedSceneRoundTripsThroughOsgt)
+{
+    NotifyCapture notes;
+    osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile("deform_model.osgt.twist(45).deform");
+    ASSERT_TRUE(node.valid()) << notes.text();
+    ASSERT_TRUE(osgDB::writeNodeFile(*node, "deform_twisted.osgt"));
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile("deform_twisted.osgt");
+    EXPECT_TRUE(sameScene(node.get(), back.get()));
+}
+
+struct BadSpec
+{
+    std::string spec;     // appended to the model's file name
+    std::string expected; // a part of the message
+    std::string options;  // the osgDB option string
+};
+
+class DeformLoaderBadSpec : public DeformLoader, public ::testing::WithParamInterface<BadSpec>
+{
+};
+
+TEST_P(DeformLoaderBadSpec, FailsWithAMessage)
+{
+    const BadSpec& bad = GetParam();
+    osg::ref_ptr<osgDB::Options> options = new osgDB::Options(bad.options);
+    NotifyCapture notes;
+    osg::ref_ptr<osg::Node> node =
+        osgDB::readRefNodeFile("deform_model.osgt" + bad.spec, options.get());
+    EXPECT_FALSE(node.valid()) << bad.spec;
+    EXPECT_TRUE(notes.contains(bad.expected)) << bad.spec << ": " << notes.text();
+    EXPECT_TRUE(notes.contains("osgdb_deform: cannot read")) << notes.text();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Specs, DeformLoaderBadSpec,
+    ::testing::Values(BadSpec{".twist().deform", "twist takes twist(angle[,axis])", ""},
+                      BadSpec{".twist(abc).deform", "'abc' is not a finite number", ""},
+                      BadSpec{".twist(90,w).deform", "axis 'w' is not x, y or z", ""},
+                      BadSpec{".twist(90,x,1).deform", "twist takes", ""},
+                      BadSpec{".twist(nan).deform", "is not a finite number", ""},
+                      BadSpec{".twist(1e999).deform", "is not a finite number", ""},
+                      BadSpec{".twirl(90).deform", "unknown deformation 'twirl'", ""},
+                      BadSpec{".twist(90.deform", "does not end in", ""},
+                      BadSpec{".twist90).deform", "has no '('", ""},
+                      BadSpec{".(90).deform", "has no '<model file>.<kind>('", ""},
+                      BadSpec{".torus(360).deform", "torus takes", ""},
+                      BadSpec{".torus(0,360).deform", "angles must not be 0", ""},
+                      BadSpec{".cylinder(90,-1).deform", "radii must be positive", ""},
+                      BadSpec{".taper((2)).deform", "unbalanced parentheses", ""},
+                      BadSpec{"_missing.osgt.twist(90).deform", "could not load the model", ""},
+                      BadSpec{".twist(90).deform", "DeformResolution '0'", "DeformResolution=0"},
+                      BadSpec{".twist(90).deform", "DeformResolution '2,2'",
+                              "DeformResolution=2,2"},
+                      BadSpec{".twist(90).deform", "exceeds the cap", "DeformResolution=5000,1,1"},
+                      BadSpec{".twist(90).deform", "DeformMode 'FAST'", "DeformMode=FAST"}),
+    [](const ::testing::TestParamInfo<BadSpec>& info)
+    { return "Case" + std::to_string(info.index); });
+
+TEST_F(DeformLoader, BadSpecMessageListsTheKinds)
+{
+    NotifyCapture notes;
+    EXPECT_FALSE(osgDB::readRefNodeFile("deform_model.osgt.wobble(1).deform").valid());
+    for (const char* kind : {"twist(", "bend(", "taper(", "cylinder(", "torus("})
+        EXPECT_TRUE(notes.contains(kind)) << kind;
+}
+
+TEST_F(DeformLoader, ModelWithoutGeometryFails)
+{
+    ASSERT_TRUE(osgDB::writeNodeFile(*new osg::Group, "deform_empty.osgt"));
+    NotifyCapture notes;
+    EXPECT_FALSE(osgDB::readRefNodeFile("deform_empty.osgt.twist(90).deform").valid());
+    EXPECT_TRUE(notes.contains("has no geometry")) << notes.text();
+}

@@ -1,0 +1,217 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// Every property of every node class, written and read back in .osgt, .osgb and .osgx and
+// compared value by value (a missing wrapper still "writes" an empty node: only the read-back
+// proves anything). The files written here are also the fuzzer's seed corpus.
+
+#include "PluginTestUtil.h"
+
+#include <osg/MatrixTransform>
+#include <osgDB/FileUtils>
+
+#include <cmath>
+#include <functional>
+
+using namespace plugintest;
+using osgTrilinear::DeformationGrid;
+using osgTrilinear::DeformationNode;
+using osgTrilinear::TrilinearTransform;
+
+namespace
+{
+
+// Values that need all 17 digits to survive a text round trip.
+const osg::Vec3d Odd(0.1234567890123456789, -1.0 / 3.0, 1e-17 + 2.0 / 7.0);
+
+osg::ref_ptr<osg::Node> transformWith(const std::string& property)
+{
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    if (property == "Domain")
+        t->setDomain(osg::BoundingBoxd(-1.5, -2.25, 0.125, 3.0, 1.0 / 3.0, 7.0));
+    else if (property == "Corners")
+        for (unsigned int i = 0; i < 8; ++i)
+            t->setCorner(i, t->getCorner(i) + Odd * double(i + 1));
+    else if (property == "EvaluationMode")
+        t->setEvaluationMode(DeformationNode::HARDWARE);
+    else if (property == "All")
+    {
+        t->setDomain(osg::BoundingBoxd(-1.0, -1.0, -1.0, 2.0, 3.0, 4.0));
+        t->resetToIdentity();
+        t->setCorner(7, osg::Vec3d(4.5, 5.25, 6.125) + Odd);
+        t->setEvaluationMode(DeformationNode::HARDWARE);
+        t->setName("cuboid");
+        t->addChild(makeBoxGeode(osg::Vec3(3.0f, 4.0f, 5.0f), 1).get());
+    }
+    return t;
+}
+
+osg::ref_ptr<osg::Node> gridWith(const std::string& property)
+{
+    osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+    if (property == "Domain")
+        g->setDomain(osg::BoundingBoxd(-1.5, -2.25, 0.125, 3.0, 1.0 / 3.0, 7.0));
+    else if (property == "Resolution")
+        g->setResolution(3, 1, 2);
+    else if (property == "ControlPoints")
+    {
+        g->setResolution(2, 3, 4);
+        std::vector<osg::Vec3d> pts = g->getControlPoints();
+        for (std::size_t n = 0; n < pts.size(); ++n)
+            pts[n] += Odd * std::sin(double(n));
+        g->setControlPoints(pts);
+    }
+    else if (property == "EvaluationMode")
+        g->setEvaluationMode(DeformationNode::HARDWARE);
+    else if (property == "All")
+    {
+        // A wavy sheet, from explicit formulas: the committed version-0 samples hold it.
+        g->setDomain(osg::BoundingBoxd(0.0, 0.0, 0.0, 4.0, 1.0, 0.25));
+        g->setResolution(16, 8, 1);
+        for (int k = 0; k <= 1; ++k)
+            for (int j = 0; j <= 8; ++j)
+                for (int i = 0; i <= 16; ++i)
+                    g->setControlPoint(i, j, k,
+                                       osg::Vec3d(0.25 * i, 0.125 * j + 0.1 * std::sin(0.5 * i),
+                                                  0.25 * k + 0.2 * std::cos(0.75 * j) + Odd.x()));
+        g->setEvaluationMode(DeformationNode::HARDWARE);
+        g->setName("torus");
+        // Nested: a linear transform and a cuboid below the grid.
+        osg::ref_ptr<osg::MatrixTransform> mt = new osg::MatrixTransform;
+        mt->setMatrix(osg::Matrix::translate(0.5, 0.25, 0.0));
+        osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+        t->setCorner(6, osg::Vec3d(0.25, 1.5, 1.25));
+        t->addChild(makeBoxGeode(osg::Vec3(1.0f, 1.0f, 1.0f), 1).get());
+        mt->addChild(t.get());
+        g->addChild(mt.get());
+    }
+    return g;
+}
+
+struct Case
+{
+    std::string node;     // TrilinearTransform or DeformationGrid
+    std::string property; // the property set to a non-default value ("Default": none)
+    std::string format;   // osgt, osgb or osgx
+};
+
+std::string caseName(const ::testing::TestParamInfo<Case>& info)
+{
+    return info.param.node + "_" + info.param.property + "_" + info.param.format;
+}
+
+std::vector<Case> allCases()
+{
+    std::vector<Case> cases;
+    for (const char* format : {"osgt", "osgb", "osgx"})
+    {
+        for (const char* p : {"Default", "Domain", "Corners", "EvaluationMode", "All"})
+            cases.push_back({"TrilinearTransform", p, format});
+        for (const char* p :
+             {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode", "All"})
+            cases.push_back({"DeformationGrid", p, format});
+    }
+    return cases;
+}
+
+// The fuzzer's seeds: every valid file of this test, by format.
+void addToSeedCorpus(const std::string& file, const std::string& name)
+{
+    const std::string dir = OSGTRILINEAR_FUZZ_SEED_DIR;
+    if (!osgDB::makeDirectory(dir))
+        return;
+    writeText(dir + "/" + name, readText(file));
+}
+
+class SerializerRoundTrip : public ::testing::TestWithParam<Case>
+{
+protected:
+    void SetUp() override { usePluginsOfThisBuild(); }
+};
+
+} // namespace
+
+TEST_P(SerializerRoundTrip, EveryValueReadsBack)
+{
+    const Case& c = GetParam();
+    osg::ref_ptr<osg::Node> original =
+        c.node == "TrilinearTransform" ? transformWith(c.property) : gridWith(c.property);
+    const std::string file = "roundtrip_" + c.node + "_" + c.property + "." + c.format;
+
+    NotifyCapture notes;
+    ASSERT_TRUE(osgDB::writeNodeFile(*original, file));
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(file);
+    ASSERT_TRUE(back.valid()) << notes.text();
+    EXPECT_TRUE(sameScene(original.get(), back.get()));
+    EXPECT_EQ(notes.text(), "") << "no warning expected";
+
+    // The property is in the file by name (the text formats), so the check above compared a
+    // value that was really written.
+    if (c.format != "osgb" && c.property != "Default" && c.property != "All")
+        EXPECT_NE(readText(file).find(c.property), std::string::npos);
+    addToSeedCorpus(file, c.node + "_" + c.property + "." + c.format);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormats, SerializerRoundTrip, ::testing::ValuesIn(allCases()),
+                         caseName);
+
+// Defaults are left out of ASCII files (osgDB's convention): the serializer defaults must be the
+// constructor's, or a default node would read back changed.
+TEST(SerializerDefaults, DefaultPropertiesAreNotWrittenInAscii)
+{
+    usePluginsOfThisBuild();
+    ASSERT_TRUE(osgDB::writeNodeFile(*gridWith("Default"), "defaults.osgt"));
+    const std::string text = readText("defaults.osgt");
+    EXPECT_NE(text.find("osgTrilinear::DeformationGrid"), std::string::npos);
+    EXPECT_EQ(text.find("Domain"), std::string::npos) << text;
+    EXPECT_EQ(text.find("Resolution"), std::string::npos) << text;
+    EXPECT_EQ(text.find("EvaluationMode"), std::string::npos) << text;
+    EXPECT_NE(text.find("ControlPoints 8"), std::string::npos) << text;
+}
+
+// The version domain: a file that names "#CustomDomain osgTrilinear 0" reads like one without.
+TEST(SerializerVersion, CustomDomainHeaderIsWrittenAndRead)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Node> original = gridWith("ControlPoints");
+    osg::ref_ptr<osgDB::Options> options = new osgDB::Options;
+    options->setPluginStringData("CustomDomains", "osgTrilinear:0");
+    for (const char* ext : {"osgt", "osgb"})
+    {
+        const std::string file = std::string("domain.") + ext;
+        ASSERT_TRUE(osgDB::writeNodeFile(*original, file, options.get()));
+        if (std::string(ext) == "osgt")
+            EXPECT_NE(readText(file).find("#CustomDomain osgTrilinear 0"), std::string::npos);
+        osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(file, options.get());
+        EXPECT_TRUE(sameScene(original.get(), back.get())) << ext;
+        back = osgDB::readRefNodeFile(file);
+        EXPECT_TRUE(sameScene(original.get(), back.get())) << ext;
+    }
+}
+
+// Files of version 0 of the osgTrilinear domain, committed when it was the current one: they
+// must keep loading whatever the format becomes.
+TEST(SerializerVersion, Version0SamplesStillLoad)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Node> expectedGrid = gridWith("All");
+    osg::ref_ptr<osg::Node> expectedTransform = transformWith("All");
+    for (const char* ext : {"osgt", "osgb", "osgx"})
+    {
+        NotifyCapture notes;
+        osg::ref_ptr<osg::Node> grid =
+            osgDB::readRefNodeFile(dataDir() + "/v0/grid." + std::string(ext));
+        EXPECT_TRUE(sameScene(expectedGrid.get(), grid.get())) << ext << notes.text();
+        osg::ref_ptr<osg::Node> transform =
+            osgDB::readRefNodeFile(dataDir() + "/v0/transform." + std::string(ext));
+        EXPECT_TRUE(sameScene(expectedTransform.get(), transform.get())) << ext << notes.text();
+    }
+}
+
+// The plugin is found by name through OSG_LIBRARY_PATH=<build>/lib, as PLATFORM.md says.
+TEST(SerializerPlugin, IsInThePluginFolderOfTheBuild)
+{
+    const std::string plugin =
+        pluginLibDir() + "/osgPlugins-" + osgGetVersion() + "/osgdb_serializers_osgtrilinear.so";
+    EXPECT_TRUE(osgDB::fileExists(plugin)) << plugin;
+    EXPECT_TRUE(
+        osgDB::fileExists(pluginLibDir() + "/osgPlugins-" + osgGetVersion() + "/osgdb_deform.so"));
+}

@@ -1,0 +1,92 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// OpenSceneGraph's own osgconv converts scenes with the nodes between .osgt, .osgb and .osgx
+// with nothing lost, finding the plugin through OSG_LIBRARY_PATH=<build>/lib alone.
+
+#include "PluginTestUtil.h"
+
+#include <osg/MatrixTransform>
+
+#include <cmath>
+
+using namespace plugintest;
+using osgTrilinear::DeformationGrid;
+using osgTrilinear::TrilinearTransform;
+
+namespace
+{
+
+osg::ref_ptr<osg::Node> makeScene()
+{
+    osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
+    grid->setDomain(osg::BoundingBoxd(0.0, 0.0, 0.0, 2.0, 1.0, 0.5));
+    grid->setResolution(6, 3, 2);
+    for (int k = 0; k <= 2; ++k)
+        for (int j = 0; j <= 3; ++j)
+            for (int i = 0; i <= 6; ++i)
+                grid->setControlPoint(i, j, k,
+                                      osg::Vec3d(i / 3.0, j / 3.0 + 0.1 * std::sin(1.0 * i),
+                                                 k * 0.25 + 0.05 * std::cos(2.0 * j)));
+    grid->setEvaluationMode(osgTrilinear::DeformationNode::HARDWARE);
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    t->setDomain(osg::BoundingBoxd(0.0, 0.0, 0.0, 1.0, 1.0, 1.0 / 3.0));
+    t->resetToIdentity();
+    t->setCorner(5, osg::Vec3d(1.25, 0.1, 0.3));
+    t->addChild(makeBoxGeode(osg::Vec3(1.0f, 1.0f, 1.0f / 3.0f), 2).get());
+    grid->addChild(t.get());
+    return grid;
+}
+
+class Osgconv : public ::testing::Test
+{
+protected:
+    void SetUp() override
+    {
+        usePluginsOfThisBuild();
+        ASSERT_TRUE(onPath("osgconv")) << "osgconv (package openscenegraph) is not installed";
+        original = makeScene();
+        ASSERT_TRUE(osgDB::writeNodeFile(*original, "tools_scene.osgt"));
+    }
+
+    void convert(const std::string& from, const std::string& to)
+    {
+        std::string output;
+        const int rc = run(toolEnvironment() + "osgconv " + from + " " + to, output);
+        ASSERT_EQ(rc, 0) << output;
+        EXPECT_EQ(output.find("Unsupported wrapper class"), std::string::npos) << output;
+    }
+
+    osg::ref_ptr<osg::Node> original;
+};
+
+} // namespace
+
+TEST_F(Osgconv, OsgtToOsgbToOsgtKeepsEveryProperty)
+{
+    convert("tools_scene.osgt", "tools_scene.osgb");
+    convert("tools_scene.osgb", "tools_back.osgt");
+    osg::ref_ptr<osg::Node> viaBinary = osgDB::readRefNodeFile("tools_scene.osgb");
+    EXPECT_TRUE(sameScene(original.get(), viaBinary.get()));
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile("tools_back.osgt");
+    EXPECT_TRUE(sameScene(original.get(), back.get()));
+}
+
+TEST_F(Osgconv, OsgtToOsgxToOsgbKeepsEveryProperty)
+{
+    convert("tools_scene.osgt", "tools_scene.osgx");
+    convert("tools_scene.osgx", "tools_fromx.osgb");
+    osg::ref_ptr<osg::Node> viaXml = osgDB::readRefNodeFile("tools_scene.osgx");
+    EXPECT_TRUE(sameScene(original.get(), viaXml.get()));
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile("tools_fromx.osgb");
+    EXPECT_TRUE(sameScene(original.get(), back.get()));
+}
+
+// osgconv reads through the pseudo-loader too: the converted file holds the fitted grid.
+TEST_F(Osgconv, ConvertsADeformPseudoFile)
+{
+    ASSERT_TRUE(osgDB::writeNodeFile(*makeBoxGeode(osg::Vec3(2.0f, 1.0f, 1.0f)), "tools_box.osgt"));
+    convert("'tools_box.osgt.twist(90).deform'", "tools_twisted.osgb");
+    osg::ref_ptr<osg::Node> direct = osgDB::readRefNodeFile("tools_box.osgt.twist(90).deform");
+    osg::ref_ptr<osg::Node> converted = osgDB::readRefNodeFile("tools_twisted.osgb");
+    ASSERT_TRUE(dynamic_cast<DeformationGrid*>(converted.get()));
+    EXPECT_TRUE(sameScene(direct.get(), converted.get()));
+}
