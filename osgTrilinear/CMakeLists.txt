@@ -17,6 +17,7 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/Statistics
     include/osgTrilinear/Bake
     include/osgTrilinear/Capabilities
+    include/osgTrilinear/Intersection
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
@@ -27,6 +28,9 @@ set(OSGTRILINEAR_SOURCES
     src/Shaders.cpp
     src/Bake.cpp
     src/Capabilities.cpp
+    src/Intersection.cpp
+    src/LightingState.cpp
+    src/SubgraphSignature.cpp
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp

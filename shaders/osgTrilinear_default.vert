@@ -8,7 +8,8 @@ vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian);
 void osgTrilinear_light(vec3 ecPos, vec3 n, vec4 vertexColor, gl_MaterialParameters mp, out vec4 primary,
                         out vec4 secondary);
 
-uniform bool osgTrilinear_twoSided; // osg::LightModel two-sided: light the back faces too
+// OSGTRILINEAR_TWO_SIDED: osg::LightModel two-sided, light the back faces too.
+#pragma import_defines(OSGTRILINEAR_TWO_SIDED)
 
 void main()
 {
@@ -21,11 +22,10 @@ void main()
     gl_TexCoord[0] = gl_TextureMatrix[0] * gl_MultiTexCoord0;
     vec3 p = ec.xyz / ec.w;
     osgTrilinear_light(p, n, gl_Color, gl_FrontMaterial, gl_FrontColor, gl_FrontSecondaryColor);
-    if (osgTrilinear_twoSided)
-        osgTrilinear_light(p, -n, gl_Color, gl_BackMaterial, gl_BackColor, gl_BackSecondaryColor);
-    else
-    {
-        gl_BackColor = gl_FrontColor;
-        gl_BackSecondaryColor = gl_FrontSecondaryColor;
-    }
+#ifdef OSGTRILINEAR_TWO_SIDED
+    osgTrilinear_light(p, -n, gl_Color, gl_BackMaterial, gl_BackColor, gl_BackSecondaryColor);
+#else
+    gl_BackColor = gl_FrontColor;
+    gl_BackSecondaryColor = gl_FrontSecondaryColor;
+#endif
 }

@@ -5,7 +5,12 @@
 // matrix); osgTrilinear_outerModelView maps the composed grid's space to eye space.
 
 uniform mat4 osgTrilinear_outerModelView;
-uniform int osgTrilinear_normalMethod; // 1 DIRECT, 2 TANGENT_SPACE, 3 none (linear parts only)
+// OSGTRILINEAR_NORMAL_METHOD: 1 DIRECT (default), 2 TANGENT_SPACE, 3 none (linear parts only);
+// set by the nodekit per path from the deformation nodes' normal methods.
+#pragma import_defines(OSGTRILINEAR_NORMAL_METHOD)
+#ifndef OSGTRILINEAR_NORMAL_METHOD
+#define OSGTRILINEAR_NORMAL_METHOD 1
+#endif
 
 vec3 osgTrilinear_evaluate(vec3 q, out mat3 J);
 
@@ -25,16 +30,18 @@ vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
 // tangent frame, cof(J) n = det(J) J^-T n (the columns of cof(J) are cross products of J's).
 vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian)
 {
-    vec3 n;
-    if (osgTrilinear_normalMethod == 1 || osgTrilinear_normalMethod == 0)
-        n = jacobian * normal;
-    else
-    {
-        // Without deformation the normal follows the linear parts, as the fixed pipeline's
-        // normal matrix (the cofactor is its scaled inverse transpose).
-        mat3 J = osgTrilinear_normalMethod == 2 ? jacobian : mat3(osgTrilinear_outerModelView) * mat3(gl_ModelViewMatrix);
-        n = cross(J[1], J[2]) * normal.x + cross(J[2], J[0]) * normal.y + cross(J[0], J[1]) * normal.z;
-    }
+#if OSGTRILINEAR_NORMAL_METHOD == 2
+    mat3 J = jacobian;
+#elif OSGTRILINEAR_NORMAL_METHOD == 3
+    // Without deformation the normal follows the linear parts, as the fixed pipeline's normal
+    // matrix does (the cofactor is its scaled inverse transpose).
+    mat3 J = mat3(osgTrilinear_outerModelView) * mat3(gl_ModelViewMatrix);
+#endif
+#if OSGTRILINEAR_NORMAL_METHOD == 2 || OSGTRILINEAR_NORMAL_METHOD == 3
+    vec3 n = cross(J[1], J[2]) * normal.x + cross(J[2], J[0]) * normal.y + cross(J[0], J[1]) * normal.z;
+#else
+    vec3 n = jacobian * normal;
+#endif
     float len = length(n);
     return len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0);
 }

@@ -2,15 +2,15 @@
 // osgTrilinear: OpenGL's fixed-function vertex lighting (compatibility profile built-ins), for
 // deformed drawables whose vertex shader replaces the fixed pipeline. The lighting state the
 // shader cannot query (which lights are enabled, colour material, the light model's options)
-// comes in uniforms that the nodekit resolves during cull, and that StateSets below a deformation
-// override (the nodekit mirrors their lighting modes, materials and light models into them).
+// comes in shader defines that the nodekit sets during cull from the state reaching a
+// deformation, and mirrors into the StateSets below it (defines inherit like modes): OSG builds
+// one program per combination, so disabled lights cost nothing.
+#pragma import_defines(OSGTRILINEAR_LIGHTING, OSGTRILINEAR_LIGHT0, OSGTRILINEAR_LIGHT1, OSGTRILINEAR_LIGHT2, OSGTRILINEAR_LIGHT3, OSGTRILINEAR_LIGHT4, OSGTRILINEAR_LIGHT5, OSGTRILINEAR_LIGHT6, OSGTRILINEAR_LIGHT7, OSGTRILINEAR_COLOR_MODE, OSGTRILINEAR_LOCAL_VIEWER, OSGTRILINEAR_SEPARATE_SPECULAR)
 
-uniform bool osgTrilinear_lightingEnabled;
-uniform bool osgTrilinear_light0, osgTrilinear_light1, osgTrilinear_light2, osgTrilinear_light3,
-    osgTrilinear_light4, osgTrilinear_light5, osgTrilinear_light6, osgTrilinear_light7; // GL_LIGHTi on
-uniform int osgTrilinear_colorMode;      // 0 off, 1 ambient+diffuse, 2 ambient, 3 diffuse, 4 emission, 5 specular
-uniform bool osgTrilinear_localViewer;
-uniform bool osgTrilinear_separateSpecular; // LightModel SEPARATE_SPECULAR_COLOR (with GL_COLOR_SUM)
+// OSGTRILINEAR_COLOR_MODE: 1 ambient+diffuse, 2 ambient, 3 diffuse, 4 emission, 5 specular.
+#ifndef OSGTRILINEAR_COLOR_MODE
+#define OSGTRILINEAR_COLOR_MODE 0
+#endif
 
 // The material with colour material applied.
 struct osgTrilinear_Material
@@ -22,11 +22,18 @@ struct osgTrilinear_Material
 osgTrilinear_Material osgTrilinear_material(gl_MaterialParameters m, vec4 color)
 {
     osgTrilinear_Material r = osgTrilinear_Material(m.ambient, m.diffuse, m.specular, m.emission, m.shininess);
-    if (osgTrilinear_colorMode == 1) { r.ambient = color; r.diffuse = color; }
-    else if (osgTrilinear_colorMode == 2) r.ambient = color;
-    else if (osgTrilinear_colorMode == 3) r.diffuse = color;
-    else if (osgTrilinear_colorMode == 4) r.emission = color;
-    else if (osgTrilinear_colorMode == 5) r.specular = color;
+#if OSGTRILINEAR_COLOR_MODE == 1
+    r.ambient = color;
+    r.diffuse = color;
+#elif OSGTRILINEAR_COLOR_MODE == 2
+    r.ambient = color;
+#elif OSGTRILINEAR_COLOR_MODE == 3
+    r.diffuse = color;
+#elif OSGTRILINEAR_COLOR_MODE == 4
+    r.emission = color;
+#elif OSGTRILINEAR_COLOR_MODE == 5
+    r.specular = color;
+#endif
     return r;
 }
 
@@ -67,28 +74,48 @@ void osgTrilinear_light(vec3 ecPos, vec3 n, vec4 vertexColor, gl_MaterialParamet
                         out vec4 secondary)
 {
     secondary = vec4(0.0, 0.0, 0.0, 1.0);
-    if (!osgTrilinear_lightingEnabled)
-    {
-        primary = vertexColor;
-        return;
-    }
+#ifndef OSGTRILINEAR_LIGHTING
+    primary = vertexColor;
+#else
     osgTrilinear_Material m = osgTrilinear_material(mp, vertexColor);
-    vec3 eye = osgTrilinear_localViewer ? -normalize(ecPos) : vec3(0.0, 0.0, 1.0);
+#ifdef OSGTRILINEAR_LOCAL_VIEWER
+    vec3 eye = -normalize(ecPos);
+#else
+    vec3 eye = vec3(0.0, 0.0, 1.0);
+#endif
     vec4 color = m.emission + m.ambient * gl_LightModel.ambient;
     vec4 spec = vec4(0.0);
-    if (osgTrilinear_light0) osgTrilinear_addLight(gl_LightSource[0], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light1) osgTrilinear_addLight(gl_LightSource[1], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light2) osgTrilinear_addLight(gl_LightSource[2], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light3) osgTrilinear_addLight(gl_LightSource[3], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light4) osgTrilinear_addLight(gl_LightSource[4], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light5) osgTrilinear_addLight(gl_LightSource[5], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light6) osgTrilinear_addLight(gl_LightSource[6], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_light7) osgTrilinear_addLight(gl_LightSource[7], m, ecPos, n, eye, color, spec);
-    if (osgTrilinear_separateSpecular)
-        secondary = vec4(clamp(spec.rgb, 0.0, 1.0), 1.0);
-    else
-        color += spec;
+#ifdef OSGTRILINEAR_LIGHT0
+    osgTrilinear_addLight(gl_LightSource[0], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT1
+    osgTrilinear_addLight(gl_LightSource[1], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT2
+    osgTrilinear_addLight(gl_LightSource[2], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT3
+    osgTrilinear_addLight(gl_LightSource[3], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT4
+    osgTrilinear_addLight(gl_LightSource[4], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT5
+    osgTrilinear_addLight(gl_LightSource[5], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT6
+    osgTrilinear_addLight(gl_LightSource[6], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_LIGHT7
+    osgTrilinear_addLight(gl_LightSource[7], m, ecPos, n, eye, color, spec);
+#endif
+#ifdef OSGTRILINEAR_SEPARATE_SPECULAR
+    secondary = vec4(clamp(spec.rgb, 0.0, 1.0), 1.0);
+#else
+    color += spec;
+#endif
     primary = vec4(clamp(color.rgb, 0.0, 1.0), clamp(m.diffuse.a, 0.0, 1.0));
+#endif
 }
 
 // The front and back colours with the fixed pipeline's conventions (the back side lit with the
@@ -97,12 +124,12 @@ vec4 osgTrilinear_frontColor(vec3 ecPos, vec3 n, vec4 color)
 {
     vec4 primary, secondary;
     osgTrilinear_light(ecPos, n, color, gl_FrontMaterial, primary, secondary);
-    return osgTrilinear_separateSpecular ? primary + vec4(secondary.rgb, 0.0) : primary;
+    return primary + vec4(secondary.rgb, 0.0);
 }
 
 vec4 osgTrilinear_backColor(vec3 ecPos, vec3 n, vec4 color)
 {
     vec4 primary, secondary;
     osgTrilinear_light(ecPos, -n, color, gl_BackMaterial, primary, secondary);
-    return osgTrilinear_separateSpecular ? primary + vec4(secondary.rgb, 0.0) : primary;
+    return primary + vec4(secondary.rgb, 0.0);
 }

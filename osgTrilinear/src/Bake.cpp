@@ -17,7 +17,17 @@ struct NormalState
 {
     DeformationNode::NormalMethod method = DeformationNode::DIRECT;
     osg::Matrixd linear;
+    BakeOrigins* origins = nullptr;
 };
+
+// Records where a baked node came from.
+osg::ref_ptr<osg::Node> origin(osg::ref_ptr<osg::Node> baked, const osg::Node& original,
+                               const NormalState& state)
+{
+    if (state.origins && baked.get() != &original)
+        (*state.origins)[baked.get()] = const_cast<osg::Node*>(&original);
+    return baked;
+}
 
 // The cofactor matrix applied to n: cof(J) n = det(J) J^-T n, from J's columns.
 osg::Vec3d cofactorTimes(const osg::Vec3d columns[3], const osg::Vec3d& n)
@@ -132,7 +142,10 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
         osg::ref_ptr<osg::Geode> g = new osg::Geode(*geode, osg::CopyOp::SHALLOW_COPY);
         g->removeDrawables(0, g->getNumDrawables());
         for (unsigned int i = 0; i < geode->getNumDrawables(); ++i)
-            g->addDrawable(bakeDrawable(*geode->getDrawable(i), map, normals).get());
+            g->addDrawable(static_cast<osg::Drawable*>(
+                origin(bakeDrawable(*geode->getDrawable(i), map, normals).get(),
+                       *geode->getDrawable(i), normals)
+                    .get()));
         return g;
     }
     if (const osg::Group* group = node.asGroup())
@@ -152,9 +165,10 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
 } // namespace
 
 osg::ref_ptr<osg::Node> bakeDeformations(const osg::Node& node, const PointMap& map,
-                                         DeformationNode::NormalMethod method)
+                                         DeformationNode::NormalMethod method, BakeOrigins* origins)
 {
     NormalState normals;
+    normals.origins = origins;
     if (method != DeformationNode::INHERIT_NORMAL_METHOD)
         normals.method = method;
     return bakeNode(node, map, normals);

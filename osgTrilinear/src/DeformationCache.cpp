@@ -7,6 +7,8 @@
 #include <osgTrilinear/math/Compose>
 
 #include "Convert.h"
+#include "LightingState.h"
+#include "SubgraphSignature.h"
 
 #include <osg/GLExtensions>
 #include <osg/Geometry>
@@ -15,6 +17,9 @@
 #include <osg/Notify>
 #include <osg/Switch>
 #include <osgUtil/CullVisitor>
+#include <osgUtil/IntersectionVisitor>
+#include <osgUtil/LineSegmentIntersector>
+#include <osgUtil/PolytopeIntersector>
 
 #include <OpenThreads/Mutex>
 #include <OpenThreads/ScopedLock>
@@ -68,261 +73,6 @@ template <typename T> void setIfChanged(osg::Uniform& uniform, const T& value)
 
 // Paths unseen for this many frames are dropped.
 const unsigned int PruneAfterFrames = 240;
-
-// The fixed-function lighting state that reaches the deformation node, resolved from the
-// StateSets the cull visitor has pushed (OVERRIDE and PROTECTED as osg::State applies them).
-struct Lighting
-{
-    bool enabled = false;
-    int mask = 0;
-    int colorMode = 0;
-    bool localViewer = false;
-    bool twoSided = false;
-    bool program = false; ///< an osg::Program of the application's reaches the node
-    bool separateSpecular = false;
-};
-
-// The shader's code for a material's colour mode (0 when colour material is off).
-int colorModeIndex(const osg::Material* material)
-{
-    if (!material)
-        return 0;
-    switch (material->getColorMode())
-    {
-    case osg::Material::AMBIENT_AND_DIFFUSE:
-        return 1;
-    case osg::Material::AMBIENT:
-        return 2;
-    case osg::Material::DIFFUSE:
-        return 3;
-    case osg::Material::EMISSION:
-        return 4;
-    case osg::Material::SPECULAR:
-        return 5;
-    default:
-        return 0;
-    }
-}
-
-bool overrides(unsigned int current, unsigned int incoming)
-{
-    return !((current & osg::StateAttribute::OVERRIDE) &&
-             !(incoming & osg::StateAttribute::PROTECTED));
-}
-
-Lighting resolveLighting(const osgUtil::StateGraph* sg)
-{
-    thread_local std::vector<const osg::StateSet*> chain;
-    chain.clear();
-    for (; sg; sg = sg->_parent)
-        if (sg->_stateset)
-            chain.push_back(sg->_stateset);
-    std::reverse(chain.begin(), chain.end());
-
-    const osg::StateAttribute::GLMode modes[9] = {GL_LIGHTING, GL_LIGHT0, GL_LIGHT1,
-                                                  GL_LIGHT2,   GL_LIGHT3, GL_LIGHT4,
-                                                  GL_LIGHT5,   GL_LIGHT6, GL_LIGHT7};
-    unsigned int values[9];
-    std::fill(values, values + 9, osg::StateAttribute::OFF);
-    const osg::Material* material = nullptr;
-    unsigned int materialValue = osg::StateAttribute::OFF;
-    const osg::LightModel* lightModel = nullptr;
-    unsigned int lightModelValue = osg::StateAttribute::OFF;
-    bool program = false;
-    unsigned int programValue = osg::StateAttribute::OFF;
-    for (const osg::StateSet* ss : chain)
-    {
-        for (int m = 0; m < 9; ++m)
-        {
-            const unsigned int v = ss->getMode(modes[m]);
-            if (!(v & osg::StateAttribute::INHERIT) && overrides(values[m], v))
-                values[m] = v;
-        }
-        if (const osg::StateSet::RefAttributePair* p =
-                ss->getAttributePair(osg::StateAttribute::MATERIAL))
-            if (overrides(materialValue, p->second))
-            {
-                material = static_cast<const osg::Material*>(p->first.get());
-                materialValue = p->second;
-            }
-        if (const osg::StateSet::RefAttributePair* p =
-                ss->getAttributePair(osg::StateAttribute::PROGRAM))
-            if (overrides(programValue, p->second))
-            {
-                program = true; // a StateSet keeps only an attribute's OVERRIDE/PROTECTED bits
-                programValue = p->second;
-            }
-        if (const osg::StateSet::RefAttributePair* p =
-                ss->getAttributePair(osg::StateAttribute::LIGHTMODEL))
-            if (overrides(lightModelValue, p->second))
-            {
-                lightModel = static_cast<const osg::LightModel*>(p->first.get());
-                lightModelValue = p->second;
-            }
-    }
-    Lighting l;
-    l.enabled = (values[0] & osg::StateAttribute::ON) != 0;
-    for (int i = 0; i < 8; ++i)
-        if (values[i + 1] & osg::StateAttribute::ON)
-            l.mask |= 1 << i;
-    l.colorMode = colorModeIndex(material);
-    l.program = program;
-    if (lightModel)
-    {
-        l.localViewer = lightModel->getLocalViewer();
-        l.twoSided = lightModel->getTwoSided();
-        l.separateSpecular =
-            lightModel->getColorControl() == osg::LightModel::SEPARATE_SPECULAR_COLOR;
-    }
-    return l;
-}
-
-// The lighting state that StateSets below a deformation change, mirrored into the uniforms of
-// the default program with the same OVERRIDE/PROTECTED flags: uniforms inherit down the graph
-// like modes, so each drawable sees the state that applies to it.
-class LightingUniformVisitor : public osg::NodeVisitor
-{
-public:
-    LightingUniformVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
-
-    void apply(osg::Node& node) override
-    {
-        if (node.getStateSet())
-            mirror(*node.getStateSet());
-        traverse(node);
-    }
-
-    void apply(osg::Drawable& drawable) override
-    {
-        if (drawable.getStateSet())
-            mirror(*drawable.getStateSet());
-    }
-
-private:
-    static void setUniform(osg::StateSet& ss, const char* name, int value, unsigned int flags,
-                           bool isBool)
-    {
-        osg::Uniform* u = ss.getUniform(name);
-        if (!u)
-        {
-            u = isBool ? new osg::Uniform(name, value != 0) : new osg::Uniform(name, value);
-            ss.addUniform(u,
-                          flags & (osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED));
-        }
-        else if (isBool)
-            u->set(value != 0);
-        else
-            u->set(value);
-    }
-
-    void mirror(osg::StateSet& ss)
-    {
-        const unsigned int lighting = ss.getMode(GL_LIGHTING);
-        if (!(lighting & osg::StateAttribute::INHERIT))
-            setUniform(ss, "osgTrilinear_lightingEnabled",
-                       (lighting & osg::StateAttribute::ON) ? 1 : 0, lighting, true);
-        for (int i = 0; i < 8; ++i)
-        {
-            const unsigned int v = ss.getMode(GL_LIGHT0 + i);
-            if (!(v & osg::StateAttribute::INHERIT))
-            {
-                const std::string name = "osgTrilinear_light" + std::to_string(i);
-                setUniform(ss, name.c_str(), (v & osg::StateAttribute::ON) ? 1 : 0, v, true);
-            }
-        }
-        if (const osg::StateSet::RefAttributePair* p =
-                ss.getAttributePair(osg::StateAttribute::MATERIAL))
-            setUniform(ss, "osgTrilinear_colorMode",
-                       colorModeIndex(static_cast<const osg::Material*>(p->first.get())), p->second,
-                       false);
-        if (const osg::StateSet::RefAttributePair* p =
-                ss.getAttributePair(osg::StateAttribute::LIGHTMODEL))
-        {
-            const osg::LightModel* model = static_cast<const osg::LightModel*>(p->first.get());
-            setUniform(ss, "osgTrilinear_localViewer", model->getLocalViewer() ? 1 : 0, p->second,
-                       true);
-            setUniform(ss, "osgTrilinear_twoSided", model->getTwoSided() ? 1 : 0, p->second, true);
-            const bool separate =
-                model->getColorControl() == osg::LightModel::SEPARATE_SPECULAR_COLOR;
-            setUniform(ss, "osgTrilinear_separateSpecular", separate ? 1 : 0, p->second, true);
-            if (ss.getMode(GL_COLOR_SUM) & osg::StateAttribute::INHERIT)
-                ss.setMode(GL_COLOR_SUM,
-                           (separate ? osg::StateAttribute::ON : osg::StateAttribute::OFF) |
-                               (p->second &
-                                (osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED)));
-            if (ss.getMode(GL_VERTEX_PROGRAM_TWO_SIDE) & osg::StateAttribute::INHERIT)
-                ss.setMode(
-                    GL_VERTEX_PROGRAM_TWO_SIDE,
-                    (model->getTwoSided() ? osg::StateAttribute::ON : osg::StateAttribute::OFF) |
-                        (p->second &
-                         (osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED)));
-        }
-    }
-};
-
-// What a subgraph's CPU-deformed copy depends on: its structure, matrices, deformation
-// revisions, switch values and vertex arrays.
-class SignatureVisitor : public osg::NodeVisitor
-{
-public:
-    SignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
-
-    std::size_t hash = 1469598103934665603ull;
-
-    void mix(std::size_t v) { hash = (hash ^ v) * 1099511628211ull; }
-    void mix(double d)
-    {
-        std::size_t v = 0;
-        std::memcpy(&v, &d, sizeof(v) < sizeof(d) ? sizeof(v) : sizeof(d));
-        mix(v);
-    }
-
-    void apply(osg::Node& node) override
-    {
-        mix(reinterpret_cast<std::size_t>(&node));
-        mix(std::size_t(node.getNodeMask()));
-        traverse(node);
-    }
-
-    void apply(osg::Group& group) override
-    {
-        mix(std::size_t(group.getNumChildren()));
-        apply(static_cast<osg::Node&>(group));
-    }
-
-    void apply(osg::Switch& node) override
-    {
-        for (bool on : node.getValueList())
-            mix(std::size_t(on));
-        apply(static_cast<osg::Group&>(node));
-    }
-
-    void apply(osg::Transform& transform) override
-    {
-        if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(&transform))
-            mix(std::size_t(d->getRevision()));
-        else
-        {
-            osg::Matrixd m;
-            transform.computeLocalToWorldMatrix(m, this);
-            for (int i = 0; i < 16; ++i)
-                mix(m.ptr()[i]);
-        }
-        apply(static_cast<osg::Group&>(transform));
-    }
-
-    void apply(osg::Drawable& drawable) override
-    {
-        mix(reinterpret_cast<std::size_t>(&drawable));
-        if (const osg::Geometry* g = drawable.asGeometry())
-            if (const osg::Array* v = g->getVertexArray())
-            {
-                mix(reinterpret_cast<std::size_t>(v));
-                mix(std::size_t(v->getModifiedCount()));
-                mix(std::size_t(v->getNumElements()));
-            }
-    }
-};
 
 } // namespace
 
@@ -514,29 +264,12 @@ DeformationPath::View& DeformationCache::view(DeformationPath& entry,
     v.stateSet = new osg::StateSet;
     // DYNAMIC: the viewer's threading models hold the next frame back until these are drawn.
     v.stateSet->setDataVariance(osg::Object::DYNAMIC);
-    auto add = [&v](osg::Uniform* u)
-    {
-        u->setDataVariance(osg::Object::DYNAMIC);
-        v.stateSet->addUniform(u);
-        return u;
-    };
-    v.normalMethod =
-        add(new osg::Uniform("osgTrilinear_normalMethod", int(DeformationNode::DIRECT)));
     if (entry.parent)
         return v; // a nested path inherits the rest from the outermost path's StateSet
     v.stateSet->addUniform(new osg::Uniform("osgTrilinear_grid", int(getGridTextureUnit())));
-    v.outerModelView =
-        add(new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView"));
-    v.lightingEnabled = add(new osg::Uniform("osgTrilinear_lightingEnabled", false));
-    for (int i = 0; i < 8; ++i)
-        v.lights[i] =
-            add(new osg::Uniform(("osgTrilinear_light" + std::to_string(i)).c_str(), false));
-    v.colorMode = add(new osg::Uniform("osgTrilinear_colorMode", 0));
-    v.localViewer = add(new osg::Uniform("osgTrilinear_localViewer", false));
-    v.twoSided = add(new osg::Uniform("osgTrilinear_twoSided", false));
-    v.separateSpecular = add(new osg::Uniform("osgTrilinear_separateSpecular", false));
-    v.stateSet->setMode(GL_COLOR_SUM, osg::StateAttribute::OFF);
-    v.stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, osg::StateAttribute::OFF);
+    v.outerModelView = new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
+    v.outerModelView->setDataVariance(osg::Object::DYNAMIC);
+    v.stateSet->addUniform(v.outerModelView.get());
     return v;
 }
 
@@ -544,16 +277,13 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
 {
     // Everything below is deformed into this node's parent space by the exact nested
     // evaluation; the copy is culled and drawn as plain geometry.
-    SignatureVisitor signature;
-    signature.mix(std::size_t(node.getRevision()));
-    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        node.getChild(i)->accept(signature);
+    const std::size_t signature = subgraphSignature(node);
     osg::ref_ptr<osg::Node> baked;
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
         const unsigned int frame = cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
         std::shared_ptr<DeformationPath> entry = find(cv.getNodePath(), frame);
-        if (!entry->baked || entry->bakedSignature != signature.hash)
+        if (!entry->baked || entry->bakedSignature != signature)
         {
             osg::ref_ptr<osg::Group> group = new osg::Group;
             osg::ref_ptr<const DeformationNode> keep = &node;
@@ -564,12 +294,80 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
                 group->addChild(bakeDeformations(*node.getChild(i), map, method).get());
             }
             entry->baked = group;
-            entry->bakedSignature = signature.hash;
+            entry->bakedSignature = signature;
             ++g_compositions;
         }
         baked = entry->baked;
     }
     baked->accept(cv);
+}
+
+namespace
+{
+
+// Hits on the baked copy report the originals: drawable and node path.
+template <class Hit> void restoreOrigins(Hit& hit, const BakeOrigins& origins)
+{
+    auto d = origins.find(hit.drawable.get());
+    if (d == origins.end())
+        return;
+    hit.drawable = static_cast<osg::Drawable*>(d->second);
+    for (osg::Node*& n : hit.nodePath)
+    {
+        auto o = origins.find(n);
+        if (o != origins.end())
+            n = o->second;
+    }
+}
+
+template <class Intersector>
+bool restoreOrigins(osgUtil::Intersector* intersector, const BakeOrigins& origins)
+{
+    Intersector* typed = dynamic_cast<Intersector*>(intersector);
+    if (!typed)
+        return false;
+    // Rebuilt rather than edited in place: the set may order by the fields that change.
+    typename Intersector::Intersections& hits = typed->getIntersections();
+    std::vector<typename Intersector::Intersection> all(hits.begin(), hits.end());
+    hits.clear();
+    for (typename Intersector::Intersection& hit : all)
+    {
+        restoreOrigins(hit, origins);
+        hits.insert(hit);
+    }
+    return true;
+}
+
+} // namespace
+
+void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv)
+{
+    const std::size_t signature = subgraphSignature(node);
+    osg::ref_ptr<osg::Node> baked;
+    std::shared_ptr<const BakeOrigins> origins;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        if (!_pickBaked || _pickSignature != signature)
+        {
+            auto map = std::make_shared<BakeOrigins>();
+            osg::ref_ptr<osg::Group> group = new osg::Group;
+            osg::ref_ptr<const DeformationNode> keep = &node;
+            const PointMap deform = [keep](const osg::Vec3d& x) { return keep->deform(x); };
+            for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+                group->addChild(bakeDeformations(*node.getChild(i), deform,
+                                                 DeformationNode::INHERIT_NORMAL_METHOD, map.get())
+                                    .get());
+            _pickBaked = group;
+            _pickOrigins = map;
+            _pickSignature = signature;
+        }
+        baked = _pickBaked;
+        origins = _pickOrigins;
+    }
+    baked->accept(iv);
+    osgUtil::Intersector* root = iv.getIntersector();
+    if (!restoreOrigins<osgUtil::LineSegmentIntersector>(root, *origins))
+        restoreOrigins<osgUtil::PolytopeIntersector>(root, *origins);
 }
 
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
@@ -617,47 +415,29 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
             v->bound = true;
         }
 
-        setIfChanged(*v->normalMethod, int(resolveNormalMethod(cv.getNodePath())));
+        const int normalMethod = int(resolveNormalMethod(cv.getNodePath()));
+        if (normalMethod != v->normalMethod)
+        {
+            setDefineValue(*v->stateSet, "OSGTRILINEAR_NORMAL_METHOD", normalMethod);
+            v->normalMethod = normalMethod;
+        }
         if (!entry->parent)
         {
             // The outermost deformation's model-view matrix carries the camera and the linear
             // transforms above it, and the lighting state reaching it; nested paths inherit both.
             setIfChanged(*v->outerModelView, osg::Matrixf(modelView));
-            const Lighting lighting = resolveLighting(cv.getCurrentStateGraph());
-            setIfChanged(*v->lightingEnabled, lighting.enabled);
-            for (int i = 0; i < 8; ++i)
-                setIfChanged(*v->lights[i], (lighting.mask & (1 << i)) != 0);
-            setIfChanged(*v->colorMode, lighting.colorMode);
-            setIfChanged(*v->localViewer, lighting.localViewer);
-            // The default program only where the application has none of its own above; its
-            // own program must call the deformation functions (addDeformationShaders()).
-            const bool useDefault = !lighting.program;
-            if (useDefault != v->defaultProgram || !v->programChecked)
+            const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
+            if (!v->lightingSet || !(lighting == v->lighting))
             {
-                if (useDefault)
-                    v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
-                else
+                applyLightingDefines(*v->stateSet, lighting);
+                // The default program only where the application has none of its own above; its
+                // own program must call the deformation functions (addDeformationShaders()).
+                if (lighting.program)
                     v->stateSet->removeAttribute(osg::StateAttribute::PROGRAM);
-                v->defaultProgram = useDefault;
-                v->programChecked = true;
-            }
-            bool separate = false;
-            v->separateSpecular->get(separate);
-            if (separate != lighting.separateSpecular)
-            {
-                v->separateSpecular->set(lighting.separateSpecular);
-                v->stateSet->setMode(GL_COLOR_SUM, lighting.separateSpecular
-                                                       ? osg::StateAttribute::ON
-                                                       : osg::StateAttribute::OFF);
-            }
-            bool twoSided = false;
-            v->twoSided->get(twoSided);
-            if (twoSided != lighting.twoSided)
-            {
-                v->twoSided->set(lighting.twoSided);
-                v->stateSet->setMode(GL_VERTEX_PROGRAM_TWO_SIDE, lighting.twoSided
-                                                                     ? osg::StateAttribute::ON
-                                                                     : osg::StateAttribute::OFF);
+                else
+                    v->stateSet->setAttributeAndModes(getDefaultProgram(entry->mode));
+                v->lighting = lighting;
+                v->lightingSet = true;
             }
         }
     }
@@ -718,9 +498,8 @@ void DeformationCache::prepareSubgraph(DeformationNode& node)
     _preparedChildren.resize(node.getNumChildren());
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         _preparedChildren[i] = node.getChild(i);
-    LightingUniformVisitor visitor;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        node.getChild(i)->accept(visitor);
+        mirrorLightingState(*node.getChild(i));
 }
 
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)

@@ -14,10 +14,15 @@
 #include <memory>
 #include <vector>
 
+#include <osgTrilinear/Bake>
+
+#include "LightingState.h"
+
 namespace osgUtil
 {
 class CullVisitor;
-}
+class IntersectionVisitor;
+} // namespace osgUtil
 
 namespace osgTrilinear
 {
@@ -49,19 +54,18 @@ struct DeformationPath
     osg::ref_ptr<osg::Texture3D> texture;
     osg::ref_ptr<osg::Uniform> resolution, domainMin, domainScale;
 
-    /** The model-view matrix at the outermost deformation: per cull visitor (camera, view). */
+    /** Per cull visitor (camera, view): the StateSet pushed in cull. An outermost path's holds the
+     *  model-view matrix at the deformation and the lighting defines of the state reaching it;
+     *  nested paths inherit those. */
     struct View
     {
         osg::ref_ptr<osg::StateSet> stateSet;
         osg::ref_ptr<osg::Uniform> outerModelView;
-        osg::ref_ptr<osg::Uniform> lightingEnabled, colorMode, localViewer, twoSided,
-            separateSpecular, normalMethod;
-        osg::ref_ptr<osg::Uniform> lights[8];
         unsigned int version = 0; ///< the path version whose texture and uniforms are set
         bool bound = false;
-        bool defaultProgram =
-            false; ///< the default program is set (no program of the application's)
-        bool programChecked = false;
+        int normalMethod = 0;   ///< the OSGTRILINEAR_NORMAL_METHOD define that is set
+        LightingState lighting; ///< the lighting defines that are set (outermost paths)
+        bool lightingSet = false;
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
@@ -81,6 +85,7 @@ public:
     void cull(DeformationNode& node, osgUtil::CullVisitor& cv);
     void resizeGLObjectBuffers(unsigned int maxSize);
     void dirtySubgraphState();
+    void intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv);
     void releaseGLObjects(osg::State* state) const;
 
 private:
@@ -94,6 +99,11 @@ private:
     std::vector<std::shared_ptr<DeformationPath>> _paths;
     unsigned int _lastPrune = 0;
     std::vector<const osg::Node*> _preparedChildren;
+
+    // Picking: the subgraph deformed on the CPU, and its nodes' originals.
+    osg::ref_ptr<osg::Node> _pickBaked;
+    std::shared_ptr<const BakeOrigins> _pickOrigins;
+    std::size_t _pickSignature = 0;
 };
 
 } // namespace osgTrilinear

@@ -9,6 +9,7 @@
 #include <osg/ComputeBoundsVisitor>
 #include <osg/Notify>
 #include <osgUtil/CullVisitor>
+#include <osgUtil/IntersectionVisitor>
 
 namespace osgTrilinear
 {
@@ -211,6 +212,15 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
         if (osgUtil::CullVisitor* cv = nv.asCullVisitor())
         {
             _cache->cull(*this, *cv);
+            return;
+        }
+    }
+    if (!_linear && nv.getVisitorType() == osg::NodeVisitor::INTERSECTION_VISITOR)
+    {
+        // Picking meets the deformed geometry (a CPU-deformed copy of the subgraph).
+        if (osgUtil::IntersectionVisitor* iv = dynamic_cast<osgUtil::IntersectionVisitor*>(&nv))
+        {
+            _cache->intersect(*this, *iv);
             return;
         }
     }
