@@ -46,6 +46,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp
     nodes/PositionReadbackGLTest.cpp
     nodes/NormalMethodGLTest.cpp
+    nodes/PickingGLTest.cpp
     nodes/FixedFunctionFidelityGLTest.cpp
     nodes/UserShaderGLTest.cpp
 )
