@@ -1,2 +1,3 @@
 add_subdirectory(osgtrilinear_points)
 add_subdirectory(osgtrilinear_figure1)
+add_subdirectory(osgtrilinear_normals)

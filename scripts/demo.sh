@@ -15,6 +15,7 @@ cmake --build "$build" --parallel 2
 DEMOS=(
     "bin/osgtrilinear_points"
     "bin/osgtrilinear_figure1 --headless out"
+    "bin/osgtrilinear_normals --headless out"
 )
 
 for demo in "${DEMOS[@]}"; do

@@ -58,9 +58,11 @@ gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
 # The examples' scenes, rendered small (the scene builders are headers of the example folders).
 add_executable(osgTrilinearExamplesGLTest
     examples/Figure1GLTest.cpp
+    examples/NormalsGLTest.cpp
 )
 target_include_directories(osgTrilinearExamplesGLTest PRIVATE
-    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_figure1)
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_figure1
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_normals)
 target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
