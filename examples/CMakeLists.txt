@@ -1,3 +1,4 @@
 add_subdirectory(osgtrilinear_points)
 add_subdirectory(osgtrilinear_figure1)
 add_subdirectory(osgtrilinear_normals)
+add_subdirectory(osgtrilinear_cuboid)

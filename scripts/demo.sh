@@ -16,6 +16,7 @@ DEMOS=(
     "bin/osgtrilinear_points"
     "bin/osgtrilinear_figure1 --headless out"
     "bin/osgtrilinear_normals --headless out"
+    "bin/osgtrilinear_cuboid --headless out"
 )
 
 for demo in "${DEMOS[@]}"; do

@@ -59,10 +59,12 @@ gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
 add_executable(osgTrilinearExamplesGLTest
     examples/Figure1GLTest.cpp
     examples/NormalsGLTest.cpp
+    examples/CuboidGLTest.cpp
 )
 target_include_directories(osgTrilinearExamplesGLTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_figure1
-    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_normals)
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_normals
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_cuboid)
 target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
