@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace osgTrilinear
 {
@@ -74,16 +75,29 @@ IVec3 requiredResolution(const Grid& g, const Grid& l)
 
 double compositionError(const Grid& g, const Grid& l, const Grid& c)
 {
+    // At a cell centre the trilinear map is the mean of the cell's eight control points; the
+    // exact side G(L(q)) goes through the batch evaluation.
     const IVec3 n = c.resolution();
-    double worst = 0.0;
+    const std::size_t count = std::size_t(n.x) * std::size_t(n.y) * std::size_t(n.z);
+    std::vector<Vec3> centres(count), approximate(count);
+    std::size_t m = 0;
     for (int k = 0; k < n.z; ++k)
         for (int j = 0; j < n.y; ++j)
-            for (int i = 0; i < n.x; ++i)
+            for (int i = 0; i < n.x; ++i, ++m)
             {
-                const Vec3 u((i + 0.5) / n.x, (j + 0.5) / n.y, (k + 0.5) / n.z);
-                const Vec3 q = c.domain().fromUnit(u);
-                worst = std::max(worst, glm::length(c.evaluateUnit(u) - g.evaluate(l.evaluate(q))));
+                centres[m] =
+                    c.domain().fromUnit(Vec3((i + 0.5) / n.x, (j + 0.5) / n.y, (k + 0.5) / n.z));
+                Vec3 sum(0.0);
+                for (int corner = 0; corner < 8; ++corner)
+                    sum +=
+                        c.point(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1));
+                approximate[m] = sum * 0.125;
             }
+    l.evaluate(centres.data(), centres.data(), count);
+    g.evaluate(centres.data(), centres.data(), count);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < count; ++i)
+        worst = std::max(worst, glm::length(approximate[i] - centres[i]));
     return worst;
 }
 

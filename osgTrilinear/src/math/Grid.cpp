@@ -422,19 +422,29 @@ Status Grid::refine(const IVec3& factors, Grid& out) const
     Grid g;
     if (Status s = create(res, _domain, g); !s)
         return s;
+    // Each new node is evaluated in the old cell that holds it (exact: no extrapolation), by the
+    // same nested lerps as evaluateUnit(), straight on the control points.
+    const std::size_t sy = std::size_t(_res.x + 1), sz = sy * std::size_t(_res.y + 1);
+    Vec3* node = g._points.data();
     for (int k = 0; k <= res.z; ++k)
+    {
+        const int cz = std::min(k / factors.z, _res.z - 1);
+        const double tz = double(k - cz * factors.z) / factors.z;
         for (int j = 0; j <= res.y; ++j)
+        {
+            const int cy = std::min(j / factors.y, _res.y - 1);
+            const double ty = double(j - cy * factors.y) / factors.y;
             for (int i = 0; i <= res.x; ++i)
             {
-                // Evaluate in the old cell that holds the new node (exact: no extrapolation).
-                const IVec3 c(std::min(i / factors.x, _res.x - 1),
-                              std::min(j / factors.y, _res.y - 1),
-                              std::min(k / factors.z, _res.z - 1));
-                const Vec3 t(double(i - c.x * factors.x) / factors.x,
-                             double(j - c.y * factors.y) / factors.y,
-                             double(k - c.z * factors.z) / factors.z);
-                g._points[g.index(i, j, k)] = cell(c.x, c.y, c.z).evaluateDirect(t);
+                const int cx = std::min(i / factors.x, _res.x - 1);
+                const double tx = double(i - cx * factors.x) / factors.x;
+                const Vec3* p = _points.data() + index(cx, cy, cz);
+                const Vec3 a = lerp(p[0], p[1], tx), b = lerp(p[sy], p[sy + 1], tx);
+                const Vec3 d = lerp(p[sz], p[sz + 1], tx), e = lerp(p[sz + sy], p[sz + sy + 1], tx);
+                *node++ = lerp(lerp(a, b, ty), lerp(d, e, ty), tz);
             }
+        }
+    }
     out = std::move(g);
     return Status();
 }
