@@ -239,7 +239,8 @@ TEST_F(DeformLoader, BadSpecMessageListsTheKinds)
 
 TEST_F(DeformLoader, ModelWithoutGeometryFails)
 {
-    ASSERT_TRUE(osgDB::writeNodeFile(*new osg::Group, "deform_empty.osgt"));
+    osg::ref_ptr<osg::Group> empty = new osg::Group;
+    ASSERT_TRUE(osgDB::writeNodeFile(*empty, "deform_empty.osgt"));
     NotifyCapture notes;
     EXPECT_FALSE(osgDB::readRefNodeFile("deform_empty.osgt.twist(90).deform").valid());
     EXPECT_TRUE(notes.contains("has no geometry")) << notes.text();
