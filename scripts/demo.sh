@@ -17,6 +17,7 @@ DEMOS=(
     "bin/osgtrilinear_figure1 --headless out"
     "bin/osgtrilinear_normals --headless out"
     "bin/osgtrilinear_cuboid --headless out"
+    "bin/osgtrilinear_tiles --headless out"
 )
 
 for demo in "${DEMOS[@]}"; do
