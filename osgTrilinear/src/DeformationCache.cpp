@@ -370,6 +370,11 @@ void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVis
         restoreOrigins<osgUtil::PolytopeIntersector>(root, *origins);
 }
 
+bool DeformationCache::usesGpu(const osgUtil::CullVisitor& cv) const
+{
+    return useGpu(cv);
+}
+
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
 {
     if (!useGpu(cv))

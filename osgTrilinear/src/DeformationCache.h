@@ -83,6 +83,9 @@ class DeformationCache
 {
 public:
     void cull(DeformationNode& node, osgUtil::CullVisitor& cv);
+
+    /** Whether the cull visitor's context takes the GPU path (else the CPU path, warned once). */
+    bool usesGpu(const osgUtil::CullVisitor& cv) const;
     void resizeGLObjectBuffers(unsigned int maxSize);
     void dirtySubgraphState();
     void intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv);

@@ -205,6 +205,37 @@ osg::BoundingSphere DeformationNode::computeBound() const
     return osg::BoundingSphere(osg::Vec3(_deformedBox.center()), float(_deformedBox.radius()));
 }
 
+void DeformationNode::accept(osg::NodeVisitor& nv)
+{
+    if (!nv.validNodeMask(*this))
+        return;
+    nv.pushOntoNodePath(this);
+    osgUtil::CullVisitor* cv = !_linear && nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR
+                                   ? nv.asCullVisitor()
+                                   : nullptr;
+    if (cv && _cache->usesGpu(*cv))
+    {
+        // What CullVisitor::apply(osg::Transform&) does, less its model-view push: the
+        // deformation pushes the one its subgraph needs (DeformationCache::cull).
+        if (!cv->isCulled(*this))
+        {
+            cv->pushCurrentMask();
+            if (getStateSet())
+                cv->pushStateSet(getStateSet());
+            if (osg::Callback* callback = getCullCallback())
+                callback->run(this, cv);
+            else
+                _cache->cull(*this, *cv);
+            if (getStateSet())
+                cv->popStateSet();
+            cv->popCurrentMask();
+        }
+    }
+    else
+        nv.apply(*this);
+    nv.popFromNodePath();
+}
+
 void DeformationNode::traverse(osg::NodeVisitor& nv)
 {
     if (!_linear && nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR)
