@@ -18,6 +18,10 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/Bake
     include/osgTrilinear/Capabilities
     include/osgTrilinear/Intersection
+    include/osgTrilinear/Anchor
+    include/osgTrilinear/AttachmentHost
+    include/osgTrilinear/Attachment
+    include/osgTrilinear/AnchorPlacement
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
@@ -38,6 +42,11 @@ set(OSGTRILINEAR_SOURCES
     src/math/Inverse.cpp
     src/math/Deformations.cpp
     src/math/Bounds.cpp
+    # Attachments (issue 5): anchors on deforming hosts drive DeformationGrids; uses osgAnimation.
+    src/attachment/Anchor.cpp
+    src/attachment/AttachmentHost.cpp
+    src/attachment/Attachment.cpp
+    src/attachment/AnchorPlacement.cpp
 )
 
 # The GLSL files of shaders/ are compiled into the library (see Shaders.cpp for the override).

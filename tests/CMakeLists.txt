@@ -25,6 +25,19 @@ add_executable(osgTrilinearNodesTest
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
 
+# Attachments (anchors on deforming hosts) without a GL context; the figure of the example.
+add_executable(osgTrilinearAttachmentTest
+    attachment/AttachmentTestUtil.h
+    attachment/AnchorTest.cpp
+    attachment/AttachmentTest.cpp
+    attachment/RigHostTest.cpp
+    attachment/PlacementTest.cpp
+)
+target_include_directories(osgTrilinearAttachmentTest PRIVATE
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
+target_link_libraries(osgTrilinearAttachmentTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+gtest_discover_tests(osgTrilinearAttachmentTest DISCOVERY_TIMEOUT 60)
+
 # Support for the GL tests: image comparison (diff PNGs land in the test's working folder).
 add_library(osgTrilinearTestSupport STATIC support/ImageCompare.cpp support/ImageCompare.h)
 target_include_directories(osgTrilinearTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -61,12 +74,14 @@ add_executable(osgTrilinearExamplesGLTest
     examples/NormalsGLTest.cpp
     examples/CuboidGLTest.cpp
     examples/TilesGLTest.cpp
+    examples/HelixGLTest.cpp
 )
 target_include_directories(osgTrilinearExamplesGLTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_figure1
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_normals
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_cuboid
-    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_tiles)
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_tiles
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix)
 target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
