@@ -68,6 +68,15 @@ target_link_libraries(osgTrilinearNodesGLTest PRIVATE
 gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
+# Attachments on the GPU: read-back of attached content against the anchors' exact grid.
+add_executable(osgTrilinearAttachmentGLTest
+    attachment/AttachmentGLTest.cpp
+)
+target_link_libraries(osgTrilinearAttachmentGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearAttachmentGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
 # The examples' scenes, rendered small (the scene builders are headers of the example folders).
 add_executable(osgTrilinearExamplesGLTest
     examples/Figure1GLTest.cpp

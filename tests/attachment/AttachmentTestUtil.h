@@ -113,13 +113,14 @@ public:
         if (frozen)
             return;
         auto* v = static_cast<osg::Vec3Array*>(d->asGeometry()->getVertexArray());
-        const double t = nv->getFrameStamp()->getSimulationTime();
+        const double t = time >= 0.0 ? time : nv->getFrameStamp()->getSimulationTime();
         for (osg::Vec3& p : *v)
             p.z() = float(wave(p.x(), p.y(), t));
         v->dirty();
         d->dirtyBound();
     }
     bool frozen = false;
+    double time = -1.0; ///< used instead of the frame's simulation time when >= 0
 };
 
 /** The reference frame of a triangle (issue 5): origin at the position, normal of the triangle,

@@ -1,0 +1,169 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// The attached geometry's deformed vertex positions, read back from the GPU (one point per vertex
+// into a float render target, as in PositionReadbackGLTest), against an exact CPU evaluation of
+// the grid that the issue defines from the anchors of the host's current vertices.
+#include "AttachmentTestUtil.h"
+
+#include <osgTrilinear/Attachment>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/Shaders>
+#include <osgTrilinear/math/Grid>
+
+#include <osg/Camera>
+#include <osg/Geode>
+
+#include <cstdio>
+#include <random>
+
+using namespace osgTrilinear;
+using namespace attachtest;
+
+namespace
+{
+
+const int Size = 32; // Size x Size points
+
+const char* ReadbackVertex = R"(#version 130
+vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
+out vec4 position;
+void main()
+{
+    mat3 jacobian;
+    position = osgTrilinear_deformVertex(gl_Vertex, jacobian);
+    int i = gl_VertexID;
+    vec2 pixel = vec2(float(i % 32) + 0.5, float(i / 32) + 0.5) / 32.0;
+    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+const char* ReadbackFragment = R"(#version 130
+in vec4 position;
+void main() { gl_FragColor = position; }
+)";
+
+osg::Vec3d at(const osg::Geometry& g, unsigned int i)
+{
+    return osg::Vec3d((*static_cast<const osg::Vec3Array*>(g.getVertexArray()))[i]);
+}
+
+} // namespace
+
+TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
+{
+    // The waving plane, animated; a strip of 6 anchors along y = 1 drives the grid.
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    osg::ref_ptr<osg::Geometry> host = makePlane();
+    osg::ref_ptr<WaveCallback> wave = new WaveCallback;
+    host->setUpdateCallback(wave.get());
+    osg::ref_ptr<osg::Geode> hostGeode = new osg::Geode;
+    hostGeode->addDrawable(host.get());
+    root->addChild(hostGeode.get());
+    std::vector<osg::ref_ptr<Anchor>> anchors;
+    const int n = 16;
+    for (int q = 0; q < 6; ++q)
+    {
+        const unsigned int a = 4 * (n + 1) + 1 + 3 * q;
+        anchors.push_back(
+            new Anchor(a, a + 1, a + n + 2, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
+    }
+    osg::ref_ptr<Attachment> attachment = new Attachment;
+    attachment->setHost(host.get());
+    attachment->setAnchors(anchors);
+    attachment->setThickness(0.3);
+    attachment->setWidth(0.4);
+    const osg::BoundingBoxd domain(0.0, -0.2, 0.0, 3.0, 0.2, 0.3);
+    attachment->setDomain(domain);
+
+    // Points in (and a little beyond) the domain.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ux(-0.1, 3.1), uy(-0.25, 0.25), uz(-0.05, 0.35);
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    for (int i = 0; i < Size * Size; ++i)
+        v->push_back(osg::Vec3(ux(rng), uy(rng), uz(rng)));
+    osg::ref_ptr<osg::Geometry> points = new osg::Geometry;
+    points->setVertexArray(v.get());
+    points->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
+    points->setCullingActive(false);
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    addDeformationShaders(program.get(), DeformationNode::PRECISE);
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
+    points->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(points.get());
+    attachment->addChild(geode.get());
+    // The host outside the read-back camera (drawn by the main camera only).
+
+    osg::ref_ptr<osg::Image> image = new osg::Image;
+    image->allocateImage(Size, Size, 1, GL_RGBA, GL_FLOAT);
+    image->setInternalTextureFormat(GL_RGBA32F_ARB);
+    osg::ref_ptr<osg::Camera> camera = new osg::Camera;
+    camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
+    camera->setViewMatrix(osg::Matrixd::identity());
+    camera->setProjectionMatrix(osg::Matrixd::identity());
+    camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    camera->setCullingActive(false);
+    camera->setRenderOrder(osg::Camera::PRE_RENDER);
+    camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
+    camera->setViewport(0, 0, Size, Size);
+    camera->setClearColor(osg::Vec4(0, 0, 0, 0));
+    camera->attach(osg::Camera::COLOR_BUFFER, image.get());
+    camera->addChild(attachment.get());
+    root->addChild(camera.get());
+
+    RenderOptions o;
+    o.width = 16;
+    o.height = 16;
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+    ASSERT_TRUE(viewer->valid());
+    viewer->setSceneData(root.get());
+
+    double worst = 0.0, moved = 0.0;
+    std::vector<osg::Vec3d> first;
+    for (int frame = 0; frame < 3; ++frame)
+    {
+        wave->time = 0.8 * frame;
+        viewer->renderFrame();
+        // The exact reference: the issue's control points from this frame's vertices.
+        namespace m = osgTrilinear::math;
+        m::Grid grid;
+        ASSERT_TRUE(m::Grid::create(m::IVec3(5, 1, 1),
+                                    m::Box(m::Vec3(domain.xMin(), domain.yMin(), domain.zMin()),
+                                           m::Vec3(domain.xMax(), domain.yMax(), domain.zMax())),
+                                    grid)
+                        .ok());
+        for (int q = 0; q < 6; ++q)
+        {
+            const Anchor& a = *anchors[q];
+            const AnchorFrame f =
+                referenceFrame(at(*host, a.getVertex(0)), at(*host, a.getVertex(1)),
+                               at(*host, a.getVertex(2)), a.getPosition(), a.getTangentPoint());
+            for (int k = 0; k <= 1; ++k)
+                for (int j = 0; j <= 1; ++j)
+                {
+                    const osg::Vec3d p =
+                        f.origin + f.bitangent * ((j - 0.5) * 0.4) + f.normal * (k * 0.3);
+                    ASSERT_TRUE(grid.setPoint(q, j, k, m::Vec3(p.x(), p.y(), p.z())).ok());
+                }
+        }
+        const float* data = reinterpret_cast<const float*>(image->data());
+        std::vector<osg::Vec3d> got;
+        for (int i = 0; i < Size * Size; ++i)
+        {
+            const osg::Vec3d q((*v)[i]);
+            const m::Vec3 e = grid.evaluate(m::Vec3(q.x(), q.y(), q.z()));
+            got.emplace_back(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
+            worst = std::max(worst, (got.back() - osg::Vec3d(e.x, e.y, e.z)).length());
+        }
+        if (frame == 0)
+            first = got;
+        else
+            for (int i = 0; i < Size * Size; ++i)
+                moved = std::max(moved, (got[i] - first[i]).length());
+    }
+    std::printf("attachment read-back: max position error %.3g over 3 frames (attached content "
+                "moved up to %.3g)\n",
+                worst, moved);
+    EXPECT_GT(moved, 0.05); // the host moves, the attachment with it
+    EXPECT_LE(worst, 5e-6);
+}
