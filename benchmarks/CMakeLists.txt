@@ -13,3 +13,13 @@ if(OSGTRILINEAR_BUILD_TESTS)
     set_tests_properties(RenderBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark
         ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
 endif()
+
+# Attachments: cost per frame of N anchors on an animated RigGeometry against its skinning.
+add_executable(osgtrilinear_bench_attach osgtrilinear_bench_attach.cpp)
+target_include_directories(osgtrilinear_bench_attach PRIVATE
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
+target_link_libraries(osgtrilinear_bench_attach PRIVATE osgTrilinear::osgTrilinear)
+if(OSGTRILINEAR_BUILD_TESTS)
+    add_test(NAME AttachBenchmarkSmoke COMMAND osgtrilinear_bench_attach --quick)
+    set_tests_properties(AttachBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark)
+endif()
