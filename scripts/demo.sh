@@ -18,6 +18,7 @@ DEMOS=(
     "bin/osgtrilinear_normals --headless out"
     "bin/osgtrilinear_cuboid --headless out"
     "bin/osgtrilinear_tiles --headless out"
+    "bin/osgtrilinear_helix --headless out"
 )
 
 for demo in "${DEMOS[@]}"; do

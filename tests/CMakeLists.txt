@@ -83,12 +83,14 @@ add_executable(osgTrilinearExamplesGLTest
     examples/NormalsGLTest.cpp
     examples/CuboidGLTest.cpp
     examples/TilesGLTest.cpp
+    examples/HelixGLTest.cpp
 )
 target_include_directories(osgTrilinearExamplesGLTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_figure1
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_normals
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_cuboid
-    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_tiles)
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_tiles
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix)
 target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60

@@ -1,0 +1,2 @@
+add_executable(osgtrilinear_helix osgtrilinear_helix.cpp HelixScene.h)
+target_link_libraries(osgtrilinear_helix PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Headless)
