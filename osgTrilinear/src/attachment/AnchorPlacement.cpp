@@ -40,7 +40,7 @@ struct Surface
 bool surfaceOf(osg::Geometry& host, Surface& s)
 {
     osg::ref_ptr<AttachmentHost> h = new AttachmentHost(&host);
-    if (!h->allPositions(s.points))
+    if (!h->placementPositions(s.points))
         return false;
     s.triangles = triangles(host);
     // Triangles referring past the vertices are dropped.

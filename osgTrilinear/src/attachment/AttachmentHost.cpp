@@ -410,4 +410,15 @@ bool AttachmentHost::allPositions(std::vector<osg::Vec3d>& out) const
     return true;
 }
 
+bool AttachmentHost::placementPositions(std::vector<osg::Vec3d>& out) const
+{
+    if (_kind != RIG_SOFTWARE && _kind != RIG_HARDWARE)
+        return allPositions(out);
+    const osg::Vec3Array* rest = restVertices();
+    if (!rest)
+        return false;
+    out.assign(rest->begin(), rest->end());
+    return true;
+}
+
 } // namespace osgTrilinear
