@@ -399,6 +399,10 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
             entry->ownRevision != node.getRevision() ||
             (parent && (entry->parentVersion != parent->version || entry->between != between)))
         {
+            // A path that becomes outermost (or nested) needs StateSets of the other kind: an
+            // outermost one carries the model-view matrix and the lighting, a nested one inherits.
+            if (entry->composedOnce && bool(entry->parent) != bool(parent))
+                entry->views.clear();
             entry->parent = parent;
             entry->parentVersion = parent ? parent->version : 0;
             entry->ownRevision = node.getRevision();

@@ -543,3 +543,27 @@ TEST(DeformationGLTest, SeveralCamerasSeeTheSameDeformationFromTheirOwnViews)
     }
     EXPECT_GT(compareImages(*gpu[0], *gpu[1], 8, false).fractionOverThreshold, 0.02);
 }
+
+TEST(DeformationGLTest, AnOuterDeformationThatTurnsLinearLeavesItsNestedOnesOutermost)
+{
+    // The outer grid renders non-linear, then becomes the identity (linear): the nested cuboid's
+    // path turns outermost and must get an outermost StateSet (model-view matrix, lighting).
+    NestedScene scene;
+    const RenderOptions o = fixedView(96, 72);
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+    viewer->setSceneData(scene.root.get());
+    viewer->renderFrame();
+    scene.outer->resetToIdentity();
+    ASSERT_TRUE(scene.outer->isLinear());
+    FrameCapture frame = viewer->renderFrame();
+    ASSERT_TRUE(frame.drawn && frame.color);
+    // Now the same as the scene whose outer deformation is the identity from the start.
+    osg::ref_ptr<osg::Node> baked = bakeDeformations(*scene.root);
+    osg::ref_ptr<osg::Image> reference = render(baked.get(), o);
+    EXPECT_TRUE(testsupport::imagesMatch(*reference, *frame.color, 32, 0.01, "outer_linear"));
+    // And back to non-linear.
+    scene.outer->setControlPoint(12, 1, 1, scene.outer->getControlPoint(12, 1, 1) + osg::Vec3d(0, 0, 0.5));
+    ASSERT_FALSE(scene.outer->isLinear());
+    frame = viewer->renderFrame();
+    EXPECT_TRUE(frame.drawn);
+}

@@ -152,6 +152,8 @@ inline ::testing::AssertionResult sameDeformation(const osgTrilinear::Deformatio
         return ::testing::AssertionFailure() << "domain differs";
     if (a->getEvaluationMode() != b->getEvaluationMode())
         return ::testing::AssertionFailure() << "evaluation mode differs";
+    if (a->getNormalMethod() != b->getNormalMethod())
+        return ::testing::AssertionFailure() << "normal method differs";
     const osgTrilinear::math::Grid& ga = a->getGrid();
     const osgTrilinear::math::Grid& gb = b->getGrid();
     if (ga.resolution() != gb.resolution())

@@ -32,6 +32,8 @@ osg::ref_ptr<osg::Node> transformWith(const std::string& property)
             t->setCorner(i, t->getCorner(i) + Odd * double(i + 1));
     else if (property == "EvaluationMode")
         t->setEvaluationMode(DeformationNode::HARDWARE);
+    else if (property == "NormalMethod")
+        t->setNormalMethod(DeformationNode::TANGENT_SPACE);
     else if (property == "All")
     {
         t->setDomain(osg::BoundingBoxd(-1.0, -1.0, -1.0, 2.0, 3.0, 4.0));
@@ -61,6 +63,8 @@ osg::ref_ptr<osg::Node> gridWith(const std::string& property)
     }
     else if (property == "EvaluationMode")
         g->setEvaluationMode(DeformationNode::HARDWARE);
+    else if (property == "NormalMethod")
+        g->setNormalMethod(DeformationNode::DIRECT);
     else if (property == "All")
     {
         // A wavy sheet, from explicit formulas: the committed version-0 samples hold it.
@@ -103,10 +107,11 @@ std::vector<Case> allCases()
     std::vector<Case> cases;
     for (const char* format : {"osgt", "osgb", "osgx"})
     {
-        for (const char* p : {"Default", "Domain", "Corners", "EvaluationMode", "All"})
-            cases.push_back({"TrilinearTransform", p, format});
         for (const char* p :
-             {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode", "All"})
+             {"Default", "Domain", "Corners", "EvaluationMode", "NormalMethod", "All"})
+            cases.push_back({"TrilinearTransform", p, format});
+        for (const char* p : {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode",
+                              "NormalMethod", "All"})
             cases.push_back({"DeformationGrid", p, format});
     }
     return cases;
@@ -145,8 +150,12 @@ TEST_P(SerializerRoundTrip, EveryValueReadsBack)
 
     // The property is in the file by name (the text formats), so the check above compared a
     // value that was really written.
+    // (The normal method is written inside EvaluationMode, by its name.)
+    const std::string written = c.property != "NormalMethod"     ? c.property
+                                : c.node == "TrilinearTransform" ? "TANGENT_SPACE"
+                                                                 : "DIRECT";
     if (c.format != "osgb" && c.property != "Default" && c.property != "All")
-        EXPECT_NE(readText(file).find(c.property), std::string::npos);
+        EXPECT_NE(readText(file).find(written), std::string::npos);
     addToSeedCorpus(file, c.node + "_" + c.property + "." + c.format);
 }
 
