@@ -18,6 +18,8 @@ add_library(osgTrilinearSerializers OBJECT
     serializers/osgTrilinear/DeformationNode.cpp
     serializers/osgTrilinear/TrilinearTransform.cpp
     serializers/osgTrilinear/DeformationGrid.cpp
+    serializers/osgTrilinear/Anchor.cpp
+    serializers/osgTrilinear/Attachment.cpp
     serializers/osgTrilinear/LibraryWrapper.cpp
 )
 set_target_properties(osgTrilinearSerializers PROPERTIES POSITION_INDEPENDENT_CODE ON)

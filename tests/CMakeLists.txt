@@ -77,6 +77,16 @@ target_link_libraries(osgTrilinearAttachmentGLTest PRIVATE
 gtest_discover_tests(osgTrilinearAttachmentGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
+# Attachments and anchors through the serializer plugin (found with OSG_LIBRARY_PATH).
+if(OSGTRILINEAR_BUILD_PLUGINS)
+    add_executable(osgTrilinearAttachmentSerializerTest attachment/AttachmentSerializerTest.cpp)
+    target_link_libraries(osgTrilinearAttachmentSerializerTest PRIVATE
+        osgTrilinear::osgTrilinear GTest::gtest_main)
+    add_dependencies(osgTrilinearAttachmentSerializerTest osgdb_serializers_osgtrilinear)
+    gtest_discover_tests(osgTrilinearAttachmentSerializerTest DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "OSG_LIBRARY_PATH=${PROJECT_BINARY_DIR}/lib")
+endif()
+
 # The examples' scenes, rendered small (the scene builders are headers of the example folders).
 add_executable(osgTrilinearExamplesGLTest
     examples/Figure1GLTest.cpp

@@ -7,5 +7,7 @@
 USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationNode)
 USE_SERIALIZER_WRAPPER(osgTrilinear_TrilinearTransform)
 USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationGrid)
+USE_SERIALIZER_WRAPPER(osgTrilinear_Anchor)
+USE_SERIALIZER_WRAPPER(osgTrilinear_Attachment)
 
 extern "C" void wrapper_serializer_library_osgtrilinear(void) {}

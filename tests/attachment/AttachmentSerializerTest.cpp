@@ -1,0 +1,133 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// Attachments and anchors through the serializer plugin (.osgt, .osgb, .osgx): every property
+// read back, the host shared with the scene (one object, referenced by its unique ID), and the
+// grid rebuilt from the read anchors equal to the original.
+#include "AttachmentTestUtil.h"
+
+#include <osgTrilinear/Attachment>
+
+#include <osg/Geode>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
+
+#include <cstdio>
+
+using osgTrilinear::Anchor;
+using osgTrilinear::Attachment;
+using namespace attachtest;
+
+namespace
+{
+
+osg::ref_ptr<osg::Group> makeScene(bool hostFirst)
+{
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    osg::ref_ptr<osg::Geometry> host = makePlane(8, 4);
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(host.get());
+    osg::ref_ptr<Attachment> a = new Attachment;
+    a->setName("patch");
+    a->setHost(host.get());
+    std::vector<osg::ref_ptr<Anchor>> anchors;
+    for (unsigned int n = 0; n < 6; ++n)
+    {
+        const unsigned int v = 10 + n;
+        anchors.push_back(new Anchor(v, v + 1, v + 10, osg::Vec3d(0.1234567890123, 1.0 / 3.0, 0.5),
+                                     osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0)));
+    }
+    a->setAnchors(3, 2, anchors);
+    a->setThickness(-0.3333333333333333);
+    a->setOffset(0.0123456789012345);
+    a->setWidth(0.7);
+    a->setFollowHostTransforms(false);
+    a->setDomain(osg::BoundingBoxd(-1.0, -2.0, -3.0, 1.0, 2.0, 3.0));
+    a->addChild(new osg::Geode);
+    if (hostFirst)
+        root->addChild(geode.get());
+    root->addChild(a.get());
+    if (!hostFirst)
+        root->addChild(geode.get());
+    return root;
+}
+
+Attachment* attachmentOf(osg::Node* root)
+{
+    osg::Group* g = root ? root->asGroup() : nullptr;
+    for (unsigned int i = 0; g && i < g->getNumChildren(); ++i)
+        if (auto* a = dynamic_cast<Attachment*>(g->getChild(i)))
+            return a;
+    return nullptr;
+}
+
+osg::Geometry* geometryOf(osg::Node* root)
+{
+    osg::Group* g = root->asGroup();
+    for (unsigned int i = 0; i < g->getNumChildren(); ++i)
+        if (osg::Geode* geode = g->getChild(i)->asGeode())
+            return geode->getDrawable(0)->asGeometry();
+    return nullptr;
+}
+
+} // namespace
+
+TEST(AttachmentSerializerTest, EveryPropertyRoundTripsAndTheHostIsShared)
+{
+    for (const char* ext : {"osgt", "osgb", "osgx"})
+        for (bool hostFirst : {true, false})
+        {
+            osg::ref_ptr<osg::Group> scene = makeScene(hostFirst);
+            Attachment* a = attachmentOf(scene.get());
+            update(scene.get(), 1, 0.0);
+            const std::string path = std::string("attachment_roundtrip_") +
+                                     (hostFirst ? "hostfirst." : "hostlast.") + ext;
+            ASSERT_TRUE(osgDB::writeNodeFile(*scene, path)) << path;
+            osg::ref_ptr<osg::Node> read = osgDB::readRefNodeFile(path);
+            ASSERT_TRUE(read.valid()) << path;
+            Attachment* b = attachmentOf(read.get());
+            ASSERT_NE(b, nullptr) << path << ": no Attachment read (wrapper missing?)";
+            EXPECT_EQ(b->getName(), "patch");
+            ASSERT_NE(b->getHost(), nullptr) << path;
+            EXPECT_EQ(b->getHost(), geometryOf(read.get())) << path << ": the host is not shared";
+            EXPECT_EQ(b->getNumColumns(), 3u);
+            EXPECT_EQ(b->getNumRows(), 2u);
+            ASSERT_EQ(b->getAnchors().size(), a->getAnchors().size());
+            for (std::size_t n = 0; n < a->getAnchors().size(); ++n)
+            {
+                const Anchor &x = *a->getAnchors()[n], &y = *b->getAnchors()[n];
+                for (unsigned int v = 0; v < 3; ++v)
+                    EXPECT_EQ(x.getVertex(v), y.getVertex(v));
+                EXPECT_EQ(x.getPosition(), y.getPosition()) << path;
+                EXPECT_EQ(x.getTangentPoint(), y.getTangentPoint()) << path;
+            }
+            EXPECT_EQ(b->getThickness(), a->getThickness()) << path;
+            EXPECT_EQ(b->getOffset(), a->getOffset()) << path;
+            EXPECT_EQ(b->getWidth(), a->getWidth()) << path;
+            EXPECT_EQ(b->getFollowHostTransforms(), a->getFollowHostTransforms());
+            EXPECT_EQ(b->getDomain(), a->getDomain()) << path;
+            EXPECT_EQ(b->getNumChildren(), 1u);
+            // The grid rebuilt from the read anchors on the read host.
+            update(read.get(), 1, 0.0);
+            EXPECT_GE(b->getRebuildCount(), 1u);
+            const std::vector<osg::Vec3d> pa = a->getControlPoints(), pb = b->getControlPoints();
+            ASSERT_EQ(pa.size(), pb.size());
+            for (std::size_t n = 0; n < pa.size(); ++n)
+                EXPECT_LE((pa[n] - pb[n]).length(), 1e-12) << path;
+            std::remove(path.c_str());
+        }
+}
+
+TEST(AttachmentSerializerTest, DefaultsAreNotWrittenAndReadBack)
+{
+    osg::ref_ptr<Attachment> a = new Attachment;
+    ASSERT_TRUE(osgDB::writeNodeFile(*a, "attachment_default.osgt"));
+    osg::ref_ptr<Attachment> b =
+        dynamic_cast<Attachment*>(osgDB::readRefNodeFile("attachment_default.osgt").get());
+    ASSERT_TRUE(b.valid());
+    EXPECT_EQ(b->getHost(), nullptr);
+    EXPECT_TRUE(b->getAnchors().empty());
+    EXPECT_EQ(b->getThickness(), 1.0);
+    EXPECT_EQ(b->getOffset(), 0.0);
+    EXPECT_EQ(b->getWidth(), 1.0);
+    EXPECT_TRUE(b->getFollowHostTransforms());
+    std::remove("attachment_default.osgt");
+}
