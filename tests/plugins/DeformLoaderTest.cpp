@@ -32,7 +32,7 @@ protected:
         osg::ref_ptr<osg::MatrixTransform> at = new osg::MatrixTransform;
         at->setMatrix(osg::Matrix::translate(Min));
         at->addChild(makeBoxGeode(osg::Vec3(Size), 1).get());
-        ASSERT_TRUE(osgDB::writeNodeFile(*at, "deform_model.osgt"));
+        ASSERT_TRUE(osgDB::writeNodeFile(*at, perTest("deform_model.osgt")));
     }
 
     // Loads the spec and checks every control point against f (of the lattice point).
@@ -40,7 +40,8 @@ protected:
                     const osgDB::Options* options = nullptr)
     {
         NotifyCapture notes;
-        osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile("deform_model.osgt." + spec, options);
+        osg::ref_ptr<osg::Node> node =
+            osgDB::readRefNodeFile(perTest("deform_model.osgt") + "." + spec, options);
         auto* grid = dynamic_cast<DeformationGrid*>(node.get());
         ASSERT_NE(grid, nullptr) << spec << ": " << notes.text();
         EXPECT_EQ(grid->getNumChildren(), 1u);
@@ -174,10 +175,11 @@ TEST_F(DeformLoader, OptionsSetResolutionAndMode)
 TEST_F(DeformLoader, LoadedSceneRoundTripsThroughOsgt)
 {
     NotifyCapture notes;
-    osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile("deform_model.osgt.twist(45).deform");
+    osg::ref_ptr<osg::Node> node =
+        osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".twist(45).deform");
     ASSERT_TRUE(node.valid()) << notes.text();
-    ASSERT_TRUE(osgDB::writeNodeFile(*node, "deform_twisted.osgt"));
-    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile("deform_twisted.osgt");
+    ASSERT_TRUE(osgDB::writeNodeFile(*node, perTest("deform_twisted.osgt")));
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(perTest("deform_twisted.osgt"));
     EXPECT_TRUE(sameScene(node.get(), back.get()));
 }
 
@@ -198,7 +200,7 @@ TEST_P(DeformLoaderBadSpec, FailsWithAMessage)
     osg::ref_ptr<osgDB::Options> options = new osgDB::Options(bad.options);
     NotifyCapture notes;
     osg::ref_ptr<osg::Node> node =
-        osgDB::readRefNodeFile("deform_model.osgt" + bad.spec, options.get());
+        osgDB::readRefNodeFile(perTest("deform_model.osgt") + bad.spec, options.get());
     EXPECT_FALSE(node.valid()) << bad.spec;
     EXPECT_TRUE(notes.contains(bad.expected)) << bad.spec << ": " << notes.text();
     EXPECT_TRUE(notes.contains("osgdb_deform: cannot read")) << notes.text();
@@ -232,7 +234,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST_F(DeformLoader, BadSpecMessageListsTheKinds)
 {
     NotifyCapture notes;
-    EXPECT_FALSE(osgDB::readRefNodeFile("deform_model.osgt.wobble(1).deform").valid());
+    EXPECT_FALSE(
+        osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".wobble(1).deform").valid());
     for (const char* kind : {"twist(", "bend(", "taper(", "cylinder(", "torus("})
         EXPECT_TRUE(notes.contains(kind)) << kind;
 }
@@ -240,8 +243,9 @@ TEST_F(DeformLoader, BadSpecMessageListsTheKinds)
 TEST_F(DeformLoader, ModelWithoutGeometryFails)
 {
     osg::ref_ptr<osg::Group> empty = new osg::Group;
-    ASSERT_TRUE(osgDB::writeNodeFile(*empty, "deform_empty.osgt"));
+    ASSERT_TRUE(osgDB::writeNodeFile(*empty, perTest("deform_empty.osgt")));
     NotifyCapture notes;
-    EXPECT_FALSE(osgDB::readRefNodeFile("deform_empty.osgt.twist(90).deform").valid());
+    EXPECT_FALSE(
+        osgDB::readRefNodeFile(perTest("deform_empty.osgt") + ".twist(90).deform").valid());
     EXPECT_TRUE(notes.contains("has no geometry")) << notes.text();
 }

@@ -231,4 +231,17 @@ inline bool onPath(const std::string& program)
     return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
 }
 
+/** A file name of the running test's own ("<Suite>_<Test>_name"): ctest runs tests in parallel
+ *  in one folder, so tests must not share file names. */
+inline std::string perTest(const std::string& name)
+{
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string prefix =
+        info ? std::string(info->test_suite_name()) + "_" + info->name() + "_" : "";
+    for (char& c : prefix)
+        if (c == '/')
+            c = '_';
+    return prefix + name;
+}
+
 } // namespace plugintest

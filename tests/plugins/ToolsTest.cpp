@@ -44,7 +44,7 @@ protected:
         usePluginsOfThisBuild();
         ASSERT_TRUE(onPath("osgconv")) << "osgconv (package openscenegraph) is not installed";
         original = makeScene();
-        ASSERT_TRUE(osgDB::writeNodeFile(*original, "tools_scene.osgt"));
+        ASSERT_TRUE(osgDB::writeNodeFile(*original, perTest("tools_scene.osgt")));
     }
 
     void convert(const std::string& from, const std::string& to)
@@ -62,31 +62,33 @@ protected:
 
 TEST_F(Osgconv, OsgtToOsgbToOsgtKeepsEveryProperty)
 {
-    convert("tools_scene.osgt", "tools_scene.osgb");
-    convert("tools_scene.osgb", "tools_back.osgt");
-    osg::ref_ptr<osg::Node> viaBinary = osgDB::readRefNodeFile("tools_scene.osgb");
+    convert(perTest("tools_scene.osgt"), perTest("tools_scene.osgb"));
+    convert(perTest("tools_scene.osgb"), perTest("tools_back.osgt"));
+    osg::ref_ptr<osg::Node> viaBinary = osgDB::readRefNodeFile(perTest("tools_scene.osgb"));
     EXPECT_TRUE(sameScene(original.get(), viaBinary.get()));
-    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile("tools_back.osgt");
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(perTest("tools_back.osgt"));
     EXPECT_TRUE(sameScene(original.get(), back.get()));
 }
 
 TEST_F(Osgconv, OsgtToOsgxToOsgbKeepsEveryProperty)
 {
-    convert("tools_scene.osgt", "tools_scene.osgx");
-    convert("tools_scene.osgx", "tools_fromx.osgb");
-    osg::ref_ptr<osg::Node> viaXml = osgDB::readRefNodeFile("tools_scene.osgx");
+    convert(perTest("tools_scene.osgt"), perTest("tools_scene.osgx"));
+    convert(perTest("tools_scene.osgx"), perTest("tools_fromx.osgb"));
+    osg::ref_ptr<osg::Node> viaXml = osgDB::readRefNodeFile(perTest("tools_scene.osgx"));
     EXPECT_TRUE(sameScene(original.get(), viaXml.get()));
-    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile("tools_fromx.osgb");
+    osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(perTest("tools_fromx.osgb"));
     EXPECT_TRUE(sameScene(original.get(), back.get()));
 }
 
 // osgconv reads through the pseudo-loader too: the converted file holds the fitted grid.
 TEST_F(Osgconv, ConvertsADeformPseudoFile)
 {
-    ASSERT_TRUE(osgDB::writeNodeFile(*makeBoxGeode(osg::Vec3(2.0f, 1.0f, 1.0f)), "tools_box.osgt"));
-    convert("'tools_box.osgt.twist(90).deform'", "tools_twisted.osgb");
-    osg::ref_ptr<osg::Node> direct = osgDB::readRefNodeFile("tools_box.osgt.twist(90).deform");
-    osg::ref_ptr<osg::Node> converted = osgDB::readRefNodeFile("tools_twisted.osgb");
+    ASSERT_TRUE(osgDB::writeNodeFile(*makeBoxGeode(osg::Vec3(2.0f, 1.0f, 1.0f)),
+                                     perTest("tools_box.osgt")));
+    convert("'" + perTest("tools_box.osgt") + ".twist(90).deform'", perTest("tools_twisted.osgb"));
+    osg::ref_ptr<osg::Node> direct =
+        osgDB::readRefNodeFile(perTest("tools_box.osgt") + ".twist(90).deform");
+    osg::ref_ptr<osg::Node> converted = osgDB::readRefNodeFile(perTest("tools_twisted.osgb"));
     ASSERT_TRUE(dynamic_cast<DeformationGrid*>(converted.get()));
     EXPECT_TRUE(sameScene(direct.get(), converted.get()));
 }
