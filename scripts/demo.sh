@@ -19,6 +19,7 @@ DEMOS=(
     "bin/osgtrilinear_cuboid --headless out"
     "bin/osgtrilinear_tiles --headless out"
     "bin/osgtrilinear_helix --headless out"
+    "bin/osgtrilinear_attach --headless out"
 )
 
 for demo in "${DEMOS[@]}"; do
