@@ -22,6 +22,7 @@ DEMOS=(
     "bin/osgtrilinear_attach --headless out"
 )
 
+mkdir -p out
 for demo in "${DEMOS[@]}"; do
     echo "== $demo"
     # shellcheck disable=SC2086 # a demo line may carry arguments
