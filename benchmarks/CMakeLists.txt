@@ -23,3 +23,18 @@ if(OSGTRILINEAR_BUILD_TESTS)
     add_test(NAME AttachBenchmarkSmoke COMMAND osgtrilinear_bench_attach --quick)
     set_tests_properties(AttachBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark)
 endif()
+
+# The paper's experiment table and depth sweep in one run (markdown table and PNG chart into
+# --out); the scenes are those of the helix example.
+add_executable(osgtrilinear_bench_paper osgtrilinear_bench_paper.cpp)
+target_include_directories(osgtrilinear_bench_paper PRIVATE
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix)
+target_link_libraries(osgtrilinear_bench_paper PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear)
+if(OSGTRILINEAR_BUILD_TESTS)
+    # Only that it runs: a tiny configuration, exit status 0.
+    add_test(NAME PaperBenchmarkSmoke
+        COMMAND osgtrilinear_bench_paper --quick --out ${CMAKE_CURRENT_BINARY_DIR}/paper-smoke)
+    set_tests_properties(PaperBenchmarkSmoke PROPERTIES TIMEOUT 60 LABELS benchmark
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
+endif()
