@@ -112,7 +112,8 @@ int main(int argc, char** argv)
                 "frame, update traversal only)\n\n",
                 vertices, o.bones, frames);
     std::printf("| anchors N | 1 strip of N anchors | N attachments of 1 anchor | host software "
-                "skinning | host update traversal (bones + skinning) | strip / skinning |\n|---|---|---|---|---|---|\n");
+                "skinning | host update traversal (bones + skinning) | strip / skinning "
+                "|\n|---|---|---|---|---|---|\n");
     for (const Row& r : rows)
         std::printf("| %u | %.4f | %.4f | %.4f | %.4f | %.3f |\n", r.anchors, r.strip, r.single,
                     r.skinning, r.bones, r.strip / r.skinning);

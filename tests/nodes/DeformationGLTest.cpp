@@ -562,7 +562,8 @@ TEST(DeformationGLTest, AnOuterDeformationThatTurnsLinearLeavesItsNestedOnesOute
     osg::ref_ptr<osg::Image> reference = render(baked.get(), o);
     EXPECT_TRUE(testsupport::imagesMatch(*reference, *frame.color, 32, 0.01, "outer_linear"));
     // And back to non-linear.
-    scene.outer->setControlPoint(12, 1, 1, scene.outer->getControlPoint(12, 1, 1) + osg::Vec3d(0, 0, 0.5));
+    scene.outer->setControlPoint(12, 1, 1,
+                                 scene.outer->getControlPoint(12, 1, 1) + osg::Vec3d(0, 0, 0.5));
     ASSERT_FALSE(scene.outer->isLinear());
     frame = viewer->renderFrame();
     EXPECT_TRUE(frame.drawn);
