@@ -28,7 +28,15 @@ set(OSGTRILINEAR_SOURCES
     src/DeformationNode.cpp
     src/TrilinearTransform.cpp
     src/DeformationGrid.cpp
-    src/DeformationCache.cpp
+    # The cull step of non-linear deformations, one responsibility per file.
+    src/cull/DeformationCache.cpp
+    src/cull/PathCache.cpp
+    src/cull/InnerStage.cpp
+    src/cull/GridTexture.cpp
+    src/cull/PathStateSets.cpp
+    src/cull/DeformedCulling.cpp
+    src/cull/CpuDeformation.cpp
+    src/cull/Counters.cpp
     src/Shaders.cpp
     src/Bake.cpp
     src/Capabilities.cpp
@@ -51,7 +59,9 @@ set(OSGTRILINEAR_SOURCES
 
 # The GLSL files of shaders/ are compiled into the library (see Shaders.cpp for the override).
 set(OSGTRILINEAR_SHADER_FILES
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_cell.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_precise.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_inner.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_hardware.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_deform.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_lighting.glsl

@@ -1,31 +1,48 @@
 #version 130
 // osgTrilinear: the functions a vertex shader calls to deform its vertex. Link this with one of
-// the evaluation files (precise or hardware). Drawables below a non-linear deformation are drawn
-// with gl_ModelViewMatrix = the linear transforms below the innermost deformation (its "inner"
-// matrix); osgTrilinear_outerModelView maps the composed grid's space to eye space.
+// the outer evaluation files (precise or hardware), osgTrilinear_cell.glsl and
+// osgTrilinear_inner.glsl (addDeformationShaders() adds them all).
+//
+// A path is evaluated in at most two stages: gl_ModelViewMatrix holds the linear transforms
+// below the innermost non-linear deformation; the inner stage (nested paths only) maps that
+// deformation's local space into the outermost non-linear deformation's local space; the outer
+// stage is the outermost deformation's own grid; osgTrilinear_outerModelView maps its parent
+// space (the camera and the linear transforms above it) to eye space.
 
 uniform mat4 osgTrilinear_outerModelView;
 // OSGTRILINEAR_NORMAL_METHOD: 1 DIRECT (default), 2 TANGENT_SPACE, 3 none (linear parts only);
 // set by the nodekit per path from the deformation nodes' normal methods.
-#pragma import_defines(OSGTRILINEAR_NORMAL_METHOD)
+#pragma import_defines(OSGTRILINEAR_NORMAL_METHOD, OSGTRILINEAR_INNER)
 #ifndef OSGTRILINEAR_NORMAL_METHOD
 #define OSGTRILINEAR_NORMAL_METHOD 1
 #endif
+#ifndef OSGTRILINEAR_INNER
+#define OSGTRILINEAR_INNER 0
+#endif
 
 vec3 osgTrilinear_evaluate(vec3 q, out mat3 J);
+vec3 osgTrilinear_evaluateInner(vec3 x, out mat3 J);
 
 // Object coordinates -> eye coordinates through the whole deformed hierarchy. jacobian receives
 // the Jacobian of that whole mapping (linear parts and domain scaling included).
 vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
 {
-    vec4 inner = gl_ModelViewMatrix * vertex;
+    vec4 local = gl_ModelViewMatrix * vertex;
+    vec3 q = local.xyz / local.w;
     mat3 J;
-    vec3 p = osgTrilinear_evaluate(inner.xyz / inner.w, J);
+#if OSGTRILINEAR_INNER != 0
+    mat3 Ji;
+    q = osgTrilinear_evaluateInner(q, Ji);
+    vec3 p = osgTrilinear_evaluate(q, J);
+    jacobian = mat3(osgTrilinear_outerModelView) * J * Ji * mat3(gl_ModelViewMatrix);
+#else
+    vec3 p = osgTrilinear_evaluate(q, J);
     jacobian = mat3(osgTrilinear_outerModelView) * J * mat3(gl_ModelViewMatrix);
+#endif
     return osgTrilinear_outerModelView * vec4(p, 1.0);
 }
 
-// The deformed normal in eye space by the node's normal method (DESIGN.md section 5):
+// The deformed normal in eye space by the node's normal method (design contract, section 5):
 // DIRECT transforms the normal as a vector, J n; TANGENT_SPACE takes the normal of the transformed
 // tangent frame, cof(J) n = det(J) J^-T n (the columns of cof(J) are cross products of J's).
 vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian)

@@ -16,9 +16,7 @@ DeformationGrid::DeformationGrid(const DeformationGrid& node, const osg::CopyOp&
 
 void DeformationGrid::setResolution(int nx, int ny, int nz)
 {
-    math::Grid g = _grid;
-    if (report("setResolution", g.setResolution(math::IVec3(nx, ny, nz))))
-        assignGrid(g);
+    editResolution("setResolution", math::IVec3(nx, ny, nz));
 }
 
 osg::Vec3i DeformationGrid::getResolution() const
@@ -29,9 +27,8 @@ osg::Vec3i DeformationGrid::getResolution() const
 
 void DeformationGrid::setControlPoint(int i, int j, int k, const osg::Vec3d& point)
 {
-    // In place: a single point changes, the rest of the grid is kept (no copy per call).
-    if (report("setControlPoint", _grid.setPoint(i, j, k, toMath(point))))
-        gridChanged();
+    // O(1): the linearity is derived again only when asked for.
+    editPoint("setControlPoint", i, j, k, point);
 }
 
 osg::Vec3d DeformationGrid::getControlPoint(int i, int j, int k) const
@@ -46,8 +43,7 @@ void DeformationGrid::setControlPoints(const std::vector<osg::Vec3d>& points)
     std::vector<math::Vec3> pts(points.size());
     for (std::size_t n = 0; n < points.size(); ++n)
         pts[n] = toMath(points[n]);
-    if (report("setControlPoints", _grid.setPoints(pts)))
-        gridChanged();
+    editPoints("setControlPoints", pts);
 }
 
 std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
@@ -60,14 +56,12 @@ std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
 
 void DeformationGrid::setDomain(const osg::BoundingBoxd& domain)
 {
-    if (report("setDomain", _grid.setDomain(toMath(domain))))
-        gridChanged();
+    editDomain("setDomain", domain);
 }
 
 void DeformationGrid::resetToIdentity()
 {
-    _grid.resetToIdentity();
-    gridChanged();
+    editIdentity();
 }
 
 void DeformationGrid::setGrid(const math::Grid& grid)

@@ -3,10 +3,12 @@
 #include <osgTrilinear/math/Bounds>
 
 #include "Convert.h"
-#include "DeformationCache.h"
+#include "cull/DeformationCache.h"
+#include "cull/PathStateSets.h"
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <osg/ComputeBoundsVisitor>
+#include <OpenThreads/ScopedLock>
 #include <osg/Notify>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>
@@ -22,9 +24,9 @@ DeformationNode::DeformationNode() : _cache(std::make_shared<DeformationCache>()
 }
 
 DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp& copyop)
-    : osg::Transform(node, copyop), _grid(node._grid), _linear(node._linear), _matrix(node._matrix),
-      _evaluationMode(node._evaluationMode), _normalMethod(node._normalMethod),
-      _revision(node._revision), _cache(std::make_shared<DeformationCache>())
+    : osg::Transform(node, copyop), _grid(node._grid), _evaluationMode(node._evaluationMode),
+      _normalMethod(node._normalMethod), _revision(node._revision),
+      _cache(std::make_shared<DeformationCache>())
 {
 }
 
@@ -61,6 +63,7 @@ void DeformationNode::setNormalMethod(NormalMethod method)
         return;
     _normalMethod = method;
     ++_revision;
+    bumpNormalMethodEpoch();
 }
 
 void DeformationNode::assignGrid(const math::Grid& grid)
@@ -71,13 +74,62 @@ void DeformationNode::assignGrid(const math::Grid& grid)
 
 void DeformationNode::gridChanged()
 {
+    _derivedValid.store(false, std::memory_order_release);
+    ++_revision;
+    dirtyBound();
+}
+
+bool DeformationNode::editPoint(const char* method, int i, int j, int k, const osg::Vec3d& point)
+{
+    if (!report(method, _grid.setPoint(i, j, k, toMath(point))))
+        return false;
+    gridChanged();
+    return true;
+}
+
+bool DeformationNode::editPoints(const char* method, const std::vector<math::Vec3>& points)
+{
+    if (!report(method, _grid.setPoints(points)))
+        return false;
+    gridChanged();
+    return true;
+}
+
+bool DeformationNode::editDomain(const char* method, const osg::BoundingBoxd& domain)
+{
+    if (!report(method, _grid.setDomain(toMath(domain))))
+        return false;
+    gridChanged();
+    return true;
+}
+
+bool DeformationNode::editResolution(const char* method, const math::IVec3& resolution)
+{
+    if (!report(method, _grid.setResolution(resolution)))
+        return false;
+    gridChanged();
+    return true;
+}
+
+void DeformationNode::editIdentity()
+{
+    _grid.resetToIdentity();
+    gridChanged();
+}
+
+void DeformationNode::deriveLinearity() const
+{
+    // Cull threads of several cameras may ask at once; edits happen in the update phase.
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_derivedMutex);
+    if (_derivedValid.load(std::memory_order_acquire))
+        return;
     math::Mat4 affine;
+    const math::Box& d = _grid.domain();
     if (_grid.resolution() == math::IVec3(1))
     {
         // One cuboid: linear when its non-linear coefficients vanish relative to its largest edge.
         const math::Cuboid c = _grid.cell(0, 0, 0);
         _linear = c.isLinear();
-        const math::Box& d = _grid.domain();
         // Unit coordinates of the domain, then the cuboid's affine part.
         const math::Mat4 toUnit =
             glm::scale(math::Mat4(1.0), 1.0 / d.size()) * glm::translate(math::Mat4(1.0), -d.min);
@@ -89,15 +141,13 @@ void DeformationNode::gridChanged()
         if (!_linear)
         {
             const math::Cuboid c = _grid.cell(0, 0, 0);
-            const math::Box& d = _grid.domain();
             const math::Vec3 cellSize = d.size() / math::Vec3(_grid.resolution());
             affine = c.affineMatrix() * glm::scale(math::Mat4(1.0), 1.0 / cellSize) *
                      glm::translate(math::Mat4(1.0), -d.min);
         }
     }
     _matrix = toOsg(affine);
-    ++_revision;
-    dirtyBound();
+    _derivedValid.store(true, std::memory_order_release);
 }
 
 bool DeformationNode::report(const char* method, const math::Status& status) const
@@ -112,7 +162,7 @@ osg::BoundingBoxd DeformationNode::computeDeformedBound(const osg::BoundingBoxd&
 {
     if (!local.valid())
         return osg::BoundingBoxd();
-    if (_linear)
+    if (isLinear())
     {
         osg::BoundingBoxd b;
         for (unsigned int i = 0; i < 8; ++i)
@@ -130,7 +180,7 @@ osg::Vec3d DeformationNode::deform(const osg::Vec3d& local) const
 
 bool DeformationNode::computeLocalToWorldMatrix(osg::Matrix& matrix, osg::NodeVisitor*) const
 {
-    if (!_linear)
+    if (!isLinear())
         return true; // the deformation itself is applied by the vertex shader
     if (_referenceFrame == RELATIVE_RF)
         matrix.preMult(_matrix);
@@ -141,7 +191,7 @@ bool DeformationNode::computeLocalToWorldMatrix(osg::Matrix& matrix, osg::NodeVi
 
 bool DeformationNode::computeWorldToLocalMatrix(osg::Matrix& matrix, osg::NodeVisitor*) const
 {
-    if (!_linear)
+    if (!isLinear())
         return true;
     osg::Matrixd inverse;
     if (!inverse.invert(_matrix))
@@ -181,7 +231,7 @@ public:
 osg::BoundingSphere DeformationNode::computeBound() const
 {
     _deformedBox.init();
-    if (_linear)
+    if (isLinear())
     {
         const osg::BoundingSphere bs = osg::Transform::computeBound();
         if (bs.valid())
@@ -210,7 +260,7 @@ void DeformationNode::accept(osg::NodeVisitor& nv)
     if (!nv.validNodeMask(*this))
         return;
     nv.pushOntoNodePath(this);
-    osgUtil::CullVisitor* cv = !_linear && nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR
+    osgUtil::CullVisitor* cv = nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR && !isLinear()
                                    ? nv.asCullVisitor()
                                    : nullptr;
     if (cv && _cache->usesGpu(*cv))
@@ -238,7 +288,7 @@ void DeformationNode::accept(osg::NodeVisitor& nv)
 
 void DeformationNode::traverse(osg::NodeVisitor& nv)
 {
-    if (!_linear && nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR)
+    if (nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR && !isLinear())
     {
         if (osgUtil::CullVisitor* cv = nv.asCullVisitor())
         {
@@ -246,7 +296,7 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
             return;
         }
     }
-    if (!_linear && nv.getVisitorType() == osg::NodeVisitor::INTERSECTION_VISITOR)
+    if (nv.getVisitorType() == osg::NodeVisitor::INTERSECTION_VISITOR && !isLinear())
     {
         // Picking meets the deformed geometry (a CPU-deformed copy of the subgraph).
         if (osgUtil::IntersectionVisitor* iv = dynamic_cast<osgUtil::IntersectionVisitor*>(&nv))

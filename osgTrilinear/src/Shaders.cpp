@@ -54,6 +54,8 @@ void addDeformationShaders(osg::Program* program, DeformationNode::EvaluationMod
     program->addShader(vertexShader(mode == DeformationNode::HARDWARE
                                         ? "osgTrilinear_hardware.glsl"
                                         : "osgTrilinear_precise.glsl"));
+    program->addShader(vertexShader("osgTrilinear_cell.glsl"));
+    program->addShader(vertexShader("osgTrilinear_inner.glsl"));
     program->addShader(vertexShader("osgTrilinear_deform.glsl"));
 }
 

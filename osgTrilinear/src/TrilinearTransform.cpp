@@ -22,10 +22,7 @@ void TrilinearTransform::setCorner(unsigned int i, const osg::Vec3d& corner)
                math::Status::error("corner index " + std::to_string(i) + " is outside 0..7"));
         return;
     }
-    math::Grid g = _grid;
-    if (report("setCorner",
-               g.setPoint(int(i & 1), int((i >> 1) & 1), int((i >> 2) & 1), toMath(corner))))
-        assignGrid(g);
+    editPoint("setCorner", int(i & 1), int((i >> 1) & 1), int((i >> 2) & 1), corner);
 }
 
 osg::Vec3d TrilinearTransform::getCorner(unsigned int i) const
@@ -40,23 +37,17 @@ void TrilinearTransform::setCorners(const osg::Vec3d corners[8])
     std::vector<math::Vec3> pts(8);
     for (int i = 0; i < 8; ++i)
         pts[i] = toMath(corners[i]);
-    math::Grid g = _grid;
-    if (report("setCorners", g.setPoints(pts)))
-        assignGrid(g);
+    editPoints("setCorners", pts);
 }
 
 void TrilinearTransform::setDomain(const osg::BoundingBoxd& domain)
 {
-    math::Grid g = _grid;
-    if (report("setDomain", g.setDomain(toMath(domain))))
-        assignGrid(g);
+    editDomain("setDomain", domain);
 }
 
 void TrilinearTransform::resetToIdentity()
 {
-    math::Grid g = _grid;
-    g.resetToIdentity();
-    assignGrid(g);
+    editIdentity();
 }
 
 } // namespace osgTrilinear

@@ -284,9 +284,11 @@ TEST(DeformationGLTest, StaticSceneUploadsOnceAnimatedSceneEachFrame)
     resetDeformationStatistics();
     viewer->renderFrame();
     const DeformationStatistics first = getDeformationStatistics();
-    // Three non-linear paths: the outer grid (one node path for both of its children), the
-    // cuboid and the inner grid.
-    EXPECT_GE(first.uploads, 3u);
+    // Three non-linear paths: the outer grid (one node path for both of its children) is the
+    // outer stage (its own texture, no composition); the cuboid's inner stage is eight points in a
+    // uniform (a composition, no texture); the inner grid's inner stage is a texture of its own.
+    EXPECT_EQ(first.uploads, 2u);
+    EXPECT_EQ(first.compositions, 2u);
     for (int i = 0; i < 100; ++i)
         viewer->renderFrame();
     EXPECT_EQ(getDeformationStatistics().uploads, first.uploads);
@@ -301,6 +303,7 @@ TEST(DeformationGLTest, StaticSceneUploadsOnceAnimatedSceneEachFrame)
         scene.inner->setControlPoint(4, 2, 3, p + osg::Vec3d(0.05 * (i + 1), 0.0, 0.0));
         viewer->renderFrame();
         EXPECT_EQ(getDeformationStatistics().uploads, 1u) << "frame " << i;
+        EXPECT_EQ(getDeformationStatistics().compositions, 1u) << "frame " << i;
     }
     FrameCapture after = viewer->renderFrame();
     ASSERT_TRUE(before.color && after.color);

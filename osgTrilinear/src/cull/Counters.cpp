@@ -1,0 +1,55 @@
+#include "cull/Counters.h"
+
+#include <osgTrilinear/Statistics>
+
+#include <algorithm>
+#include <atomic>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+std::atomic<unsigned int> g_compositions{0};
+std::atomic<unsigned int> g_uploads{0};
+std::atomic<int> g_paths{0};
+
+} // namespace
+
+namespace counters
+{
+
+void countComposition()
+{
+    ++g_compositions;
+}
+
+void countUpload()
+{
+    ++g_uploads;
+}
+
+void countPaths(int delta)
+{
+    g_paths += delta;
+}
+
+} // namespace counters
+
+DeformationStatistics getDeformationStatistics()
+{
+    DeformationStatistics s;
+    s.compositions = g_compositions.load();
+    s.uploads = g_uploads.load();
+    s.cachedPaths = static_cast<unsigned int>(std::max(0, g_paths.load()));
+    return s;
+}
+
+void resetDeformationStatistics()
+{
+    g_compositions = 0;
+    g_uploads = 0;
+}
+
+} // namespace osgTrilinear

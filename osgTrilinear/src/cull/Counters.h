@@ -1,0 +1,15 @@
+// The counters behind getDeformationStatistics() (internal).
+#pragma once
+
+namespace osgTrilinear
+{
+namespace counters
+{
+
+void countComposition();
+void countUpload();
+/** Paths kept by every deformation's cache: +1 when one is made, -1 when one is dropped. */
+void countPaths(int delta);
+
+} // namespace counters
+} // namespace osgTrilinear

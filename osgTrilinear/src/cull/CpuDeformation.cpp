@@ -1,0 +1,131 @@
+#include "cull/CpuDeformation.h"
+
+#include <osgTrilinear/Capabilities>
+
+#include "SubgraphSignature.h"
+
+#include <osg/GLExtensions>
+#include <osg/Notify>
+#include <osgUtil/CullVisitor>
+#include <osgUtil/IntersectionVisitor>
+#include <osgUtil/LineSegmentIntersector>
+#include <osgUtil/PolytopeIntersector>
+
+#include <OpenThreads/Mutex>
+#include <OpenThreads/ScopedLock>
+
+#include <algorithm>
+#include <vector>
+
+namespace osgTrilinear
+{
+
+bool usesGpuPath(const osgUtil::CullVisitor& cv)
+{
+    if (getCpuDeformationForced())
+        return false;
+    const unsigned int contextID = cv.getState() ? cv.getState()->getContextID() : 0;
+    if (!osg::GLExtensions::Get(contextID, false))
+        return false; // extensions unknown yet: draw on the CPU this once
+    if (isGpuPathSupported(contextID))
+        return true;
+    static OpenThreads::Mutex mutex;
+    static std::vector<unsigned int> warned;
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    if (std::find(warned.begin(), warned.end(), contextID) == warned.end())
+    {
+        warned.push_back(contextID);
+        const osg::GLExtensions* ext = osg::GLExtensions::Get(contextID, false);
+        OSG_WARN << "osgTrilinear: the GL context " << contextID << " (OpenGL " << ext->glVersion
+                 << ", GLSL " << ext->glslLanguageVersion
+                 << ") lacks what the GPU path needs (OpenGL 3.0, GLSL 1.30, "
+                 << "3D textures); non-linear deformations are applied on the CPU" << std::endl;
+    }
+    return false;
+}
+
+osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
+                                     DeformationNode::NormalMethod method, BakeOrigins* origins)
+{
+    osg::ref_ptr<osg::Group> group = new osg::Group;
+    osg::ref_ptr<const DeformationNode> keep = &node;
+    const PointMap deform = [keep](const osg::Vec3d& x) { return keep->deform(x); };
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        group->addChild(bakeDeformations(*node.getChild(i), deform, method, origins).get());
+    return group;
+}
+
+namespace
+{
+
+// Hits on the baked copy report the originals: drawable and node path.
+template <class Hit> void restoreOrigins(Hit& hit, const BakeOrigins& origins)
+{
+    auto d = origins.find(hit.drawable.get());
+    if (d == origins.end())
+        return;
+    hit.drawable = static_cast<osg::Drawable*>(d->second);
+    for (osg::Node*& n : hit.nodePath)
+    {
+        auto o = origins.find(n);
+        if (o != origins.end())
+            n = o->second;
+    }
+}
+
+template <class Intersector>
+bool restoreOrigins(osgUtil::Intersector* intersector, const BakeOrigins& origins)
+{
+    Intersector* typed = dynamic_cast<Intersector*>(intersector);
+    if (!typed)
+        return false;
+    // Rebuilt rather than edited in place: the set may order by the fields that change.
+    typename Intersector::Intersections& hits = typed->getIntersections();
+    std::vector<typename Intersector::Intersection> all(hits.begin(), hits.end());
+    hits.clear();
+    for (typename Intersector::Intersection& hit : all)
+    {
+        restoreOrigins(hit, origins);
+        hits.insert(hit);
+    }
+    return true;
+}
+
+OpenThreads::Mutex& pickingMutex()
+{
+    static OpenThreads::Mutex mutex;
+    return mutex;
+}
+
+} // namespace
+
+void PickingCopy::intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv)
+{
+    const std::size_t signature = subgraphSignature(node);
+    osg::ref_ptr<osg::Node> baked;
+    std::shared_ptr<const BakeOrigins> origins;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pickingMutex());
+        if (!_baked || _signature != signature)
+        {
+            auto map = std::make_shared<BakeOrigins>();
+            _baked = bakeChildren(node, DeformationNode::INHERIT_NORMAL_METHOD, map.get());
+            _origins = map;
+            _signature = signature;
+        }
+        baked = _baked;
+        origins = _origins;
+    }
+    baked->accept(iv);
+    osgUtil::Intersector* root = iv.getIntersector();
+    if (!restoreOrigins<osgUtil::LineSegmentIntersector>(root, *origins))
+        restoreOrigins<osgUtil::PolytopeIntersector>(root, *origins);
+}
+
+void PickingCopy::releaseGLObjects(osg::State* state) const
+{
+    if (_baked)
+        _baked->releaseGLObjects(state);
+}
+
+} // namespace osgTrilinear

@@ -1,0 +1,39 @@
+// The CPU path of a non-linear deformation: where the context cannot run the GPU path, and for
+// picking, the subgraph is deformed on the CPU into a plain copy (internal).
+#pragma once
+
+#include <osgTrilinear/Bake>
+#include <osgTrilinear/DeformationNode>
+
+#include <memory>
+
+namespace osgUtil
+{
+class CullVisitor;
+class IntersectionVisitor;
+} // namespace osgUtil
+
+namespace osgTrilinear
+{
+
+/** Whether this cull visitor's context runs the GPU path; warns once per context that cannot. */
+bool usesGpuPath(const osgUtil::CullVisitor& cv);
+
+/** The children of node deformed into its parent space by the exact nested evaluation. */
+osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node, DeformationNode::NormalMethod method,
+                                     BakeOrigins* origins = nullptr);
+
+/** Picking: intersects the visitor with a baked copy and reports hits on the originals. */
+class PickingCopy
+{
+public:
+    void intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv);
+    void releaseGLObjects(osg::State* state) const;
+
+private:
+    osg::ref_ptr<osg::Node> _baked;
+    std::shared_ptr<const BakeOrigins> _origins;
+    std::size_t _signature = 0;
+};
+
+} // namespace osgTrilinear

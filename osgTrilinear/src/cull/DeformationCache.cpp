@@ -1,0 +1,235 @@
+#include "cull/DeformationCache.h"
+
+#include "LightingState.h"
+#include "SubgraphSignature.h"
+#include "cull/Counters.h"
+#include "cull/DeformedCulling.h"
+#include "cull/InnerStage.h"
+#include "cull/PathStateSets.h"
+
+#include <osgUtil/CullVisitor>
+#include <osgUtil/IntersectionVisitor>
+
+#include <OpenThreads/Mutex>
+#include <OpenThreads/ScopedLock>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+// One lock for every deformation cache: cull threads of several cameras may meet on the same
+// path (its parent entries belong to other nodes), and composing is rare.
+OpenThreads::Mutex& cacheMutex()
+{
+    static OpenThreads::Mutex mutex;
+    return mutex;
+}
+
+// The non-linear deformations entered by the cull visitors of this thread, innermost last.
+struct Active
+{
+    const osgUtil::CullVisitor* cv;
+    std::shared_ptr<DeformationPath> path;
+};
+thread_local std::vector<Active> t_active;
+
+std::shared_ptr<DeformationPath> activeParent(const osgUtil::CullVisitor* cv)
+{
+    for (auto it = t_active.rbegin(); it != t_active.rend(); ++it)
+        if (it->cv == cv)
+            return it->path;
+    return nullptr;
+}
+
+// The path is active while its subgraph is traversed.
+struct ActivePath
+{
+    ActivePath(const osgUtil::CullVisitor& cv, std::shared_ptr<DeformationPath> path)
+    {
+        t_active.push_back(Active{&cv, std::move(path)});
+    }
+    ~ActivePath() { t_active.pop_back(); }
+};
+
+unsigned int frameNumber(const osgUtil::CullVisitor& cv)
+{
+    return cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
+}
+
+} // namespace
+
+DeformationCache::DeformationCache() : _outer("osgTrilinear_") {}
+
+void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
+{
+    if (!usesGpuPath(cv))
+    {
+        cullOnCpu(node, cv);
+        return;
+    }
+    std::shared_ptr<DeformationPath> entry;
+    osg::StateSet* stateSet = nullptr;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        entry = enterPath(node, cv);
+        if (!entry)
+            return; // no valid stage to draw with (warned)
+        stateSet = entry->parent ? nestedStateSet(*entry)
+                                 : outermostStateSet(*entry, _outer, node.getEvaluationMode(), cv);
+    }
+    const DeformedCulling culling(node, cv, !entry->parent);
+    cv.pushStateSet(stateSet);
+    static const osg::ref_ptr<osg::RefMatrix> identity = new osg::RefMatrix;
+    cv.pushModelViewMatrix(identity.get(), osg::Transform::ABSOLUTE_RF);
+    {
+        const ActivePath active(cv, entry);
+        node.osg::Transform::traverse(cv);
+    }
+    cv.popModelViewMatrix();
+    cv.popStateSet();
+}
+
+std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& node,
+                                                             osgUtil::CullVisitor& cv)
+{
+    const unsigned int frame = frameNumber(cv);
+    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
+    std::shared_ptr<DeformationPath> parent = activeParent(&cv);
+    if (!parent)
+    {
+        // Outermost: the node's own grid is the outer stage, shared by all paths below.
+        prepareSubgraph(node);
+        updateOuterStage(node);
+        if (entry->parent || !entry->composedOnce)
+        {
+            entry->parent.reset();
+            entry->kind = DeformationPath::NO_INNER;
+            entry->nestedStateSet = nullptr;
+            entry->composedOnce = true;
+            ++entry->innerVersion;
+        }
+        return entry;
+    }
+    // Nested: below another non-linear deformation the model-view matrix holds only the linear
+    // transforms between the two (the parent pushed an absolute identity).
+    for (DeformationPath* p = parent.get(); p; p = p->parent.get())
+        if (!p->parent)
+            p->nestedFrame = frame;
+    const osg::Matrixd& between = *cv.getModelViewMatrix();
+    if (!entry->composedOnce || entry->parent != parent ||
+        entry->ownRevision != node.getRevision() ||
+        entry->parentInnerVersion != parent->innerVersion || entry->between != between)
+    {
+        if (!entry->parent)
+            entry->views.clear(); // was outermost: its StateSets were of the other kind
+        entry->parent = parent;
+        entry->parentInnerVersion = parent->innerVersion;
+        entry->ownRevision = node.getRevision();
+        entry->between = between;
+        entry->composedOnce = true;
+        if (composeInnerStage(node, *entry))
+        {
+            ++entry->innerVersion;
+            bindInnerStage(*entry);
+        }
+    }
+    return entry->kind == DeformationPath::NO_INNER ? nullptr : entry;
+}
+
+void DeformationCache::updateOuterStage(const DeformationNode& node)
+{
+    if (_outerRevision == node.getRevision())
+        return;
+    _outer.update(node.getGrid(), node.getEvaluationMode() == DeformationNode::HARDWARE);
+    _outerRevision = node.getRevision();
+}
+
+void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv)
+{
+    // Everything below is deformed into this node's parent space by the exact nested
+    // evaluation; the copy is culled and drawn as plain geometry.
+    const std::size_t signature = subgraphSignature(node);
+    osg::ref_ptr<osg::Node> baked;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameNumber(cv));
+        if (!entry->baked || entry->bakedSignature != signature)
+        {
+            entry->baked = bakeChildren(node, resolveNormalMethod(cv.getNodePath()));
+            entry->bakedSignature = signature;
+            counters::countComposition();
+        }
+        baked = entry->baked;
+    }
+    baked->accept(cv);
+}
+
+void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv)
+{
+    _picking.intersect(node, iv);
+}
+
+void DeformationCache::dirtySubgraphState()
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    _preparedChildren.clear();
+    _preparedChildren.push_back(nullptr); // matches no child list: mirrored again at the next cull
+}
+
+void DeformationCache::prepareSubgraph(DeformationNode& node)
+{
+    // Once, and again when the children change.
+    bool same = _preparedChildren.size() == node.getNumChildren();
+    for (unsigned int i = 0; same && i < node.getNumChildren(); ++i)
+        same = _preparedChildren[i] == node.getChild(i);
+    if (same)
+        return;
+    _preparedChildren.resize(node.getNumChildren());
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        _preparedChildren[i] = node.getChild(i);
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+        mirrorLightingState(*node.getChild(i));
+}
+
+void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    if (_outer.valid())
+        _outer.getTexture()->resizeGLObjectBuffers(maxSize);
+    for (const std::shared_ptr<DeformationPath>& p : _paths.paths())
+    {
+        if (p->innerTexture && p->innerTexture->valid())
+            p->innerTexture->getTexture()->resizeGLObjectBuffers(maxSize);
+        if (p->nestedStateSet)
+            p->nestedStateSet->resizeGLObjectBuffers(maxSize);
+        for (auto& v : p->views)
+            v.second.stateSet->resizeGLObjectBuffers(maxSize);
+        if (p->baked)
+            p->baked->resizeGLObjectBuffers(maxSize);
+    }
+}
+
+void DeformationCache::releaseGLObjects(osg::State* state) const
+{
+    // The StateSets pushed in cull carry the default program and the grid textures: release
+    // them with the node, or a context created later under the same ID would meet stale names.
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    if (_outer.valid())
+        _outer.getTexture()->releaseGLObjects(state);
+    for (const std::shared_ptr<DeformationPath>& p : _paths.paths())
+    {
+        if (p->innerTexture && p->innerTexture->valid())
+            p->innerTexture->getTexture()->releaseGLObjects(state);
+        if (p->nestedStateSet)
+            p->nestedStateSet->releaseGLObjects(state);
+        for (const auto& v : p->views)
+            v.second.stateSet->releaseGLObjects(state);
+        if (p->baked)
+            p->baked->releaseGLObjects(state);
+    }
+    _picking.releaseGLObjects(state);
+}
+
+} // namespace osgTrilinear

@@ -1,0 +1,55 @@
+// What a non-linear deformation node keeps for the cull traversal: its paths, its grid on the
+// GPU, and the CPU copies for contexts without the GPU path and for picking (internal).
+#pragma once
+
+#include <osgTrilinear/DeformationNode>
+
+#include "cull/CpuDeformation.h"
+#include "cull/GridTexture.h"
+#include "cull/PathCache.h"
+
+#include <vector>
+
+namespace osgUtil
+{
+class CullVisitor;
+class IntersectionVisitor;
+} // namespace osgUtil
+
+namespace osgTrilinear
+{
+
+class DeformationCache
+{
+public:
+    DeformationCache();
+
+    /** The node's cull step: pushes the path's StateSet and an identity model-view matrix, and
+     *  traverses the children (on the CPU path: a deformed copy of them). */
+    void cull(DeformationNode& node, osgUtil::CullVisitor& cv);
+
+    /** Whether the cull visitor's context takes the GPU path (else the CPU path, warned once). */
+    bool usesGpu(const osgUtil::CullVisitor& cv) const { return usesGpuPath(cv); }
+
+    void intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv);
+    void dirtySubgraphState();
+    void resizeGLObjectBuffers(unsigned int maxSize);
+    void releaseGLObjects(osg::State* state) const;
+
+private:
+    /** The path being culled, its inner stage composed again if its inputs changed; null when
+     *  no valid stage exists. Called with the cache lock held. */
+    std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv);
+    void updateOuterStage(const DeformationNode& node);
+    void prepareSubgraph(DeformationNode& node);
+    void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);
+
+    PathCache _paths;
+    /** The node's own grid: the outer stage of every path on which it is outermost. */
+    GridTexture _outer;
+    unsigned int _outerRevision = ~0u;
+    std::vector<const osg::Node*> _preparedChildren;
+    PickingCopy _picking;
+};
+
+} // namespace osgTrilinear

@@ -1,0 +1,37 @@
+#include "cull/DeformedCulling.h"
+
+#include <osgUtil/CullVisitor>
+
+namespace osgTrilinear
+{
+
+DeformedCulling::DeformedCulling(DeformationNode& node, osgUtil::CullVisitor& cv, bool outermost)
+{
+    if (!outermost)
+        return;
+    _cv = &cv;
+    const osg::CullSettings::ComputeNearFarMode mode = cv.getComputeNearFarMode();
+    if (mode != osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR)
+    {
+        node.getBound();
+        const osg::BoundingBoxd& box = node.getDeformedBox();
+        if (box.valid())
+            cv.updateCalculatedNearFar(*cv.getModelViewMatrix(),
+                                       osg::BoundingBox(box._min, box._max));
+    }
+    osg::CullingSet& projection = cv.getProjectionCullingStack().back();
+    _savedMask = projection.getCullingMask();
+    _savedNearFarMode = int(mode);
+    projection.setCullingMask(0);
+    cv.setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+}
+
+DeformedCulling::~DeformedCulling()
+{
+    if (!_cv)
+        return;
+    _cv->setComputeNearFarMode(osg::CullSettings::ComputeNearFarMode(_savedNearFarMode));
+    _cv->getProjectionCullingStack().back().setCullingMask(_savedMask);
+}
+
+} // namespace osgTrilinear

@@ -1,0 +1,48 @@
+// A grid's control points as a float 3D texture, with the uniforms that place it (internal).
+#pragma once
+
+#include <osgTrilinear/math/Grid>
+
+#include <osg/Image>
+#include <osg/StateSet>
+#include <osg/Texture3D>
+#include <osg/Uniform>
+
+#include <string>
+
+namespace osgTrilinear
+{
+
+/**
+ * One grid on the GPU: an RGBA32F Texture3D (texel (i,j,k) = control point (i,j,k)) and three
+ * uniforms named <prefix>resolution (cells per axis), <prefix>domainMin and <prefix>domainScale
+ * (cells per local unit). The texture object stays the same while the resolution does, so a
+ * StateSet that holds it needs no change when the points move.
+ */
+class GridTexture
+{
+public:
+    explicit GridTexture(const std::string& prefix);
+
+    /** Writes the grid's points into the image (uploaded at the next draw) and sets the
+     *  uniforms; linear filtering is the HARDWARE evaluation's, nearest the texelFetch one's. */
+    void update(const math::Grid& grid, bool linearFilter);
+
+    /** Puts the texture on a unit and the uniforms into a StateSet. */
+    void addTo(osg::StateSet& stateSet, unsigned int unit) const;
+
+    /** Grows each time the texture object is replaced (a StateSet holding it must take it anew). */
+    unsigned int getGeneration() const { return _generation; }
+
+    osg::Texture3D* getTexture() const { return _texture.get(); }
+    bool valid() const { return _texture.valid(); }
+
+private:
+    std::string _prefix;
+    osg::ref_ptr<osg::Image> _image;
+    osg::ref_ptr<osg::Texture3D> _texture;
+    osg::ref_ptr<osg::Uniform> _resolution, _domainMin, _domainScale;
+    unsigned int _generation = 0;
+};
+
+} // namespace osgTrilinear

@@ -1,0 +1,105 @@
+#include "cull/InnerStage.h"
+
+#include <osgTrilinear/math/Compose>
+
+#include "Convert.h"
+#include "cull/Counters.h"
+
+#include <osg/Notify>
+
+namespace osgTrilinear
+{
+
+using namespace convert;
+
+const char* const InnerCuboidUniform = "osgTrilinear_innerCuboid";
+
+namespace
+{
+
+const int CuboidValues = 10;
+
+// Domain minimum, cells per unit and the eight polynomial coefficients of a 1x1x1 grid.
+void setCuboid(osg::Uniform& uniform, const math::Grid& g)
+{
+    const math::Coefficients c = g.cell(0, 0, 0).coefficients();
+    const math::Vec3 values[CuboidValues] = {
+        g.domain().min, 1.0 / g.domain().size(), c.one, c.x, c.y, c.z, c.xy, c.xz, c.yz, c.xyz};
+    for (int i = 0; i < CuboidValues; ++i)
+        uniform.setElement(i, osg::Vec3f(toOsg(values[i])));
+}
+
+osg::Uniform* newCuboidUniform()
+{
+    osg::Uniform* u = new osg::Uniform(osg::Uniform::FLOAT_VEC3, InnerCuboidUniform, CuboidValues);
+    u->setDataVariance(osg::Object::DYNAMIC);
+    return u;
+}
+
+} // namespace
+
+osg::Uniform* identityInnerCuboid()
+{
+    static const osg::ref_ptr<osg::Uniform> identity = []
+    {
+        osg::ref_ptr<osg::Uniform> u = newCuboidUniform();
+        math::Grid g; // the 1x1x1 identity of the unit cube
+        setCuboid(*u, g);
+        u->setDataVariance(osg::Object::STATIC);
+        return u;
+    }();
+    return identity.get();
+}
+
+bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
+{
+    // The linear transforms between the two deformations compose exactly with this grid.
+    math::Grid local;
+    math::compose(toMath(entry.between), node.getGrid(), local);
+    if (entry.parent->kind == DeformationPath::NO_INNER)
+    {
+        entry.inner = std::move(local);
+        entry.error = 0.0;
+        entry.capped = false;
+    }
+    else
+    {
+        // Below two or more non-linear deformations: the parent's inner stage is sampled at a
+        // resolution that bounds the error.
+        math::ComposeResult result;
+        const math::Status status =
+            math::compose(entry.parent->inner, local, math::ComposeOptions(), result);
+        if (!status)
+        {
+            OSG_WARN << "osgTrilinear: composing " << node.className() << " \"" << node.getName()
+                     << "\" with the deformations above it failed: " << status.message()
+                     << std::endl;
+            return false;
+        }
+        if (result.capped && !entry.capped)
+            OSG_NOTICE << "osgTrilinear: the composition of " << node.className() << " \""
+                       << node.getName() << "\" reached the resolution cap; error " << result.error
+                       << " over tolerance " << result.tolerance << std::endl;
+        entry.inner = std::move(result.grid);
+        entry.error = result.error;
+        entry.capped = result.capped;
+    }
+    counters::countComposition();
+    if (entry.inner.resolution() == math::IVec3(1))
+    {
+        entry.kind = DeformationPath::INNER_CUBOID;
+        if (!entry.cuboid)
+            entry.cuboid = newCuboidUniform();
+        setCuboid(*entry.cuboid, entry.inner);
+    }
+    else
+    {
+        entry.kind = DeformationPath::INNER_GRID;
+        if (!entry.innerTexture)
+            entry.innerTexture.reset(new GridTexture("osgTrilinear_inner_"));
+        entry.innerTexture->update(entry.inner, false);
+    }
+    return true;
+}
+
+} // namespace osgTrilinear

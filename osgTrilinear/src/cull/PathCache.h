@@ -1,0 +1,122 @@
+// The paths that reach one non-linear deformation node, and what each needs to be drawn
+// (internal).
+#pragma once
+
+#include <osgTrilinear/DeformationNode>
+#include <osgTrilinear/math/Grid>
+
+#include "LightingState.h"
+#include "cull/GridTexture.h"
+
+#include <osg/Node>
+#include <osg/StateSet>
+#include <osg/Uniform>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace osgUtil
+{
+class CullVisitor;
+}
+
+namespace osgTrilinear
+{
+
+/**
+ * One path from the scene root to a non-linear deformation node.
+ *
+ * A path is evaluated in at most two stages. The outer stage is the outermost non-linear
+ * deformation on the path: its own grid, shared by every path below it (one texture per node,
+ * see DeformationCache), carried to eye space by the model-view matrix at that node. The inner
+ * stage maps this node's local space into the outermost deformation's local space: nothing on
+ * an outermost path, the linear transforms between and this node's grid otherwise, composed with
+ * the inner stages of the non-linear deformations between (exact for one of them: a cuboid is
+ * then eight points in a uniform; an error-bounded composition for more).
+ */
+struct DeformationPath
+{
+    enum InnerKind
+    {
+        NO_INNER = 0,     ///< an outermost path
+        INNER_CUBOID = 1, ///< one trilinear transformation, in a uniform
+        INNER_GRID = 2    ///< a grid, in a texture of its own
+    };
+
+    osg::NodePath path;
+
+    /** The innermost non-linear deformation above this one on the path, if any. */
+    std::shared_ptr<DeformationPath> parent;
+
+    // What the inner stage was made from, to compose it again only on change.
+    unsigned int parentInnerVersion = 0;
+    unsigned int ownRevision = 0;
+    osg::Matrixd between;
+    bool composedOnce = false;
+
+    /** Grows each time the inner stage changes. */
+    unsigned int innerVersion = 0;
+
+    InnerKind kind = NO_INNER;
+    /** This node's local space -> the outermost deformation's local space (nested paths). */
+    math::Grid inner;
+    double error = 0.0;
+    bool capped = false;
+
+    /** INNER_CUBOID: the cuboid as osgTrilinear_innerCuboid (domain minimum, cells per unit,
+     *  then the polynomial's coefficients 1, x, y, z, xy, xz, yz, xyz). */
+    osg::ref_ptr<osg::Uniform> cuboid;
+    /** INNER_GRID: the grid's texture and uniforms. */
+    std::unique_ptr<GridTexture> innerTexture;
+
+    /** A nested path's StateSet (shared by every view: what it holds belongs to the path). */
+    osg::ref_ptr<osg::StateSet> nestedStateSet;
+
+    /** An outermost path's StateSet per cull visitor (camera, view): it holds the model-view
+     *  matrix at the deformation, the outer stage and the lighting state reaching it. */
+    struct View
+    {
+        osg::ref_ptr<osg::StateSet> stateSet;
+        osg::ref_ptr<osg::Uniform> outerModelView;
+        unsigned int outerGeneration = 0; ///< the outer texture object that is set
+        bool hasNested = false;           ///< the define of nested paths below is set
+        LightingState lighting;           ///< the lighting defines that are set
+        bool lightingSet = false;
+    };
+    std::map<const osgUtil::CullVisitor*, View> views;
+
+    /** The OSGTRILINEAR_NORMAL_METHOD define that is set, and the node revision it is for. */
+    int normalMethod = 0;
+    unsigned int normalMethodStamp = ~0u;
+
+    /** The frame in which a nested path below this one was last culled (outermost paths). */
+    unsigned int nestedFrame = ~0u;
+    unsigned int lastFrame = 0;
+
+    // The CPU path: the children deformed on the CPU, and what they were made from.
+    osg::ref_ptr<osg::Node> baked;
+    std::size_t bakedSignature = 0;
+
+    DeformationPath();
+    ~DeformationPath();
+    DeformationPath(const DeformationPath&) = delete;
+    DeformationPath& operator=(const DeformationPath&) = delete;
+};
+
+/** The paths of one node, found by their node path; paths no traversal reached for a while are
+ *  dropped. */
+class PathCache
+{
+public:
+    /** The entry of a path, made on first use; marks it seen in this frame. */
+    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, unsigned int frame);
+
+    const std::vector<std::shared_ptr<DeformationPath>>& paths() const { return _paths; }
+
+private:
+    std::vector<std::shared_ptr<DeformationPath>> _paths;
+    unsigned int _lastPrune = 0;
+};
+
+} // namespace osgTrilinear

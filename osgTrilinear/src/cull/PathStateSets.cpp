@@ -1,0 +1,157 @@
+#include "cull/PathStateSets.h"
+
+#include <osgTrilinear/Shaders>
+
+#include "LightingState.h"
+#include "cull/InnerStage.h"
+
+#include <osgUtil/CullVisitor>
+
+#include <atomic>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+std::atomic<unsigned int> g_normalMethodEpoch{0};
+
+// Uniform::set() marks a uniform modified, and the draw applies it again: only on change.
+template <typename T> void setIfChanged(osg::Uniform& uniform, const T& value)
+{
+    T current;
+    if (!uniform.get(current) || !(current == value))
+        uniform.set(value);
+}
+
+const char* const InnerDefine = "OSGTRILINEAR_INNER";
+
+osg::StateSet* newDynamicStateSet()
+{
+    osg::StateSet* ss = new osg::StateSet;
+    // DYNAMIC: the viewer's threading models hold the next frame back until these are drawn.
+    ss->setDataVariance(osg::Object::DYNAMIC);
+    return ss;
+}
+
+} // namespace
+
+unsigned int normalMethodEpoch()
+{
+    return g_normalMethodEpoch.load(std::memory_order_relaxed);
+}
+
+void bumpNormalMethodEpoch()
+{
+    ++g_normalMethodEpoch;
+}
+
+DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path)
+{
+    for (auto it = path.rbegin(); it != path.rend(); ++it)
+        if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(*it))
+            if (d->getNormalMethod() != DeformationNode::INHERIT_NORMAL_METHOD)
+                return d->getNormalMethod();
+    return DeformationNode::DIRECT;
+}
+
+unsigned int getInnerGridTextureUnit()
+{
+    return getGridTextureUnit() - 1;
+}
+
+void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet)
+{
+    const unsigned int epoch = normalMethodEpoch();
+    if (entry.normalMethodStamp == epoch && stateSet.getDefinePair("OSGTRILINEAR_NORMAL_METHOD"))
+        return;
+    entry.normalMethodStamp = epoch;
+    entry.normalMethod = int(resolveNormalMethod(entry.path));
+    setDefineValue(stateSet, "OSGTRILINEAR_NORMAL_METHOD", entry.normalMethod);
+}
+
+osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
+                                 DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv)
+{
+    DeformationPath::View& v = entry.views[&cv];
+    if (!v.stateSet)
+    {
+        v.stateSet = newDynamicStateSet();
+        v.stateSet->addUniform(new osg::Uniform("osgTrilinear_grid", int(getGridTextureUnit())));
+        v.outerModelView =
+            new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
+        v.outerModelView->setDataVariance(osg::Object::DYNAMIC);
+        v.stateSet->addUniform(v.outerModelView.get());
+        v.stateSet->addUniform(identityInnerCuboid());
+    }
+    osg::StateSet& ss = *v.stateSet;
+    if (v.outerGeneration != outer.getGeneration())
+    {
+        outer.addTo(ss, getGridTextureUnit());
+        v.outerGeneration = outer.getGeneration();
+    }
+    // Drawables right below this node evaluate the identity inner stage when nested paths
+    // exist below it too: the define then does not change between them and the nested ones,
+    // so the draw does not select a program variant per object.
+    const bool nested = entry.nestedFrame != ~0u &&
+                        cv.getFrameStamp() &&
+                        cv.getFrameStamp()->getFrameNumber() - entry.nestedFrame <= 1;
+    if (nested != v.hasNested)
+    {
+        if (nested)
+            ss.setDefine(InnerDefine, "1");
+        else
+            ss.removeDefine(InnerDefine);
+        v.hasNested = nested;
+    }
+    setIfChanged(*v.outerModelView, osg::Matrixf(*cv.getModelViewMatrix()));
+    updateNormalMethod(entry, ss);
+
+    const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
+    if (!v.lightingSet || !(lighting == v.lighting) ||
+        (!lighting.program && ss.getAttribute(osg::StateAttribute::PROGRAM) !=
+                                  getDefaultProgram(mode)))
+    {
+        applyLightingDefines(ss, lighting);
+        // The default program only where the application has none of its own above; its own
+        // program must call the deformation functions (addDeformationShaders()).
+        if (lighting.program)
+            ss.removeAttribute(osg::StateAttribute::PROGRAM);
+        else
+            ss.setAttributeAndModes(getDefaultProgram(mode));
+        v.lighting = lighting;
+        v.lightingSet = true;
+    }
+    return &ss;
+}
+
+osg::StateSet* nestedStateSet(DeformationPath& entry)
+{
+    if (!entry.nestedStateSet)
+        entry.nestedStateSet = newDynamicStateSet();
+    osg::StateSet& ss = *entry.nestedStateSet;
+    updateNormalMethod(entry, ss);
+    return &ss;
+}
+
+void bindInnerStage(DeformationPath& entry)
+{
+    osg::StateSet& ss = *nestedStateSet(entry);
+    if (entry.kind == DeformationPath::INNER_CUBOID)
+    {
+        ss.removeTextureAttribute(getInnerGridTextureUnit(), osg::StateAttribute::TEXTURE);
+        ss.removeUniform("osgTrilinear_innerGrid");
+        ss.addUniform(entry.cuboid.get());
+        ss.setDefine(InnerDefine, "1");
+    }
+    else if (entry.kind == DeformationPath::INNER_GRID)
+    {
+        ss.removeUniform(InnerCuboidUniform);
+        entry.innerTexture->addTo(ss, getInnerGridTextureUnit());
+        ss.addUniform(new osg::Uniform("osgTrilinear_innerGrid", int(getInnerGridTextureUnit())));
+        ss.setDefine(InnerDefine, "2");
+    }
+}
+
+} // namespace osgTrilinear

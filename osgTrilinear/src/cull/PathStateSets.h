@@ -1,0 +1,50 @@
+// The StateSets a non-linear deformation pushes during cull (internal).
+#pragma once
+
+#include "cull/PathCache.h"
+
+namespace osgUtil
+{
+class CullVisitor;
+}
+
+namespace osgTrilinear
+{
+
+/** The texture unit of a nested path's inner grid (next to the outer grid's). */
+unsigned int getInnerGridTextureUnit();
+
+/** The StateSet of an outermost path for one cull visitor, made on first use: the outer stage
+ *  (the node's grid texture), the model-view matrix at the node, the program and the lighting
+ *  defines of the state that reaches the node (resolved from the cull visitor's state graph). */
+osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
+                                 DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv);
+
+/** The StateSet of a nested path: its inner stage (everything else is inherited from the
+ *  outermost path's StateSet). */
+osg::StateSet* nestedStateSet(DeformationPath& entry);
+
+/** Sets the normal-method define of the path's StateSet when it changed. */
+void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet);
+
+} // namespace osgTrilinear
+
+namespace osgTrilinear
+{
+
+/** The normal method of the nearest deformation node on the path (from its end) that sets one. */
+DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path);
+
+/** Grows whenever a deformation node's normal method changes: paths resolve theirs again. */
+unsigned int normalMethodEpoch();
+void bumpNormalMethodEpoch();
+
+} // namespace osgTrilinear
+
+namespace osgTrilinear
+{
+
+/** Puts a nested path's (newly composed) inner stage into its StateSet. */
+void bindInnerStage(DeformationPath& entry);
+
+} // namespace osgTrilinear
