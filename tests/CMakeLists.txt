@@ -62,6 +62,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/PickingGLTest.cpp
     nodes/FixedFunctionFidelityGLTest.cpp
     nodes/UserShaderGLTest.cpp
+    nodes/StagedEvaluationGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)

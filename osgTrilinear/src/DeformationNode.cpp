@@ -7,8 +7,8 @@
 #include "cull/PathStateSets.h"
 #include <glm/gtc/matrix_transform.hpp>
 
-#include <osg/ComputeBoundsVisitor>
 #include <OpenThreads/ScopedLock>
+#include <osg/ComputeBoundsVisitor>
 #include <osg/Notify>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>

@@ -20,7 +20,8 @@ namespace osgTrilinear
 bool usesGpuPath(const osgUtil::CullVisitor& cv);
 
 /** The children of node deformed into its parent space by the exact nested evaluation. */
-osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node, DeformationNode::NormalMethod method,
+osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
+                                     DeformationNode::NormalMethod method,
                                      BakeOrigins* origins = nullptr);
 
 /** Picking: intersects the visitor with a baked copy and reports hits on the originals. */

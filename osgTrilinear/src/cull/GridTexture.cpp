@@ -44,7 +44,8 @@ void GridTexture::update(const math::Grid& grid, bool linearFilter)
         }
         _texture->setImage(_image.get());
     }
-    const osg::Texture::FilterMode filter = linearFilter ? osg::Texture::LINEAR : osg::Texture::NEAREST;
+    const osg::Texture::FilterMode filter =
+        linearFilter ? osg::Texture::LINEAR : osg::Texture::NEAREST;
     if (_texture->getFilter(osg::Texture::MIN_FILTER) != filter)
         _texture->setFilter(osg::Texture::MIN_FILTER, filter);
     if (_texture->getFilter(osg::Texture::MAG_FILTER) != filter)

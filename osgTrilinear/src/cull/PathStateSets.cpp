@@ -94,8 +94,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
     // Drawables right below this node evaluate the identity inner stage when nested paths
     // exist below it too: the define then does not change between them and the nested ones,
     // so the draw does not select a program variant per object.
-    const bool nested = entry.nestedFrame != ~0u &&
-                        cv.getFrameStamp() &&
+    const bool nested = entry.nestedFrame != ~0u && cv.getFrameStamp() &&
                         cv.getFrameStamp()->getFrameNumber() - entry.nestedFrame <= 1;
     if (nested != v.hasNested)
     {
@@ -110,8 +109,8 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
 
     const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
     if (!v.lightingSet || !(lighting == v.lighting) ||
-        (!lighting.program && ss.getAttribute(osg::StateAttribute::PROGRAM) !=
-                                  getDefaultProgram(mode)))
+        (!lighting.program &&
+         ss.getAttribute(osg::StateAttribute::PROGRAM) != getDefaultProgram(mode)))
     {
         applyLightingDefines(ss, lighting);
         // The default program only where the application has none of its own above; its own

@@ -1,0 +1,402 @@
+// GL tests of the staged evaluation (the outermost non-linear deformation's own grid shared by
+// every path below it, a per-path inner stage for nested ones): GPU read-back against the exact
+// nested evaluation for depths 1-4, the cost of animating the shared grid and inner nodes, and
+// the single-push cull step of every deformation class.
+#include <osgTrilinear/Attachment>
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/Shaders>
+#include <osgTrilinear/Statistics>
+#include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/math/Deformations>
+
+#include <osg/Camera>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/MatrixTransform>
+#include <osgUtil/CullVisitor>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <functional>
+#include <random>
+
+using namespace osgTrilinear;
+namespace m = osgTrilinear::math;
+
+namespace
+{
+
+const int Side = 32; // read-back image side: Side * Side points
+
+const char* ReadbackVertex = R"(#version 130
+vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
+out vec4 position;
+void main()
+{
+    mat3 jacobian;
+    position = osgTrilinear_deformVertex(gl_Vertex, jacobian);
+    int i = gl_VertexID;
+    vec2 pixel = vec2(float(i % 32) + 0.5, float(i / 32) + 0.5) / 32.0;
+    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+const char* ReadbackFragment = R"(#version 130
+in vec4 position;
+void main() { gl_FragColor = position; }
+)";
+
+osg::ref_ptr<DeformationGrid> sampled(const m::Box& box, const m::IVec3& res, const m::Function& f)
+{
+    m::Grid g;
+    EXPECT_TRUE(m::Grid::sample(res, box, f, g).ok());
+    osg::ref_ptr<DeformationGrid> node = new DeformationGrid;
+    node->setGrid(g);
+    return node;
+}
+
+// A non-linear cuboid over box: its corners pushed about (a taper and a shear of one corner).
+osg::ref_ptr<TrilinearTransform> bentCuboid(const osg::BoundingBoxd& box, double amount)
+{
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    t->setDomain(box);
+    for (unsigned int i = 0; i < 8; ++i)
+    {
+        osg::Vec3d c((i & 1) ? box.xMax() : box.xMin(), (i & 2) ? box.yMax() : box.yMin(),
+                     (i & 4) ? box.zMax() : box.zMin());
+        if (i & 4)
+            c = osg::Vec3d(c.x() * (1.0 - 0.3 * amount), c.y() * (1.0 - 0.3 * amount), c.z());
+        if (i == 7)
+            c += osg::Vec3d(0.2, -0.1, 0.15) * amount;
+        t->setCorner(i, c);
+    }
+    EXPECT_FALSE(t->isLinear());
+    return t;
+}
+
+// A chain of nodes, root first; the leaf content goes below the last one.
+struct Chain
+{
+    std::vector<osg::ref_ptr<osg::Group>> nodes;
+    osg::BoundingBoxd leafBox; // where the leaf points are drawn from (local to the last node)
+
+    osg::Group* root() const { return nodes.front().get(); }
+
+    // The exact nested evaluation: each node's own map, innermost first.
+    osg::Vec3d evaluate(osg::Vec3d x) const
+    {
+        for (auto it = nodes.rbegin(); it != nodes.rend(); ++it)
+        {
+            if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(it->get()))
+                x = d->deform(x);
+            else if (const osg::MatrixTransform* mt =
+                         dynamic_cast<const osg::MatrixTransform*>(it->get()))
+                x = x * mt->getMatrix();
+        }
+        return x;
+    }
+
+    void link()
+    {
+        for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
+            nodes[i]->addChild(nodes[i + 1].get());
+    }
+};
+
+const m::Box OuterBox(m::Vec3(-2.0, -2.0, -1.0), m::Vec3(2.0, 2.0, 1.0));
+const osg::BoundingBoxd UnitBox(-1.0, -1.0, -0.5, 1.0, 1.0, 0.5);
+
+osg::ref_ptr<osg::Group> outerGrid()
+{
+    return sampled(OuterBox, m::IVec3(8, 8, 2), m::bend(OuterBox, m::Axis::X, 0.9)).get();
+}
+
+osg::ref_ptr<osg::Group> matrix(const osg::Matrixd& mat)
+{
+    return new osg::MatrixTransform(mat);
+}
+
+// Depth = the number of non-linear deformations on the path.
+Chain chainOfDepth(int depth)
+{
+    Chain c;
+    const osg::Matrixd tilt =
+        osg::Matrixd::rotate(0.3, osg::Vec3d(0, 0, 1)) * osg::Matrixd::translate(0.1, -0.1, 0.05);
+    const m::Box innerBox(m::Vec3(-1.0, -1.0, -0.5), m::Vec3(1.0, 1.0, 0.5));
+    c.nodes.push_back(outerGrid());
+    if (depth >= 2)
+    {
+        c.nodes.push_back(matrix(tilt));
+        c.nodes.push_back(bentCuboid(UnitBox, 1.0).get());
+    }
+    if (depth >= 3)
+        c.nodes.push_back(
+            sampled(innerBox, m::IVec3(4, 4, 2), m::twist(innerBox, m::Axis::Z, 0.8)).get());
+    if (depth >= 4)
+    {
+        c.nodes.push_back(matrix(osg::Matrixd::scale(0.9, 0.9, 0.9)));
+        c.nodes.push_back(bentCuboid(UnitBox, 0.6).get());
+    }
+    c.nodes.push_back(matrix(osg::Matrixd::translate(0.05, 0.0, 0.0))); // linear below the last
+    c.leafBox = osg::BoundingBoxd(-0.9, -0.9, -0.45, 0.85, 0.9, 0.45);
+    c.link();
+    return c;
+}
+
+struct Readback
+{
+    osg::ref_ptr<osg::Camera> camera;
+    osg::ref_ptr<osg::Image> image;
+    osg::ref_ptr<osg::Vec3Array> points;
+};
+
+// Points inside the leaf box drawn by a program that writes the deformed eye position (identity
+// view and projection: eye space = world space) into a float image.
+Readback makeReadback(const Chain& chain, unsigned int seed)
+{
+    Readback r;
+    std::mt19937 rng(seed);
+    const osg::BoundingBoxd& b = chain.leafBox;
+    std::uniform_real_distribution<double> ux(b.xMin(), b.xMax()), uy(b.yMin(), b.yMax()),
+        uz(b.zMin(), b.zMax());
+    r.points = new osg::Vec3Array;
+    for (int i = 0; i < Side * Side; ++i)
+        r.points->push_back(osg::Vec3(ux(rng), uy(rng), uz(rng)));
+    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+    g->setVertexArray(r.points.get());
+    g->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(r.points->size())));
+    g->setCullingActive(false);
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    addDeformationShaders(program.get(), DeformationNode::PRECISE);
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
+    g->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(g.get());
+    chain.nodes.back()->addChild(geode.get());
+
+    r.image = new osg::Image;
+    r.image->allocateImage(Side, Side, 1, GL_RGBA, GL_FLOAT);
+    r.image->setInternalTextureFormat(GL_RGBA32F_ARB);
+    r.camera = new osg::Camera;
+    r.camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
+    r.camera->setViewMatrix(osg::Matrixd::identity());
+    r.camera->setProjectionMatrix(osg::Matrixd::identity());
+    r.camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    r.camera->setCullingActive(false);
+    r.camera->setRenderOrder(osg::Camera::PRE_RENDER);
+    r.camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
+    r.camera->setViewport(0, 0, Side, Side);
+    r.camera->setClearColor(osg::Vec4(0, 0, 0, 0));
+    r.camera->attach(osg::Camera::COLOR_BUFFER, r.image.get());
+    r.camera->addChild(chain.root());
+    return r;
+}
+
+// The largest distance between the GPU's and the exact nested positions, over the diagonal of
+// the exact positions' box.
+double relativeReadbackError(const Chain& chain, const Readback& r)
+{
+    osg::BoundingBoxd box;
+    double worst = 0.0;
+    const float* data = reinterpret_cast<const float*>(r.image->data());
+    for (int i = 0; i < Side * Side; ++i)
+    {
+        const osg::Vec3d expected = chain.evaluate(osg::Vec3d((*r.points)[i]));
+        const osg::Vec3d got(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
+        box.expandBy(expected);
+        worst = std::max(worst, (got - expected).length());
+    }
+    return worst / box.radius() / 2.0;
+}
+
+RenderOptions smallView()
+{
+    RenderOptions o;
+    o.width = 32;
+    o.height = 32;
+    return o;
+}
+
+} // namespace
+
+class StagedReadbackGLTest : public ::testing::TestWithParam<int>
+{
+};
+
+TEST_P(StagedReadbackGLTest, MatchesTheExactNestedEvaluation)
+{
+    const int depth = GetParam();
+    Chain chain = chainOfDepth(depth);
+    Readback r = makeReadback(chain, 11u + unsigned(depth));
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
+    ASSERT_TRUE(viewer->valid());
+    viewer->setSceneData(r.camera.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    const double error = relativeReadbackError(chain, r);
+    std::printf("depth %d: max position error %.3g of the diagonal\n", depth, error);
+    // Depths 1 and 2 are exact (the outer grid; one cuboid composed with the linear transforms
+    // between). Deeper paths compose the inner deformations with math::compose, whose error is
+    // held to 1e-3 of the composed grid's diagonal (ComposeOptions), here measured on the GPU.
+    EXPECT_LE(error, depth <= 2 ? 1e-5 : 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Depths, StagedReadbackGLTest, ::testing::Values(1, 2, 3, 4));
+
+TEST(StagedEvaluationGLTest, ReadbackSeesABrokenInnerStage)
+{
+    // The oracle can fail: the same chain with its cuboid moved after the exact reference was
+    // taken differs far beyond the tolerance.
+    Chain chain = chainOfDepth(2);
+    Readback r = makeReadback(chain, 5u);
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
+    ASSERT_TRUE(viewer->valid());
+    viewer->setSceneData(r.camera.get());
+    viewer->renderFrame();
+    Chain reference = chainOfDepth(2);
+    static_cast<TrilinearTransform*>(chain.nodes[2].get())->setCorner(7, osg::Vec3d(1.5, 1.2, 0.9));
+    viewer->renderFrame();
+    EXPECT_GT(relativeReadbackError(reference, r), 1e-2);
+}
+
+namespace
+{
+
+// Spheres each below its own non-linear cuboid, all below one grid (the paper's helix layout).
+struct ManyCuboids
+{
+    osg::ref_ptr<DeformationGrid> shared;
+    std::vector<osg::ref_ptr<TrilinearTransform>> cuboids;
+
+    explicit ManyCuboids(int count)
+    {
+        shared = static_cast<DeformationGrid*>(outerGrid().get());
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+        osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+        for (int i = 0; i < 30; ++i)
+            v->push_back(osg::Vec3(std::cos(i * 0.2) * 0.8, std::sin(i * 0.2) * 0.8, 0.1 * i / 30));
+        g->setVertexArray(v.get());
+        g->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLE_STRIP, 0, GLsizei(v->size())));
+        geode->addDrawable(g.get());
+        for (int i = 0; i < count; ++i)
+        {
+            const double x = -1.5 + 3.0 * (i % 8) / 7.0, y = -1.5 + 3.0 * (i / 8) / 7.0;
+            osg::ref_ptr<osg::MatrixTransform> place = new osg::MatrixTransform(
+                osg::Matrixd::scale(0.15, 0.15, 0.15) * osg::Matrixd::translate(x, y, 0.0));
+            osg::ref_ptr<TrilinearTransform> t = bentCuboid(UnitBox, 0.5 + 0.01 * i);
+            t->addChild(geode.get());
+            place->addChild(t.get());
+            shared->addChild(place.get());
+            cuboids.push_back(t);
+        }
+    }
+};
+
+} // namespace
+
+TEST(StagedEvaluationGLTest, AnimatingTheSharedGridIsOneUploadAndNoComposition)
+{
+    ManyCuboids scene(64);
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
+    ASSERT_TRUE(viewer->valid());
+    viewer->setSceneData(scene.shared.get());
+    resetDeformationStatistics();
+    viewer->renderFrame();
+    // The first frame: the shared grid's texture, and one inner stage per cuboid (uniforms only).
+    EXPECT_EQ(getDeformationStatistics().uploads, 1u);
+    EXPECT_EQ(getDeformationStatistics().compositions, 64u);
+    EXPECT_GE(getDeformationStatistics().cachedPaths, 65u);
+    const osg::Vec3d p = scene.shared->getControlPoint(3, 4, 1);
+    for (int i = 0; i < 5; ++i)
+    {
+        resetDeformationStatistics();
+        scene.shared->setControlPoint(3, 4, 1, p + osg::Vec3d(0.0, 0.0, 0.05 * (i + 1)));
+        viewer->renderFrame();
+        EXPECT_EQ(getDeformationStatistics().uploads, 1u) << "frame " << i;
+        EXPECT_EQ(getDeformationStatistics().compositions, 0u) << "frame " << i;
+    }
+    // An inner edit recomposes its own path only.
+    resetDeformationStatistics();
+    scene.cuboids[10]->setCorner(7, osg::Vec3d(1.2, 1.1, 0.7));
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().compositions, 1u);
+    EXPECT_EQ(getDeformationStatistics().uploads, 0u);
+}
+
+namespace
+{
+
+// Counts the nodes that take CullVisitor's osg::Transform step (a model-view push of their own,
+// then DeformationNode::traverse pushes again): deformations must take their own step instead.
+class TransformCountingCullVisitor : public osgUtil::CullVisitor
+{
+public:
+    TransformCountingCullVisitor() = default;
+    TransformCountingCullVisitor(const TransformCountingCullVisitor& cv) : osgUtil::CullVisitor(cv)
+    {
+    }
+    osgUtil::CullVisitor* clone() const override { return new TransformCountingCullVisitor(*this); }
+
+    void apply(osg::Transform& node) override
+    {
+        if (dynamic_cast<DeformationNode*>(&node))
+            ++deformations;
+        else
+            ++others;
+        osgUtil::CullVisitor::apply(node);
+    }
+
+    static int deformations, others;
+};
+int TransformCountingCullVisitor::deformations = 0;
+int TransformCountingCullVisitor::others = 0;
+
+} // namespace
+
+TEST(StagedEvaluationGLTest, EveryDeformationClassTakesTheSinglePushCullStep)
+{
+    osg::ref_ptr<osgUtil::CullVisitor> saved = osgUtil::CullVisitor::prototype();
+    osgUtil::CullVisitor::prototype() = new TransformCountingCullVisitor;
+    TransformCountingCullVisitor::deformations = TransformCountingCullVisitor::others = 0;
+    {
+        // One of each class, non-linear, nested in each other with a matrix in between.
+        osg::ref_ptr<osg::Group> grid = outerGrid();
+        osg::ref_ptr<Attachment> attachment = new Attachment; // no host: its grid is set directly
+        attachment->setResolution(2, 1, 1);
+        attachment->setDomain(UnitBox);
+        attachment->setControlPoint(1, 1, 1, osg::Vec3d(0.2, 1.3, 0.8));
+        ASSERT_FALSE(attachment->isLinear());
+        osg::ref_ptr<TrilinearTransform> cuboid = bentCuboid(UnitBox, 1.0);
+        osg::ref_ptr<osg::MatrixTransform> mt = new osg::MatrixTransform;
+        grid->addChild(mt.get());
+        mt->addChild(attachment.get());
+        attachment->addChild(cuboid.get());
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+        osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+        v->push_back(osg::Vec3(-0.5, -0.5, 0));
+        v->push_back(osg::Vec3(0.5, -0.5, 0));
+        v->push_back(osg::Vec3(0, 0.5, 0));
+        g->setVertexArray(v.get());
+        g->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLES, 0, 3));
+        geode->addDrawable(g.get());
+        cuboid->addChild(geode.get());
+
+        RenderOptions o = smallView();
+        o.computeNearFar = false;
+        o.viewMatrix =
+            osg::Matrixd::lookAt(osg::Vec3d(0, -8, 3), osg::Vec3d(), osg::Vec3d(0, 0, 1));
+        osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+        ASSERT_TRUE(viewer->valid());
+        viewer->setSceneData(grid.get());
+        viewer->renderFrame();
+        viewer->renderFrame();
+    }
+    osgUtil::CullVisitor::prototype() = saved;
+    EXPECT_GE(TransformCountingCullVisitor::others, 2) << "the counting visitor was not used";
+    EXPECT_EQ(TransformCountingCullVisitor::deformations, 0);
+}
