@@ -1,6 +1,7 @@
 // Throughput of the math core: one million points through a 16x16x16 grid against the same
 // points through a 4x4 matrix (the baseline a scene graph's transform node costs), and
 // composition of grids (control points composed per second). Prints the grid/matrix ratio.
+#include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/math/Compose>
 #include <osgTrilinear/math/Deformations>
 
@@ -211,6 +212,66 @@ void BM_ComposeAffine(benchmark::State& state)
     state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(c.pointCount()));
 }
 BENCHMARK(BM_ComposeAffine)->Unit(benchmark::kMicrosecond);
+
+// Editing a node: one control point of an n^3 DeformationGrid per call (what an animated lattice
+// does a few times per frame). The cost must not grow with the grid.
+void BM_SetControlPoint(benchmark::State& state)
+{
+    const int n = int(state.range(0));
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid;
+    grid->setResolution(n, n, n);
+    int i = 0;
+    for (auto _ : state)
+    {
+        const int x = i % (n + 1), y = (i / (n + 1)) % (n + 1);
+        grid->setControlPoint(x, y, n / 2, osg::Vec3d(x + 0.1 * (i & 1), y, 0.5 * n));
+        ++i;
+    }
+    benchmark::DoNotOptimize(grid->isLinear());
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SetControlPoint)->Arg(8)->Arg(64);
+
+// The derived state once per frame: one edit, then isLinear() (the cull asks once per frame).
+// Worst case: an affine grid whose edit keeps it affine, so the whole lattice is checked;
+// a non-linear grid stops at its first deviating point.
+void BM_EditAndDeriveLinearity(benchmark::State& state)
+{
+    const int n = int(state.range(0));
+    const bool affine = state.range(1) != 0;
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid;
+    grid->setResolution(n, n, n);
+    if (!affine)
+        grid->setControlPoint(1, 0, 0, osg::Vec3d(1.3, 0.2, 0.1));
+    for (auto _ : state)
+    {
+        grid->setControlPoint(n / 2, n / 2, n / 2, osg::Vec3d(n / 2, n / 2, n / 2));
+        benchmark::DoNotOptimize(grid->isLinear());
+    }
+}
+BENCHMARK(BM_EditAndDeriveLinearity)
+    ->Args({8, 1})
+    ->Args({64, 1})
+    ->Args({8, 0})
+    ->Args({64, 0})
+    ->Unit(benchmark::kMicrosecond);
+
+// Filling a 64^3 grid point by point (274,625 points), then asking whether it is linear.
+void BM_FillGridPointByPoint(benchmark::State& state)
+{
+    const int n = 64;
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid;
+    grid->setResolution(n, n, n);
+    for (auto _ : state)
+    {
+        for (int k = 0; k <= n; ++k)
+            for (int j = 0; j <= n; ++j)
+                for (int i = 0; i <= n; ++i)
+                    grid->setControlPoint(i, j, k, osg::Vec3d(i + 0.01 * j * k, j, k));
+        benchmark::DoNotOptimize(grid->isLinear());
+    }
+}
+BENCHMARK(BM_FillGridPointByPoint)->Unit(benchmark::kMillisecond);
 
 // The console output plus the items per second of every run, for the closing summary.
 class SummaryReporter : public benchmark::ConsoleReporter

@@ -45,6 +45,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,7 @@ struct Variant
     std::vector<double> wall, cull, draw;
     double firstCull = 0.0, firstWall = 0.0;
     unsigned int firstCompositions = 0;
+    unsigned int timedCompositions = 0, timedUploads = 0; ///< summed over the timed frames
     bool seen = false;
 };
 
@@ -153,7 +155,11 @@ void runVariant(osgTrilinear::HeadlessViewer& viewer, osg::Switch* sw, unsigned 
     }
     for (int i = 0; i < frames; ++i)
     {
+        osgTrilinear::resetDeformationStatistics();
         renderTimed(viewer, wall, cull, draw);
+        const osgTrilinear::DeformationStatistics stats = osgTrilinear::getDeformationStatistics();
+        v.timedCompositions += stats.compositions;
+        v.timedUploads += stats.uploads;
         v.wall.push_back(wall);
         v.cull.push_back(cull);
         v.draw.push_back(draw);
@@ -233,6 +239,24 @@ struct RowResult
     int objects = 0;
     long triangles = 0;
     Variant linear, trilinear, minimal;
+    Variant linearAnimated, trilinearAnimated; ///< the top node changes every frame
+};
+
+// Cycles a node through precomputed states, one per update traversal (the animation itself
+// costs nothing: what is measured is what the scene graph does with the change).
+class CycleCallback : public osg::NodeCallback
+{
+public:
+    explicit CycleCallback(std::function<void(unsigned int)> step) : _step(std::move(step)) {}
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        _step(_frame++);
+        traverse(node, nv);
+    }
+
+private:
+    std::function<void(unsigned int)> _step;
+    unsigned int _frame = 0;
 };
 
 RowResult runRow(const Config& cfg, const PaperRow& row)
@@ -282,10 +306,41 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
     minimalGroup->addChild(minimalContent.get());
     minimal->addChild(minimalGroup.get());
 
+    // Animated: the global grid takes one of eight bends each frame (all its control points
+    // change); the linear counterpart turns a MatrixTransform above all the spheres.
+    std::vector<m::Grid> bends(8);
+    for (int k = 0; k < 8; ++k)
+    {
+        helix::Layout l = layout;
+        l.bend = layout.bend * (0.9 + 0.025 * k);
+        m::Grid::sample({l.cells, l.cells, 2 * l.cells}, l.box(), helix::bendOf(l),
+                        bends[std::size_t(k)]);
+    }
+    osg::ref_ptr<osg::Group> trilinearAnimated = new osg::Group;
+    trilinearAnimated->addChild(scene.root.get());
+    osgTrilinear::DeformationGrid* global = scene.global;
+    trilinearAnimated->setUpdateCallback(new CycleCallback(
+        [global, bends](unsigned int f) { global->setGrid(bends[f % bends.size()]); }));
+    osg::ref_ptr<osg::Group> linearAnimated = helix::createLitRoot();
+    osg::ref_ptr<osg::MatrixTransform> turn = new osg::MatrixTransform;
+    for (unsigned int i = 1; i < linear->getNumChildren(); ++i)
+        turn->addChild(linear->getChild(i));
+    linearAnimated->addChild(turn.get());
+    const osg::Vec3d centre = linear->getBound().center();
+    turn->setUpdateCallback(new CycleCallback(
+        [turn, centre](unsigned int f)
+        {
+            turn->setMatrix(osg::Matrixd::translate(-centre) *
+                            osg::Matrixd::rotate(0.002 * (f % 8), osg::Vec3d(0, 0, 1)) *
+                            osg::Matrixd::translate(centre));
+        }));
+
     osg::ref_ptr<osg::Switch> sw = new osg::Switch;
     sw->addChild(linear.get());
     sw->addChild(scene.root.get());
     sw->addChild(minimal.get());
+    sw->addChild(linearAnimated.get());
+    sw->addChild(trilinearAnimated.get());
 
     osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
     if (!viewer->valid())
@@ -296,11 +351,13 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
     }
     enableStats(*viewer);
     viewer->setSceneData(sw.get());
-    std::vector<Variant> vs(3);
+    std::vector<Variant> vs(5);
     runRounds(*viewer, sw.get(), vs, cfg);
     result.linear = vs[0];
     result.trilinear = vs[1];
     result.minimal = vs[2];
+    result.linearAnimated = vs[3];
+    result.trilinearAnimated = vs[4];
     releaseDefaultPrograms(*viewer);
     return result;
 }
@@ -642,6 +699,31 @@ int main(int argc, char** argv)
     }
     emit("\nThe paper's ratio (trilinear / linear) is 0.75-0.80. Goal: trilinear / minimal >= "
          "0.95 on every row.\n\n");
+    emit("### Animated\n\n");
+    emit("The global grid takes one of eight precomputed bends every frame (every control point "
+         "moves); the linear counterpart turns one MatrixTransform above all the spheres every "
+         "frame. First frame: the trilinear variant's very first frame (compositions, StateSets, "
+         "shader compilation), per deformed object.\n\n");
+    emit("| scene | objects | fps linear animated | fps trilinear animated | animated ratio | "
+         "trilinear animated / static | cull ms linear animated | cull ms trilinear animated | "
+         "cull animated / linear animated | compositions per animated frame | uploads per "
+         "animated frame | first-frame cull us / object |\n");
+    emit("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (const RowResult& r : results)
+    {
+        const double fla = fpsOf(r.linearAnimated), fta = fpsOf(r.trilinearAnimated),
+                     ft = fpsOf(r.trilinear);
+        const double frames = std::max<std::size_t>(1, r.trilinearAnimated.wall.size());
+        const double cla = median(r.linearAnimated.cull), cta = median(r.trilinearAnimated.cull);
+        emit("| %s | %d | %.1f | %.1f | %.3f | %.3f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
+             r.name.c_str(), r.objects, fla, fta, fla > 0 ? fta / fla : 0.0,
+             ft > 0 ? (1000.0 / fta) / (1000.0 / ft) : 0.0, cla, cta, cla > 0 ? cta / cla : 0.0,
+             r.trilinearAnimated.timedCompositions / frames,
+             r.trilinearAnimated.timedUploads / frames,
+             r.objects > 0 ? 1000.0 * r.trilinear.firstCull / r.objects : 0.0);
+    }
+    emit("\nGoals: animated / static frame time <= 1.15; compositions per animated frame 0; "
+         "first-frame cull <= 20 us per object (helix 4617).\n\n");
 
     emit("## Depth sweep: nested non-linear deformations\n\n");
     emit("One unit sphere mesh (%u vertices, %u triangles) below a chain of N nested "
