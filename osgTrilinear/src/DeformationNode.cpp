@@ -275,7 +275,7 @@ void DeformationNode::accept(osg::NodeVisitor& nv)
             if (osg::Callback* callback = getCullCallback())
                 callback->run(this, cv);
             else
-                _cache->cull(*this, *cv);
+                _cache->cull(*this, *cv, true);
             if (getStateSet())
                 cv->popStateSet();
             cv->popCurrentMask();

@@ -60,11 +60,9 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 
 } // namespace
 
-DeformationCache::DeformationCache() : _outer("osgTrilinear_") {}
-
-void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
+void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
-    if (!usesGpuPath(cv))
+    if (!gpu && !usesGpuPath(cv))
     {
         cullOnCpu(node, cv);
         return;
@@ -77,7 +75,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv)
         if (!entry)
             return; // no valid stage to draw with (warned)
         stateSet = entry->parent ? nestedStateSet(*entry)
-                                 : outermostStateSet(*entry, _outer, node.getEvaluationMode(), cv);
+                                 : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv);
     }
     const DeformedCulling culling(node, cv, !entry->parent);
     cv.pushStateSet(stateSet);
@@ -140,9 +138,11 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
 
 void DeformationCache::updateOuterStage(const DeformationNode& node)
 {
-    if (_outerRevision == node.getRevision())
+    if (_outer && _outerRevision == node.getRevision())
         return;
-    _outer.update(node.getGrid(), node.getEvaluationMode() == DeformationNode::HARDWARE);
+    if (!_outer)
+        _outer.reset(new GridTexture("osgTrilinear_"));
+    _outer->update(node.getGrid(), node.getEvaluationMode() == DeformationNode::HARDWARE);
     _outerRevision = node.getRevision();
 }
 
@@ -196,8 +196,8 @@ void DeformationCache::prepareSubgraph(DeformationNode& node)
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
-    if (_outer.valid())
-        _outer.getTexture()->resizeGLObjectBuffers(maxSize);
+    if (_outer && _outer->valid())
+        _outer->getTexture()->resizeGLObjectBuffers(maxSize);
     for (const std::shared_ptr<DeformationPath>& p : _paths.paths())
     {
         if (p->innerTexture && p->innerTexture->valid())
@@ -216,8 +216,8 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
     // The StateSets pushed in cull carry the default program and the grid textures: release
     // them with the node, or a context created later under the same ID would meet stale names.
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
-    if (_outer.valid())
-        _outer.getTexture()->releaseGLObjects(state);
+    if (_outer && _outer->valid())
+        _outer->getTexture()->releaseGLObjects(state);
     for (const std::shared_ptr<DeformationPath>& p : _paths.paths())
     {
         if (p->innerTexture && p->innerTexture->valid())

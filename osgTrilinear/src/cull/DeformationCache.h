@@ -22,11 +22,10 @@ namespace osgTrilinear
 class DeformationCache
 {
 public:
-    DeformationCache();
-
     /** The node's cull step: pushes the path's StateSet and an identity model-view matrix, and
-     *  traverses the children (on the CPU path: a deformed copy of them). */
-    void cull(DeformationNode& node, osgUtil::CullVisitor& cv);
+     *  traverses the children (on the CPU path: a deformed copy of them). gpu: the caller
+     *  already knows that the context runs the GPU path. */
+    void cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu = false);
 
     /** Whether the cull visitor's context takes the GPU path (else the CPU path, warned once). */
     bool usesGpu(const osgUtil::CullVisitor& cv) const { return usesGpuPath(cv); }
@@ -45,8 +44,9 @@ private:
     void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);
 
     PathCache _paths;
-    /** The node's own grid: the outer stage of every path on which it is outermost. */
-    GridTexture _outer;
+    /** The node's own grid: the outer stage of every path on which it is outermost (made when
+     *  the node is first outermost on a path). */
+    std::unique_ptr<GridTexture> _outer;
     unsigned int _outerRevision = ~0u;
     std::vector<const osg::Node*> _preparedChildren;
     PickingCopy _picking;

@@ -79,16 +79,18 @@ struct DeformationPath
     {
         osg::ref_ptr<osg::StateSet> stateSet;
         osg::ref_ptr<osg::Uniform> outerModelView;
-        unsigned int outerGeneration = 0; ///< the outer texture object that is set
-        bool hasNested = false;           ///< the define of nested paths below is set
-        LightingState lighting;           ///< the lighting defines that are set
+        unsigned int outerGeneration = 0;     ///< the outer texture object that is set
+        bool hasNested = false;               ///< the define of nested paths below is set
+        unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is set for
+        LightingState lighting;               ///< the lighting defines that are set
         bool lightingSet = false;
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
-    /** The OSGTRILINEAR_NORMAL_METHOD define that is set, and the node revision it is for. */
+    /** The path's normal method, and the epoch (normalMethodEpoch()) it was resolved in. */
     int normalMethod = 0;
     unsigned int normalMethodStamp = ~0u;
+    unsigned int nestedNormalMethodStamp = ~0u; ///< the epoch of nestedStateSet's define
 
     /** The frame in which a nested path below this one was last culled (outermost paths). */
     unsigned int nestedFrame = ~0u;

@@ -61,15 +61,26 @@ unsigned int getInnerGridTextureUnit()
     return getGridTextureUnit() - 1;
 }
 
-void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet)
+namespace
+{
+
+// The path's normal method, resolved again only after some node's method changed; the define
+// of a StateSet is set when the method or the StateSet is new (stamp: the epoch it is set for).
+void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet, unsigned int& stamp)
 {
     const unsigned int epoch = normalMethodEpoch();
-    if (entry.normalMethodStamp == epoch && stateSet.getDefinePair("OSGTRILINEAR_NORMAL_METHOD"))
+    if (stamp == epoch)
         return;
-    entry.normalMethodStamp = epoch;
-    entry.normalMethod = int(resolveNormalMethod(entry.path));
+    stamp = epoch;
+    if (entry.normalMethodStamp != epoch)
+    {
+        entry.normalMethodStamp = epoch;
+        entry.normalMethod = int(resolveNormalMethod(entry.path));
+    }
     setDefineValue(stateSet, "OSGTRILINEAR_NORMAL_METHOD", entry.normalMethod);
 }
+
+} // namespace
 
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv)
@@ -105,7 +116,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
         v.hasNested = nested;
     }
     setIfChanged(*v.outerModelView, osg::Matrixf(*cv.getModelViewMatrix()));
-    updateNormalMethod(entry, ss);
+    updateNormalMethod(entry, ss, v.normalMethodStamp);
 
     const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
     if (!v.lightingSet || !(lighting == v.lighting) ||
@@ -128,9 +139,12 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
 osg::StateSet* nestedStateSet(DeformationPath& entry)
 {
     if (!entry.nestedStateSet)
+    {
         entry.nestedStateSet = newDynamicStateSet();
+        entry.nestedNormalMethodStamp = ~0u;
+    }
     osg::StateSet& ss = *entry.nestedStateSet;
-    updateNormalMethod(entry, ss);
+    updateNormalMethod(entry, ss, entry.nestedNormalMethodStamp);
     return &ss;
 }
 

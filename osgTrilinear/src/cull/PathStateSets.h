@@ -24,9 +24,6 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
  *  outermost path's StateSet). */
 osg::StateSet* nestedStateSet(DeformationPath& entry);
 
-/** Sets the normal-method define of the path's StateSet when it changed. */
-void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet);
-
 } // namespace osgTrilinear
 
 namespace osgTrilinear
