@@ -154,7 +154,8 @@ struct Readback
 
 // Points inside the leaf box drawn by a program that writes the deformed eye position (identity
 // view and projection: eye space = world space) into a float image.
-Readback makeReadback(const Chain& chain, unsigned int seed)
+Readback makeReadback(const Chain& chain, unsigned int seed,
+                      DeformationNode::EvaluationMode mode = DeformationNode::PRECISE)
 {
     Readback r;
     std::mt19937 rng(seed);
@@ -169,7 +170,7 @@ Readback makeReadback(const Chain& chain, unsigned int seed)
     g->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(r.points->size())));
     g->setCullingActive(false);
     osg::ref_ptr<osg::Program> program = new osg::Program;
-    addDeformationShaders(program.get(), DeformationNode::PRECISE);
+    addDeformationShaders(program.get(), mode);
     program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
     program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
     g->getOrCreateStateSet()->setAttributeAndModes(program.get());
@@ -245,6 +246,25 @@ TEST_P(StagedReadbackGLTest, MatchesTheExactNestedEvaluation)
 }
 
 INSTANTIATE_TEST_SUITE_P(Depths, StagedReadbackGLTest, ::testing::Values(1, 2, 3, 4));
+
+TEST(StagedEvaluationGLTest, HardwareOuterStageWithAnInnerStage)
+{
+    // HARDWARE filters the outer grid (one fetch); the inner stage stays exact. Every point's
+    // image lies inside the outer domain, where the filtered fetch does not clamp.
+    Chain chain = chainOfDepth(3);
+    static_cast<DeformationNode*>(chain.nodes.front().get())
+        ->setEvaluationMode(DeformationNode::HARDWARE);
+    Readback r = makeReadback(chain, 3u, DeformationNode::HARDWARE);
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
+    ASSERT_TRUE(viewer->valid());
+    viewer->setSceneData(r.camera.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    const double error = relativeReadbackError(chain, r);
+    std::printf("HARDWARE, depth 3: max position error %.3g of the diagonal\n", error);
+    // Real GPUs filter with about 8 bits of weight precision (docs): 1e-2 holds there.
+    EXPECT_LE(error, 1e-2);
+}
 
 TEST(StagedEvaluationGLTest, ReadbackSeesABrokenInnerStage)
 {

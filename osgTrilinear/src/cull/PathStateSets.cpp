@@ -58,7 +58,9 @@ DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path)
 
 unsigned int getInnerGridTextureUnit()
 {
-    return getGridTextureUnit() - 1;
+    // Above the eight units of the fixed-function pipeline and the application's usual ones,
+    // within the 16 image units every OpenGL 3.0 context has.
+    return 15;
 }
 
 namespace

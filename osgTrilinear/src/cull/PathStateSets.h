@@ -11,7 +11,7 @@ class CullVisitor;
 namespace osgTrilinear
 {
 
-/** The texture unit of a nested path's inner grid (next to the outer grid's). */
+/** The texture unit of a nested path's inner grid (15). */
 unsigned int getInnerGridTextureUnit();
 
 /** The StateSet of an outermost path for one cull visitor, made on first use: the outer stage
