@@ -28,7 +28,8 @@ endif()
 # --out); the scenes are those of the helix example.
 add_executable(osgtrilinear_bench_paper osgtrilinear_bench_paper.cpp)
 target_include_directories(osgtrilinear_bench_paper PRIVATE
-    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix)
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 target_link_libraries(osgtrilinear_bench_paper PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear)
 if(OSGTRILINEAR_BUILD_TESTS)

@@ -15,6 +15,7 @@
 // Writes a markdown table to stdout and to <out>/paper_table.md, and a PNG bar chart of the
 // depth sweep to <out>/paper_depth.png. Not a test: run it in Release. --quick is what the smoke
 // test runs.
+#include "FigureScene.h"
 #include "HelixScene.h"
 
 #include <osgTrilinear/DeformationGrid>
@@ -362,6 +363,57 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
     return result;
 }
 
+// The paper's attachment case: spheres attached to an animated, skinned host (the attachment
+// example's figure), its pose changing every frame, against the same spheres under a
+// MatrixTransform on the same animated figure (they do not follow the skin).
+struct AttachResult
+{
+    int spheres = 0;
+    Variant linear, attached;
+};
+
+AttachResult runAttachRow(const Config& cfg)
+{
+    AttachResult result;
+    figure::Options o;
+    o.spheres = std::max(2, int(std::lround(185 * cfg.scale)));
+    o.anchors = 16;
+    result.spheres = o.spheres;
+    figure::Figure attached = figure::makeFigure(o);
+    figure::Figure plain = figure::makeFigure(o);
+    osg::ref_ptr<osg::Node> chain = plain.attachment->getChild(0);
+    plain.root->removeChild(plain.attachment.get());
+    osg::ref_ptr<osg::MatrixTransform> placed =
+        new osg::MatrixTransform(osg::Matrixd::translate(0.0, -1.5 * o.radius, 0.1 * o.height));
+    placed->addChild(chain.get());
+    plain.root->addChild(placed.get());
+
+    osg::ref_ptr<osg::Switch> sw = new osg::Switch;
+    for (figure::Figure* f : {&plain, &attached})
+    {
+        osg::ref_ptr<osg::Group> lit = helix::createLitRoot();
+        lit->addChild(f->root.get());
+        lit->setUpdateCallback(
+            new CycleCallback([f](unsigned int frame) { f->pose(frame / 30.0); }));
+        sw->addChild(lit.get());
+    }
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
+        new osgTrilinear::HeadlessViewer(fixedOptions(cfg, sw->getBound()));
+    if (!viewer->valid())
+    {
+        g_failed = true;
+        return result;
+    }
+    enableStats(*viewer);
+    viewer->setSceneData(sw.get());
+    std::vector<Variant> vs(2);
+    runRounds(*viewer, sw.get(), vs, cfg);
+    result.linear = vs[0];
+    result.attached = vs[1];
+    releaseDefaultPrograms(*viewer);
+    return result;
+}
+
 // ------------------------------------------------------------------------------------------
 // Part 2: the depth sweep.
 
@@ -662,6 +714,7 @@ int main(int argc, char** argv)
     std::vector<RowResult> results;
     for (const PaperRow& row : rows)
         results.push_back(runRow(cfg, row));
+    const AttachResult attach = runAttachRow(cfg);
     const Sweep sweep = runSweep(cfg);
 
     emit("# osgTrilinear: the paper's experiments on this machine%s\n\n",
@@ -724,6 +777,19 @@ int main(int argc, char** argv)
     }
     emit("\nGoals: animated / static frame time <= 1.15; compositions per animated frame 0; "
          "first-frame cull <= 20 us per object (helix 4617).\n\n");
+    {
+        const double fl = fpsOf(attach.linear), fa = fpsOf(attach.attached);
+        emit("Attachment (the paper's case): %d spheres along the back of the attachment "
+             "example's skinned figure, its pose changing every frame: fps with the spheres under "
+             "a MatrixTransform %.1f, attached (one Attachment on the animated host) %.1f, ratio "
+             "%.3f; cull %.2f / %.2f ms; compositions per frame %.2f, uploads per frame %.2f.\n\n",
+             attach.spheres, fl, fa, fl > 0 ? fa / fl : 0.0, median(attach.linear.cull),
+             median(attach.attached.cull),
+             double(attach.attached.timedCompositions) /
+                 double(std::max<std::size_t>(1, attach.attached.wall.size())),
+             double(attach.attached.timedUploads) /
+                 double(std::max<std::size_t>(1, attach.attached.wall.size())));
+    }
 
     emit("## Depth sweep: nested non-linear deformations\n\n");
     emit("One unit sphere mesh (%u vertices, %u triangles) below a chain of N nested "
