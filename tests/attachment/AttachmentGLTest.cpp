@@ -9,6 +9,8 @@
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/math/Grid>
 
+#include <support/VertexReadback.h>
+
 #include <osg/Camera>
 #include <osg/Geode>
 
@@ -22,24 +24,6 @@ namespace
 {
 
 const int Size = 32; // Size x Size points
-
-const char* ReadbackVertex = R"(#version 130
-vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
-out vec4 position;
-void main()
-{
-    mat3 jacobian;
-    position = osgTrilinear_deformVertex(gl_Vertex, jacobian);
-    int i = gl_VertexID;
-    vec2 pixel = vec2(float(i % 32) + 0.5, float(i / 32) + 0.5) / 32.0;
-    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
-
-const char* ReadbackFragment = R"(#version 130
-in vec4 position;
-void main() { gl_FragColor = position; }
-)";
 
 osg::Vec3d at(const osg::Geometry& g, unsigned int i)
 {
@@ -84,30 +68,17 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
     points->setVertexArray(v.get());
     points->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
     points->setCullingActive(false);
-    osg::ref_ptr<osg::Program> program = new osg::Program;
-    addDeformationShaders(program.get(), DeformationNode::PRECISE);
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
-    points->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    points->getOrCreateStateSet()->setAttributeAndModes(
+        testsupport::makeReadbackProgram(DeformationNode::PRECISE,
+                                         testsupport::ReadbackValue::Position, Size)
+            .get());
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(points.get());
     attachment->addChild(geode.get());
     // The host outside the read-back camera (drawn by the main camera only).
 
-    osg::ref_ptr<osg::Image> image = new osg::Image;
-    image->allocateImage(Size, Size, 1, GL_RGBA, GL_FLOAT);
-    image->setInternalTextureFormat(GL_RGBA32F_ARB);
-    osg::ref_ptr<osg::Camera> camera = new osg::Camera;
-    camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
-    camera->setViewMatrix(osg::Matrixd::identity());
-    camera->setProjectionMatrix(osg::Matrixd::identity());
-    camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
-    camera->setCullingActive(false);
-    camera->setRenderOrder(osg::Camera::PRE_RENDER);
-    camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
-    camera->setViewport(0, 0, Size, Size);
-    camera->setClearColor(osg::Vec4(0, 0, 0, 0));
-    camera->attach(osg::Camera::COLOR_BUFFER, image.get());
+    osg::ref_ptr<osg::Image> image;
+    osg::ref_ptr<osg::Camera> camera = testsupport::makeReadbackCamera(image, Size);
     camera->addChild(attachment.get());
     root->addChild(camera.get());
 

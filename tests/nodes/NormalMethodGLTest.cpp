@@ -9,6 +9,8 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
+#include <support/VertexReadback.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -20,26 +22,6 @@ namespace
 {
 
 const int Size = 32; // points are read back into a Size x Size float image
-
-const char* NormalVertex = R"(#version 130
-vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
-vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian);
-out vec4 value;
-void main()
-{
-    mat3 jacobian;
-    osgTrilinear_deformVertex(gl_Vertex, jacobian);
-    value = vec4(osgTrilinear_deformNormal(gl_Normal, jacobian), 1.0);
-    int i = gl_VertexID;
-    vec2 pixel = vec2(float(i % 32) + 0.5, float(i / 32) + 0.5) / 32.0;
-    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
-
-const char* NormalFragment = R"(#version 130
-in vec4 value;
-void main() { gl_FragColor = value; }
-)";
 
 // A coarse non-linear grid: a random perturbation of a 3x2x2 lattice (cell borders at x = 1/3,
 // 2/3).
@@ -74,27 +56,17 @@ std::vector<osg::Vec3d> gpuNormals(DeformationGrid* grid, const std::vector<osg:
     geometry->setVertexArray(v.get());
     geometry->setNormalArray(n.get(), osg::Array::BIND_PER_VERTEX);
     geometry->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
-    osg::ref_ptr<osg::Program> program = new osg::Program;
-    addDeformationShaders(program.get(), DeformationNode::PRECISE);
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, NormalVertex));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, NormalFragment));
-    geometry->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    geometry->getOrCreateStateSet()->setAttributeAndModes(
+        testsupport::makeReadbackProgram(DeformationNode::PRECISE,
+                                         testsupport::ReadbackValue::Normal, Size)
+            .get());
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(geometry.get());
     grid->removeChildren(0, grid->getNumChildren());
     grid->addChild(geode.get());
 
-    osg::ref_ptr<osg::Image> image = new osg::Image;
-    image->allocateImage(Size, Size, 1, GL_RGBA, GL_FLOAT);
-    image->setInternalTextureFormat(GL_RGBA32F_ARB);
-    osg::ref_ptr<osg::Camera> camera = new osg::Camera;
-    camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
-    camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
-    camera->setCullingActive(false);
-    camera->setRenderOrder(osg::Camera::PRE_RENDER);
-    camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
-    camera->setViewport(0, 0, Size, Size);
-    camera->attach(osg::Camera::COLOR_BUFFER, image.get());
+    osg::ref_ptr<osg::Image> image;
+    osg::ref_ptr<osg::Camera> camera = testsupport::makeReadbackCamera(image, Size);
     camera->addChild(root ? root : grid);
 
     RenderOptions o;

@@ -5,6 +5,8 @@
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/math/Deformations>
 
+#include <support/VertexReadback.h>
+
 #include <osg/Camera>
 #include <osg/Geode>
 #include <osg/Geometry>
@@ -21,50 +23,16 @@ namespace
 
 const int Width = 64, Height = 64;
 
-// The vertex shader of the read-back: the deformed eye position goes to the pixel of the vertex.
-const char* ReadbackVertex = R"(#version 130
-vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
-out vec4 position;
-void main()
-{
-    mat3 jacobian;
-    position = osgTrilinear_deformVertex(gl_Vertex, jacobian);
-    int i = gl_VertexID;
-    vec2 pixel = vec2(float(i % 64) + 0.5, float(i / 64) + 0.5) / 64.0;
-    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
-
-const char* ReadbackFragment = R"(#version 130
-in vec4 position;
-void main() { gl_FragColor = position; }
-)";
-
 struct Readback
 {
     osg::ref_ptr<osg::Camera> camera;
     osg::ref_ptr<osg::Image> image;
 };
 
-// A pre-render camera (identity view: eye space = world space) drawing the points into a float
-// image.
 Readback makeReadback(osg::Node* scene)
 {
     Readback r;
-    r.image = new osg::Image;
-    r.image->allocateImage(Width, Height, 1, GL_RGBA, GL_FLOAT);
-    r.image->setInternalTextureFormat(GL_RGBA32F_ARB);
-    r.camera = new osg::Camera;
-    r.camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
-    r.camera->setViewMatrix(osg::Matrixd::identity());
-    r.camera->setProjectionMatrix(osg::Matrixd::identity());
-    r.camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
-    r.camera->setCullingActive(false);
-    r.camera->setRenderOrder(osg::Camera::PRE_RENDER);
-    r.camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
-    r.camera->setViewport(0, 0, Width, Height);
-    r.camera->setClearColor(osg::Vec4(0, 0, 0, 0));
-    r.camera->attach(osg::Camera::COLOR_BUFFER, r.image.get());
+    r.camera = testsupport::makeReadbackCamera(r.image, Width);
     r.camera->addChild(scene);
     return r;
 }
@@ -97,11 +65,8 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size)
     geometry->setVertexArray(v.get());
     geometry->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
     geometry->setCullingActive(false);
-    osg::ref_ptr<osg::Program> program = new osg::Program;
-    addDeformationShaders(program.get(), mode);
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
-    geometry->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    geometry->getOrCreateStateSet()->setAttributeAndModes(
+        testsupport::makeReadbackProgram(mode, testsupport::ReadbackValue::Position, Width).get());
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(geometry.get());
     node->addChild(geode.get());

@@ -10,6 +10,8 @@
 #include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/math/Deformations>
 
+#include <support/VertexReadback.h>
+
 #include <osg/Camera>
 #include <osg/Geode>
 #include <osg/Geometry>
@@ -29,24 +31,6 @@ namespace
 {
 
 const int Side = 32; // read-back image side: Side * Side points
-
-const char* ReadbackVertex = R"(#version 130
-vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
-out vec4 position;
-void main()
-{
-    mat3 jacobian;
-    position = osgTrilinear_deformVertex(gl_Vertex, jacobian);
-    int i = gl_VertexID;
-    vec2 pixel = vec2(float(i % 32) + 0.5, float(i / 32) + 0.5) / 32.0;
-    gl_Position = vec4(pixel * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
-
-const char* ReadbackFragment = R"(#version 130
-in vec4 position;
-void main() { gl_FragColor = position; }
-)";
 
 osg::ref_ptr<DeformationGrid> sampled(const m::Box& box, const m::IVec3& res, const m::Function& f)
 {
@@ -169,29 +153,13 @@ Readback makeReadback(const Chain& chain, unsigned int seed,
     g->setVertexArray(r.points.get());
     g->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(r.points->size())));
     g->setCullingActive(false);
-    osg::ref_ptr<osg::Program> program = new osg::Program;
-    addDeformationShaders(program.get(), mode);
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, ReadbackVertex));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ReadbackFragment));
-    g->getOrCreateStateSet()->setAttributeAndModes(program.get());
+    g->getOrCreateStateSet()->setAttributeAndModes(
+        testsupport::makeReadbackProgram(mode, testsupport::ReadbackValue::Position, Side).get());
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(g.get());
     chain.nodes.back()->addChild(geode.get());
 
-    r.image = new osg::Image;
-    r.image->allocateImage(Side, Side, 1, GL_RGBA, GL_FLOAT);
-    r.image->setInternalTextureFormat(GL_RGBA32F_ARB);
-    r.camera = new osg::Camera;
-    r.camera->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
-    r.camera->setViewMatrix(osg::Matrixd::identity());
-    r.camera->setProjectionMatrix(osg::Matrixd::identity());
-    r.camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
-    r.camera->setCullingActive(false);
-    r.camera->setRenderOrder(osg::Camera::PRE_RENDER);
-    r.camera->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
-    r.camera->setViewport(0, 0, Side, Side);
-    r.camera->setClearColor(osg::Vec4(0, 0, 0, 0));
-    r.camera->attach(osg::Camera::COLOR_BUFFER, r.image.get());
+    r.camera = testsupport::makeReadbackCamera(r.image, Side);
     r.camera->addChild(chain.root());
     return r;
 }
@@ -202,11 +170,10 @@ double relativeReadbackError(const Chain& chain, const Readback& r)
 {
     osg::BoundingBoxd box;
     double worst = 0.0;
-    const float* data = reinterpret_cast<const float*>(r.image->data());
     for (int i = 0; i < Side * Side; ++i)
     {
         const osg::Vec3d expected = chain.evaluate(osg::Vec3d((*r.points)[i]));
-        const osg::Vec3d got(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
+        const osg::Vec3d got = testsupport::readbackAt(*r.image, i);
         box.expandBy(expected);
         worst = std::max(worst, (got - expected).length());
     }
