@@ -188,6 +188,20 @@ RenderOptions smallView()
     return o;
 }
 
+// Two frames (the second with every path's stages in place), then the relative error; 1 when no
+// context could be made (so that the test fails).
+double renderAndCompare(const Chain& chain, const Readback& r)
+{
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
+    EXPECT_TRUE(viewer->valid());
+    if (!viewer->valid())
+        return 1.0;
+    viewer->setSceneData(r.camera.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    return relativeReadbackError(chain, r);
+}
+
 } // namespace
 
 class StagedReadbackGLTest : public ::testing::TestWithParam<int>
@@ -199,12 +213,7 @@ TEST_P(StagedReadbackGLTest, MatchesTheExactNestedEvaluation)
     const int depth = GetParam();
     Chain chain = chainOfDepth(depth);
     Readback r = makeReadback(chain, 11u + unsigned(depth));
-    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
-    ASSERT_TRUE(viewer->valid());
-    viewer->setSceneData(r.camera.get());
-    viewer->renderFrame();
-    viewer->renderFrame();
-    const double error = relativeReadbackError(chain, r);
+    const double error = renderAndCompare(chain, r);
     std::printf("depth %d: max position error %.3g of the diagonal\n", depth, error);
     // Depths 1 and 2 are exact (the outer grid; one cuboid composed with the linear transforms
     // between). Deeper paths compose the inner deformations with math::compose, whose error is
@@ -222,12 +231,7 @@ TEST(StagedEvaluationGLTest, HardwareOuterStageWithAnInnerStage)
     static_cast<DeformationNode*>(chain.nodes.front().get())
         ->setEvaluationMode(DeformationNode::HARDWARE);
     Readback r = makeReadback(chain, 3u, DeformationNode::HARDWARE);
-    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(smallView());
-    ASSERT_TRUE(viewer->valid());
-    viewer->setSceneData(r.camera.get());
-    viewer->renderFrame();
-    viewer->renderFrame();
-    const double error = relativeReadbackError(chain, r);
+    const double error = renderAndCompare(chain, r);
     std::printf("HARDWARE, depth 3: max position error %.3g of the diagonal\n", error);
     // Real GPUs filter with about 8 bits of weight precision (docs): 1e-2 holds there.
     EXPECT_LE(error, 1e-2);
