@@ -90,7 +90,11 @@ struct DeformationPath
     /** The path's normal method, and the epoch (normalMethodEpoch()) it was resolved in. */
     int normalMethod = 0;
     unsigned int normalMethodStamp = ~0u;
-    unsigned int nestedNormalMethodStamp = ~0u; ///< the epoch of nestedStateSet's define
+    /** Outermost paths: the inner-stage define (1) is set on the StateSets (nested paths below). */
+    bool innerDefineOnOuter = false;
+    /** Nested paths: the defines their own StateSet sets (0: none, it inherits them). */
+    int ownInnerDefine = 0;
+    int ownNormalDefine = 0;
 
     /** The frame in which a nested path below this one was last culled (outermost paths). */
     unsigned int nestedFrame = ~0u;

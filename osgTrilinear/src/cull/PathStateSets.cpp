@@ -117,6 +117,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
             ss.removeDefine(InnerDefine);
         v.hasNested = nested;
     }
+    entry.innerDefineOnOuter = nested;
     setIfChanged(*v.outerModelView, osg::Matrixf(*cv.getModelViewMatrix()));
     updateNormalMethod(entry, ss, v.normalMethodStamp);
 
@@ -138,15 +139,61 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
     return &ss;
 }
 
+namespace
+{
+
+// The value a define has where a nested path's StateSet is pushed: that of the nearest nested
+// ancestor that sets its own, else the outermost path's (0: not set).
+template <typename Own, typename Outer>
+int inheritedDefine(const DeformationPath& entry, Own own, Outer outer)
+{
+    const DeformationPath* p = entry.parent.get();
+    for (; p && p->parent; p = p->parent.get())
+        if (own(*p))
+            return own(*p);
+    return p ? outer(*p) : 0;
+}
+
+// Sets (value != 0) or removes a define, when what is set differs.
+void setOwnDefine(osg::StateSet& ss, const char* name, int value, int& current)
+{
+    if (value == current)
+        return;
+    if (value)
+        setDefineValue(ss, name, value);
+    else
+        ss.removeDefine(name);
+    current = value;
+}
+
+} // namespace
+
 osg::StateSet* nestedStateSet(DeformationPath& entry)
 {
     if (!entry.nestedStateSet)
     {
         entry.nestedStateSet = newDynamicStateSet();
-        entry.nestedNormalMethodStamp = ~0u;
+        entry.ownInnerDefine = entry.ownNormalDefine = 0;
     }
     osg::StateSet& ss = *entry.nestedStateSet;
-    updateNormalMethod(entry, ss, entry.nestedNormalMethodStamp);
+    // A nested StateSet holds only what differs from the StateSets above it: the per-object
+    // state stays one uniform, and the draw meets no define change between objects.
+    const unsigned int epoch = normalMethodEpoch();
+    if (entry.normalMethodStamp != epoch)
+    {
+        entry.normalMethodStamp = epoch;
+        entry.normalMethod = int(resolveNormalMethod(entry.path));
+    }
+    const int normal = inheritedDefine(
+        entry, [](const DeformationPath& p) { return p.ownNormalDefine; },
+        [](const DeformationPath& p) { return p.normalMethod; });
+    setOwnDefine(ss, "OSGTRILINEAR_NORMAL_METHOD",
+                 entry.normalMethod == normal ? 0 : entry.normalMethod, entry.ownNormalDefine);
+    const int wanted = entry.kind == DeformationPath::INNER_GRID ? 2 : 1;
+    const int inner = inheritedDefine(
+        entry, [](const DeformationPath& p) { return p.ownInnerDefine; },
+        [](const DeformationPath& p) { return p.innerDefineOnOuter ? 1 : 0; });
+    setOwnDefine(ss, InnerDefine, wanted == inner ? 0 : wanted, entry.ownInnerDefine);
     return &ss;
 }
 
@@ -158,14 +205,12 @@ void bindInnerStage(DeformationPath& entry)
         ss.removeTextureAttribute(getInnerGridTextureUnit(), osg::StateAttribute::TEXTURE);
         ss.removeUniform("osgTrilinear_innerGrid");
         ss.addUniform(entry.cuboid.get());
-        ss.setDefine(InnerDefine, "1");
     }
     else if (entry.kind == DeformationPath::INNER_GRID)
     {
         ss.removeUniform(InnerCuboidUniform);
         entry.innerTexture->addTo(ss, getInnerGridTextureUnit());
         ss.addUniform(new osg::Uniform("osgTrilinear_innerGrid", int(getInnerGridTextureUnit())));
-        ss.setDefine(InnerDefine, "2");
     }
 }
 
