@@ -51,6 +51,24 @@ void main()
 }
 )";
 
+// The same limit with one filtered fetch (the paper's way, the HARDWARE mode's): the texture
+// unit's trilinear filter does the interpolation, inside the domain only.
+inline const char* const MinimalFilteredVertexShader = R"(#version 130
+uniform sampler3D bench_grid;
+uniform ivec3 bench_resolution;
+uniform vec3 bench_domainMin;
+uniform vec3 bench_domainScale;
+uniform mat4 bench_outerModelViewProjection;
+
+void main()
+{
+    vec3 q = (gl_ModelViewMatrix * gl_Vertex).xyz;
+    vec3 s = (q - bench_domainMin) * bench_domainScale;
+    vec3 p = texture(bench_grid, (s + 0.5) / vec3(bench_resolution + 1)).xyz;
+    gl_Position = bench_outerModelViewProjection * vec4(p, 1.0);
+}
+)";
+
 // Below this group the model-view matrix is the linear part only (as below the nodekit's
 // deformations) and culling is off, since the shader deforms later.
 class MinimalDeformCullCallback : public osg::NodeCallback
@@ -79,9 +97,11 @@ public:
 };
 
 // A group that draws its children through the minimal shader with grid g, the grid's space
-// mapped to clip space by outerMVP (OSG's row-vector convention: view * projection).
+// mapped to clip space by outerMVP (OSG's row-vector convention: view * projection); filtered:
+// the one-fetch shader instead of the eight texelFetch.
 inline osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& g,
-                                                       const osg::Matrixd& outerMVP)
+                                                       const osg::Matrixd& outerMVP,
+                                                       bool filtered = false)
 {
     const osgTrilinear::math::IVec3 n = g.resolution();
     osg::ref_ptr<osg::Image> image = new osg::Image;
@@ -99,8 +119,9 @@ inline osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math:
     texture->setInternalFormat(GL_RGBA32F_ARB);
     texture->setSourceFormat(GL_RGBA);
     texture->setSourceType(GL_FLOAT);
-    texture->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
-    texture->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+    const osg::Texture::FilterMode filter = filtered ? osg::Texture::LINEAR : osg::Texture::NEAREST;
+    texture->setFilter(osg::Texture::MIN_FILTER, filter);
+    texture->setFilter(osg::Texture::MAG_FILTER, filter);
     texture->setWrap(osg::Texture::WRAP_S, osg::Texture::CLAMP_TO_EDGE);
     texture->setWrap(osg::Texture::WRAP_T, osg::Texture::CLAMP_TO_EDGE);
     texture->setWrap(osg::Texture::WRAP_R, osg::Texture::CLAMP_TO_EDGE);
@@ -108,8 +129,9 @@ inline osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math:
     texture->setUseHardwareMipMapGeneration(false);
 
     osg::ref_ptr<osg::Program> program = new osg::Program;
-    program->setName("bench_minimal_trilinear");
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, MinimalVertexShader));
+    program->setName(filtered ? "bench_minimal_filtered" : "bench_minimal_trilinear");
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, filtered ? MinimalFilteredVertexShader
+                                                                     : MinimalVertexShader));
 
     const unsigned int unit = 7;
     osg::ref_ptr<osg::Group> group = new osg::Group;

@@ -241,6 +241,7 @@ struct RowResult
     long triangles = 0;
     Variant linear, trilinear, minimal;
     Variant linearAnimated, trilinearAnimated; ///< the top node changes every frame
+    Variant filtered;                          ///< the minimal shader with one filtered fetch
 };
 
 // Cycles a node through precomputed states, one per update traversal (the animation itself
@@ -306,6 +307,11 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
         makeMinimalDeformGroup(bent, *options.viewMatrix * projectionOf(options));
     minimalGroup->addChild(minimalContent.get());
     minimal->addChild(minimalGroup.get());
+    osg::ref_ptr<osg::Group> filtered = helix::createLitRoot();
+    osg::ref_ptr<osg::Group> filteredGroup =
+        makeMinimalDeformGroup(bent, *options.viewMatrix * projectionOf(options), true);
+    filteredGroup->addChild(minimalContent.get());
+    filtered->addChild(filteredGroup.get());
 
     // Animated: the global grid takes one of eight bends each frame (all its control points
     // change); the linear counterpart turns a MatrixTransform above all the spheres.
@@ -342,6 +348,7 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
     sw->addChild(minimal.get());
     sw->addChild(linearAnimated.get());
     sw->addChild(trilinearAnimated.get());
+    sw->addChild(filtered.get());
 
     osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
     if (!viewer->valid())
@@ -352,13 +359,14 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
     }
     enableStats(*viewer);
     viewer->setSceneData(sw.get());
-    std::vector<Variant> vs(5);
+    std::vector<Variant> vs(6);
     runRounds(*viewer, sw.get(), vs, cfg);
     result.linear = vs[0];
     result.trilinear = vs[1];
     result.minimal = vs[2];
     result.linearAnimated = vs[3];
     result.trilinearAnimated = vs[4];
+    result.filtered = vs[5];
     releaseDefaultPrograms(*viewer);
     return result;
 }
@@ -752,7 +760,13 @@ int main(int argc, char** argv)
     }
     emit("\nThe paper's ratio (trilinear / linear) is 0.75-0.80. Goal: trilinear / minimal >= "
          "0.95 on every row.\n\n");
-    emit("### Animated\n\n");
+    emit("Minimal with one filtered fetch (the paper's evaluation) instead of eight texelFetch: ");
+    for (const RowResult& r : results)
+        emit("%s %d: %.1f fps, %.3f of linear, %.3f of the eight-fetch minimal; ", r.name.c_str(),
+             r.objects, fpsOf(r.filtered),
+             fpsOf(r.linear) > 0 ? fpsOf(r.filtered) / fpsOf(r.linear) : 0.0,
+             fpsOf(r.minimal) > 0 ? fpsOf(r.filtered) / fpsOf(r.minimal) : 0.0);
+    emit("\n\n### Animated\n\n");
     emit("The global grid takes one of eight precomputed bends every frame (every control point "
          "moves); the linear counterpart turns one MatrixTransform above all the spheres every "
          "frame. First frame: the trilinear variant's very first frame (compositions, StateSets, "
