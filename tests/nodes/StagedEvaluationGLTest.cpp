@@ -164,15 +164,16 @@ Readback makeReadback(const Chain& chain, unsigned int seed,
     return r;
 }
 
-// The largest distance between the GPU's and the exact nested positions, over the diagonal of
-// the exact positions' box.
+// The largest distance between the GPU's and the exact nested positions (in eye space: through
+// the read-back camera's view matrix, in double), over the diagonal of the exact positions' box.
 double relativeReadbackError(const Chain& chain, const Readback& r)
 {
     osg::BoundingBoxd box;
     double worst = 0.0;
+    const osg::Matrixd view = r.camera->getViewMatrix();
     for (int i = 0; i < Side * Side; ++i)
     {
-        const osg::Vec3d expected = chain.evaluate(osg::Vec3d((*r.points)[i]));
+        const osg::Vec3d expected = chain.evaluate(osg::Vec3d((*r.points)[i])) * view;
         const osg::Vec3d got = testsupport::readbackAt(*r.image, i);
         box.expandBy(expected);
         worst = std::max(worst, (got - expected).length());
@@ -391,3 +392,95 @@ TEST(StagedEvaluationGLTest, EveryDeformationClassTakesTheSinglePushCullStep)
     EXPECT_GE(TransformCountingCullVisitor::others, 2) << "the counting visitor was not used";
     EXPECT_EQ(TransformCountingCullVisitor::deformations, 0);
 }
+
+namespace
+{
+
+// Simulation and geospatial worlds: content far from the origin, seen by a camera at the same
+// place. The vertices stay small (OpenSceneGraph's way: a MatrixTransform at the offset carries
+// them there in double precision); the deformations' domains and control points are large.
+osg::Vec3d worldOffset(double offset)
+{
+    return osg::Vec3d(offset, 0.3 * offset, -0.2 * offset);
+}
+
+m::Box shifted(const m::Box& b, const osg::Vec3d& o)
+{
+    const m::Vec3 d(o.x(), o.y(), o.z());
+    return m::Box(b.min + d, b.max + d);
+}
+
+osg::BoundingBoxd shifted(const osg::BoundingBoxd& b, const osg::Vec3d& o)
+{
+    return osg::BoundingBoxd(b._min + o, b._max + o);
+}
+
+enum class FarCase
+{
+    GridAtOffset,  ///< domain and control points at the offset
+    NestedCuboid,  ///< that grid with a non-linear cuboid (also at the offset) below it
+    BelowTransform ///< a grid at the origin below a MatrixTransform to the offset
+};
+
+Chain farChain(FarCase c, double offset)
+{
+    const osg::Vec3d o = worldOffset(offset);
+    Chain chain;
+    if (c == FarCase::BelowTransform)
+    {
+        chain.nodes.push_back(matrix(osg::Matrixd::translate(o)));
+        chain.nodes.push_back(outerGrid());
+    }
+    else
+    {
+        const m::Box box = shifted(OuterBox, o);
+        chain.nodes.push_back(sampled(box, m::IVec3(8, 8, 2), m::bend(box, m::Axis::X, 0.9)).get());
+        if (c == FarCase::NestedCuboid)
+        {
+            // bentCuboid() bends relative to the origin: build it there, then move its domain
+            // and corners to the offset.
+            osg::ref_ptr<TrilinearTransform> t = bentCuboid(UnitBox, 1.0);
+            osg::Vec3d corners[8];
+            for (unsigned int i = 0; i < 8; ++i)
+                corners[i] = t->getCorner(i) + o;
+            t->setDomain(shifted(UnitBox, o));
+            t->setCorners(corners);
+            chain.nodes.push_back(t.get());
+        }
+        chain.nodes.push_back(matrix(osg::Matrixd::translate(o)));
+    }
+    chain.leafBox = osg::BoundingBoxd(-0.9, -0.9, -0.45, 0.85, 0.9, 0.45);
+    chain.link();
+    return chain;
+}
+
+double farError(FarCase c, double offset)
+{
+    Chain chain = farChain(c, offset);
+    Readback r = makeReadback(chain, 21u);
+    r.camera->setViewMatrix(osg::Matrixd::translate(-worldOffset(offset)));
+    return renderAndCompare(chain, r);
+}
+
+} // namespace
+
+class LargeCoordinatesGLTest : public ::testing::TestWithParam<double>
+{
+};
+
+TEST_P(LargeCoordinatesGLTest, PositionsStayPreciseFarFromTheOrigin)
+{
+    const double offset = GetParam();
+    const double grid = farError(FarCase::GridAtOffset, offset);
+    const double nested = farError(FarCase::NestedCuboid, offset);
+    const double below = farError(FarCase::BelowTransform, offset);
+    std::printf("offset %.3g: error / diagonal: grid at the offset %.3g, nested cuboid %.3g, "
+                "below a MatrixTransform %.3g\n",
+                offset, grid, nested, below);
+    EXPECT_LE(grid, 1e-5);
+    EXPECT_LE(nested, 1e-5);
+    EXPECT_LE(below, 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Offsets, LargeCoordinatesGLTest,
+                         ::testing::Values(0.0, 1e3, 1e5, 1e6, 6.4e6, 1e8));

@@ -79,8 +79,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     }
     const DeformedCulling culling(node, cv, !entry->parent);
     cv.pushStateSet(stateSet);
-    static const osg::ref_ptr<osg::RefMatrix> identity = new osg::RefMatrix;
-    cv.pushModelViewMatrix(identity.get(), osg::Transform::ABSOLUTE_RF);
+    cv.pushModelViewMatrix(entry->toLocalOrigin.get(), osg::Transform::ABSOLUTE_RF);
     {
         const ActivePath active(cv, entry);
         node.osg::Transform::traverse(cv);
@@ -95,13 +94,24 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
     const unsigned int frame = frameNumber(cv);
     std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
     std::shared_ptr<DeformationPath> parent = activeParent(&cv);
+    // Drawables below see their linear transforms followed by the translation to the domain's
+    // centre: small coordinates on the GPU wherever the domain lies.
+    const math::Vec3 origin = node.getGrid().domain().center();
+    const bool moved = !entry->toLocalOrigin || origin != entry->domainOrigin;
+    if (moved)
+    {
+        entry->domainOrigin = origin;
+        entry->toLocalOrigin =
+            new osg::RefMatrix(osg::Matrixd::translate(-origin.x, -origin.y, -origin.z));
+    }
     if (!parent)
     {
         // Outermost: the node's own grid is the outer stage, shared by all paths below.
         prepareSubgraph(node);
         updateOuterStage(node);
-        if (entry->parent || !entry->composedOnce)
+        if (entry->parent || !entry->composedOnce || moved)
         {
+            // Nested paths below compose again (their inner stages are relative to the origin).
             entry->parent.reset();
             entry->kind = DeformationPath::NO_INNER;
             entry->nestedStateSet = nullptr;
@@ -111,11 +121,13 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
         return entry;
     }
     // Nested: below another non-linear deformation the model-view matrix holds only the linear
-    // transforms between the two (the parent pushed an absolute identity).
+    // transforms between the two, then the parent's translation to its domain origin.
     for (DeformationPath* p = parent.get(); p; p = p->parent.get())
         if (!p->parent)
             p->nestedFrame = frame;
-    const osg::Matrixd& between = *cv.getModelViewMatrix();
+    const math::Vec3& po = parent->domainOrigin;
+    const osg::Matrixd between =
+        *cv.getModelViewMatrix() * osg::Matrixd::translate(po.x, po.y, po.z);
     if (!entry->composedOnce || entry->parent != parent ||
         entry->ownRevision != node.getRevision() ||
         entry->parentInnerVersion != parent->innerVersion || entry->between != between)
@@ -142,7 +154,9 @@ void DeformationCache::updateOuterStage(const DeformationNode& node)
         return;
     if (!_outer)
         _outer.reset(new GridTexture("osgTrilinear_"));
-    _outer->update(node.getGrid(), node.getEvaluationMode() == DeformationNode::HARDWARE);
+    const math::Grid& grid = node.getGrid();
+    _outer->update(grid, node.getEvaluationMode() == DeformationNode::HARDWARE,
+                   grid.domain().center(), grid.bounds().center());
     _outerRevision = node.getRevision();
 }
 

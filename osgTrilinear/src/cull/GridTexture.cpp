@@ -17,7 +17,8 @@ GridTexture::GridTexture(const std::string& prefix) : _prefix(prefix)
         u->setDataVariance(osg::Object::DYNAMIC);
 }
 
-void GridTexture::update(const math::Grid& grid, bool linearFilter)
+void GridTexture::update(const math::Grid& grid, bool linearFilter, const math::Vec3& domainOrigin,
+                         const math::Vec3& pointOrigin)
 {
     const math::IVec3 n = grid.resolution();
     const int s = n.x + 1, t = n.y + 1, r = n.z + 1;
@@ -51,9 +52,11 @@ void GridTexture::update(const math::Grid& grid, bool linearFilter)
     if (_texture->getFilter(osg::Texture::MAG_FILTER) != filter)
         _texture->setFilter(osg::Texture::MAG_FILTER, filter);
 
+    _pointOrigin = pointOrigin;
     float* data = reinterpret_cast<float*>(_image->data());
-    for (const math::Vec3& p : grid.points())
+    for (const math::Vec3& point : grid.points())
     {
+        const math::Vec3 p = point - pointOrigin;
         *data++ = float(p.x);
         *data++ = float(p.y);
         *data++ = float(p.z);
@@ -63,7 +66,7 @@ void GridTexture::update(const math::Grid& grid, bool linearFilter)
     counters::countUpload();
 
     _resolution->set(n.x, n.y, n.z);
-    _domainMin->set(osg::Vec3f(toOsg(grid.domain().min)));
+    _domainMin->set(osg::Vec3f(toOsg(grid.domain().min - domainOrigin)));
     _domainScale->set(osg::Vec3f(toOsg(math::Vec3(n) / grid.domain().size())));
 }
 

@@ -25,8 +25,11 @@ public:
     explicit GridTexture(const std::string& prefix);
 
     /** Writes the grid's points into the image (uploaded at the next draw) and sets the
-     *  uniforms; linear filtering is the HARDWARE evaluation's, nearest the texelFetch one's. */
-    void update(const math::Grid& grid, bool linearFilter);
+     *  uniforms; linear filtering is the HARDWARE evaluation's, nearest the texelFetch one's.
+     *  What reaches the GPU is relative, so that it stays small far from the origin: the points
+     *  less pointOrigin, the domain less domainOrigin (both chosen and kept in double). */
+    void update(const math::Grid& grid, bool linearFilter, const math::Vec3& domainOrigin,
+                const math::Vec3& pointOrigin);
 
     /** Puts the texture on a unit and the uniforms into a StateSet. */
     void addTo(osg::StateSet& stateSet, unsigned int unit) const;
@@ -35,6 +38,9 @@ public:
     unsigned int getGeneration() const { return _generation; }
 
     osg::Texture3D* getTexture() const { return _texture.get(); }
+
+    /** The origin of the points on the GPU, as of the last update(). */
+    const math::Vec3& getPointOrigin() const { return _pointOrigin; }
     bool valid() const { return _texture.valid(); }
 
 private:
@@ -43,6 +49,7 @@ private:
     osg::ref_ptr<osg::Texture3D> _texture;
     osg::ref_ptr<osg::Uniform> _resolution, _domainMin, _domainScale;
     unsigned int _generation = 0;
+    math::Vec3 _pointOrigin{0.0};
 };
 
 } // namespace osgTrilinear

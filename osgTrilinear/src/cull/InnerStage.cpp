@@ -19,12 +19,22 @@ namespace
 
 const int CuboidValues = 10;
 
-// Domain minimum, cells per unit and the eight polynomial coefficients of a 1x1x1 grid.
-void setCuboid(osg::Uniform& uniform, const math::Grid& g)
+// Domain minimum, cells per unit and the eight polynomial coefficients of a 1x1x1 grid, the
+// domain less domainOrigin and the image less pointOrigin.
+void setCuboid(osg::Uniform& uniform, const math::Grid& g, const math::Vec3& domainOrigin,
+               const math::Vec3& pointOrigin)
 {
     const math::Coefficients c = g.cell(0, 0, 0).coefficients();
-    const math::Vec3 values[CuboidValues] = {
-        g.domain().min, 1.0 / g.domain().size(), c.one, c.x, c.y, c.z, c.xy, c.xz, c.yz, c.xyz};
+    const math::Vec3 values[CuboidValues] = {g.domain().min - domainOrigin,
+                                             1.0 / g.domain().size(),
+                                             c.one - pointOrigin,
+                                             c.x,
+                                             c.y,
+                                             c.z,
+                                             c.xy,
+                                             c.xz,
+                                             c.yz,
+                                             c.xyz};
     for (int i = 0; i < CuboidValues; ++i)
         uniform.setElement(i, osg::Vec3f(toOsg(values[i])));
 }
@@ -44,7 +54,7 @@ osg::Uniform* identityInnerCuboid()
     {
         osg::ref_ptr<osg::Uniform> u = newCuboidUniform();
         math::Grid g; // the 1x1x1 identity of the unit cube
-        setCuboid(*u, g);
+        setCuboid(*u, g, math::Vec3(0.0), math::Vec3(0.0));
         u->setDataVariance(osg::Object::STATIC);
         return u;
     }();
@@ -85,21 +95,30 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
         entry.capped = result.capped;
     }
     counters::countComposition();
+    const math::Vec3& pointOrigin = outermostOf(entry).domainOrigin;
     if (entry.inner.resolution() == math::IVec3(1))
     {
         entry.kind = DeformationPath::INNER_CUBOID;
         if (!entry.cuboid)
             entry.cuboid = newCuboidUniform();
-        setCuboid(*entry.cuboid, entry.inner);
+        setCuboid(*entry.cuboid, entry.inner, entry.domainOrigin, pointOrigin);
     }
     else
     {
         entry.kind = DeformationPath::INNER_GRID;
         if (!entry.innerTexture)
             entry.innerTexture.reset(new GridTexture("osgTrilinear_inner_"));
-        entry.innerTexture->update(entry.inner, false);
+        entry.innerTexture->update(entry.inner, false, entry.domainOrigin, pointOrigin);
     }
     return true;
+}
+
+const DeformationPath& outermostOf(const DeformationPath& entry)
+{
+    const DeformationPath* p = &entry;
+    while (p->parent)
+        p = p->parent.get();
+    return *p;
 }
 
 } // namespace osgTrilinear

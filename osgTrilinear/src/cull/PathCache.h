@@ -46,6 +46,12 @@ struct DeformationPath
 
     osg::NodePath path;
 
+    /** Where the node's local space is taken from on the GPU: its domain's centre (drawables
+     *  below see their model-view matrix followed by a translation by -domainOrigin, computed in
+     *  double, so that the GPU's coordinates stay small far from the origin). */
+    math::Vec3 domainOrigin{0.0};
+    osg::ref_ptr<osg::RefMatrix> toLocalOrigin;
+
     /** The innermost non-linear deformation above this one on the path, if any. */
     std::shared_ptr<DeformationPath> parent;
 

@@ -118,7 +118,12 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
         v.hasNested = nested;
     }
     entry.innerDefineOnOuter = nested;
-    setIfChanged(*v.outerModelView, osg::Matrixf(*cv.getModelViewMatrix()));
+    // The outer grid's points are relative to its point origin: the translation to it goes into
+    // the model-view matrix in double, so that what reaches the GPU stays small.
+    const osg::Vec3d origin(outer.getPointOrigin().x, outer.getPointOrigin().y,
+                            outer.getPointOrigin().z);
+    setIfChanged(*v.outerModelView,
+                 osg::Matrixf(osg::Matrixd::translate(origin) * *cv.getModelViewMatrix()));
     updateNormalMethod(entry, ss, v.normalMethodStamp);
 
     const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
