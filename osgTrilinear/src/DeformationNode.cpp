@@ -9,6 +9,9 @@
 
 #include <OpenThreads/ScopedLock>
 #include <osg/ComputeBoundsVisitor>
+
+#include <cmath>
+#include <limits>
 #include <osg/Notify>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>
@@ -211,6 +214,14 @@ namespace
 class LocalBoundsVisitor : public osg::ComputeBoundsVisitor
 {
 public:
+    // The box is float: it is gathered relative to origin (small values wherever the content
+    // lies), the matrices are double.
+    explicit LocalBoundsVisitor(const osg::Vec3d& origin)
+    {
+        osg::Matrix toOrigin = osg::Matrix::translate(-origin);
+        pushMatrix(toOrigin);
+    }
+
     void apply(osg::Transform& transform) override
     {
         DeformationNode* d = dynamic_cast<DeformationNode*>(&transform);
@@ -221,8 +232,10 @@ public:
         }
         d->getBound();
         const osg::BoundingBoxd& b = d->getDeformedBox();
-        if (b.valid())
-            applyBoundingBox(osg::BoundingBox(b._min, b._max));
+        if (!b.valid())
+            return;
+        for (unsigned int i = 0; i < 8; ++i)
+            _bb.expandBy(osg::Vec3(b.corner(i) * getMatrixStack().back()));
     }
 };
 
@@ -238,7 +251,8 @@ osg::BoundingSphere DeformationNode::computeBound() const
             _deformedBox.expandBy(bs);
         return bs;
     }
-    LocalBoundsVisitor children;
+    const osg::Vec3d origin = toOsg(_grid.domain().center());
+    LocalBoundsVisitor children(origin);
     for (const osg::ref_ptr<osg::Node>& child : _children)
     {
         // Computing the children's own bounds marks them valid, so that a later change below
@@ -249,10 +263,20 @@ osg::BoundingSphere DeformationNode::computeBound() const
     const osg::BoundingBox& local = children.getBoundingBox();
     if (!local.valid())
         return osg::BoundingSphere();
-    _deformedBox = computeDeformedBound(osg::BoundingBoxd(local._min, local._max));
+    // Rounding the relative points to float may have moved them by an ulp: pad by that.
+    osg::Vec3d pad;
+    for (int a = 0; a < 3; ++a)
+        pad[a] = 4.0 * std::numeric_limits<float>::epsilon() *
+                 std::max(std::abs(double(local._min[a])), std::abs(double(local._max[a])));
+    _deformedBox = computeDeformedBound(osg::BoundingBoxd(osg::Vec3d(local._min) + origin - pad,
+                                                          osg::Vec3d(local._max) + origin + pad));
     if (!_deformedBox.valid())
         return osg::BoundingSphere();
-    return osg::BoundingSphere(osg::Vec3(_deformedBox.center()), float(_deformedBox.radius()));
+    // The sphere is float: far from the origin its centre moves when rounded, so the radius grows
+    // by that much and the sphere still holds the box (culling must not lose deformed content).
+    const osg::Vec3 centre(_deformedBox.center());
+    const double rounding = (osg::Vec3d(centre) - _deformedBox.center()).length();
+    return osg::BoundingSphere(centre, float(_deformedBox.radius() + rounding) * (1.0f + 1e-6f));
 }
 
 void DeformationNode::accept(osg::NodeVisitor& nv)

@@ -3,6 +3,7 @@
 // nested evaluation for depths 1-4, the cost of animating the shared grid and inner nodes, and
 // the single-push cull step of every deformation class.
 #include <osgTrilinear/Attachment>
+#include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
@@ -10,11 +11,15 @@
 #include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/math/Deformations>
 
+#include <support/ImageCompare.h>
 #include <support/VertexReadback.h>
+
+#include "NodeTestUtil.h"
 
 #include <osg/Camera>
 #include <osg/Geode>
 #include <osg/Geometry>
+#include <osg/Material>
 #include <osg/MatrixTransform>
 #include <osgUtil/CullVisitor>
 
@@ -484,3 +489,55 @@ TEST_P(LargeCoordinatesGLTest, PositionsStayPreciseFarFromTheOrigin)
 
 INSTANTIATE_TEST_SUITE_P(Offsets, LargeCoordinatesGLTest,
                          ::testing::Values(0.0, 1e3, 1e5, 1e6, 6.4e6, 1e8));
+
+namespace
+{
+
+// The nested case drawn lit by the default program, seen from a camera at the offset (near/far
+// computed from the deformed bound), on the GPU path or on the CPU path.
+osg::ref_ptr<osg::Image> renderFar(double offset, bool cpu)
+{
+    Chain chain = farChain(FarCase::NestedCuboid, offset);
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(nodetest::makeSphere(osg::Vec3(0, 0, 0), 0.8f, 32, 16).get());
+    osg::ref_ptr<osg::Material> material = new osg::Material;
+    material->setDiffuse(osg::Material::FRONT_AND_BACK, osg::Vec4(0.9f, 0.6f, 0.2f, 1.0f));
+    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.5f, 0.5f, 0.5f, 1.0f));
+    material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
+    geode->getOrCreateStateSet()->setAttributeAndModes(material.get());
+    chain.nodes.back()->addChild(geode.get());
+    RenderOptions o;
+    o.width = 96;
+    o.height = 72;
+    const osg::Vec3d at = worldOffset(offset);
+    o.viewMatrix = osg::Matrixd::lookAt(at + osg::Vec3d(0.5, -6.0, 3.0), at, osg::Vec3d(0, 0, 1));
+    setCpuDeformationForced(cpu);
+    osg::ref_ptr<osg::Image> image = renderToImage(chain.root(), o);
+    setCpuDeformationForced(false);
+    return image;
+}
+
+} // namespace
+
+TEST(LargeCoordinatesImageGLTest, ImagesFarFromTheOriginMatchTheOriginCase)
+{
+    for (bool cpu : {false, true})
+    {
+        osg::ref_ptr<osg::Image> origin = renderFar(0.0, cpu);
+        ASSERT_TRUE(origin);
+        const osg::Vec4ub background(51, 51, 102, 255);
+        EXPECT_GT(testsupport::countNonBackground(*origin, background, 8), 500u);
+        for (double offset : {1e5, 6.4e6, 1e8})
+        {
+            osg::ref_ptr<osg::Image> far = renderFar(offset, cpu);
+            ASSERT_TRUE(far);
+            const testsupport::ImageDifference d = testsupport::compareImages(*origin, *far, 8);
+            std::printf("%s, offset %.3g: %.4f of the pixels differ by more than 8, mean "
+                        "difference %.3f\n",
+                        cpu ? "CPU path" : "GPU path", offset, d.fractionOverThreshold,
+                        d.meanAbsDifference);
+            EXPECT_LE(d.fractionOverThreshold, 0.01) << offset;
+            EXPECT_LE(d.meanAbsDifference, 0.02 * 255.0) << offset;
+        }
+    }
+}

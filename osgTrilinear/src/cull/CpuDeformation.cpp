@@ -5,6 +5,7 @@
 #include "SubgraphSignature.h"
 
 #include <osg/GLExtensions>
+#include <osg/MatrixTransform>
 #include <osg/Notify>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>
@@ -44,15 +45,40 @@ bool usesGpuPath(const osgUtil::CullVisitor& cv)
     return false;
 }
 
-osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
-                                     DeformationNode::NormalMethod method, BakeOrigins* origins)
+namespace
+{
+
+osg::ref_ptr<osg::Group> bakeRelative(const DeformationNode& node,
+                                      DeformationNode::NormalMethod method, BakeOrigins* origins,
+                                      const osg::Vec3d& origin)
 {
     osg::ref_ptr<osg::Group> group = new osg::Group;
     osg::ref_ptr<const DeformationNode> keep = &node;
-    const PointMap deform = [keep](const osg::Vec3d& x) { return keep->deform(x); };
+    const PointMap deform = [keep, origin](const osg::Vec3d& x)
+    { return keep->deform(x) - origin; };
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         group->addChild(bakeDeformations(*node.getChild(i), deform, method, origins).get());
     return group;
+}
+
+} // namespace
+
+osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
+                                     DeformationNode::NormalMethod method, BakeOrigins* origins)
+{
+    return bakeRelative(node, method, origins, osg::Vec3d());
+}
+
+osg::ref_ptr<osg::Node> bakeChildrenForDrawing(DeformationNode& node,
+                                               DeformationNode::NormalMethod method)
+{
+    node.getBound();
+    const osg::BoundingBoxd& box = node.getDeformedBox();
+    const osg::Vec3d origin = box.valid() ? box.center() : osg::Vec3d();
+    osg::ref_ptr<osg::MatrixTransform> placed =
+        new osg::MatrixTransform(osg::Matrixd::translate(origin));
+    placed->addChild(bakeRelative(node, method, nullptr, origin).get());
+    return placed;
 }
 
 namespace

@@ -24,6 +24,11 @@ osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
                                      DeformationNode::NormalMethod method,
                                      BakeOrigins* origins = nullptr);
 
+/** As bakeChildren(), for drawing: the float vertices relative to the centre of the deformed
+ *  box, below a MatrixTransform to it (precise far from the origin). */
+osg::ref_ptr<osg::Node> bakeChildrenForDrawing(DeformationNode& node,
+                                               DeformationNode::NormalMethod method);
+
 /** Picking: intersects the visitor with a baked copy and reports hits on the originals. */
 class PickingCopy
 {

@@ -16,8 +16,13 @@ DeformedCulling::DeformedCulling(DeformationNode& node, osgUtil::CullVisitor& cv
         node.getBound();
         const osg::BoundingBoxd& box = node.getDeformedBox();
         if (box.valid())
-            cv.updateCalculatedNearFar(*cv.getModelViewMatrix(),
-                                       osg::BoundingBox(box._min, box._max));
+        {
+            // The box relative to its centre (small in float far from the origin), the centre
+            // in the double-precision matrix.
+            const osg::Vec3d c = box.center();
+            cv.updateCalculatedNearFar(osg::Matrixd::translate(c) * *cv.getModelViewMatrix(),
+                                       osg::BoundingBox(box._min - c, box._max - c));
+        }
     }
     osg::CullingSet& projection = cv.getProjectionCullingStack().back();
     _savedMask = projection.getCullingMask();
