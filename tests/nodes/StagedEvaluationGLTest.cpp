@@ -459,10 +459,13 @@ Chain farChain(FarCase c, double offset)
     return chain;
 }
 
-double farError(FarCase c, double offset)
+double farError(FarCase c, double offset,
+                DeformationNode::EvaluationMode mode = DeformationNode::PRECISE)
 {
     Chain chain = farChain(c, offset);
-    Readback r = makeReadback(chain, 21u);
+    static_cast<DeformationNode*>(chain.nodes[c == FarCase::BelowTransform ? 1 : 0].get())
+        ->setEvaluationMode(mode);
+    Readback r = makeReadback(chain, 21u, mode);
     r.camera->setViewMatrix(osg::Matrixd::translate(-worldOffset(offset)));
     return renderAndCompare(chain, r);
 }
@@ -479,12 +482,15 @@ TEST_P(LargeCoordinatesGLTest, PositionsStayPreciseFarFromTheOrigin)
     const double grid = farError(FarCase::GridAtOffset, offset);
     const double nested = farError(FarCase::NestedCuboid, offset);
     const double below = farError(FarCase::BelowTransform, offset);
+    const double hardware = farError(FarCase::NestedCuboid, offset, DeformationNode::HARDWARE);
     std::printf("offset %.3g: error / diagonal: grid at the offset %.3g, nested cuboid %.3g, "
-                "below a MatrixTransform %.3g\n",
-                offset, grid, nested, below);
+                "below a MatrixTransform %.3g, nested cuboid in HARDWARE mode %.3g\n",
+                offset, grid, nested, below, hardware);
     EXPECT_LE(grid, 1e-5);
     EXPECT_LE(nested, 1e-5);
     EXPECT_LE(below, 1e-5);
+    // llvmpipe filters with float weights; real GPUs with about 8 bits (1e-2 holds there).
+    EXPECT_LE(hardware, 1e-2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Offsets, LargeCoordinatesGLTest,
