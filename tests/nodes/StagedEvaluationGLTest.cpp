@@ -22,6 +22,8 @@
 #include <osg/Material>
 #include <osg/MatrixTransform>
 #include <osgUtil/CullVisitor>
+#include <osgUtil/IntersectionVisitor>
+#include <osgUtil/LineSegmentIntersector>
 
 #include <gtest/gtest.h>
 
@@ -545,5 +547,37 @@ TEST(LargeCoordinatesImageGLTest, ImagesFarFromTheOriginMatchTheOriginCase)
             EXPECT_LE(d.fractionOverThreshold, 0.01) << offset;
             EXPECT_LE(d.meanAbsDifference, 0.02 * 255.0) << offset;
         }
+    }
+}
+
+TEST(LargeCoordinatesPickingGLTest, HitsLieOnTheDeformedTrianglesFarFromTheOrigin)
+{
+    for (double offset : {0.0, 6.4e6, 1e8})
+    {
+        Chain chain = farChain(FarCase::NestedCuboid, offset);
+        osg::ref_ptr<osg::Geometry> sphere = nodetest::makeSphere(osg::Vec3(), 0.8f, 32, 16);
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(sphere.get());
+        chain.nodes.back()->addChild(geode.get());
+        // A segment through the middle of the deformed content, along y.
+        const osg::Vec3d centre = chain.evaluate(osg::Vec3d());
+        osg::ref_ptr<osgUtil::LineSegmentIntersector> picker = new osgUtil::LineSegmentIntersector(
+            centre - osg::Vec3d(0.0, 10.0, 0.0), centre + osg::Vec3d(0.0, 10.0, 0.0));
+        osgUtil::IntersectionVisitor iv(picker.get());
+        chain.root()->accept(iv);
+        ASSERT_TRUE(picker->containsIntersections()) << offset;
+        const osgUtil::LineSegmentIntersector::Intersection& hit =
+            *picker->getIntersections().begin();
+        EXPECT_EQ(hit.drawable.get(), sphere.get()) << "hits report the original drawable";
+        ASSERT_EQ(hit.indexList.size(), 3u);
+        // The hit against the same triangle of the exact nested evaluation (in double).
+        const osg::Vec3Array* v = static_cast<const osg::Vec3Array*>(sphere->getVertexArray());
+        osg::Vec3d onTriangle;
+        for (int i = 0; i < 3; ++i)
+            onTriangle += chain.evaluate(osg::Vec3d((*v)[hit.indexList[i]])) * hit.ratioList[i];
+        const double error = (hit.getWorldIntersectPoint() - onTriangle).length();
+        std::printf("offset %.3g: picked point %.3g from the exact deformed triangle\n", offset,
+                    error);
+        EXPECT_LE(error, 1e-5) << offset;
     }
 }

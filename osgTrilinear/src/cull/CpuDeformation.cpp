@@ -63,21 +63,22 @@ osg::ref_ptr<osg::Group> bakeRelative(const DeformationNode& node,
 
 } // namespace
 
-osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
-                                     DeformationNode::NormalMethod method, BakeOrigins* origins)
-{
-    return bakeRelative(node, method, origins, osg::Vec3d());
-}
-
-osg::ref_ptr<osg::Node> bakeChildrenForDrawing(DeformationNode& node,
-                                               DeformationNode::NormalMethod method)
+osg::ref_ptr<osg::Node> bakeChildren(DeformationNode& node, DeformationNode::NormalMethod method,
+                                     BakeOrigins* origins)
 {
     node.getBound();
     const osg::BoundingBoxd& box = node.getDeformedBox();
     const osg::Vec3d origin = box.valid() ? box.center() : osg::Vec3d();
     osg::ref_ptr<osg::MatrixTransform> placed =
         new osg::MatrixTransform(osg::Matrixd::translate(origin));
-    placed->addChild(bakeRelative(node, method, nullptr, origin).get());
+    osg::ref_ptr<osg::Group> group = bakeRelative(node, method, origins, origin);
+    placed->addChild(group.get());
+    if (origins)
+    {
+        // Not the application's nodes: left out of the hits' node paths.
+        (*origins)[placed.get()] = nullptr;
+        (*origins)[group.get()] = nullptr;
+    }
     return placed;
 }
 
@@ -91,12 +92,16 @@ template <class Hit> void restoreOrigins(Hit& hit, const BakeOrigins& origins)
     if (d == origins.end())
         return;
     hit.drawable = static_cast<osg::Drawable*>(d->second);
-    for (osg::Node*& n : hit.nodePath)
+    osg::NodePath path;
+    for (osg::Node* n : hit.nodePath)
     {
         auto o = origins.find(n);
-        if (o != origins.end())
-            n = o->second;
+        if (o == origins.end())
+            path.push_back(n);
+        else if (o->second)
+            path.push_back(o->second);
     }
+    hit.nodePath = path;
 }
 
 template <class Intersector>
@@ -135,6 +140,7 @@ void PickingCopy::intersect(DeformationNode& node, osgUtil::IntersectionVisitor&
         if (!_baked || _signature != signature)
         {
             auto map = std::make_shared<BakeOrigins>();
+            // Relative to the deformed box's centre, as for drawing: precise far from the origin.
             _baked = bakeChildren(node, DeformationNode::INHERIT_NORMAL_METHOD, map.get());
             _origins = map;
             _signature = signature;

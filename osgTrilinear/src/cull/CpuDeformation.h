@@ -19,15 +19,12 @@ namespace osgTrilinear
 /** Whether this cull visitor's context runs the GPU path; warns once per context that cannot. */
 bool usesGpuPath(const osgUtil::CullVisitor& cv);
 
-/** The children of node deformed into its parent space by the exact nested evaluation. */
-osg::ref_ptr<osg::Node> bakeChildren(const DeformationNode& node,
-                                     DeformationNode::NormalMethod method,
+/** The children of node deformed into its parent space by the exact nested evaluation, for
+ *  drawing and picking: the float vertices relative to the centre of the deformed box, below a
+ *  MatrixTransform to it (precise far from the origin). With origins, the
+ *  copy's own two nodes above the baked children map to null (no original). */
+osg::ref_ptr<osg::Node> bakeChildren(DeformationNode& node, DeformationNode::NormalMethod method,
                                      BakeOrigins* origins = nullptr);
-
-/** As bakeChildren(), for drawing: the float vertices relative to the centre of the deformed
- *  box, below a MatrixTransform to it (precise far from the origin). */
-osg::ref_ptr<osg::Node> bakeChildrenForDrawing(DeformationNode& node,
-                                               DeformationNode::NormalMethod method);
 
 /** Picking: intersects the visitor with a baked copy and reports hits on the originals. */
 class PickingCopy
