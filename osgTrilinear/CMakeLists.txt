@@ -43,6 +43,8 @@ set(OSGTRILINEAR_SOURCES
     src/Intersection.cpp
     src/LightingState.cpp
     src/SubgraphSignature.cpp
+    src/ProgramAdapter.cpp
+    src/ProgramBinding.cpp
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp
@@ -66,6 +68,7 @@ set(OSGTRILINEAR_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_deform.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_lighting.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_default.vert
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_adapter.glsl
 )
 set(OSGTRILINEAR_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedShaders.cpp)
 add_custom_command(OUTPUT ${OSGTRILINEAR_EMBEDDED_SHADERS}

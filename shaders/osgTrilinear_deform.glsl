@@ -8,11 +8,13 @@
 // deformation's local space into the outermost non-linear deformation's local space; the outer
 // stage is the outermost deformation's own grid; osgTrilinear_outerModelView maps its parent
 // space (the camera and the linear transforms above it) to eye space.
+// Outside a deformation (OSGTRILINEAR_DEFORM unset: only the deformation's StateSet sets it) the
+// functions are the plain transform, so one program serves deformed and undeformed parts.
 
 uniform mat4 osgTrilinear_outerModelView;
 // OSGTRILINEAR_NORMAL_METHOD: 1 DIRECT (default), 2 TANGENT_SPACE, 3 none (linear parts only);
 // set by the nodekit per path from the deformation nodes' normal methods.
-#pragma import_defines(OSGTRILINEAR_NORMAL_METHOD, OSGTRILINEAR_INNER)
+#pragma import_defines(OSGTRILINEAR_NORMAL_METHOD, OSGTRILINEAR_INNER, OSGTRILINEAR_DEFORM)
 #ifndef OSGTRILINEAR_NORMAL_METHOD
 #define OSGTRILINEAR_NORMAL_METHOD 1
 #endif
@@ -27,6 +29,10 @@ vec3 osgTrilinear_evaluateInner(vec3 x, out mat3 J);
 // the Jacobian of that whole mapping (linear parts and domain scaling included).
 vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
 {
+#ifndef OSGTRILINEAR_DEFORM
+    jacobian = mat3(gl_ModelViewMatrix);
+    return gl_ModelViewMatrix * vertex;
+#else
     vec4 local = gl_ModelViewMatrix * vertex;
     vec3 q = local.xyz / local.w;
     mat3 J;
@@ -40,6 +46,7 @@ vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
     jacobian = mat3(osgTrilinear_outerModelView) * J * mat3(gl_ModelViewMatrix);
 #endif
     return osgTrilinear_outerModelView * vec4(p, 1.0);
+#endif
 }
 
 // The deformed normal in eye space by the node's normal method (design contract, section 5):
@@ -47,6 +54,10 @@ vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
 // tangent frame, cof(J) n = det(J) J^-T n (the columns of cof(J) are cross products of J's).
 vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian)
 {
+#ifndef OSGTRILINEAR_DEFORM
+    // The fixed pipeline's normal matrix (the inverse transpose of jacobian).
+    return normalize(gl_NormalMatrix * normal);
+#else
 #if OSGTRILINEAR_NORMAL_METHOD == 2
     mat3 J = jacobian;
 #elif OSGTRILINEAR_NORMAL_METHOD == 3
@@ -61,4 +72,5 @@ vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian)
 #endif
     float len = length(n);
     return len > 0.0 ? n / len : vec3(0.0, 0.0, 1.0);
+#endif
 }

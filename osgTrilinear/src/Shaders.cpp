@@ -1,6 +1,7 @@
 #include <osgTrilinear/Shaders>
 
 #include "EmbeddedShaders.h"
+#include "ProgramAdapter.h"
 
 #include <osg/Notify>
 #include <osg/Shader>
@@ -57,6 +58,19 @@ void addDeformationShaders(osg::Program* program, DeformationNode::EvaluationMod
     program->addShader(vertexShader("osgTrilinear_cell.glsl"));
     program->addShader(vertexShader("osgTrilinear_inner.glsl"));
     program->addShader(vertexShader("osgTrilinear_deform.glsl"));
+}
+
+osg::Program* getDeformingProgram(const osg::Program* program, DeformationNode::EvaluationMode mode,
+                                  std::string* reason)
+{
+    if (!program)
+    {
+        OSG_WARN << "osgTrilinear::getDeformingProgram: no program" << std::endl;
+        if (reason)
+            *reason = "no program";
+        return nullptr;
+    }
+    return deformingProgram(*program, mode, reason);
 }
 
 osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)

@@ -62,7 +62,7 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
-    if (!gpu && !usesGpuPath(cv))
+    if ((!gpu && !usesGpuPath(cv)) || _programs.needsCpu(cv))
     {
         cullOnCpu(node, cv);
         return;
@@ -80,12 +80,20 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     const DeformedCulling culling(node, cv, !entry->parent);
     cv.pushStateSet(stateSet);
     cv.pushModelViewMatrix(entry->toLocalOrigin.get(), osg::Transform::ABSOLUTE_RF);
+    // Application programs below the outermost deformation draw with derived programs.
+    osgUtil::StateGraph* programRoot = entry->parent ? nullptr : cv.getCurrentStateGraph();
+    if (programRoot)
+        _programs.beginSubgraph(*programRoot);
     {
         const ActivePath active(cv, entry);
         node.osg::Transform::traverse(cv);
     }
+    const bool programsAdapted =
+        !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());
     cv.popModelViewMatrix();
     cv.popStateSet();
+    if (!programsAdapted)
+        cullOnCpu(node, cv); // a program below cannot be adapted: this frame's leaves were removed
 }
 
 std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& node,

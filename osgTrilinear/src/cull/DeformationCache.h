@@ -4,6 +4,7 @@
 
 #include <osgTrilinear/DeformationNode>
 
+#include "ProgramBinding.h"
 #include "cull/CpuDeformation.h"
 #include "cull/GridTexture.h"
 #include "cull/PathCache.h"
@@ -43,6 +44,7 @@ private:
     void prepareSubgraph(DeformationNode& node);
     void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);
 
+    ProgramBinding _programs; ///< application programs: derived programs, CPU fallback
     PathCache _paths;
     /** The node's own grid: the outer stage of every path on which it is outermost (made when
      *  the node is first outermost on a path). */

@@ -6,6 +6,7 @@
 #include <osgTrilinear/math/Grid>
 
 #include "LightingState.h"
+#include "ProgramBinding.h"
 #include "cull/GridTexture.h"
 
 #include <osg/Node>
@@ -90,6 +91,7 @@ struct DeformationPath
         unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is set for
         LightingState lighting;               ///< the lighting defines that are set
         bool lightingSet = false;
+        ProgramSlot program; ///< the program it carries
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 

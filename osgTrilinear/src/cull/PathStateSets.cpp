@@ -127,20 +127,14 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
     updateNormalMethod(entry, ss, v.normalMethodStamp);
 
     const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
-    if (!v.lightingSet || !(lighting == v.lighting) ||
-        (!lighting.program &&
-         ss.getAttribute(osg::StateAttribute::PROGRAM) != getDefaultProgram(mode)))
+    if (!v.lightingSet || !(lighting == v.lighting))
     {
         applyLightingDefines(ss, lighting);
-        // The default program only where the application has none of its own above; its own
-        // program must call the deformation functions (addDeformationShaders()).
-        if (lighting.program)
-            ss.removeAttribute(osg::StateAttribute::PROGRAM);
-        else
-            ss.setAttributeAndModes(getDefaultProgram(mode));
         v.lighting = lighting;
         v.lightingSet = true;
     }
+    // The default program, the application's own or one derived from it.
+    ProgramBinding::bind(ss, v.program, cv.getCurrentStateGraph(), mode);
     return &ss;
 }
 

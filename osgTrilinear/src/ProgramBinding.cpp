@@ -1,0 +1,273 @@
+#include "ProgramBinding.h"
+
+#include "ProgramAdapter.h"
+
+#include <osgTrilinear/Shaders>
+
+#include <osgUtil/CullVisitor>
+#include <osgUtil/StateGraph>
+
+#include <OpenThreads/ScopedLock>
+
+#include <algorithm>
+#include <functional>
+#include <map>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+const unsigned int OverrideBits = osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED;
+
+// The program the state graph's StateSets apply (OVERRIDE and PROTECTED as osg::State does).
+const osg::StateSet::RefAttributePair* reachingProgram(const osgUtil::StateGraph* sg)
+{
+    thread_local std::vector<const osg::StateSet*> chain;
+    chain.clear();
+    for (; sg; sg = sg->_parent)
+        if (sg->getStateSet())
+            chain.push_back(sg->getStateSet());
+    const osg::StateSet::RefAttributePair* result = nullptr;
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+        if (const osg::StateSet::RefAttributePair* p =
+                (*it)->getAttributePair(osg::StateAttribute::PROGRAM))
+            if (!result || !(result->second & osg::StateAttribute::OVERRIDE) ||
+                (p->second & osg::StateAttribute::PROTECTED))
+                result = p;
+    return result && result->first.valid() ? result : nullptr;
+}
+
+const osg::Program* asProgram(const osg::StateSet::RefAttributePair* p)
+{
+    return p ? dynamic_cast<const osg::Program*>(p->first.get()) : nullptr;
+}
+
+// What a copy of a StateSet must agree on with its original to draw the same.
+std::size_t fingerprint(const osg::StateSet& ss)
+{
+    std::size_t h = 1469598103934665603ull;
+    auto mix = [&h](std::size_t v) { h = (h ^ v) * 1099511628211ull; };
+    auto mixPtr = [&mix](const void* p) { mix(reinterpret_cast<std::size_t>(p)); };
+    const std::hash<std::string> text;
+    for (const auto& m : ss.getModeList())
+        mix(m.first), mix(m.second);
+    for (const auto& a : ss.getAttributeList())
+        mix(a.first.first), mix(a.first.second), mixPtr(a.second.first.get()), mix(a.second.second);
+    for (const auto& unit : ss.getTextureModeList())
+    {
+        mix(unit.size());
+        for (const auto& m : unit)
+            mix(m.first), mix(m.second);
+    }
+    for (const auto& unit : ss.getTextureAttributeList())
+    {
+        mix(unit.size());
+        for (const auto& a : unit)
+            mix(a.first.first), mixPtr(a.second.first.get()), mix(a.second.second);
+    }
+    for (const auto& u : ss.getUniformList())
+        mix(text(u.first)), mixPtr(u.second.first.get()), mix(u.second.second);
+    for (const auto& d : ss.getDefineList())
+        mix(text(d.first)), mix(text(d.second.first)), mix(d.second.second);
+    mix(std::size_t(ss.getRenderingHint())), mix(std::size_t(ss.getRenderBinMode()));
+    mix(std::size_t(ss.getBinNumber())), mix(text(ss.getBinName()));
+    mix(std::size_t(ss.getNestRenderBins()));
+    return h;
+}
+
+// Copies of application StateSets with the derived program, per StateSet and mode. A copy is
+// never changed once made (a draw thread may be using it): a changed original gets a new one.
+struct Substitute
+{
+    osg::observer_ptr<const osg::StateSet> original;
+    std::size_t fingerprint = 0;
+    osg::ref_ptr<osg::StateSet> copy;
+};
+
+OpenThreads::Mutex& substituteMutex()
+{
+    static OpenThreads::Mutex mutex;
+    return mutex;
+}
+
+// The StateSet to draw original with below a deformation; null when its program cannot be
+// adapted (reason says why).
+osg::StateSet* substituteFor(const osg::StateSet& original, const osg::Program& program,
+                             unsigned int value, DeformationNode::EvaluationMode mode,
+                             std::string& reason)
+{
+    osg::Program* derived = deformingProgram(program, mode, &reason);
+    if (!derived)
+        return nullptr;
+    static std::map<std::pair<const osg::StateSet*, int>, Substitute> substitutes;
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(substituteMutex());
+    Substitute& s = substitutes[std::make_pair(&original, int(mode))];
+    const std::size_t print = fingerprint(original);
+    if (s.original.get() != &original || s.fingerprint != print ||
+        s.copy->getAttribute(osg::StateAttribute::PROGRAM) != derived)
+    {
+        for (auto it = substitutes.begin(); it != substitutes.end();)
+            it = it->second.original.valid() || &it->second == &s ? std::next(it)
+                                                                  : substitutes.erase(it);
+        s.original = &original;
+        s.fingerprint = print;
+        s.copy = new osg::StateSet(original, osg::CopyOp::SHALLOW_COPY);
+        s.copy->setName(original.getName());
+        s.copy->setAttribute(derived, value);
+    }
+    return s.copy.get();
+}
+
+// Marks a deformation's state graph node whose subgraph holds substituted StateSets.
+struct SubstitutedMark : public osg::Referenced
+{
+};
+
+osg::Referenced* substitutedMark()
+{
+    static osg::ref_ptr<SubstitutedMark> mark = new SubstitutedMark;
+    return mark.get();
+}
+
+void clearLeaves(osgUtil::StateGraph& sg)
+{
+    sg._leaves.clear();
+    for (auto& child : sg._children)
+        clearLeaves(*child.second);
+}
+
+} // namespace
+
+bool ProgramBinding::needsCpu(osgUtil::CullVisitor& cv)
+{
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
+        // A program below that could not be adapted keeps the CPU path while it is there.
+        _blocking.erase(std::remove_if(_blocking.begin(), _blocking.end(),
+                                       [](const std::pair<osg::observer_ptr<const osg::StateSet>,
+                                                          osg::observer_ptr<const osg::Program>>& b)
+                                       {
+                                           osg::ref_ptr<const osg::StateSet> ss;
+                                           return !b.first.lock(ss) || !b.second.valid() ||
+                                                  ss->getAttribute(osg::StateAttribute::PROGRAM) !=
+                                                      b.second.get();
+                                       }),
+                        _blocking.end());
+        if (!_blocking.empty())
+            return true;
+    }
+    const osg::Program* program = asProgram(reachingProgram(cv.getCurrentStateGraph()));
+    if (!program)
+        return false;
+    std::string reason;
+    // Whether it can be adapted does not depend on the evaluation mode.
+    if (deformingProgram(*program, DeformationNode::PRECISE, &reason))
+        return false;
+    warnProgramOnCpu(*program, reason);
+    return true;
+}
+
+void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
+                          const osgUtil::StateGraph* reachingGraph,
+                          DeformationNode::EvaluationMode mode)
+{
+    const osg::StateSet::RefAttributePair* reaching = reachingProgram(reachingGraph);
+    const osg::Program* program = asProgram(reaching);
+    const unsigned int value = reaching ? reaching->second : 0u;
+    if (slot.bound && slot.reaching.get() == program && slot.reachingValue == value &&
+        slot.mode == mode)
+    {
+        // The same program; a derived one is rebuilt (a new object) when its shaders change.
+        if (!program || isDeformationAware(*program) ||
+            stateSet.getAttribute(osg::StateAttribute::PROGRAM) ==
+                deformingProgram(*program, mode, nullptr))
+            return;
+    }
+    if (!slot.bound)
+        stateSet.setDefine("OSGTRILINEAR_DEFORM");
+    slot.bound = true;
+    slot.reaching = program;
+    slot.reachingValue = value;
+    slot.mode = mode;
+    if (!program)
+    {
+        stateSet.setAttributeAndModes(getDefaultProgram(mode));
+        return;
+    }
+    osg::Program* derived = deformingProgram(*program, mode, nullptr);
+    if (!derived || derived == program)
+    {
+        // The application's program calls the nodekit's functions itself (or goes to the CPU).
+        stateSet.removeAttribute(osg::StateAttribute::PROGRAM);
+        return;
+    }
+    // Against an OVERRIDE above, the derived program must be PROTECTED, and overrides in turn.
+    const unsigned int flags = (value & osg::StateAttribute::OVERRIDE) ? OverrideBits : 0u;
+    stateSet.setAttribute(derived, osg::StateAttribute::ON | flags);
+}
+
+void ProgramBinding::beginSubgraph(osgUtil::StateGraph& root)
+{
+    if (root.getUserData() != substitutedMark())
+        return;
+    // The traversal must meet the application's StateSets (the cull visitor reads them on push
+    // and the state graph's on pop).
+    std::function<void(osgUtil::StateGraph&)> restore = [&restore](osgUtil::StateGraph& sg)
+    {
+        for (auto& child : sg._children)
+        {
+            if (child.second->getStateSet() != child.first)
+                child.second->setStateSet(child.first);
+            restore(*child.second);
+        }
+    };
+    restore(root);
+    root.setUserData(nullptr);
+}
+
+bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode)
+{
+    bool substituted = false;
+    const osg::StateSet* blockingSet = nullptr;
+    const osg::Program* blockingProgram = nullptr;
+    std::string reason;
+    std::function<void(osgUtil::StateGraph&)> visit = [&](osgUtil::StateGraph& sg)
+    {
+        for (auto& child : sg._children)
+        {
+            if (blockingSet)
+                return;
+            const osg::StateSet* original = child.first;
+            const osg::StateSet::RefAttributePair* pair =
+                original->getAttributePair(osg::StateAttribute::PROGRAM);
+            const osg::Program* program = asProgram(pair);
+            if (program && !isDeformationAware(*program))
+            {
+                osg::StateSet* copy =
+                    substituteFor(*original, *program, pair->second, mode, reason);
+                if (!copy)
+                {
+                    blockingSet = original;
+                    blockingProgram = program;
+                    return;
+                }
+                child.second->setStateSet(copy);
+                substituted = true;
+            }
+            visit(*child.second);
+        }
+    };
+    visit(root);
+    root.setUserData(substituted ? substitutedMark() : nullptr);
+    if (!blockingSet)
+        return true;
+    warnProgramOnCpu(*blockingProgram, reason);
+    clearLeaves(root);
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
+    _blocking.emplace_back(blockingSet, blockingProgram);
+    return false;
+}
+
+} // namespace osgTrilinear
