@@ -69,6 +69,18 @@ target_link_libraries(osgTrilinearNodesGLTest PRIVATE
 gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
+# Application programs below deformations (derived programs, the CPU fallback, osgText).
+find_package(osgText REQUIRED)
+add_executable(osgTrilinearProgramsGLTest
+    nodes/AppProgramGLTest.cpp
+)
+target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE ${OSGTEXT_INCLUDE_DIR})
+target_link_libraries(osgTrilinearProgramsGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
+    GTest::gtest_main)
+gtest_discover_tests(osgTrilinearProgramsGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
 # Attachments on the GPU: read-back of attached content against the anchors' exact grid.
 add_executable(osgTrilinearAttachmentGLTest
     attachment/AttachmentGLTest.cpp

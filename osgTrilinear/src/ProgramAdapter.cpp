@@ -375,7 +375,8 @@ osg::ref_ptr<osg::Program> derive(const osg::Program& original,
     bool transforms = false;
     for (const osg::Shader* s : vertex)
     {
-        rewrites.push_back(rewriteVertexShader(s->getShaderSource(), s->getName()));
+        const std::string name = s->getName().empty() ? original.getName() : s->getName();
+        rewrites.push_back(rewriteVertexShader(s->getShaderSource(), name));
         if (!rewrites.back().ok)
         {
             reason = rewrites.back().reason;
