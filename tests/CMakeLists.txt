@@ -75,6 +75,8 @@ add_executable(osgTrilinearProgramsGLTest
     nodes/AppProgramGLTest.cpp
 )
 target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE ${OSGTEXT_INCLUDE_DIR})
+target_include_directories(osgTrilinearProgramsGLTest PRIVATE
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 target_link_libraries(osgTrilinearProgramsGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
     GTest::gtest_main)

@@ -16,11 +16,15 @@
 
 #include <osg/MatrixTransform>
 #include <osg/Program>
+#include <osgText/Text>
+
+#include <FigureScene.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 using namespace osgTrilinear;
@@ -83,6 +87,19 @@ void main()
     if (stripes && fract(objectPosition.x * 1.5) > 0.5)
         base = vec3(0.1, 0.8, 0.4);
     gl_FragColor = vec4(base * (0.2 + 0.8 * d), 1.0);
+}
+)";
+
+// Hardware skinning as osgAnimation's RigTransformHardware expects it (MAX_MATRIX is replaced).
+const char* const SkinningVertex = R"(#version 120
+uniform mat4 matrixPalette[MAX_MATRIX];
+attribute vec4 boneWeight0;
+void main()
+{
+    vec4 p = boneWeight0.y * (matrixPalette[int(boneWeight0.x)] * gl_Vertex) +
+             boneWeight0.w * (matrixPalette[int(boneWeight0.z)] * gl_Vertex);
+    gl_Position = gl_ModelViewProjectionMatrix * vec4(p.xyz, 1.0);
+    gl_FrontColor = gl_Color;
 }
 )";
 
@@ -202,6 +219,8 @@ osg::ref_ptr<DeformationGrid> nearIdentityGrid()
 struct Render
 {
     bool osgUniforms = false; // vertex attribute aliasing and matrix uniforms
+    std::optional<osg::Matrixd> view;
+    int frames = 2; // osgAnimation's hardware paths set up over the first updates
 };
 
 osg::ref_ptr<osg::Image> render(osg::Node* scene, const Render& how = Render())
@@ -213,8 +232,9 @@ osg::ref_ptr<osg::Image> render(osg::Node* scene, const Render& how = Render())
     o.computeNearFar = false;
     o.zNear = 0.5;
     o.zFar = 50.0;
-    o.viewMatrix =
-        osg::Matrixd::lookAt(osg::Vec3d(0, 0.5, 9.0), osg::Vec3d(0, 0.5, 0), osg::Vec3d(0, 1, 0));
+    o.viewMatrix = how.view ? *how.view
+                            : osg::Matrixd::lookAt(osg::Vec3d(0, 0.5, 9.0), osg::Vec3d(0, 0.5, 0),
+                                                   osg::Vec3d(0, 1, 0));
     osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
     EXPECT_TRUE(viewer->valid());
     if (!viewer->valid())
@@ -227,7 +247,7 @@ osg::ref_ptr<osg::Image> render(osg::Node* scene, const Render& how = Render())
     }
     viewer->setSceneData(scene);
     FrameCapture capture;
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < how.frames; ++i)
         capture = viewer->renderFrame();
     EXPECT_TRUE(capture.drawn);
     return capture.color;
@@ -522,6 +542,82 @@ TEST(AppProgramGLTest, DerivedProgramsAreCachedAndKeepTheOtherStages)
     nodetest::ScopedNotifyCapture notes;
     EXPECT_EQ(getDeformingProgram(nullptr, DeformationNode::PRECISE), nullptr);
     EXPECT_TRUE(notes->mentions("no program"));
+}
+
+// osgText::Text brings its own program (on the drawable's StateSet): below a deformation it is
+// drawn with the program derived from it.
+osg::ref_ptr<osg::Geode> makeLabel()
+{
+    osg::ref_ptr<osgText::Text> text = new osgText::Text;
+    text->setCharacterSize(0.6f);
+    text->setPosition(osg::Vec3(-2.0f, 0.2f, 0.0f));
+    text->setColor(osg::Vec4(1.0f, 0.9f, 0.2f, 1.0f));
+    text->setText("DEFORM ME");
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(text.get());
+    return geode;
+}
+
+TEST(AppProgramTextGLTest, TextBelowADeformationIsDrawn)
+{
+    osg::ref_ptr<osg::Image> plain = render(makeLabel().get());
+
+    // Near the identity: as plain OpenSceneGraph draws it.
+    osg::ref_ptr<DeformationGrid> identity = nearIdentityGrid();
+    identity->addChild(makeLabel().get());
+    expectMatch(plain.get(), render(identity.get()).get(), "text_identity", 500);
+
+    // Bent: drawn, about as many pixels, elsewhere than the rest pose.
+    osg::ref_ptr<DeformationGrid> bent = bentGrid();
+    bent->addChild(makeLabel().get());
+    osg::ref_ptr<osg::Image> deformed = render(bent.get());
+    ASSERT_TRUE(plain && deformed);
+    const Comparison c = compare(*plain, *deformed);
+    std::printf("[ programs ] text bent: %u pixels (rest %u), silhouette change %.3f\n",
+                c.actualPixels, c.referencePixels, c.silhouetteMismatch);
+    EXPECT_GT(c.actualPixels, c.referencePixels / 2) << "the bent text is not drawn";
+    EXPECT_LT(c.actualPixels, c.referencePixels * 2);
+    EXPECT_GT(c.silhouetteMismatch, 0.3) << "the text does not bend";
+}
+
+// osgAnimation's hardware skinning (RigTransformHardware sets its program on the RigGeometry's
+// StateSet in the update traversal) below a bend, in a pose far from the bind pose: drawn like the
+// software skinning below the same bend. The skinned point is not gl_Vertex, so a deformation
+// linearised at gl_Vertex would miss it.
+TEST(AppProgramRigGLTest, HardwareSkinningBelowADeformationMatchesSoftwareSkinning)
+{
+    namespace m = osgTrilinear::math;
+    const m::Box box(m::Vec3(-2.0, -2.5, -0.5), m::Vec3(2.0, 2.5, 4.5));
+    m::Grid g;
+    ASSERT_TRUE(m::Grid::sample(m::IVec3(2, 2, 12), box, m::bend(box, m::Axis::Z, 1.2), g).ok());
+    Render how;
+    how.view = osg::Matrixd::lookAt(osg::Vec3d(9.0, -9.0, 3.0), osg::Vec3d(0.0, 0.0, 2.0),
+                                    osg::Vec3d(0.0, 0.0, 1.0));
+    how.frames = 4;
+    osg::ref_ptr<osg::Image> images[2];
+    for (int hardware = 0; hardware < 2; ++hardware)
+    {
+        figure::Options o;
+        o.hardware = hardware != 0;
+        figure::Figure f = figure::makeFigure(o);
+        f.pose(2.0);
+        if (o.hardware)
+        {
+            // osgAnimation's convention (its skinning.vert is a data file Debian does not ship):
+            // two bones per vertex in boneWeight0 (palette index, weight, index, weight).
+            auto* hw = dynamic_cast<osgAnimation::RigTransformHardware*>(
+                f.rig->getRigTransformImplementation());
+            ASSERT_NE(hw, nullptr);
+            hw->setShader(new osg::Shader(osg::Shader::VERTEX, SkinningVertex));
+        }
+        osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
+        grid->setGrid(g);
+        grid->addChild(f.skeleton.get());
+
+        grid->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+        images[hardware] = render(grid.get(), how);
+    }
+    expectMatch(images[0].get(), images[1].get(), "rig_hardware_vs_software", 1500);
 }
 
 } // namespace
