@@ -469,18 +469,19 @@ osg::Program* deformingProgram(const osg::Program& program, DeformationNode::Eva
     return e.derived.get();
 }
 
-void warnProgramOnCpu(const osg::Program& program, const std::string& reason)
+void warnProgramOnCpu(const osg::Object& object, const std::string& reason)
 {
     static OpenThreads::Mutex mutex;
-    static std::vector<std::pair<osg::observer_ptr<const osg::Program>, std::string>> warned;
+    static std::vector<std::pair<osg::observer_ptr<const osg::Object>, std::string>> warned;
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
     for (const auto& w : warned)
-        if (w.first.get() == &program && w.second == reason)
+        if (w.first.get() == &object && w.second == reason)
             return;
-    warned.emplace_back(&program, reason);
-    OSG_WARN << "osgTrilinear: the program \"" << program.getName() << "\" cannot be adapted to a "
-             << "non-linear deformation (" << reason << "); its subgraph is deformed on the CPU"
-             << std::endl;
+    warned.emplace_back(&object, reason);
+    OSG_WARN << "osgTrilinear: the "
+             << (dynamic_cast<const osg::Program*>(&object) ? "program" : "StateSet") << " \""
+             << object.getName() << "\" cannot be adapted to a non-linear deformation (" << reason
+             << "); its subgraph is deformed on the CPU" << std::endl;
 }
 
 } // namespace osgTrilinear

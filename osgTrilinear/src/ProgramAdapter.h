@@ -44,7 +44,7 @@ osg::Program* deformingProgram(const osg::Program& program, DeformationNode::Eva
  *  (addDeformationShaders(), the default program, a derived program). */
 bool isDeformationAware(const osg::Program& program);
 
-/** Warns once per program that it is deformed on the CPU, and why. */
-void warnProgramOnCpu(const osg::Program& program, const std::string& reason);
+/** Warns once per program (or StateSet) and reason that its subgraph is deformed on the CPU. */
+void warnProgramOnCpu(const osg::Object& object, const std::string& reason);
 
 } // namespace osgTrilinear

@@ -131,6 +131,19 @@ osg::Referenced* substitutedMark()
     return mark.get();
 }
 
+// A texture on the unit that carries the composed grid (not the nodekit's own StateSets).
+const osg::StateAttribute* gridUnitTexture(const osg::StateSet& ss)
+{
+    if (ss.getUniform("osgTrilinear_resolution"))
+        return nullptr;
+    return ss.getTextureAttribute(getGridTextureUnit(), osg::StateAttribute::TEXTURE);
+}
+
+const osg::StateAttribute* blockingAttribute(const osg::StateSet& ss, bool texture)
+{
+    return texture ? gridUnitTexture(ss) : ss.getAttribute(osg::StateAttribute::PROGRAM);
+}
+
 void clearLeaves(osgUtil::StateGraph& sg)
 {
     sg._leaves.clear();
@@ -146,13 +159,12 @@ bool ProgramBinding::needsCpu(osgUtil::CullVisitor& cv)
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
         // A program below that could not be adapted keeps the CPU path while it is there.
         _blocking.erase(std::remove_if(_blocking.begin(), _blocking.end(),
-                                       [](const std::pair<osg::observer_ptr<const osg::StateSet>,
-                                                          osg::observer_ptr<const osg::Program>>& b)
+                                       [](const Blocking& b)
                                        {
                                            osg::ref_ptr<const osg::StateSet> ss;
-                                           return !b.first.lock(ss) || !b.second.valid() ||
-                                                  ss->getAttribute(osg::StateAttribute::PROGRAM) !=
-                                                      b.second.get();
+                                           return !b.stateSet.lock(ss) || !b.attribute.valid() ||
+                                                  blockingAttribute(*ss, b.texture) !=
+                                                      b.attribute.get();
                                        }),
                         _blocking.end());
         if (!_blocking.empty())
@@ -230,27 +242,35 @@ void ProgramBinding::beginSubgraph(osgUtil::StateGraph& root)
 bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode)
 {
     bool substituted = false;
-    const osg::StateSet* blockingSet = nullptr;
-    const osg::Program* blockingProgram = nullptr;
+    Blocking blocking;
+    const osg::Object* named = nullptr;
     std::string reason;
     std::function<void(osgUtil::StateGraph&)> visit = [&](osgUtil::StateGraph& sg)
     {
         for (auto& child : sg._children)
         {
-            if (blockingSet)
+            if (named)
                 return;
             const osg::StateSet* original = child.first;
             const osg::StateSet::RefAttributePair* pair =
                 original->getAttributePair(osg::StateAttribute::PROGRAM);
             const osg::Program* program = asProgram(pair);
+            if (const osg::StateAttribute* texture = gridUnitTexture(*original))
+            {
+                blocking = Blocking{original, texture, true};
+                named = program ? static_cast<const osg::Object*>(program) : original;
+                reason = "it uses texture unit " + std::to_string(getGridTextureUnit()) +
+                         ", which carries the deformation's grid";
+                return;
+            }
             if (program && !isDeformationAware(*program))
             {
                 osg::StateSet* copy =
                     substituteFor(*original, *program, pair->second, mode, reason);
                 if (!copy)
                 {
-                    blockingSet = original;
-                    blockingProgram = program;
+                    blocking = Blocking{original, program, false};
+                    named = program;
                     return;
                 }
                 child.second->setStateSet(copy);
@@ -261,12 +281,12 @@ bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::Eva
     };
     visit(root);
     root.setUserData(substituted ? substitutedMark() : nullptr);
-    if (!blockingSet)
+    if (!named)
         return true;
-    warnProgramOnCpu(*blockingProgram, reason);
+    warnProgramOnCpu(*named, reason);
     clearLeaves(root);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
-    _blocking.emplace_back(blockingSet, blockingProgram);
+    _blocking.push_back(blocking);
     return false;
 }
 

@@ -60,10 +60,15 @@ public:
 
 private:
     OpenThreads::Mutex _mutex;
-    // Programs below that could not be adapted, with the StateSets carrying them.
-    std::vector<
-        std::pair<osg::observer_ptr<const osg::StateSet>, osg::observer_ptr<const osg::Program>>>
-        _blocking;
+    // What below could not be adapted: a StateSet and its program, or its texture on the grid's
+    // unit. The CPU path stays while the StateSet still holds it.
+    struct Blocking
+    {
+        osg::observer_ptr<const osg::StateSet> stateSet;
+        osg::observer_ptr<const osg::StateAttribute> attribute;
+        bool texture = false;
+    };
+    std::vector<Blocking> _blocking;
 };
 
 } // namespace osgTrilinear

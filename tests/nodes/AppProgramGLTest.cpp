@@ -20,6 +20,9 @@
 
 #include <FigureScene.h>
 
+#include <osgAnimation/MorphGeometry>
+#include <osgAnimation/MorphTransformHardware>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,6 +102,27 @@ void main()
     vec4 p = boneWeight0.y * (matrixPalette[int(boneWeight0.x)] * gl_Vertex) +
              boneWeight0.w * (matrixPalette[int(boneWeight0.z)] * gl_Vertex);
     gl_Position = gl_ModelViewProjectionMatrix * vec4(p.xyz, 1.0);
+    gl_FrontColor = gl_Color;
+}
+)";
+
+// Hardware morphing as osgAnimation's MorphTransformHardware expects it (relative targets, vertex
+// and normal interleaved in a texture buffer; MAX_MORPHWEIGHT is replaced).
+const char* const MorphingVertex = R"(#version 140
+#extension GL_ARB_compatibility : enable
+uniform int nbMorphVertex;
+uniform samplerBuffer morphTargets;
+uniform float morphWeights[MAX_MORPHWEIGHT];
+void main()
+{
+    vec4 p = vec4(gl_Vertex.xyz, 1.0);
+    int index = gl_VertexID * 2;
+    for (int i = 0; i < morphWeights.length(); ++i)
+    {
+        p.xyz += texelFetch(morphTargets, index).xyz * morphWeights[i];
+        index += 2 * nbMorphVertex;
+    }
+    gl_Position = gl_ModelViewProjectionMatrix * p;
     gl_FrontColor = gl_Color;
 }
 )";
@@ -618,6 +642,83 @@ TEST(AppProgramRigGLTest, HardwareSkinningBelowADeformationMatchesSoftwareSkinni
         images[hardware] = render(grid.get(), how);
     }
     expectMatch(images[0].get(), images[1].get(), "rig_hardware_vs_software", 1500);
+}
+
+// osgAnimation's hardware morphing below a bend, against the software morphing below the same
+// bend. Its texture buffer sits on texture unit 7 by default, the unit of the nodekit's grid: that
+// subgraph is deformed on the CPU (warned; the bake moves the vertices, the shader adds the morph
+// offsets undeformed); on another unit the derived program deforms it exactly.
+void checkMorph(unsigned int unit)
+{
+    namespace m = osgTrilinear::math;
+    osg::ref_ptr<osg::Image> images[2];
+    nodetest::ScopedNotifyCapture notes;
+    for (int hardware = 0; hardware < 2; ++hardware)
+    {
+        osg::ref_ptr<osg::Geometry> base = makeContent()->getDrawable(0)->asGeometry();
+        osg::ref_ptr<osg::Vec4Array> colors = new osg::Vec4Array(1);
+        (*colors)[0] = osg::Vec4(0.9f, 0.6f, 0.3f, 1.0f);
+        base->setColorArray(colors.get(), osg::Array::BIND_OVERALL);
+        // The target: the ellipsoid thickened towards +y on its right half.
+        osg::ref_ptr<osg::Geometry> target =
+            new osg::Geometry(*base, osg::CopyOp::DEEP_COPY_ARRAYS);
+        osg::Vec3Array* v = static_cast<osg::Vec3Array*>(target->getVertexArray());
+        for (osg::Vec3& p : *v)
+            if (p.x() > 0.0f && p.y() > 0.0f)
+                p.y() += 0.5f * p.x() * p.y();
+        osg::ref_ptr<osgAnimation::MorphGeometry> morph = new osgAnimation::MorphGeometry(*base);
+        morph->addMorphTarget(target.get(), 1.0f);
+        // (MorphTransformHardware reads the sources without checking them.)
+        morph->setVertexSource(static_cast<osg::Vec3Array*>(
+            base->getVertexArray()->clone(osg::CopyOp::DEEP_COPY_ARRAYS)));
+        morph->setNormalSource(static_cast<osg::Vec3Array*>(
+            base->getNormalArray()->clone(osg::CopyOp::DEEP_COPY_ARRAYS)));
+        morph->setUpdateCallback(new osgAnimation::UpdateMorphGeometry);
+        morph->setDataVariance(osg::Object::DYNAMIC);
+        morph->setUseDisplayList(false);
+        if (hardware)
+        {
+            osg::ref_ptr<osgAnimation::MorphTransformHardware> hw =
+                new osgAnimation::MorphTransformHardware;
+            hw->setShader(new osg::Shader(osg::Shader::VERTEX, MorphingVertex));
+            hw->setReservedTextureUnit(unit);
+            morph->setMorphTransformImplementation(hw.get());
+        }
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(morph.get());
+        osg::ref_ptr<DeformationGrid> grid = bentGrid();
+        grid->addChild(geode.get());
+        grid->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+        Render how;
+        how.frames = 4;
+        images[hardware] = render(grid.get(), how);
+    }
+    if (unit != getGridTextureUnit())
+        expectMatch(images[0].get(), images[1].get(), "morph_unit" + std::to_string(unit));
+    else
+    {
+        // Baked on the CPU, the offsets of the texture buffer are added undeformed: drawn, close.
+        ASSERT_TRUE(images[0] && images[1]);
+        const Comparison c = compare(*images[0], *images[1]);
+        std::printf("[ programs ] morph on the grid's unit (CPU): silhouette %.4f colour %.4f\n",
+                    c.silhouetteMismatch, c.meanColorDifference);
+        EXPECT_GT(c.actualPixels, c.referencePixels * 9 / 10);
+        EXPECT_LE(c.silhouetteMismatch, 0.1);
+    }
+    bool warned = false;
+    for (const std::string& msg : notes->messages)
+        warned = warned || msg.find("texture unit 7") != std::string::npos;
+    EXPECT_EQ(warned, unit == getGridTextureUnit());
+}
+
+TEST(AppProgramMorphGLTest, HardwareMorphingOnTheGridUnitIsDeformedOnTheCpu)
+{
+    checkMorph(getGridTextureUnit());
+}
+
+TEST(AppProgramMorphGLTest, HardwareMorphingOnAnotherUnitUsesTheDerivedProgram)
+{
+    checkMorph(getGridTextureUnit() - 1);
 }
 
 } // namespace
