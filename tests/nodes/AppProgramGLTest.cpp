@@ -62,6 +62,19 @@ void main()
 }
 )";
 
+// A displacement shader: the point it transforms is not gl_Vertex.
+const char* const DisplacingVertex = R"(#version 120
+uniform vec3 displacement;
+varying vec3 eyeNormal;
+varying vec3 objectPosition;
+void main()
+{
+    eyeNormal = normalize(gl_NormalMatrix * gl_Normal);
+    objectPosition = gl_Vertex.xyz;
+    gl_Position = gl_ModelViewProjectionMatrix * (gl_Vertex + vec4(displacement, 0.0));
+}
+)";
+
 // With osg::State's vertex attribute aliasing and model-view/projection uniforms.
 const char* const OsgUniformsVertex = R"(#version 130
 in vec4 osg_Vertex;
@@ -436,6 +449,31 @@ TEST_P(AppProgramGLTest, NearIdentityMatchesPlainOpenSceneGraph)
     expectMatch(plain.get(), deformed.get(), caseName(c) + "_identity");
 }
 
+// The deformation applies where the shader puts the vertex: gl_Vertex displaced by a uniform,
+// against the bake of the displaced content drawn without displacement.
+TEST(AppProgramDisplacementGLTest, DisplacedVerticesAreDeformedWhereTheShaderPutsThem)
+{
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    program->setName("user_displacement");
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, DisplacingVertex));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, ShadingFragment));
+    const osg::Vec3 displacement(0.9f, 0.3f, 0.0f);
+
+    osg::ref_ptr<DeformationGrid> grid = bentGrid();
+    osg::ref_ptr<osg::Group> scene =
+        deformedScene(grid.get(), program.get(), Placement::Below, false);
+    scene->getOrCreateStateSet()->addUniform(new osg::Uniform("displacement", displacement));
+    osg::ref_ptr<osg::Image> deformed = render(scene.get());
+
+    osg::ref_ptr<osg::MatrixTransform> displaced =
+        new osg::MatrixTransform(osg::Matrix::translate(displacement));
+    displaced->addChild(makeContent().get());
+    osg::ref_ptr<osg::Group> reference =
+        plainScene(baked(*grid, displaced.get()).get(), program.get(), false);
+    reference->getOrCreateStateSet()->addUniform(new osg::Uniform("displacement", osg::Vec3()));
+    expectMatch(render(reference.get()).get(), deformed.get(), "displacement");
+}
+
 INSTANTIATE_TEST_SUITE_P(Programs, AppProgramGLTest,
                          ::testing::Values(Case{Variant::Ftransform, Placement::Above},
                                            Case{Variant::Ftransform, Placement::Below},
@@ -606,8 +644,8 @@ TEST(AppProgramTextGLTest, TextBelowADeformationIsDrawn)
 
 // osgAnimation's hardware skinning (RigTransformHardware sets its program on the RigGeometry's
 // StateSet in the update traversal) below a bend, in a pose far from the bind pose: drawn like the
-// software skinning below the same bend. The skinned point is not gl_Vertex, so a deformation
-// linearised at gl_Vertex would miss it.
+// software skinning below the same bend (the skinned point is not gl_Vertex: the derived program
+// deforms the point the skinning computes).
 TEST(AppProgramRigGLTest, HardwareSkinningBelowADeformationMatchesSoftwareSkinning)
 {
     namespace m = osgTrilinear::math;
@@ -636,7 +674,12 @@ TEST(AppProgramRigGLTest, HardwareSkinningBelowADeformationMatchesSoftwareSkinni
         }
         osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
         grid->setGrid(g);
-        grid->addChild(f.skeleton.get());
+        // Turned so that the bones sway along x, across the bend (the bend's Jacobian changes
+        // along x, not along y).
+        osg::ref_ptr<osg::MatrixTransform> turn =
+            new osg::MatrixTransform(osg::Matrix::rotate(osg::PI_2, osg::Z_AXIS));
+        turn->addChild(f.skeleton.get());
+        grid->addChild(turn.get());
 
         grid->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
         images[hardware] = render(grid.get(), how);
