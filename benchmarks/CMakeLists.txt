@@ -39,3 +39,14 @@ if(OSGTRILINEAR_BUILD_TESTS)
     set_tests_properties(PaperBenchmarkSmoke PROPERTIES TIMEOUT 60 LABELS benchmark
         ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
 endif()
+
+# Application programs below a deformation: per-frame and first-frame cost of derived programs
+# against a program that calls the nodekit's functions, the default program and plain OSG.
+add_executable(osgtrilinear_bench_programs osgtrilinear_bench_programs.cpp)
+target_link_libraries(osgtrilinear_bench_programs PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear)
+if(OSGTRILINEAR_BUILD_TESTS)
+    add_test(NAME ProgramsBenchmarkSmoke COMMAND osgtrilinear_bench_programs --quick)
+    set_tests_properties(ProgramsBenchmarkSmoke PROPERTIES TIMEOUT 60 LABELS benchmark
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
+endif()
