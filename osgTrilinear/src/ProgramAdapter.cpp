@@ -309,11 +309,22 @@ bool isDeformationAware(const osg::Program& program)
 namespace
 {
 
-osg::Shader* sharedShader(const std::string& file)
+OpenThreads::Mutex& sharedShaderMutex()
 {
     static OpenThreads::Mutex mutex;
+    return mutex;
+}
+
+std::map<std::string, osg::ref_ptr<osg::Shader>>& sharedShaders()
+{
     static std::map<std::string, osg::ref_ptr<osg::Shader>> shaders;
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    return shaders;
+}
+
+osg::Shader* sharedShader(const std::string& file)
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(sharedShaderMutex());
+    std::map<std::string, osg::ref_ptr<osg::Shader>>& shaders = sharedShaders();
     osg::ref_ptr<osg::Shader>& s = shaders[file];
     if (!s)
     {
@@ -436,6 +447,12 @@ OpenThreads::Mutex& derivedMutex()
     return mutex;
 }
 
+std::map<std::pair<const osg::Program*, int>, DerivedEntry>& derivedCache()
+{
+    static std::map<std::pair<const osg::Program*, int>, DerivedEntry> cache;
+    return cache;
+}
+
 } // namespace
 
 osg::Program* deformingProgram(const osg::Program& program, DeformationNode::EvaluationMode mode,
@@ -443,8 +460,8 @@ osg::Program* deformingProgram(const osg::Program& program, DeformationNode::Eva
 {
     if (isDeformationAware(program))
         return const_cast<osg::Program*>(&program);
-    static std::map<std::pair<const osg::Program*, int>, DerivedEntry> cache;
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(derivedMutex());
+    std::map<std::pair<const osg::Program*, int>, DerivedEntry>& cache = derivedCache();
     DerivedEntry& e = cache[std::make_pair(&program, int(mode))];
     if (e.original.get() != &program || !sameShaders(e, program))
     {
@@ -467,6 +484,32 @@ osg::Program* deformingProgram(const osg::Program& program, DeformationNode::Eva
     if (reason)
         *reason = e.reason;
     return e.derived.get();
+}
+
+void releaseDerivedPrograms(osg::State* state)
+{
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(derivedMutex());
+        for (auto& e : derivedCache())
+            if (e.second.derived)
+                e.second.derived->releaseGLObjects(state);
+    }
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(sharedShaderMutex());
+    for (auto& s : sharedShaders())
+        s.second->releaseGLObjects(state);
+}
+
+void resizeDerivedPrograms(unsigned int maxSize)
+{
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(derivedMutex());
+        for (auto& e : derivedCache())
+            if (e.second.derived)
+                e.second.derived->resizeGLObjectBuffers(maxSize);
+    }
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(sharedShaderMutex());
+    for (auto& s : sharedShaders())
+        s.second->resizeGLObjectBuffers(maxSize);
 }
 
 void warnProgramOnCpu(const osg::Object& object, const std::string& reason)

@@ -44,6 +44,12 @@ osg::Program* deformingProgram(const osg::Program& program, DeformationNode::Eva
  *  (addDeformationShaders(), the default program, a derived program). */
 bool isDeformationAware(const osg::Program& program);
 
+/** Releases (or resizes) the GL objects of every derived program and of the shaders they share:
+ *  derived programs live beyond the scene that used them, and a context created later under the
+ *  same ID must not meet their stale names. */
+void releaseDerivedPrograms(osg::State* state);
+void resizeDerivedPrograms(unsigned int maxSize);
+
 /** Warns once per program (or StateSet) and reason that its subgraph is deformed on the CPU. */
 void warnProgramOnCpu(const osg::Object& object, const std::string& reason);
 

@@ -474,6 +474,60 @@ TEST(AppProgramDisplacementGLTest, DisplacedVerticesAreDeformedWhereTheShaderPut
     expectMatch(render(reference.get()).get(), deformed.get(), "displacement");
 }
 
+// Changes to the application's StateSet below the deformation (a uniform replaced, the program
+// replaced) reach the draw, in every threading model, with the application's StateSets untouched.
+TEST(AppProgramThreadingGLTest, ChangesBelowTheDeformationAreDrawnInEveryThreadingModel)
+{
+    using TM = osgViewer::ViewerBase::ThreadingModel;
+    osg::ref_ptr<osg::Image> plainStripes =
+        render(plainScene(makeContent().get(), userProgram(Variant::Ftransform).get(), true).get());
+    for (TM model :
+         {osgViewer::ViewerBase::SingleThreaded, osgViewer::ViewerBase::CullDrawThreadPerContext,
+          osgViewer::ViewerBase::DrawThreadPerContext,
+          osgViewer::ViewerBase::CullThreadPerCameraDrawThreadPerContext})
+    {
+        osg::ref_ptr<osg::Program> first = userProgram(Variant::ModelViewProjection);
+        osg::ref_ptr<DeformationGrid> grid = nearIdentityGrid();
+        osg::ref_ptr<osg::Group> scene =
+            deformedScene(grid.get(), first.get(), Placement::Below, false);
+        osg::StateSet* user = grid->getChild(0)->getStateSet();
+        ASSERT_NE(user, nullptr);
+
+        RenderOptions o;
+        o.width = 200;
+        o.height = 150;
+        o.clearColor = Background;
+        o.computeNearFar = false;
+        o.zNear = 0.5;
+        o.zFar = 50.0;
+        o.threadingModel = model;
+        o.viewMatrix = osg::Matrixd::lookAt(osg::Vec3d(0, 0.5, 9.0), osg::Vec3d(0, 0.5, 0),
+                                            osg::Vec3d(0, 1, 0));
+        osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+        ASSERT_TRUE(viewer->valid());
+        viewer->setSceneData(scene.get());
+        osg::ref_ptr<osg::Program> second = userProgram(Variant::Ftransform);
+        const std::vector<FrameCapture> frames =
+            viewer->renderFrames(8,
+                                 [&](unsigned int i, HeadlessViewer&)
+                                 {
+                                     // Between frames, as an application's update would.
+                                     if (i == 3)
+                                         user->addUniform(new osg::Uniform("stripes", true));
+                                     if (i == 5)
+                                         user->setAttribute(second.get());
+                                 });
+        ASSERT_EQ(frames.size(), 8u);
+        EXPECT_EQ(user->getAttribute(osg::StateAttribute::PROGRAM), second.get())
+            << "the application's StateSet was changed";
+        const std::string name = "threading" + std::to_string(int(model));
+        expectMatch(plainStripes.get(), frames[4].color.get(), name + "_uniform");
+        expectMatch(plainStripes.get(), frames[7].color.get(), name + "_program");
+        const Comparison before = compare(*plainStripes, *frames[1].color);
+        EXPECT_GT(before.meanColorDifference, 0.02) << "the stripes were there before the change";
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Programs, AppProgramGLTest,
                          ::testing::Values(Case{Variant::Ftransform, Placement::Above},
                                            Case{Variant::Ftransform, Placement::Below},

@@ -1,6 +1,7 @@
 #include "cull/DeformationCache.h"
 
 #include "LightingState.h"
+#include "ProgramAdapter.h"
 #include "SubgraphSignature.h"
 #include "cull/Counters.h"
 #include "cull/DeformedCulling.h"
@@ -217,6 +218,7 @@ void DeformationCache::prepareSubgraph(DeformationNode& node)
 
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
+    resizeDerivedPrograms(maxSize);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->resizeGLObjectBuffers(maxSize);
@@ -237,6 +239,7 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
 {
     // The StateSets pushed in cull carry the default program and the grid textures: release
     // them with the node, or a context created later under the same ID would meet stale names.
+    releaseDerivedPrograms(state);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->releaseGLObjects(state);
