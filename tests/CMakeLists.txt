@@ -71,14 +71,17 @@ gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
 
 # Application programs below deformations (derived programs, the CPU fallback, osgText).
 find_package(osgText REQUIRED)
+find_package(osgParticle REQUIRED)
 add_executable(osgTrilinearProgramsGLTest
     nodes/AppProgramGLTest.cpp
 )
-target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE ${OSGTEXT_INCLUDE_DIR})
+target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE
+    ${OSGTEXT_INCLUDE_DIR} ${OSGPARTICLE_INCLUDE_DIR})
 target_include_directories(osgTrilinearProgramsGLTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 target_link_libraries(osgTrilinearProgramsGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
+    ${OSGPARTICLE_LIBRARY}
     GTest::gtest_main)
 gtest_discover_tests(osgTrilinearProgramsGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

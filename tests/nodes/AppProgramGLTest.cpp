@@ -16,6 +16,8 @@
 
 #include <osg/MatrixTransform>
 #include <osg/Program>
+#include <osgParticle/ParticleSystem>
+#include <osgParticle/ParticleSystemUpdater>
 #include <osgText/Text>
 
 #include <FigureScene.h>
@@ -816,6 +818,62 @@ TEST(AppProgramMorphGLTest, HardwareMorphingOnTheGridUnitIsDeformedOnTheCpu)
 TEST(AppProgramMorphGLTest, HardwareMorphingOnAnotherUnitUsesTheDerivedProgram)
 {
     checkMorph(getGridTextureUnit() - 1);
+}
+
+// osgParticle below a deformation: the particles are drawn, at their deformed positions (the
+// billboards of the fixed-function path face the inner model-view matrix; the point sprites of
+// the shader path come with osgParticle's own program, derived).
+osg::ref_ptr<osg::Group> makeParticles(bool shaders)
+{
+    osg::ref_ptr<osgParticle::ParticleSystem> ps = new osgParticle::ParticleSystem;
+    if (shaders)
+        ps->setDefaultAttributesUsingShaders("", false);
+    else
+        ps->setDefaultAttributes("", false, false);
+    for (int i = 0; i < 9; ++i)
+    {
+        osgParticle::Particle* p = ps->createParticle(nullptr);
+        p->setLifeTime(1000.0);
+        p->setSizeRange(osgParticle::rangef(0.35f, 0.35f));
+        p->setAlphaRange(osgParticle::rangef(1.0f, 1.0f));
+        p->setColorRange(osgParticle::rangev4(osg::Vec4(1.0f, 0.8f, 0.3f, 1.0f),
+                                              osg::Vec4(1.0f, 0.8f, 0.3f, 1.0f)));
+        p->setPosition(osg::Vec3(-2.0f + 0.5f * i, 0.3f * std::sin(float(i)), 0.0f));
+        p->setVelocity(osg::Vec3());
+    }
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(ps.get());
+    osg::ref_ptr<osgParticle::ParticleSystemUpdater> updater =
+        new osgParticle::ParticleSystemUpdater;
+    updater->addParticleSystem(ps.get());
+    osg::ref_ptr<osg::Group> group = new osg::Group;
+    group->addChild(geode.get());
+    group->addChild(updater.get());
+    return group;
+}
+
+TEST(AppProgramParticleGLTest, ParticlesBelowADeformationAreDrawn)
+{
+    for (bool shaders : {false, true})
+    {
+        const std::string name = shaders ? "particles_shaders" : "particles_fixed";
+        osg::ref_ptr<osg::Image> plain = render(makeParticles(shaders).get());
+        osg::ref_ptr<DeformationGrid> identity = nearIdentityGrid();
+        identity->addChild(makeParticles(shaders).get());
+        // (The shader path draws each particle as OpenSceneGraph does here: a one-pixel point.)
+        expectMatch(plain.get(), render(identity.get()).get(), name + "_identity",
+                    shaders ? 8 : 300);
+
+        osg::ref_ptr<DeformationGrid> bent = bentGrid();
+        bent->addChild(makeParticles(shaders).get());
+        osg::ref_ptr<osg::Image> deformed = render(bent.get());
+        ASSERT_TRUE(plain && deformed);
+        const Comparison c = compare(*plain, *deformed);
+        std::printf("[ programs ] %s bent: %u pixels (rest %u), silhouette change %.3f\n",
+                    name.c_str(), c.actualPixels, c.referencePixels, c.silhouetteMismatch);
+        EXPECT_GT(c.actualPixels, c.referencePixels / 2) << name << ": not drawn";
+        EXPECT_GT(c.silhouetteMismatch, 0.3) << name << ": not deformed";
+    }
 }
 
 } // namespace
