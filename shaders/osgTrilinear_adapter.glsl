@@ -2,12 +2,12 @@
 // osgTrilinear: the matrices an application's vertex shader sees below a non-linear deformation
 // when the nodekit derives a program from it (the shader never calls osgTrilinear_deformVertex).
 // The derived shader runs the application's main() twice per vertex:
-//  1. the probe: gl_ModelViewMatrix is the inner matrix (the linear transforms below the innermost
-//     deformation), the projection the identity, so gl_Position receives the point the shader
-//     transforms (skinned, morphed or displaced as the shader computes it) in the grid's space;
-//  2. the real pass: every matrix is the deformation's local affine map at that point, so that
-//     gl_ModelViewMatrix * v is exactly the deformed eye point, with the projection and the normal
-//     matrix to match. gl_Vertex is untouched (shaders use it as object coordinates for shading).
+//  1. the probe: every matrix is the identity, so gl_Position receives the object point the
+//     shader transforms (skinned, morphed or displaced as the shader computes it);
+//  2. the real pass: the model-view matrix is the whole deformation's local affine map at that
+//     point (osgTrilinear_deformVertex() and its Jacobian), so that gl_ModelViewMatrix * v is
+//     exactly the deformed eye point, with the projection and the normal matrix to match.
+//     gl_Vertex is untouched (shaders use it as object coordinates for shading).
 // The compiler drops what the probe computes beyond gl_Position (the second pass overwrites it).
 
 uniform mat4 osgTrilinear_outerModelView;
@@ -17,15 +17,16 @@ uniform mat4 osgTrilinear_outerModelView;
 #define OSGTRILINEAR_NORMAL_METHOD 1
 #endif
 
-vec3 osgTrilinear_evaluate(vec3 q, out mat3 J);
+vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
 
+// The probe: identity matrices, so that gl_Position is the object point the shader transforms.
 void osgTrilinear_probeMatrices(out mat4 modelView, out mat4 projection, out mat4 modelViewProjection,
                                 out mat3 normalMatrix)
 {
-    modelView = gl_ModelViewMatrix;
+    modelView = mat4(1.0);
     projection = mat4(1.0);
-    modelViewProjection = gl_ModelViewMatrix;
-    normalMatrix = gl_NormalMatrix;
+    modelViewProjection = mat4(1.0);
+    normalMatrix = mat3(1.0);
 }
 
 // The cofactor matrix of J (det(J) J^-T): its columns are cross products of J's columns.
@@ -37,24 +38,21 @@ mat3 osgTrilinear_cofactor(mat3 J)
 void osgTrilinear_deformedMatrices(vec4 probe, out mat4 modelView, out mat4 projection,
                                    out mat4 modelViewProjection, out mat3 normalMatrix)
 {
-    vec3 q = probe.xyz / probe.w;
-    mat3 Jg;
-    vec3 g = osgTrilinear_evaluate(q, Jg);
-    // The grid's affine map at q: x -> g + Jg (x - q).
-    mat4 local = mat4(vec4(Jg[0], 0.0), vec4(Jg[1], 0.0), vec4(Jg[2], 0.0), vec4(g - Jg * q, 1.0));
-    modelView = osgTrilinear_outerModelView * local * gl_ModelViewMatrix;
+    vec4 v = vec4(probe.xyz / probe.w, 1.0);
+    mat3 J;
+    vec4 e = osgTrilinear_deformVertex(v, J);
+    // The whole mapping's affine map at v: x -> e + J (x - v).
+    modelView = mat4(vec4(J[0], 0.0), vec4(J[1], 0.0), vec4(J[2], 0.0), vec4(e.xyz / e.w - J * v.xyz, 1.0));
     projection = gl_ProjectionMatrix;
     modelViewProjection = gl_ProjectionMatrix * modelView;
     // Scaled so that without deformation (a rotation and a uniform scale) each method gives what
     // OpenGL's normal matrix (the inverse transpose) gives.
 #if OSGTRILINEAR_NORMAL_METHOD == 2
-    mat3 J = mat3(modelView);
     normalMatrix = osgTrilinear_cofactor(J) / determinant(J);
 #elif OSGTRILINEAR_NORMAL_METHOD == 3
     mat3 L = mat3(osgTrilinear_outerModelView) * mat3(gl_ModelViewMatrix);
     normalMatrix = osgTrilinear_cofactor(L) / determinant(L);
 #else
-    mat3 J = mat3(modelView);
     normalMatrix = J / pow(abs(determinant(J)), 2.0 / 3.0);
 #endif
 }

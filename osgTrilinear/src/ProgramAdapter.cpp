@@ -416,8 +416,9 @@ osg::ref_ptr<osg::Program> derive(const osg::Program& original,
         s->setName(vertex[i]->getName() + " (osgTrilinear)");
         derived->addShader(s.get());
     }
-    derived->addShader(sharedShader(evaluationFile(mode)));
-    derived->addShader(sharedShader("osgTrilinear_adapter.glsl"));
+    for (const char* file : {evaluationFile(mode), "osgTrilinear_deform.glsl",
+                             "osgTrilinear_adapter.glsl"})
+        derived->addShader(sharedShader(file));
     return derived;
 }
 
