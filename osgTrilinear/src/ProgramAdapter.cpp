@@ -334,10 +334,26 @@ osg::Shader* sharedShader(const std::string& file)
     return s.get();
 }
 
-const char* evaluationFile(DeformationNode::EvaluationMode mode)
+// The nodekit's deformation shaders for a mode, as addDeformationShaders() gives them (one set,
+// shared by every derived program).
+const osg::Program& deformationShaders(DeformationNode::EvaluationMode mode)
 {
-    return mode == DeformationNode::HARDWARE ? "osgTrilinear_hardware.glsl"
-                                             : "osgTrilinear_precise.glsl";
+    static OpenThreads::Mutex mutex;
+    static osg::ref_ptr<osg::Program> programs[2];
+    const int index = mode == DeformationNode::HARDWARE ? 1 : 0;
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    if (!programs[index])
+    {
+        programs[index] = new osg::Program;
+        addDeformationShaders(programs[index].get(), mode);
+    }
+    return *programs[index];
+}
+
+void addShadersOf(const osg::Program& from, osg::Program& to)
+{
+    for (unsigned int i = 0; i < from.getNumShaders(); ++i)
+        to.addShader(const_cast<osg::Shader*>(from.getShader(i)));
 }
 
 osg::ref_ptr<osg::Program> derive(const osg::Program& original,
@@ -375,9 +391,7 @@ osg::ref_ptr<osg::Program> derive(const osg::Program& original,
     {
         // Fragment stages only: the fixed-function vertex stage they expect is what the default
         // program emulates.
-        for (const char* file : {evaluationFile(mode), "osgTrilinear_deform.glsl",
-                                 "osgTrilinear_lighting.glsl", "osgTrilinear_default.vert"})
-            derived->addShader(sharedShader(file));
+        addShadersOf(*getDefaultProgram(mode), *derived);
         return derived;
     }
 
@@ -416,9 +430,8 @@ osg::ref_ptr<osg::Program> derive(const osg::Program& original,
         s->setName(vertex[i]->getName() + " (osgTrilinear)");
         derived->addShader(s.get());
     }
-    for (const char* file : {evaluationFile(mode), "osgTrilinear_deform.glsl",
-                             "osgTrilinear_adapter.glsl"})
-        derived->addShader(sharedShader(file));
+    addShadersOf(deformationShaders(mode), *derived);
+    derived->addShader(sharedShader("osgTrilinear_adapter.glsl"));
     return derived;
 }
 

@@ -1,6 +1,7 @@
 #include "ProgramBinding.h"
 
 #include "ProgramAdapter.h"
+#include "cull/PathStateSets.h"
 
 #include <osgTrilinear/Shaders>
 
@@ -131,12 +132,25 @@ osg::Referenced* substitutedMark()
     return mark.get();
 }
 
-// A texture on the unit that carries the composed grid (not the nodekit's own StateSets).
+// The nodekit's own StateSets (those a deformation pushes) carry uniforms of its prefix.
+bool isNodekitStateSet(const osg::StateSet& ss)
+{
+    for (const auto& u : ss.getUniformList())
+        if (u.first.compare(0, 13, "osgTrilinear_") == 0)
+            return true;
+    return false;
+}
+
+// A texture of the application's on a unit that carries the nodekit's grids.
 const osg::StateAttribute* gridUnitTexture(const osg::StateSet& ss)
 {
-    if (ss.getUniform("osgTrilinear_resolution"))
-        return nullptr;
-    return ss.getTextureAttribute(getGridTextureUnit(), osg::StateAttribute::TEXTURE);
+    const osg::StateSet::TextureAttributeList& units = ss.getTextureAttributeList();
+    for (unsigned int unit : {getGridTextureUnit(), getInnerGridTextureUnit()})
+        if (unit < units.size() && !units[unit].empty())
+            if (const osg::StateAttribute* texture =
+                    ss.getTextureAttribute(unit, osg::StateAttribute::TEXTURE))
+                return isNodekitStateSet(ss) ? nullptr : texture;
+    return nullptr;
 }
 
 const osg::StateAttribute* blockingAttribute(const osg::StateSet& ss, bool texture)
@@ -259,8 +273,9 @@ bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::Eva
             {
                 blocking = Blocking{original, texture, true};
                 named = program ? static_cast<const osg::Object*>(program) : original;
-                reason = "it uses texture unit " + std::to_string(getGridTextureUnit()) +
-                         ", which carries the deformation's grid";
+                reason = "it uses texture unit " + std::to_string(getGridTextureUnit()) + " or " +
+                         std::to_string(getInnerGridTextureUnit()) +
+                         ", which carry the deformation's grids";
                 return;
             }
             if (program && !isDeformationAware(*program))
