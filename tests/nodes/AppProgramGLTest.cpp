@@ -10,6 +10,7 @@
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>
@@ -528,6 +529,37 @@ TEST(AppProgramThreadingGLTest, ChangesBelowTheDeformationAreDrawnInEveryThreadi
         const Comparison before = compare(*plainStripes, *frames[1].color);
         EXPECT_GT(before.meanColorDifference, 0.02) << "the stripes were there before the change";
     }
+}
+
+// Below nested deformations (two stages: the outer bend, an inner non-linear cuboid): the
+// derived program against the bake of the whole nest.
+TEST(AppProgramNestedGLTest, NestedDeformationsMatchTheCpuBake)
+{
+    osg::ref_ptr<osg::Program> program = userProgram(Variant::Ftransform);
+    osg::ref_ptr<DeformationGrid> outer = bentGrid();
+    osg::ref_ptr<TrilinearTransform> inner = new TrilinearTransform;
+    const osg::BoundingBoxd box(-2.2, -0.8, -0.8, 2.2, 0.8, 0.8);
+    inner->setDomain(box);
+    for (unsigned int i = 0; i < 8; ++i)
+        inner->setCorner(i, box.corner(i) + (i == 7 ? osg::Vec3d(0.3, 0.4, 0.2) : osg::Vec3d()));
+    ASSERT_FALSE(inner->isLinear());
+    osg::ref_ptr<osg::Group> group = new osg::Group;
+    group->getOrCreateStateSet()->setAttribute(program.get());
+    group->addChild(makeContent().get());
+    inner->addChild(group.get());
+    outer->addChild(inner.get());
+    osg::ref_ptr<osg::Group> scene = new osg::Group;
+    scene->getOrCreateStateSet()->addUniform(new osg::Uniform("stripes", false));
+    scene->addChild(outer.get());
+    osg::ref_ptr<osg::Image> deformed = render(scene.get());
+
+    osg::ref_ptr<TrilinearTransform> innerSource = new TrilinearTransform(*inner);
+    innerSource->removeChildren(0, innerSource->getNumChildren());
+    innerSource->addChild(makeContent().get());
+    expectMatch(
+        render(plainScene(baked(*outer, innerSource.get()).get(), program.get(), false).get())
+            .get(),
+        deformed.get(), "nested");
 }
 
 INSTANTIATE_TEST_SUITE_P(Programs, AppProgramGLTest,
