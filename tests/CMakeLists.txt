@@ -73,7 +73,9 @@ gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
 find_package(osgText REQUIRED)
 find_package(osgParticle REQUIRED)
 add_executable(osgTrilinearProgramsGLTest
+    nodes/AppProgramTestUtil.h
     nodes/AppProgramGLTest.cpp
+    nodes/AppProgramNodekitsGLTest.cpp
 )
 target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE
     ${OSGTEXT_INCLUDE_DIR} ${OSGPARTICLE_INCLUDE_DIR})
