@@ -256,6 +256,42 @@ TEST(AppProgramNestedGLTest, NestedDeformationsMatchTheCpuBake)
         deformed.get(), "nested");
 }
 
+// OVERRIDE and PROTECTED as OpenSceneGraph applies them: a program set with OVERRIDE above the
+// deformation wins over one set below; a PROTECTED one below wins over the override.
+TEST(AppProgramOverrideGLTest, OverrideAndProtectedProgramsAreRespected)
+{
+    for (bool protectedBelow : {false, true})
+    {
+        auto scene = [&](bool deformed)
+        {
+            osg::ref_ptr<osg::Group> root = new osg::Group;
+            root->getOrCreateStateSet()->setAttribute(userProgram(Variant::Ftransform).get(),
+                                                      osg::StateAttribute::OVERRIDE);
+            root->getOrCreateStateSet()->addUniform(new osg::Uniform("stripes", true));
+            osg::ref_ptr<osg::Group> group = new osg::Group;
+            osg::ref_ptr<osg::Program> below = new osg::Program;
+            below->addShader(new osg::Shader(osg::Shader::VERTEX, MvpVertex));
+            below->addShader(new osg::Shader(osg::Shader::FRAGMENT,
+                                             "void main() { gl_FragColor = vec4(0.1, 0.9, 0.9, "
+                                             "1.0); }\n"));
+            group->getOrCreateStateSet()->setAttribute(
+                below.get(), protectedBelow ? osg::StateAttribute::PROTECTED : 0u);
+            group->addChild(makeContent().get());
+            if (deformed)
+            {
+                osg::ref_ptr<DeformationGrid> grid = nearIdentityGrid();
+                grid->addChild(group.get());
+                root->addChild(grid.get());
+            }
+            else
+                root->addChild(group.get());
+            return root;
+        };
+        expectMatch(render(scene(false).get()).get(), render(scene(true).get()).get(),
+                    protectedBelow ? "protected_below" : "override_above");
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Programs, AppProgramGLTest,
                          ::testing::Values(Case{Variant::Ftransform, Placement::Above},
                                            Case{Variant::Ftransform, Placement::Below},
