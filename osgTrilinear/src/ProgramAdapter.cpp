@@ -10,6 +10,7 @@
 #include <OpenThreads/ScopedLock>
 
 #include <cctype>
+#include <cstring>
 #include <map>
 #include <set>
 #include <utility>
@@ -121,6 +122,7 @@ struct Renamer
     ShaderRewrite& result;
     std::set<const Substitution*> used;
     bool usesFtransform = false;
+    bool declaring = false; // after mat4 / mat3, until the declaration's end or an initialiser
 
     std::string operator()(const std::string& src)
     {
@@ -161,6 +163,8 @@ struct Renamer
                 lineStart = false;
             if (!identStart(c) || (i > 0 && identChar(src[i - 1])))
             {
+                if (std::strchr(";(){}=", c))
+                    declaring = false;
                 out += c;
                 if (!std::isspace(static_cast<unsigned char>(c)))
                     previous.assign(1, c);
@@ -173,6 +177,8 @@ struct Renamer
             const std::string token = src.substr(i, j - i);
             i = j;
             out += pragma ? token : rename(token, previous, src, j);
+            if (token == "mat4" || token == "mat3")
+                declaring = true;
             previous = token;
         }
         return out;
@@ -187,8 +193,9 @@ struct Renamer
         for (const Substitution& s : Substitutions)
             if (token == s.name)
             {
-                // A declaration of an osg_ uniform stays: the renamed name is a macro.
-                if (previous == "mat4" || previous == "mat3")
+                // A declaration of an osg_ uniform stays (also in a list: "mat4 a, b;"): the
+                // renamed name is a macro.
+                if (declaring && (previous == "mat4" || previous == "mat3" || previous == ","))
                     return token;
                 used.insert(&s);
                 result.transforms = result.transforms || s.transforms;

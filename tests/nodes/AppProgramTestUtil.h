@@ -59,7 +59,7 @@ void main()
 inline const char* const OsgUniformsVertex = R"(#version 130
 in vec4 osg_Vertex;
 in vec3 osg_Normal;
-uniform mat4 osg_ModelViewProjectionMatrix;
+uniform mat4 osg_ModelViewMatrix, osg_ModelViewProjectionMatrix;
 uniform mat3 osg_NormalMatrix;
 out vec3 eyeNormal;
 out vec3 objectPosition;

@@ -63,7 +63,8 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
-    if ((!gpu && !usesGpuPath(cv)) || _programs.needsCpu(cv))
+    // (Programs are checked by the outermost deformation, for its whole subgraph.)
+    if ((!gpu && !usesGpuPath(cv)) || (!activeParent(&cv) && _programs.needsCpu(cv)))
     {
         cullOnCpu(node, cv);
         return;
