@@ -10,6 +10,8 @@
 #include <osgTrilinear/TrilinearTransform>
 
 #include <osg/MatrixTransform>
+#include <osg/ShapeDrawable>
+#include <osg/Texture2D>
 
 #include <string>
 #include <vector>
@@ -290,6 +292,78 @@ TEST(AppProgramOverrideGLTest, OverrideAndProtectedProgramsAreRespected)
         expectMatch(render(scene(false).get()).get(), render(scene(true).get()).get(),
                     protectedBelow ? "protected_below" : "override_above");
     }
+}
+
+// A texture program on an osg::ShapeDrawable (texture coordinates from gl_MultiTexCoord0, the
+// texture on unit 0): near the identity as plain OpenSceneGraph draws it, bent as the bake.
+const char* const TextureVertex = R"(#version 120
+varying vec2 uv;
+varying vec3 eyeNormal;
+void main()
+{
+    uv = (gl_TextureMatrix[0] * gl_MultiTexCoord0).xy;
+    eyeNormal = normalize(gl_NormalMatrix * gl_Normal);
+    gl_Position = ftransform();
+}
+)";
+
+const char* const TextureFragment = R"(#version 120
+uniform sampler2D image;
+varying vec2 uv;
+varying vec3 eyeNormal;
+void main()
+{
+    float d = max(dot(normalize(eyeNormal), vec3(0.0, 0.0, 1.0)), 0.0);
+    gl_FragColor = vec4(texture2D(image, uv).rgb * (0.3 + 0.7 * d), 1.0);
+}
+)";
+
+osg::ref_ptr<osg::Geode> makeTexturedBox()
+{
+    osg::ref_ptr<osg::Image> checker = new osg::Image;
+    checker->allocateImage(8, 8, 1, GL_RGBA, GL_UNSIGNED_BYTE);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x)
+        {
+            unsigned char* p = checker->data(x, y);
+            const bool on = (x + y) % 2 == 0;
+            p[0] = on ? 240 : 40, p[1] = on ? 200 : 90, p[2] = on ? 60 : 200, p[3] = 255;
+        }
+    osg::ref_ptr<osg::Texture2D> texture = new osg::Texture2D(checker.get());
+    texture->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
+    texture->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+    osg::ref_ptr<osg::ShapeDrawable> box =
+        new osg::ShapeDrawable(new osg::Box(osg::Vec3(), 3.6f, 1.2f, 1.2f));
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(box.get());
+    osg::StateSet* ss = geode->getOrCreateStateSet();
+    ss->setTextureAttributeAndModes(0, texture.get());
+    ss->addUniform(new osg::Uniform("image", 0));
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    program->setName("user_texture");
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, TextureVertex));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, TextureFragment));
+    ss->setAttribute(program.get());
+    return geode;
+}
+
+TEST(AppProgramTextureGLTest, TextureProgramOnAShapeDrawable)
+{
+    Render how;
+    how.view =
+        osg::Matrixd::lookAt(osg::Vec3d(2.0, 3.0, 8.0), osg::Vec3d(0, 0.5, 0), osg::Vec3d(0, 1, 0));
+    osg::ref_ptr<osg::Image> plain = render(makeTexturedBox().get(), how);
+    osg::ref_ptr<DeformationGrid> identity = nearIdentityGrid();
+    identity->addChild(makeTexturedBox().get());
+    expectMatch(plain.get(), render(identity.get(), how).get(), "texture_identity");
+
+    osg::ref_ptr<DeformationGrid> bent = bentGrid();
+    bent->addChild(makeTexturedBox().get());
+    osg::ref_ptr<osg::Image> deformed = render(bent.get(), how);
+    osg::ref_ptr<osg::Node> bake = baked(*bent, makeTexturedBox().get());
+    ASSERT_TRUE(bake.valid());
+    expectMatch(render(bake.get(), how).get(), deformed.get(), "texture_bent");
+    EXPECT_GT(compare(*plain, *deformed).silhouetteMismatch, 0.2) << "the bend hardly shows";
 }
 
 INSTANTIATE_TEST_SUITE_P(Programs, AppProgramGLTest,
