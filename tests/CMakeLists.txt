@@ -69,6 +69,25 @@ target_link_libraries(osgTrilinearNodesGLTest PRIVATE
 gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
+# Application programs below deformations (derived programs, the CPU fallback, osgText).
+find_package(osgText REQUIRED)
+find_package(osgParticle REQUIRED)
+add_executable(osgTrilinearProgramsGLTest
+    nodes/AppProgramTestUtil.h
+    nodes/AppProgramGLTest.cpp
+    nodes/AppProgramNodekitsGLTest.cpp
+)
+target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE
+    ${OSGTEXT_INCLUDE_DIR} ${OSGPARTICLE_INCLUDE_DIR})
+target_include_directories(osgTrilinearProgramsGLTest PRIVATE
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
+target_link_libraries(osgTrilinearProgramsGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
+    ${OSGPARTICLE_LIBRARY}
+    GTest::gtest_main)
+gtest_discover_tests(osgTrilinearProgramsGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
 # Attachments on the GPU: read-back of attached content against the anchors' exact grid.
 add_executable(osgTrilinearAttachmentGLTest
     attachment/AttachmentGLTest.cpp

@@ -1,6 +1,7 @@
 #include "cull/DeformationCache.h"
 
 #include "LightingState.h"
+#include "ProgramAdapter.h"
 #include "SubgraphSignature.h"
 #include "cull/Counters.h"
 #include "cull/DeformedCulling.h"
@@ -62,7 +63,8 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
-    if (!gpu && !usesGpuPath(cv))
+    // (Programs are checked by the outermost deformation, for its whole subgraph.)
+    if ((!gpu && !usesGpuPath(cv)) || (!activeParent(&cv) && _programs.needsCpu(cv)))
     {
         cullOnCpu(node, cv);
         return;
@@ -80,12 +82,20 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     const DeformedCulling culling(node, cv, !entry->parent);
     cv.pushStateSet(stateSet);
     cv.pushModelViewMatrix(entry->toLocalOrigin.get(), osg::Transform::ABSOLUTE_RF);
+    // Application programs below the outermost deformation draw with derived programs.
+    osgUtil::StateGraph* programRoot = entry->parent ? nullptr : cv.getCurrentStateGraph();
+    if (programRoot)
+        _programs.beginSubgraph(*programRoot);
     {
         const ActivePath active(cv, entry);
         node.osg::Transform::traverse(cv);
     }
+    const bool programsAdapted =
+        !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());
     cv.popModelViewMatrix();
     cv.popStateSet();
+    if (!programsAdapted)
+        cullOnCpu(node, cv); // a program below cannot be adapted: this frame's leaves were removed
 }
 
 std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& node,
@@ -209,6 +219,7 @@ void DeformationCache::prepareSubgraph(DeformationNode& node)
 
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
+    resizeDerivedPrograms(maxSize);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->resizeGLObjectBuffers(maxSize);
@@ -229,6 +240,7 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
 {
     // The StateSets pushed in cull carry the default program and the grid textures: release
     // them with the node, or a context created later under the same ID would meet stale names.
+    releaseDerivedPrograms(state);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->releaseGLObjects(state);
