@@ -41,6 +41,7 @@ set(OSGTRILINEAR_SOURCES
     src/Bake.cpp
     src/Capabilities.cpp
     src/Intersection.cpp
+    src/FixedFunctionState.cpp
     src/LightingState.cpp
     src/SubgraphSignature.cpp
     src/ProgramAdapter.cpp
@@ -67,6 +68,7 @@ set(OSGTRILINEAR_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_hardware.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_deform.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_lighting.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_texture.glsl
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_default.vert
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_adapter.glsl
 )

@@ -73,10 +73,12 @@ void osgTrilinear_addLight(gl_LightSourceParameters light, osgTrilinear_Material
 void osgTrilinear_light(vec3 ecPos, vec3 n, vec4 vertexColor, gl_MaterialParameters mp, out vec4 primary,
                         out vec4 secondary)
 {
-    secondary = vec4(0.0, 0.0, 0.0, 1.0);
 #ifndef OSGTRILINEAR_LIGHTING
+    // Unlit, the fixed pipeline passes both colours through (glSecondaryColor arrays).
     primary = vertexColor;
+    secondary = gl_SecondaryColor;
 #else
+    secondary = vec4(0.0, 0.0, 0.0, 1.0);
     osgTrilinear_Material m = osgTrilinear_material(mp, vertexColor);
 #ifdef OSGTRILINEAR_LOCAL_VIEWER
     vec3 eye = -normalize(ecPos);

@@ -1,6 +1,8 @@
-// The fixed-function lighting state that reaches a non-linear deformation, and its shader
-// defines for the default program (internal).
+// The fixed-function state that reaches a non-linear deformation, and its shader defines for the
+// default program (internal).
 #pragma once
+
+#include "FixedFunctionState.h"
 
 #include <osg/Node>
 #include <osg/StateSet>
@@ -9,22 +11,15 @@
 namespace osgTrilinear
 {
 
-/** The fixed-function lighting state that reaches a deformation node. */
+/** The fixed-function state that reaches a deformation node, as the default program's defines. */
 struct LightingState
 {
-    bool enabled = false;
-    int mask = 0;      ///< bit i: GL_LIGHTi on
-    int colorMode = 0; ///< 0 off, 1 ambient+diffuse, 2 ambient, 3 diffuse, 4 emission, 5 specular
-    bool localViewer = false;
-    bool twoSided = false;
-    bool separateSpecular = false;
+    FixedFunctionDefines defines;
     bool program = false; ///< an osg::Program of the application's reaches the node
 
     bool operator==(const LightingState& o) const
     {
-        return enabled == o.enabled && mask == o.mask && colorMode == o.colorMode &&
-               localViewer == o.localViewer && twoSided == o.twoSided &&
-               separateSpecular == o.separateSpecular && program == o.program;
+        return program == o.program && defines == o.defines;
     }
 };
 
@@ -32,15 +27,9 @@ struct LightingState
  *  osg::State applies them). */
 LightingState resolveLighting(const osgUtil::StateGraph* stateGraph);
 
-/** Sets the default program's defines (and GL_VERTEX_PROGRAM_TWO_SIDE, GL_COLOR_SUM) for a state.
- */
+/** Sets the default program's defines (and GL_VERTEX_PROGRAM_TWO_SIDE, GL_COLOR_SUM,
+ *  GL_VERTEX_PROGRAM_POINT_SIZE) for a state. */
 void applyLightingDefines(osg::StateSet& stateSet, const LightingState& lighting);
-
-/** Mirrors the lighting modes, materials and light models of every StateSet in the subgraph into
- *  the default program's defines on the same StateSets, with the same OVERRIDE/PROTECTED bits:
- *  defines inherit down the graph like modes, so each drawable sees the state that applies to it.
- */
-void mirrorLightingState(osg::Node& subgraph);
 
 /** An integer-valued define; 0 sets it OFF (left out of the shader). */
 void setDefineValue(osg::StateSet& stateSet, const char* name, int value, unsigned int flags = 0);

@@ -85,6 +85,7 @@ osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)
         program->setName(index ? "osgTrilinear_default_hardware" : "osgTrilinear_default_precise");
         addDeformationShaders(program.get(), mode);
         program->addShader(vertexShader("osgTrilinear_lighting.glsl"));
+        program->addShader(vertexShader("osgTrilinear_texture.glsl"));
         program->addShader(vertexShader("osgTrilinear_default.vert"));
         programs[index] = program;
     }

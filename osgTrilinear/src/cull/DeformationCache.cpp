@@ -198,23 +198,12 @@ void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVis
 void DeformationCache::dirtySubgraphState()
 {
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
-    _preparedChildren.clear();
-    _preparedChildren.push_back(nullptr); // matches no child list: mirrored again at the next cull
+    _subgraphState.invalidate();
 }
 
 void DeformationCache::prepareSubgraph(DeformationNode& node)
 {
-    // Once, and again when the children change.
-    bool same = _preparedChildren.size() == node.getNumChildren();
-    for (unsigned int i = 0; same && i < node.getNumChildren(); ++i)
-        same = _preparedChildren[i] == node.getChild(i);
-    if (same)
-        return;
-    _preparedChildren.resize(node.getNumChildren());
-    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        _preparedChildren[i] = node.getChild(i);
-    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        mirrorLightingState(*node.getChild(i));
+    _subgraphState.update(node);
 }
 
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)

@@ -4,6 +4,7 @@
 
 #include <osgTrilinear/DeformationNode>
 
+#include "FixedFunctionState.h"
 #include "ProgramBinding.h"
 #include "cull/CpuDeformation.h"
 #include "cull/GridTexture.h"
@@ -50,7 +51,7 @@ private:
      *  the node is first outermost on a path). */
     std::unique_ptr<GridTexture> _outer;
     unsigned int _outerRevision = ~0u;
-    std::vector<const osg::Node*> _preparedChildren;
+    SubgraphStateWatch _subgraphState; ///< the defines mirrored from the StateSets below
     PickingCopy _picking;
 };
 

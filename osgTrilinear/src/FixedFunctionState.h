@@ -1,0 +1,94 @@
+// The fixed-function vertex state that the default program cannot query (enables, colour
+// material, light model, normal rescaling, texture units and TexGen, fog coordinates, point
+// attenuation), as shader defines (internal).
+#pragma once
+
+#include <osg/Group>
+#include <osg/Node>
+#include <osg/StateSet>
+
+#include <array>
+#include <cstddef>
+
+namespace osgTrilinear
+{
+
+/** The defines the default program imports, by index (the names are in FixedFunctionState.cpp).
+ */
+enum FixedFunctionDefine
+{
+    DEFINE_LIGHTING,
+    DEFINE_LIGHT0, // ... DEFINE_LIGHT0 + 7
+    DEFINE_COLOR_MODE = DEFINE_LIGHT0 + 8,
+    DEFINE_LOCAL_VIEWER,
+    DEFINE_TWO_SIDED,
+    DEFINE_SEPARATE_SPECULAR,
+    DEFINE_NORMALIZE,
+    DEFINE_RESCALE_NORMAL,
+    DEFINE_FOG_COORDINATE,
+    DEFINE_POINT_ATTENUATION,
+    DEFINE_TEXUNIT0,                                 // ... + 7: a texture target enabled on unit i
+    DEFINE_TEXGEN_MODE0 = DEFINE_TEXUNIT0 + 8,       // ... + 7: TexGen mode 1..5 of unit i
+    DEFINE_TEXGEN_COORDS0 = DEFINE_TEXGEN_MODE0 + 8, // ... + 7: GL_TEXTURE_GEN_S..Q bits
+    FIXED_FUNCTION_DEFINE_COUNT = DEFINE_TEXGEN_COORDS0 + 8
+};
+
+/** Texture units whose coordinates the default program computes (the fixed pipeline's 0..7). */
+const int FixedFunctionTextureUnits = 8;
+
+/** One define: set or not by a StateSet, its value (0 is OFF) and OVERRIDE/PROTECTED bits. */
+struct DefineValue
+{
+    bool set = false;
+    int value = 0;
+    unsigned int flags = 0;
+
+    bool operator==(const DefineValue& o) const
+    {
+        return set == o.set && value == o.value && flags == o.flags;
+    }
+};
+
+using FixedFunctionDefines = std::array<DefineValue, FIXED_FUNCTION_DEFINE_COUNT>;
+
+/** The name of a define ("OSGTRILINEAR_LIGHT0", ...). */
+const char* fixedFunctionDefineName(int index);
+
+/** The defines that one StateSet's own modes and attributes imply (entries it leaves alone are
+ *  not set). */
+FixedFunctionDefines collectFixedFunctionDefines(const osg::StateSet& stateSet);
+
+/** Folds a StateSet's defines below the resolved ones, with osg::State's OVERRIDE/PROTECTED
+ *  rules. */
+void inheritFixedFunctionDefines(FixedFunctionDefines& resolved, const FixedFunctionDefines& below);
+
+/** Writes the defines on a StateSet (set ones ON with their value or OFF, others removed), with
+ *  the GL modes that go with them (GL_VERTEX_PROGRAM_TWO_SIDE, GL_COLOR_SUM,
+ *  GL_VERTEX_PROGRAM_POINT_SIZE) where the StateSet does not set those itself. */
+void writeFixedFunctionDefines(osg::StateSet& stateSet, const FixedFunctionDefines& defines);
+
+/** A cheap hash of the fixed-function state of every StateSet of a subgraph (modes, attributes
+ *  and the attribute fields the defines depend on), to notice changes without a notification. */
+std::size_t fixedFunctionStateSignature(osg::Node& subgraph);
+
+/**
+ * Keeps the defines of a deformation's subgraph in step with its StateSets: a signature of
+ * their state is taken at every cull (a walk over the subgraph's nodes and StateSets, no GL), and
+ * the defines are written again when it changes.
+ */
+class SubgraphStateWatch
+{
+public:
+    /** Mirrors the children's state when it changed since the last call (or after invalidate());
+     *  returns whether it did. */
+    bool update(osg::Group& deformationNode);
+
+    /** Mirrors again at the next update(), whatever the signature says. */
+    void invalidate() { _valid = false; }
+
+private:
+    std::size_t _signature = 0;
+    bool _valid = false;
+};
+
+} // namespace osgTrilinear
