@@ -15,24 +15,50 @@ void osgTrilinear_texCoords(vec4 vertex, vec4 ec, vec3 n);
 // OSGTRILINEAR_FOG_COORDINATE: osg::Fog takes the fog coordinate array (GL_FOG_COORDINATE).
 // OSGTRILINEAR_POINT_ATTENUATION: osg::Point with distance attenuation (the nodekit enables
 // GL_VERTEX_PROGRAM_POINT_SIZE with it).
-#pragma import_defines(OSGTRILINEAR_TWO_SIDED, OSGTRILINEAR_NORMALIZE, OSGTRILINEAR_RESCALE_NORMAL, OSGTRILINEAR_FOG_COORDINATE, OSGTRILINEAR_POINT_ATTENUATION)
+#pragma import_defines(OSGTRILINEAR_TWO_SIDED, OSGTRILINEAR_NORMALIZE, OSGTRILINEAR_RESCALE_NORMAL, OSGTRILINEAR_FOG_COORDINATE, OSGTRILINEAR_POINT_ATTENUATION, OSGTRILINEAR_NORMAL_METHOD)
+
+// The model-view matrix of the outermost deformation (osgTrilinear_deform.glsl).
+uniform mat4 osgTrilinear_outerModelView;
+
+// The linear parts of the mapping: A, the model-view matrix above the outermost deformation,
+// and B, the inner model-view matrix (gl_NormalMatrix = B^-T); the grid's Jacobian G sits between
+// them, J = A G B. cof(M) = det(M) M^-T, by columns.
+mat3 osgTrilinear_cofactor(mat3 m)
+{
+    return mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
+}
+
+// The matrix whose DIRECT normal (J n) treats the linear parts as the fixed pipeline's normal
+// matrix does, by their inverse transposes (non-uniform scales of a robot's parts), up to a scale
+// that osgTrilinear_deformNormal's normalisation removes: A^-T G B^-T ~ cof(A) cof(A)^T J N^T N.
+// TANGENT_SPACE (cof(J) = cof(A) cof(G) cof(B)) and no deformation agree with it already.
+mat3 osgTrilinear_directNormalMatrix(mat3 J, mat3 cofA)
+{
+#if !defined(OSGTRILINEAR_NORMAL_METHOD) || OSGTRILINEAR_NORMAL_METHOD == 1
+    return cofA * transpose(cofA) * J * transpose(gl_NormalMatrix) * gl_NormalMatrix;
+#else
+    return J;
+#endif
+}
 
 // The eye normal as the fixed pipeline has it: its direction by the node's normal method, its
-// length that of the normal matrix (J^-T) applied to the normal, unless GL_NORMALIZE makes it
-// unit or GL_RESCALE_NORMAL divides by the normal matrix's scale (OpenGL 2.1, section 2.11.3).
+// length that of the linear parts' normal matrix (AB)^-T applied to the normal (the deformation
+// itself keeps normals unit, DESIGN section 5), unless GL_NORMALIZE makes it unit or
+// GL_RESCALE_NORMAL divides by the normal matrix's scale (OpenGL 2.1, section 2.11.3).
 vec3 osgTrilinear_fixedNormal(vec3 normal, mat3 J)
 {
-    vec3 n = osgTrilinear_deformNormal(normal, J);
+    mat3 A = mat3(osgTrilinear_outerModelView);
+    mat3 cofA = osgTrilinear_cofactor(A);
+    vec3 n = osgTrilinear_deformNormal(normal, osgTrilinear_directNormalMatrix(J, cofA));
 #ifndef OSGTRILINEAR_NORMALIZE
-    // cof(J) = det(J) J^-T, by columns.
-    vec3 c0 = cross(J[1], J[2]), c1 = cross(J[2], J[0]), c2 = cross(J[0], J[1]);
-    float len = length(c0 * normal.x + c1 * normal.y + c2 * normal.z);
+    // (AB)^-T n = cof(A) N n / det(A).
+    float len = length(cofA * (gl_NormalMatrix * normal));
 #ifdef OSGTRILINEAR_RESCALE_NORMAL
-    // f = 1 / |third row of the inverse model-view| = |det J| / |c2|.
-    float l2 = length(c2);
+    // f = 1 / |third row of (AB)^-1| = |det A| / |cof(A) N e3|.
+    float l2 = length(cofA * gl_NormalMatrix[2]);
     n *= l2 > 0.0 ? len / l2 : 1.0;
 #else
-    float det = abs(dot(J[0], c0));
+    float det = abs(dot(A[0], cofA[0]));
     n *= det > 0.0 ? len / det : 1.0;
 #endif
 #endif
@@ -54,7 +80,7 @@ void main()
     osgTrilinear_texCoords(gl_Vertex, ec, n);
     vec3 p = ec.xyz / ec.w;
 #ifdef OSGTRILINEAR_POINT_ATTENUATION
-    float d = length(p);
+    float d = abs(p.z); // the eye distance as Mesa's fixed pipeline takes it
     gl_PointSize = clamp(gl_Point.size * inversesqrt(gl_Point.distanceConstantAttenuation +
                                                      d * (gl_Point.distanceLinearAttenuation +
                                                           d * gl_Point.distanceQuadraticAttenuation)),

@@ -5,7 +5,7 @@
 // comes in shader defines that the nodekit sets during cull from the state reaching a
 // deformation, and mirrors into the StateSets below it (defines inherit like modes): OSG builds
 // one program per combination, so disabled lights cost nothing.
-#pragma import_defines(OSGTRILINEAR_LIGHTING, OSGTRILINEAR_LIGHT0, OSGTRILINEAR_LIGHT1, OSGTRILINEAR_LIGHT2, OSGTRILINEAR_LIGHT3, OSGTRILINEAR_LIGHT4, OSGTRILINEAR_LIGHT5, OSGTRILINEAR_LIGHT6, OSGTRILINEAR_LIGHT7, OSGTRILINEAR_COLOR_MODE, OSGTRILINEAR_LOCAL_VIEWER, OSGTRILINEAR_SEPARATE_SPECULAR)
+#pragma import_defines(OSGTRILINEAR_LIGHTING, OSGTRILINEAR_LIGHT0, OSGTRILINEAR_LIGHT1, OSGTRILINEAR_LIGHT2, OSGTRILINEAR_LIGHT3, OSGTRILINEAR_LIGHT4, OSGTRILINEAR_LIGHT5, OSGTRILINEAR_LIGHT6, OSGTRILINEAR_LIGHT7, OSGTRILINEAR_COLOR_MODE, OSGTRILINEAR_LOCAL_VIEWER, OSGTRILINEAR_SEPARATE_SPECULAR, OSGTRILINEAR_CONSTANT_COLOR)
 
 // OSGTRILINEAR_COLOR_MODE: 1 ambient+diffuse, 2 ambient, 3 diffuse, 4 emission, 5 specular.
 #ifndef OSGTRILINEAR_COLOR_MODE
@@ -19,10 +19,15 @@ struct osgTrilinear_Material
     float shininess;
 };
 
+// OSGTRILINEAR_CONSTANT_COLOR: the drawable has no per-vertex colour array (set on its StateSet by
+// the nodekit). Its colour is then GL's current colour, which GL itself tracks into the material
+// state (glColorMaterial): gl_FrontMaterial already holds what the fixed pipeline lights with
+// (Mesa, for one, keeps the ambient of osg::StateSet::setGlobalDefaults()' Material untracked).
 osgTrilinear_Material osgTrilinear_material(gl_MaterialParameters m, vec4 color)
 {
     osgTrilinear_Material r = osgTrilinear_Material(m.ambient, m.diffuse, m.specular, m.emission, m.shininess);
-#if OSGTRILINEAR_COLOR_MODE == 1
+#ifdef OSGTRILINEAR_CONSTANT_COLOR
+#elif OSGTRILINEAR_COLOR_MODE == 1
     r.ambient = color;
     r.diffuse = color;
 #elif OSGTRILINEAR_COLOR_MODE == 2

@@ -64,12 +64,21 @@
 // defines, so the compiler keeps only what the unit uses. vertex: the undeformed object
 // coordinates (OBJECT_LINEAR sticks to the surface); ec, n: the deformed eye position and the
 // eye normal as the fixed pipeline has it (normalised only where GL_NORMALIZE says so).
+//
+// EYE_LINEAR: GL keeps the eye planes multiplied by the inverse model-view matrix current when
+// the TexGen was applied. An osg::TexGen in a StateSet is applied after the drawable's
+// model-view matrix (osgUtil::RenderLeaf), which below a deformation is its inner matrix: the
+// plane is then taken with the inner eye position, as plain OSG pairs it with the drawable's
+// eye position. Without a TexGen in the StateSets (mode 0: an osg::TexGenNode, positional
+// state applied with its own model-view matrix, or GL's initial EYE_LINEAR) the planes are in
+// eye space and take the deformed eye position.
 vec4 osgTrilinear_texGen(int unit, int mode, int coords, vec4 tc, vec4 vertex, vec4 ec, vec3 n)
 {
     if (coords == 0)
         return tc;
-    vec4 eyeLinear = vec4(dot(ec, gl_EyePlaneS[unit]), dot(ec, gl_EyePlaneT[unit]), dot(ec, gl_EyePlaneR[unit]),
-                          dot(ec, gl_EyePlaneQ[unit]));
+    vec4 e = mode == 2 ? gl_ModelViewMatrix * vertex : ec;
+    vec4 eyeLinear = vec4(dot(e, gl_EyePlaneS[unit]), dot(e, gl_EyePlaneT[unit]), dot(e, gl_EyePlaneR[unit]),
+                          dot(e, gl_EyePlaneQ[unit]));
     vec4 g = eyeLinear;
     if (mode == 1)
         g = vec4(dot(vertex, gl_ObjectPlaneS[unit]), dot(vertex, gl_ObjectPlaneT[unit]),
@@ -91,9 +100,9 @@ vec4 osgTrilinear_texGen(int unit, int mode, int coords, vec4 tc, vec4 vertex, v
         tc.s = g.s;
     if ((coords & 2) != 0)
         tc.t = g.t;
-    if ((coords & 4) != 0)
+    if ((coords & 4) != 0 && mode != 3)
         tc.p = g.p;
-    if ((coords & 8) != 0)
+    if ((coords & 8) != 0 && mode < 3)
         tc.q = g.q;
     return tc;
 }

@@ -44,6 +44,13 @@ target_include_directories(osgTrilinearTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE
 target_include_directories(osgTrilinearTestSupport SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(osgTrilinearTestSupport PUBLIC ${OPENSCENEGRAPH_LIBRARIES} GTest::gtest)
 
+# The identity oracle of issue 10 and the scenes of the fidelity tests (need the nodekit).
+add_library(osgTrilinearOracleSupport STATIC
+    support/DropInOracle.cpp support/DropInOracle.h
+    support/TestScenes.cpp support/TestScenes.h)
+target_link_libraries(osgTrilinearOracleSupport PUBLIC
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport)
+
 # GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa, llvmpipe).
 add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
@@ -63,9 +70,11 @@ add_executable(osgTrilinearNodesGLTest
     nodes/FixedFunctionFidelityGLTest.cpp
     nodes/UserShaderGLTest.cpp
     nodes/StagedEvaluationGLTest.cpp
+    nodes/DropInCorpusGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport
+    osgTrilinearOracleSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 

@@ -1,6 +1,7 @@
 #include "FixedFunctionState.h"
 
 #include <osg/Fog>
+#include <osg/Geometry>
 #include <osg/Group>
 #include <osg/LightModel>
 #include <osg/Material>
@@ -274,6 +275,15 @@ void writeFixedFunctionDefines(osg::StateSet& ss, const FixedFunctionDefines& d)
 namespace
 {
 
+// Whether a drawable's colour is GL's current colour rather than a per-vertex array.
+bool hasConstantColor(const osg::Geometry& g)
+{
+    const osg::Array* colors = g.getColorArray();
+    return !colors || colors->getBinding() != osg::Array::BIND_PER_VERTEX;
+}
+
+const char* const ConstantColorDefine = "OSGTRILINEAR_CONSTANT_COLOR";
+
 class SignatureVisitor : public osg::NodeVisitor
 {
 public:
@@ -291,6 +301,8 @@ public:
 
     void apply(osg::Node& node) override
     {
+        if (const osg::Geometry* g = node.asGeometry())
+            mix(std::size_t(hasConstantColor(*g)));
         if (const osg::StateSet* ss = node.getStateSet())
             mixStateSet(*ss);
         traverse(node);
@@ -354,6 +366,13 @@ public:
 
     void apply(osg::Node& node) override
     {
+        if (osg::Geometry* g = node.asGeometry())
+        {
+            if (hasConstantColor(*g))
+                g->getOrCreateStateSet()->setDefine(ConstantColorDefine);
+            else if (g->getStateSet())
+                g->getStateSet()->removeDefine(ConstantColorDefine);
+        }
         if (osg::StateSet* ss = node.getStateSet())
             writeFixedFunctionDefines(*ss, collectFixedFunctionDefines(*ss));
         traverse(node);
