@@ -42,6 +42,7 @@ set(OSGTRILINEAR_SOURCES
     src/Capabilities.cpp
     src/Intersection.cpp
     src/FixedFunctionState.cpp
+    src/PositionalState.cpp
     src/LightingState.cpp
     src/SubgraphSignature.cpp
     src/ProgramAdapter.cpp

@@ -3,7 +3,10 @@
 
 #include <osg/Geode>
 #include <osg/Geometry>
+#include <osg/LightSource>
 #include <osg/Notify>
+
+#include <algorithm>
 
 namespace osgTrilinear
 {
@@ -137,6 +140,41 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
             *t, *g, [map, m](const osg::Vec3d& x) { return map(x * m); }, below);
         return g;
     }
+    if (const osg::LightSource* source = dynamic_cast<const osg::LightSource*>(&node))
+        if (source->getLight() && source->getReferenceFrame() == osg::LightSource::RELATIVE_RF)
+        {
+            // The light goes where the deformation puts it: its position mapped, its direction by
+            // the Jacobian there (at the frame's origin for a directional light).
+            osg::ref_ptr<osg::LightSource> ls =
+                static_cast<osg::LightSource*>(source->clone(osg::CopyOp::SHALLOW_COPY));
+            ls->removeChildren(0, ls->getNumChildren());
+            osg::ref_ptr<osg::Light> light = new osg::Light(*source->getLight());
+            const osg::Vec4& p = light->getPosition();
+            const osg::Vec3d at =
+                p.w() != 0.0f ? osg::Vec3d(p.x(), p.y(), p.z()) / p.w() : osg::Vec3d();
+            const double h = 1e-4 * std::max(1.0, at.length());
+            osg::Vec3d columns[3];
+            for (int a = 0; a < 3; ++a)
+            {
+                osg::Vec3d dx;
+                dx[a] = h;
+                columns[a] = (map(at + dx) - map(at - dx)) / (2.0 * h);
+            }
+            const auto times = [&columns](const osg::Vec3d& v)
+            { return columns[0] * v.x() + columns[1] * v.y() + columns[2] * v.z(); };
+            if (p.w() != 0.0f)
+                light->setPosition(osg::Vec4(osg::Vec3(map(at)), 1.0f));
+            else
+            {
+                osg::Vec3d d = times(osg::Vec3d(p.x(), p.y(), p.z()));
+                d.normalize();
+                light->setPosition(osg::Vec4(osg::Vec3(d), 0.0f));
+            }
+            light->setDirection(osg::Vec3(times(osg::Vec3d(light->getDirection()))));
+            ls->setLight(light.get());
+            bakeChildren(*source, *ls, map, normals);
+            return ls;
+        }
     if (const osg::Geode* geode = node.asGeode())
     {
         osg::ref_ptr<osg::Geode> g = new osg::Geode(*geode, osg::CopyOp::SHALLOW_COPY);

@@ -518,8 +518,10 @@ TEST(DeformationGLTest, SeveralCamerasSeeTheSameDeformationFromTheirOwnViews)
     osg::ref_ptr<osg::AutoTransform> refAuto = new osg::AutoTransform(*autoTransform);
     refAuto->removeChildren(0, refAuto->getNumChildren());
     refAuto->addChild(refPat.get());
-    // The fixed pipeline needs GL_NORMALIZE under the scaled transform (the shader normalises).
+    // GL_NORMALIZE under the scaled transform, for both: without it the fixed pipeline (and the
+    // default program, which follows it) lights with normals scaled by the inverse scale.
     refAuto->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+    gpuContent->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
 
     const osg::Matrixd views[2] = {
         osg::Matrixd::lookAt(osg::Vec3d(0.0, -9.0, 5.0), osg::Vec3d(0, 0, 0), osg::Vec3d(0, 0, 1)),

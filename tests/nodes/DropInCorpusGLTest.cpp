@@ -551,7 +551,8 @@ std::vector<CorpusCase> corpus()
         [](bool on)
         {
             // A modelling tool's export: the model's root StateSet enables GL_LIGHT0 and
-            // GL_LIGHT1, a LightModel with a separate specular colour and zero ambient.
+            // GL_LIGHT1, a LightModel with a separate specular colour and zero ambient; light 1
+            // is an osg::LightSource of the model.
             OracleScene s = sphereScene();
             osg::StateSet* ss = modelState(s);
             osg::ref_ptr<osg::Material> m = material(12.0f);
@@ -564,7 +565,7 @@ std::vector<CorpusCase> corpus()
             second->getLight()->setPosition(osg::Vec4(-1.0f, -0.3f, 0.6f, 0.0f));
             second->getLight()->setDiffuse(osg::Vec4(0.3f, 0.3f, 0.6f, 1));
             second->getLight()->setSpecular(osg::Vec4(0.6f, 0.6f, 0.9f, 1));
-            s.root->addChild(second.get());
+            s.model->asGroup()->addChild(second.get());
             s.root->getOrCreateStateSet()->setMode(GL_LIGHT0, osg::StateAttribute::OFF);
             if (on)
             {
@@ -577,6 +578,57 @@ std::vector<CorpusCase> corpus()
             }
             return s;
         });
+    add("LightSourceInsideModel",
+        [](bool on)
+        {
+            // Exporters put the scene's lights into the model, below the deformation.
+            OracleScene s = sphereScene();
+            osg::ref_ptr<osg::LightSource> second = new osg::LightSource;
+            second->getLight()->setLightNum(1);
+            second->getLight()->setPosition(osg::Vec4(-1.0f, -0.3f, 0.6f, 0.0f));
+            second->getLight()->setDiffuse(osg::Vec4(0.3f, 0.3f, 0.6f, 1));
+            second->getLight()->setSpecular(osg::Vec4(0.6f, 0.6f, 0.9f, 1));
+            s.model->asGroup()->addChild(second.get());
+            modelState(s)->setMode(GL_LIGHT1,
+                                   on ? osg::StateAttribute::ON : osg::StateAttribute::OFF);
+            return s;
+        });
+    add("PointLightInsideModelBelowTransform",
+        [](bool on)
+        {
+            OracleScene s = sphereScene();
+            osg::ref_ptr<osg::MatrixTransform> frame = new osg::MatrixTransform(
+                osg::Matrixd::rotate(0.5, 0, 0, 1) * osg::Matrixd::translate(0.2, 0.0, 0.1));
+            osg::ref_ptr<osg::LightSource> point = new osg::LightSource;
+            point->getLight()->setLightNum(2);
+            point->getLight()->setPosition(osg::Vec4(0.9f, -1.6f, 1.2f, 1.0f));
+            point->getLight()->setDiffuse(osg::Vec4(1.0f, 0.7f, 0.4f, 1));
+            point->getLight()->setSpecular(osg::Vec4(1, 1, 1, 1));
+            point->getLight()->setQuadraticAttenuation(0.2f);
+            point->getLight()->setDirection(osg::Vec3(-0.5f, 1.0f, -0.8f));
+            point->getLight()->setSpotCutoff(35.0f);
+            point->getLight()->setSpotExponent(4.0f);
+            frame->addChild(point.get());
+            s.model->asGroup()->addChild(frame.get());
+            modelState(s)->setMode(GL_LIGHT2,
+                                   on ? osg::StateAttribute::ON : osg::StateAttribute::OFF);
+            return s;
+        });
+    add(
+        "ClipNodeInsideModel",
+        [](bool on)
+        {
+            OracleScene s = sphereScene();
+            osg::ref_ptr<osg::Node> geode = s.model->asGroup()->getChild(0);
+            osg::ref_ptr<osg::ClipNode> clip = new osg::ClipNode;
+            if (on)
+                clip->addClipPlane(new osg::ClipPlane(0, 0.4, -0.3, 1.0, -0.2));
+            clip->addChild(geode.get());
+            s.model->asGroup()->replaceChild(geode.get(), clip.get());
+            return s;
+        },
+        false); // the bake keeps the plane where it was; the GPU path takes it with the
+                // deformation's local map at the clip node
     add(
         "ScaledPartsRobot",
         [](bool on)

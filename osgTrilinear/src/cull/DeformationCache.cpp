@@ -2,6 +2,7 @@
 
 #include "LightingState.h"
 #include "ProgramAdapter.h"
+#include "PositionalState.h"
 #include "SubgraphSignature.h"
 #include "cull/Counters.h"
 #include "cull/DeformedCulling.h"
@@ -80,6 +81,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
                                  : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv);
     }
     const DeformedCulling culling(node, cv, !entry->parent);
+    const osg::Matrixd modelView = *cv.getModelViewMatrix();
     cv.pushStateSet(stateSet);
     cv.pushModelViewMatrix(entry->toLocalOrigin.get(), osg::Transform::ABSOLUTE_RF);
     // Application programs below the outermost deformation draw with derived programs.
@@ -88,7 +90,10 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         _programs.beginSubgraph(*programRoot);
     {
         const ActivePath active(cv, entry);
+        const PositionalStateMark positional = markPositionalState(cv);
         node.osg::Transform::traverse(cv);
+        deformPositionalState(positional, cv, entry->parent ? entry->inner : node.getGrid(),
+                              !entry->parent, modelView);
     }
     const bool programsAdapted =
         !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());

@@ -1,0 +1,90 @@
+#include "PositionalState.h"
+
+#include "Convert.h"
+
+#include <osg/Light>
+#include <osgUtil/CullVisitor>
+#include <osgUtil/RenderStage>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+// A matrix that maps a light's frame into the outermost deformation's local space: placed by a
+// nested deformation's inner stage, waiting for the outermost one's grid and model-view matrix.
+class OuterSpaceMatrix : public osg::RefMatrix
+{
+public:
+    explicit OuterSpaceMatrix(const osg::Matrixd& m) : osg::RefMatrix(m) {}
+};
+
+// The point of an attribute's frame that the deformation's local map is taken at.
+osg::Vec3d anchorOf(const osg::StateAttribute& attribute)
+{
+    if (const osg::Light* light = dynamic_cast<const osg::Light*>(&attribute))
+    {
+        const osg::Vec4& p = light->getPosition();
+        if (p.w() != 0.0f)
+            return osg::Vec3d(p.x(), p.y(), p.z()) / p.w();
+    }
+    return osg::Vec3d();
+}
+
+// x -> g(q) + J (x - q) as an OSG (row-vector) matrix.
+osg::Matrixd localAffine(const math::Grid& grid, const osg::Vec3d& q)
+{
+    const math::Vec3 mq = convert::toMath(q);
+    const math::Vec3 g = grid.evaluate(mq);
+    const math::Mat3 J = grid.jacobian(mq);
+    const math::Vec3 t = g - J * mq;
+    osg::Matrixd m;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            m(r, c) = J[r][c]; // row r: the image of axis r
+    m(3, 0) = t.x;
+    m(3, 1) = t.y;
+    m(3, 2) = t.z;
+    m(0, 3) = m(1, 3) = m(2, 3) = 0.0;
+    m(3, 3) = 1.0;
+    return m;
+}
+
+} // namespace
+
+PositionalStateMark markPositionalState(osgUtil::CullVisitor& cv)
+{
+    PositionalStateMark mark;
+    mark.stage = cv.getCurrentRenderStage();
+    if (mark.stage)
+        mark.first = mark.stage->getPositionalStateContainer()->getAttrMatrixList().size();
+    return mark;
+}
+
+void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor& cv,
+                           const math::Grid& grid, bool outermost,
+                           const osg::Matrixd& outerModelView)
+{
+    if (!mark.stage || mark.stage != cv.getCurrentRenderStage())
+        return; // a camera below started another stage; its state stays as it is
+    osgUtil::PositionalStateContainer::AttrMatrixList& list =
+        mark.stage->getPositionalStateContainer()->getAttrMatrixList();
+    for (std::size_t i = mark.first; i < list.size(); ++i)
+    {
+        osg::ref_ptr<osg::RefMatrix>& matrix = list[i].second;
+        if (!matrix || !list[i].first)
+            continue; // ABSOLUTE_RF: already in eye space
+        const bool inOuterSpace = dynamic_cast<OuterSpaceMatrix*>(matrix.get()) != nullptr;
+        if (inOuterSpace && !outermost)
+            continue; // placed by a deeper nested deformation already
+        const osg::Vec3d q = anchorOf(*list[i].first) * *matrix;
+        const osg::Matrixd placed = *matrix * localAffine(grid, q);
+        if (outermost)
+            matrix = new osg::RefMatrix(placed * outerModelView);
+        else
+            matrix = new OuterSpaceMatrix(placed);
+    }
+}
+
+} // namespace osgTrilinear
