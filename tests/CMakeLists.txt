@@ -67,7 +67,9 @@ add_executable(osgTrilinearNodesGLTest
     nodes/PositionReadbackGLTest.cpp
     nodes/NormalMethodGLTest.cpp
     nodes/PickingGLTest.cpp
+    nodes/FixedFunctionScene.h
     nodes/FixedFunctionFidelityGLTest.cpp
+    nodes/FixedFunctionFidelityMoreGLTest.cpp
     nodes/UserShaderGLTest.cpp
     nodes/StagedEvaluationGLTest.cpp
     nodes/DropInCorpusGLTest.cpp

@@ -23,6 +23,7 @@
 #include <osg/LightModel>
 #include <osg/LightSource>
 #include <osg/Material>
+#include <osg/NodeVisitor>
 #include <osg/MatrixTransform>
 #include <osg/Point>
 #include <osg/PointSprite>
@@ -765,6 +766,54 @@ TEST_P(DropInCorpusGLTest, RealDeformationMatchesBake)
     report("deformed", c.name, visible);
     EXPECT_FALSE(visible.difference.within(Thresholds))
         << "the real deformation hardly changes the picture";
+}
+
+// Takes every StateSet off the model's nodes and drawables; returns what puts them back.
+std::function<void()> detachStateSets(osg::Node& model)
+{
+    struct Collect : osg::NodeVisitor
+    {
+        Collect() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+        std::vector<std::pair<osg::ref_ptr<osg::Node>, osg::ref_ptr<osg::StateSet>>> sets;
+        void apply(osg::Node& node) override
+        {
+            if (node.getStateSet())
+                sets.emplace_back(&node, node.getStateSet());
+            traverse(node);
+        }
+    } collect;
+    model.accept(collect);
+    for (auto& p : collect.sets)
+        p.first->setStateSet(nullptr);
+    return [sets = collect.sets]()
+    {
+        for (const auto& p : sets)
+            p.first->setStateSet(p.second.get());
+    };
+}
+
+// The scene's state arrives after the first frames were drawn without it (a loader finishing,
+// an application switching a feature on): picked up without DeformationNode::dirtySubgraphState().
+TEST_P(DropInCorpusGLTest, StateSetsAttachedAfterTheFirstFramesArePickedUp)
+{
+    const CorpusCase& c = GetParam();
+    const OracleOutcome o = runIdentityOracle(
+        with(c, true),
+        [](OracleScene& s)
+        {
+            std::function<void()> attach = detachStateSets(*s.model);
+            s.view.frames = 5;
+            s.view.beforeFrame = [attach](unsigned int i)
+            {
+                if (i == 3)
+                    attach();
+            };
+        });
+    report("later", c.name, o);
+    EXPECT_TRUE(o.difference.within(Thresholds))
+        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
+    if (!o.difference.within(Thresholds))
+        writeOracleImages(o, "later");
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, DropInCorpusGLTest, ::testing::ValuesIn(corpus()),

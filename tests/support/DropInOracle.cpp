@@ -147,13 +147,16 @@ unsigned int uploads()
 
 } // namespace
 
-OracleOutcome runIdentityOracle(const OracleSceneBuilder& build)
+OracleOutcome runIdentityOracle(const OracleSceneBuilder& build,
+                                const std::function<void(OracleScene&)>& adjustDeformed)
 {
     OracleOutcome o;
     OracleScene plain = build();
     o.expected = renderOracleView(plain.root.get(), plain.view);
     OracleScene deformed = build();
     insertDeformation(deformed, makeBarelyNonLinearGrid(modelBox(deformed)).get());
+    if (adjustDeformed)
+        adjustDeformed(deformed);
     const unsigned int before = uploads();
     o.actual = renderOracleView(deformed.root.get(), deformed.view);
     o.gpuPathTaken = uploads() > before;

@@ -111,8 +111,11 @@ struct OracleOutcome
     bool gpuPathTaken = false; ///< a grid texture was uploaded while rendering the actual picture
 };
 
-/** Plain scene (expected) against the scene with the barely non-linear grid (actual). */
-OracleOutcome runIdentityOracle(const OracleSceneBuilder& build);
+/** Plain scene (expected) against the scene with the barely non-linear grid (actual);
+ *  adjustDeformed, when given, is called on the deformed scene before it is rendered (e.g. to
+ *  change its state during the frames through its view's beforeFrame). */
+OracleOutcome runIdentityOracle(const OracleSceneBuilder& build,
+                                const std::function<void(OracleScene&)>& adjustDeformed = nullptr);
 
 /** The CPU bake of the real deformation (expected) against the GPU path (actual). */
 OracleOutcome runBakeOracle(const OracleSceneBuilder& build);
