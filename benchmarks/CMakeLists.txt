@@ -50,3 +50,12 @@ if(OSGTRILINEAR_BUILD_TESTS)
     set_tests_properties(ProgramsBenchmarkSmoke PROPERTIES TIMEOUT 60 LABELS benchmark
         ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
 endif()
+
+# The per-frame cost of following the fixed-function state below a deformation (the internal
+# FixedFunctionState.cpp compiled in).
+add_executable(osgtrilinear_bench_state osgtrilinear_bench_state.cpp
+    ${PROJECT_SOURCE_DIR}/osgTrilinear/src/FixedFunctionState.cpp)
+target_include_directories(osgtrilinear_bench_state PRIVATE ${PROJECT_SOURCE_DIR}/osgTrilinear/src)
+target_include_directories(osgtrilinear_bench_state SYSTEM PRIVATE ${OPENSCENEGRAPH_INCLUDE_DIRS})
+target_link_libraries(osgtrilinear_bench_state PRIVATE ${OPENSCENEGRAPH_LIBRARIES}
+    benchmark::benchmark)

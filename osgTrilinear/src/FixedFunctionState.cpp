@@ -327,17 +327,30 @@ private:
             mix(reinterpret_cast<std::size_t>(attribute));
             mix(std::size_t(a.second.second));
             // The fields the defines read, which change in place without a notification.
-            if (const osg::Material* m = dynamic_cast<const osg::Material*>(attribute))
-                mix(std::size_t(m->getColorMode()));
-            else if (const osg::LightModel* l = dynamic_cast<const osg::LightModel*>(attribute))
+            switch (a.first.first)
+            {
+            case osg::StateAttribute::MATERIAL:
+                mix(std::size_t(static_cast<const osg::Material*>(attribute)->getColorMode()));
+                break;
+            case osg::StateAttribute::LIGHTMODEL:
+            {
+                const osg::LightModel* l = static_cast<const osg::LightModel*>(attribute);
                 mix(std::size_t(l->getLocalViewer() | (l->getTwoSided() << 1) |
                                 (std::size_t(l->getColorControl()) << 2)));
-            else if (const osg::TexGen* t = dynamic_cast<const osg::TexGen*>(attribute))
-                mix(std::size_t(t->getMode()));
-            else if (const osg::Fog* f = dynamic_cast<const osg::Fog*>(attribute))
-                mix(std::size_t(f->getFogCoordinateSource()));
-            else if (const osg::Point* p = dynamic_cast<const osg::Point*>(attribute))
-                mix(std::size_t(hasPointAttenuation(*p)));
+                break;
+            }
+            case osg::StateAttribute::TEXGEN:
+                mix(std::size_t(static_cast<const osg::TexGen*>(attribute)->getMode()));
+                break;
+            case osg::StateAttribute::FOG:
+                mix(std::size_t(static_cast<const osg::Fog*>(attribute)->getFogCoordinateSource()));
+                break;
+            case osg::StateAttribute::POINT:
+                mix(std::size_t(hasPointAttenuation(*static_cast<const osg::Point*>(attribute))));
+                break;
+            default:
+                break;
+            }
         }
     }
 
