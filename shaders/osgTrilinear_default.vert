@@ -28,28 +28,25 @@ mat3 osgTrilinear_cofactor(mat3 m)
     return mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
 }
 
-// The matrix whose DIRECT normal (J n) treats the linear parts as the fixed pipeline's normal
-// matrix does, by their inverse transposes (non-uniform scales of a robot's parts), up to a scale
-// that osgTrilinear_deformNormal's normalisation removes: A^-T G B^-T ~ cof(A) cof(A)^T J N^T N.
-// TANGENT_SPACE (cof(J) = cof(A) cof(G) cof(B)) and no deformation agree with it already.
-mat3 osgTrilinear_directNormalMatrix(mat3 J, mat3 cofA)
-{
-#if !defined(OSGTRILINEAR_NORMAL_METHOD) || OSGTRILINEAR_NORMAL_METHOD == 1
-    return cofA * transpose(cofA) * J * transpose(gl_NormalMatrix) * gl_NormalMatrix;
-#else
-    return J;
-#endif
-}
-
-// The eye normal as the fixed pipeline has it: its direction by the node's normal method, its
-// length that of the linear parts' normal matrix (AB)^-T applied to the normal (the deformation
-// itself keeps normals unit, DESIGN section 5), unless GL_NORMALIZE makes it unit or
-// GL_RESCALE_NORMAL divides by the normal matrix's scale (OpenGL 2.1, section 2.11.3).
+// The eye normal as the fixed pipeline has it. Its direction follows the node's normal method,
+// with the linear parts treated as the fixed pipeline's normal matrix treats them, by their
+// inverse transposes (non-uniformly scaled parts of a robot): for DIRECT, A^-T G B^-T n, which is
+// A^-T A^-1 J B^-1 B^-T n ~ cof(A) cof(A)^T J (N^T N n) with N = gl_NormalMatrix = B^-T (the
+// scale does not matter before a normalisation); TANGENT_SPACE (cof(J) = cof(A) cof(G) cof(B))
+// and no deformation agree with the normal matrix already. Its length is that of the linear parts'
+// normal matrix (AB)^-T applied to the normal (the deformation itself keeps normals unit, DESIGN
+// section 5), unless GL_NORMALIZE makes it unit or GL_RESCALE_NORMAL divides by the normal
+// matrix's scale (OpenGL 2.1, section 2.11.3).
 vec3 osgTrilinear_fixedNormal(vec3 normal, mat3 J)
 {
     mat3 A = mat3(osgTrilinear_outerModelView);
     mat3 cofA = osgTrilinear_cofactor(A);
-    vec3 n = osgTrilinear_deformNormal(normal, osgTrilinear_directNormalMatrix(J, cofA));
+#if !defined(OSGTRILINEAR_NORMAL_METHOD) || OSGTRILINEAR_NORMAL_METHOD == 1
+    vec3 n = osgTrilinear_deformNormal(transpose(gl_NormalMatrix) * (gl_NormalMatrix * normal), J);
+    n = normalize(cofA * (n * cofA)); // v * M = M^T v
+#else
+    vec3 n = osgTrilinear_deformNormal(normal, J);
+#endif
 #ifndef OSGTRILINEAR_NORMALIZE
     // (AB)^-T n = cof(A) N n / det(A).
     float len = length(cofA * (gl_NormalMatrix * normal));
