@@ -23,8 +23,8 @@
 #include <osg/LightModel>
 #include <osg/LightSource>
 #include <osg/Material>
-#include <osg/NodeVisitor>
 #include <osg/MatrixTransform>
+#include <osg/NodeVisitor>
 #include <osg/Point>
 #include <osg/PointSprite>
 #include <osg/TexEnv>
@@ -634,7 +634,9 @@ std::vector<CorpusCase> corpus()
         "ScaledPartsRobot",
         [](bool on)
         {
-            // Parts made of one unit sphere under scaled transforms, no GL_NORMALIZE.
+            // Animated parts made of one unit sphere under non-uniformly scaled transforms,
+            // without GL_NORMALIZE. Off: the same with GL_NORMALIZE, as a nodekit that always
+            // normalises would light it.
             OracleScene s = sphereScene();
             osg::ref_ptr<osg::Node> part = s.model->asGroup()->getChild(0);
             s.model->asGroup()->removeChildren(0, 1);
@@ -643,16 +645,25 @@ std::vector<CorpusCase> corpus()
                 osg::Matrixd::scale(0.3, 0.3, 0.6) * osg::Matrixd::rotate(0.4, 0, 1, 0) *
                     osg::Matrixd::translate(0.9, 0, 0.3),
                 osg::Matrixd::scale(0.25, 0.25, 0.7) * osg::Matrixd::translate(-0.4, 0, -0.8)};
+            std::vector<osg::ref_ptr<osg::MatrixTransform>> joints;
             for (const osg::Matrixd& m : parts)
             {
-                osg::ref_ptr<osg::MatrixTransform> t =
-                    new osg::MatrixTransform(on ? m : osg::Matrixd::scale(0.5, 0.5, 0.5) * m);
-                t->addChild(part.get());
-                s.model->asGroup()->addChild(t.get());
+                joints.push_back(new osg::MatrixTransform(m));
+                joints.back()->addChild(part.get());
+                s.model->asGroup()->addChild(joints.back().get());
             }
+            if (!on)
+                modelState(s)->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+            // The joints turn every frame (the same frames in every render).
+            s.view.beforeFrame = [joints, parts](unsigned int frame)
+            {
+                for (std::size_t j = 0; j < joints.size(); ++j)
+                    joints[j]->setMatrix(parts[j] *
+                                         osg::Matrixd::rotate(0.2 * frame * (j + 1), 0, 0, 1));
+            };
             return s;
         },
-        false);
+        false); // the bake moves the scales into the vertices
     // Unit per-vertex normals, no Material and no colour array: lit with the Material of
     // osg::StateSet::setGlobalDefaults() (AMBIENT_AND_DIFFUSE colour material) and GL's current
     // colour. Off: the same colour (the global Material's diffuse) as a per-vertex array.
@@ -798,13 +809,20 @@ TEST_P(DropInCorpusGLTest, StateSetsAttachedAfterTheFirstFramesArePickedUp)
 {
     const CorpusCase& c = GetParam();
     const OracleOutcome o = runIdentityOracle(
-        with(c, true),
+        [&c]()
+        {
+            OracleScene s = c.build(true);
+            s.view.frames = 5;
+            return s;
+        },
         [](OracleScene& s)
         {
-            std::function<void()> attach = detachStateSets(*s.model);
-            s.view.frames = 5;
-            s.view.beforeFrame = [attach](unsigned int i)
+            const std::function<void()> attach = detachStateSets(*s.model);
+            const std::function<void(unsigned int)> animate = s.view.beforeFrame;
+            s.view.beforeFrame = [attach, animate](unsigned int i)
             {
+                if (animate)
+                    animate(i);
                 if (i == 3)
                     attach();
             };
