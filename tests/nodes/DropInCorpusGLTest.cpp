@@ -6,10 +6,12 @@
 //
 // Each case is checked to be able to fail: the scene with the feature off, drawn by plain OSG,
 // must be outside the thresholds against the scene with it on (a nodekit that ignored the
-// feature would draw about the former). Cases marked for the bake are also rendered under a real
-// deformation (a bend and a twist) and compared with osgTrilinear::bakeDeformations drawn by
-// plain OSG, where the deformation itself must be visible (the undeformed scene outside the
-// thresholds against the bake).
+// feature would draw about the former). The same case then gets its StateSets only after the
+// first frames were drawn without them, and must still match (the state below a deformation is
+// followed without DeformationNode::dirtySubgraphState()). Cases marked for the bake are also
+// rendered under a real deformation (a bend and a twist) and compared with
+// osgTrilinear::bakeDeformations drawn by plain OSG, where the deformation itself must be visible
+// (the undeformed scene outside the thresholds against the bake).
 //
 // Measured numbers are printed ("[ oracle ]") and recorded as test properties.
 #include <support/DropInOracle.h>
@@ -733,52 +735,6 @@ std::function<OracleScene()> with(const CorpusCase& c, bool feature)
     return [c, feature]() { return c.build(feature); };
 }
 
-TEST_P(DropInCorpusGLTest, IdentityOracle)
-{
-    const CorpusCase& c = GetParam();
-    const OracleOutcome canFail = runPlainPair(with(c, true), with(c, false));
-    report("feature", c.name, canFail);
-    ASSERT_TRUE(canFail.difference.comparable);
-    EXPECT_GT(canFail.difference.coveredExpected, 128u * 128u / 20)
-        << "the content covers too little of the image";
-    EXPECT_FALSE(canFail.difference.within(Thresholds))
-        << "switching the feature off stays within the thresholds: the case could not fail";
-
-    const OracleOutcome o = runIdentityOracle(with(c, true));
-    report("identity", c.name, o);
-    EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
-    EXPECT_TRUE(o.difference.within(Thresholds))
-        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
-    if (!o.difference.within(Thresholds))
-        writeOracleImages(o, "identity");
-}
-
-TEST_P(DropInCorpusGLTest, RealDeformationMatchesBake)
-{
-    const CorpusCase& c = GetParam();
-    if (!c.bake)
-        GTEST_SKIP() << "the bake does not reproduce this feature (see the case)";
-    const OracleOutcome o = runBakeOracle(with(c, true));
-    report("bake", c.name, o);
-    EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
-    EXPECT_TRUE(o.difference.within(Thresholds))
-        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
-    if (!o.difference.within(Thresholds))
-        writeOracleImages(o, "bake");
-
-    // The deformation must show, or matching the bake proves nothing.
-    OracleOutcome visible;
-    {
-        OracleScene plain = c.build(true);
-        visible.expected = o.expected;
-        visible.actual = renderOracleView(plain.root.get(), plain.view);
-        visible.difference = compareOracleRenders(visible.expected, visible.actual);
-    }
-    report("deformed", c.name, visible);
-    EXPECT_FALSE(visible.difference.within(Thresholds))
-        << "the real deformation hardly changes the picture";
-}
-
 // Takes every StateSet off the model's nodes and drawables; returns what puts them back.
 std::function<void()> detachStateSets(osg::Node& model)
 {
@@ -805,9 +761,8 @@ std::function<void()> detachStateSets(osg::Node& model)
 
 // The scene's state arrives after the first frames were drawn without it (a loader finishing,
 // an application switching a feature on): picked up without DeformationNode::dirtySubgraphState().
-TEST_P(DropInCorpusGLTest, StateSetsAttachedAfterTheFirstFramesArePickedUp)
+void checkStateSetsAttachedLater(const CorpusCase& c)
 {
-    const CorpusCase& c = GetParam();
     const OracleOutcome o = runIdentityOracle(
         [&c]()
         {
@@ -834,8 +789,74 @@ TEST_P(DropInCorpusGLTest, StateSetsAttachedAfterTheFirstFramesArePickedUp)
         writeOracleImages(o, "later");
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, DropInCorpusGLTest, ::testing::ValuesIn(corpus()),
-                         [](const ::testing::TestParamInfo<CorpusCase>& info)
-                         { return info.param.name; });
+TEST_P(DropInCorpusGLTest, IdentityOracle)
+{
+    const CorpusCase& c = GetParam();
+    const OracleOutcome canFail = runPlainPair(with(c, true), with(c, false));
+    report("feature", c.name, canFail);
+    ASSERT_TRUE(canFail.difference.comparable);
+    EXPECT_GT(canFail.difference.coveredExpected, 128u * 128u / 20)
+        << "the content covers too little of the image";
+    EXPECT_FALSE(canFail.difference.within(Thresholds))
+        << "switching the feature off stays within the thresholds: the case could not fail";
+
+    const OracleOutcome o = runIdentityOracle(with(c, true));
+    report("identity", c.name, o);
+    EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
+    EXPECT_TRUE(o.difference.within(Thresholds))
+        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
+    if (!o.difference.within(Thresholds))
+        writeOracleImages(o, "identity");
+
+    checkStateSetsAttachedLater(c);
+}
+
+class DropInCorpusBakeGLTest : public ::testing::TestWithParam<CorpusCase>
+{
+};
+
+TEST_P(DropInCorpusBakeGLTest, RealDeformationMatchesBake)
+{
+    const CorpusCase& c = GetParam();
+    const OracleOutcome o = runBakeOracle(with(c, true));
+    report("bake", c.name, o);
+    EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
+    EXPECT_TRUE(o.difference.within(Thresholds))
+        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
+    if (!o.difference.within(Thresholds))
+        writeOracleImages(o, "bake");
+
+    // The deformation must show, or matching the bake proves nothing.
+    OracleOutcome visible;
+    {
+        OracleScene plain = c.build(true);
+        visible.expected = o.expected;
+        visible.actual = renderOracleView(plain.root.get(), plain.view);
+        visible.difference = compareOracleRenders(visible.expected, visible.actual);
+    }
+    report("deformed", c.name, visible);
+    EXPECT_FALSE(visible.difference.within(Thresholds))
+        << "the real deformation hardly changes the picture";
+}
+
+std::string caseName(const ::testing::TestParamInfo<CorpusCase>& info)
+{
+    return info.param.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, DropInCorpusGLTest, ::testing::ValuesIn(corpus()), caseName);
+
+// The cases whose feature the bake reproduces (the others say why not).
+std::vector<CorpusCase> bakeCorpus()
+{
+    std::vector<CorpusCase> c;
+    for (const CorpusCase& k : corpus())
+        if (k.bake)
+            c.push_back(k);
+    return c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, DropInCorpusBakeGLTest, ::testing::ValuesIn(bakeCorpus()),
+                         caseName);
 
 } // namespace
