@@ -64,12 +64,13 @@ PositionalStateMark markPositionalState(osgUtil::CullVisitor& cv)
 
 void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor& cv,
                            const math::Grid& grid, bool outermost,
-                           const osg::Matrixd& outerModelView)
+                           const osg::Matrixd& outerModelView, const osg::Vec3d& domainOrigin)
 {
     if (!mark.stage || mark.stage != cv.getCurrentRenderStage())
         return; // a camera below started another stage; its state stays as it is
     osgUtil::PositionalStateContainer::AttrMatrixList& list =
         mark.stage->getPositionalStateContainer()->getAttrMatrixList();
+    const osg::Matrixd fromOrigin = osg::Matrixd::translate(domainOrigin);
     for (std::size_t i = mark.first; i < list.size(); ++i)
     {
         osg::ref_ptr<osg::RefMatrix>& matrix = list[i].second;
@@ -78,8 +79,10 @@ void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor
         const bool inOuterSpace = dynamic_cast<OuterSpaceMatrix*>(matrix.get()) != nullptr;
         if (inOuterSpace && !outermost)
             continue; // placed by a deeper nested deformation already
-        const osg::Vec3d q = anchorOf(*list[i].first) * *matrix;
-        const osg::Matrixd placed = *matrix * localAffine(grid, q);
+        // The node's local space: the cull pushed the translation to its domain origin.
+        const osg::Matrixd local = inOuterSpace ? osg::Matrixd(*matrix) : *matrix * fromOrigin;
+        const osg::Vec3d q = anchorOf(*list[i].first) * local;
+        const osg::Matrixd placed = local * localAffine(grid, q);
         if (outermost)
             matrix = new osg::RefMatrix(placed * outerModelView);
         else

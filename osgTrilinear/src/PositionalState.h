@@ -5,6 +5,7 @@
 #include <osgTrilinear/math/Grid>
 
 #include <osg/Matrixd>
+#include <osg/Vec3d>
 
 #include <cstddef>
 
@@ -34,10 +35,11 @@ PositionalStateMark markPositionalState(osgUtil::CullVisitor& cv);
  * at the light's position (the frame's origin for directional lights and clip planes). grid is
  * the outermost deformation's own grid (then the model-view matrix at it follows) or, for a
  * nested path, its inner stage (its local space -> the outermost deformation's local space): such
- * entries wait for the outermost deformation to place them the rest of the way.
+ * entries wait for the outermost deformation to place them the rest of the way. domainOrigin: the
+ * translation the cull pushed below the node (its grid's domain centre, for precision).
  */
 void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor& cv,
                            const math::Grid& grid, bool outermost,
-                           const osg::Matrixd& outerModelView);
+                           const osg::Matrixd& outerModelView, const osg::Vec3d& domainOrigin);
 
 } // namespace osgTrilinear

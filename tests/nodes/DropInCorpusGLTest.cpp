@@ -617,6 +617,31 @@ std::vector<CorpusCase> corpus()
                                    on ? osg::StateAttribute::ON : osg::StateAttribute::OFF);
             return s;
         });
+    add("PointLightInsideOffCentreModel",
+        [](bool on)
+        {
+            // The model far from the origin (the deformation's domain centre is not 0).
+            OracleScene s = sphereScene();
+            const osg::Vec3d offset(40.0, -25.0, 10.0);
+            osg::ref_ptr<osg::Node> geode = s.model->asGroup()->getChild(0);
+            osg::ref_ptr<osg::MatrixTransform> away =
+                new osg::MatrixTransform(osg::Matrixd::translate(offset));
+            away->addChild(geode.get());
+            s.model->asGroup()->replaceChild(geode.get(), away.get());
+            osg::ref_ptr<osg::LightSource> point = new osg::LightSource;
+            point->getLight()->setLightNum(3);
+            point->getLight()->setPosition(
+                osg::Vec4(osg::Vec3(offset) + osg::Vec3(1.2f, -1.5f, 1.0f), 1.0f));
+            point->getLight()->setDiffuse(osg::Vec4(0.9f, 0.8f, 0.3f, 1));
+            point->getLight()->setSpecular(osg::Vec4(1, 1, 1, 1));
+            point->getLight()->setLinearAttenuation(0.3f);
+            s.model->asGroup()->addChild(point.get());
+            modelState(s)->setMode(GL_LIGHT3,
+                                   on ? osg::StateAttribute::ON : osg::StateAttribute::OFF);
+            s.view.eye += offset;
+            s.view.center += offset;
+            return s;
+        });
     add(
         "ClipNodeInsideModel",
         [](bool on)

@@ -1,5 +1,6 @@
 #include "cull/DeformationCache.h"
 
+#include "Convert.h"
 #include "LightingState.h"
 #include "ProgramAdapter.h"
 #include "PositionalState.h"
@@ -93,7 +94,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         const PositionalStateMark positional = markPositionalState(cv);
         node.osg::Transform::traverse(cv);
         deformPositionalState(positional, cv, entry->parent ? entry->inner : node.getGrid(),
-                              !entry->parent, modelView);
+                              !entry->parent, modelView, convert::toOsg(entry->domainOrigin));
     }
     const bool programsAdapted =
         !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());
