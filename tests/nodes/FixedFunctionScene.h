@@ -30,7 +30,6 @@
 #include <string>
 #include <vector>
 
-
 namespace fixedfunction
 {
 
@@ -38,12 +37,11 @@ using namespace osgTrilinear;
 using testsupport::compareImages;
 using testsupport::ImageDifference;
 
-
 const osg::Vec4 Background(0.2f, 0.2f, 0.4f, 1.0f);
 const osg::Vec4ub BackgroundUB(51, 51, 102, 255);
 
-inline osg::ref_ptr<osg::Geometry> makeSphere(float radius, int slices, int stacks, double phi0 = 0.0,
-                                       double phi1 = osg::PI)
+inline osg::ref_ptr<osg::Geometry> makeSphere(float radius, int slices, int stacks,
+                                              double phi0 = 0.0, double phi1 = osg::PI)
 {
     return testsupport::makeLatLongSphere(radius, slices, stacks, phi0, phi1);
 }
@@ -174,9 +172,9 @@ inline osg::ref_ptr<DeformationGrid> identityGridAround(const osg::Node& content
 
 // Renders frames (3 by default: the first may draw on the CPU, as the GL extensions are not
 // known yet at its cull), calling beforeFrame(i) before frame i; returns the last frame's image.
-inline osg::ref_ptr<osg::Image> render(const Scene& scene,
-                                const std::function<void(unsigned int)>& beforeFrame = nullptr,
-                                unsigned int frames = 3)
+inline osg::ref_ptr<osg::Image>
+render(const Scene& scene, const std::function<void(unsigned int)>& beforeFrame = nullptr,
+       unsigned int frames = 3)
 {
     RenderOptions o;
     o.width = 192;
@@ -257,7 +255,6 @@ inline void checkCase(const FeatureCase& c)
     EXPECT_GT(f.fractionOverThreshold, std::max(MinFeatureFraction, 5.0 * t.maxFractionOver))
         << "the feature hardly changes the image: the case could not fail";
 }
-
 
 const osg::Material::Face Front = osg::Material::FRONT;
 const osg::Material::Face Back = osg::Material::BACK;

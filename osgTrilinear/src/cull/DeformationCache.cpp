@@ -2,8 +2,8 @@
 
 #include "Convert.h"
 #include "LightingState.h"
-#include "ProgramAdapter.h"
 #include "PositionalState.h"
+#include "ProgramAdapter.h"
 #include "SubgraphSignature.h"
 #include "cull/Counters.h"
 #include "cull/DeformedCulling.h"
