@@ -664,7 +664,7 @@ bool parseInt(int argc, char** argv, int& i, int& out)
 
 int main(int argc, char** argv)
 {
-    // PLATFORM.md: keep llvmpipe's large per-frame buffers mapped, before the first frame.
+    // docs/PLATFORM.md: keep llvmpipe's large per-frame buffers mapped, before the first frame.
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     mallopt(M_TOP_PAD, 64 << 20);

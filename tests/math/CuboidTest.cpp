@@ -32,7 +32,7 @@ Cuboid affineCuboid(const Mat4& m)
     return Cuboid(c);
 }
 
-// The monomials (xyz, yz, xz, xy, z, y, x, 1) of DESIGN.md section 1.
+// The monomials (xyz, yz, xz, xy, z, y, x, 1) of docs/DESIGN.md section 1.
 Vec3 polynomial(const Vec3 col[8], const Vec3& u)
 {
     const double v[8] = {u.x * u.y * u.z, u.y * u.z, u.x * u.z, u.x * u.y, u.z, u.y, u.x, 1.0};

@@ -1,6 +1,6 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the math tests: a fixed-seed RNG and independent reference formulas
-// written from DESIGN.md (never from the library's code paths).
+// written from docs/DESIGN.md (never from the library's code paths).
 #ifndef OSGTRILINEAR_TESTS_MATH_TEST_UTIL_H
 #define OSGTRILINEAR_TESTS_MATH_TEST_UTIL_H 1
 
@@ -80,7 +80,7 @@ inline Vec3 outside(Rng& rng, const Box& b, double factor)
     }
 }
 
-/** The trilinear map of DESIGN.md section 1, written as the sum of the weighted corners. */
+/** The trilinear map of docs/DESIGN.md section 1, written as the sum of the weighted corners. */
 inline Vec3 referenceTrilinear(const Vec3 p[8], const Vec3& u)
 {
     Vec3 r(0.0);
@@ -94,7 +94,7 @@ inline Vec3 referenceTrilinear(const Vec3 p[8], const Vec3& u)
     return r;
 }
 
-/** Grid evaluation of DESIGN.md section 3 over raw data: x-fastest points, clamp-to-boundary
+/** Grid evaluation of docs/DESIGN.md section 3 over raw data: x-fastest points, clamp-to-boundary
  *  cells, extrapolation outside the domain. */
 inline Vec3 referenceGrid(const std::vector<Vec3>& pts, const IVec3& n, const Box& domain,
                           const Vec3& q)

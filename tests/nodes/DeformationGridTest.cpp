@@ -131,7 +131,7 @@ TEST(DeformationGridTest, DeformMatchesReferenceInsideAndOutside)
         {
             osg::BoundingBoxd big(d._min - osg::Vec3d(1, 1, 1), d._max + osg::Vec3d(1, 1, 1));
             const osg::Vec3d q = rng.inBox(big);
-            // DESIGN.md section 3, written out: clamped cell, extrapolating polynomial.
+            // docs/DESIGN.md section 3, written out: clamped cell, extrapolating polynomial.
             const osg::Vec3d u = toUnit(d, q);
             int cell[3];
             osg::Vec3d t;

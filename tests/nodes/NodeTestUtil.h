@@ -1,7 +1,7 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the node tests (no GL context): a fixed-seed RNG, a capture of osg::notify,
 // a snapshot of a node's whole state, test geometry and reference formulas written from
-// DESIGN.md (never from the library's code paths).
+// docs/DESIGN.md (never from the library's code paths).
 #ifndef OSGTRILINEAR_TESTS_NODES_NODE_TEST_UTIL_H
 #define OSGTRILINEAR_TESTS_NODES_NODE_TEST_UTIL_H 1
 
@@ -158,14 +158,14 @@ inline void expectSameState(const NodeState& a, const NodeState& b)
     EXPECT_EQ(a.bound.radius(), b.bound.radius());
 }
 
-/** Domain corner i, bit 0 being x (DESIGN.md section 1), written out here. */
+/** Domain corner i, bit 0 being x (docs/DESIGN.md section 1), written out here. */
 inline osg::Vec3d domainCorner(const osg::BoundingBoxd& d, unsigned int i)
 {
     return osg::Vec3d((i & 1) ? d.xMax() : d.xMin(), (i & 2) ? d.yMax() : d.yMin(),
                       (i & 4) ? d.zMax() : d.zMin());
 }
 
-/** The trilinear map of DESIGN.md section 1 (weighted corners), at unit coordinates u. */
+/** The trilinear map of docs/DESIGN.md section 1 (weighted corners), at unit coordinates u. */
 inline osg::Vec3d referenceTrilinear(const osg::Vec3d p[8], const osg::Vec3d& u)
 {
     osg::Vec3d r;

@@ -118,6 +118,6 @@ TEST(PositionReadbackGLTest, HardwareModeErrorIsReported)
     std::printf(
         "HARDWARE: max position error %.3g (%.3g of the domain diagonal) on this renderer\n", error,
         error / size);
-    // llvmpipe filters with full float weights; real GPUs with about 8 bits (PLATFORM.md).
+    // llvmpipe filters with full float weights; real GPUs with about 8 bits (docs/PLATFORM.md).
     EXPECT_LE(error, 1e-2 * size);
 }

@@ -64,7 +64,7 @@ TEST(TrilinearTransformTest, CornerOrderBit0IsX)
             // Domain corner i goes exactly (to rounding) to corner i.
             EXPECT_LT((t->deform(domainCorner(d, i)) - c[i]).length(), 1e-12) << i;
         }
-        // Inside and outside the domain: the direct form of DESIGN.md section 1.
+        // Inside and outside the domain: the direct form of docs/DESIGN.md section 1.
         for (int n = 0; n < 20; ++n)
         {
             const osg::Vec3d q = rng.inBox(d) + rng.vec(-1.0, 1.0);

@@ -215,7 +215,7 @@ TEST(SerializerVersion, Version0SamplesStillLoad)
     }
 }
 
-// The plugin is found by name through OSG_LIBRARY_PATH=<build>/lib, as PLATFORM.md says.
+// The plugin is found by name through OSG_LIBRARY_PATH=<build>/lib, as docs/PLATFORM.md says.
 TEST(SerializerPlugin, IsInThePluginFolderOfTheBuild)
 {
     const std::string plugin =
