@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(osgTrilinear VERSION 0.1.0 LANGUAGES C CXX)
+project(osgTrilinear VERSION 0.1.0 LANGUAGES C CXX ASM)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +26,7 @@ find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osg osgDB osgUtil osgViewer 
 find_package(glm REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 set(OSGTRILINEAR_OSG_PLUGIN_DIR "osgPlugins-${OPENSCENEGRAPH_VERSION}")

@@ -114,6 +114,17 @@ struct Variant
     bool seen = false;
 };
 
+// The backend and GL renderer of the first viewer, for the table's header.
+std::string g_renderer;
+
+void noteRenderer(osgTrilinear::HeadlessViewer& viewer)
+{
+    if (!g_renderer.empty() || !viewer.getContext())
+        return;
+    g_renderer = viewer.getContext()->describe();
+    std::printf("headless: %s\n", g_renderer.c_str());
+}
+
 void enableStats(osgTrilinear::HeadlessViewer& viewer)
 {
     osg::Stats* stats = viewer.getCamera()->getStats();
@@ -357,6 +368,7 @@ RowResult runRow(const Config& cfg, const PaperRow& row)
         g_failed = true;
         return result;
     }
+    noteRenderer(*viewer);
     enableStats(*viewer);
     viewer->setSceneData(sw.get());
     std::vector<Variant> vs(6);
@@ -727,13 +739,14 @@ int main(int argc, char** argv)
 
     emit("# osgTrilinear: the paper's experiments on this machine%s\n\n",
          cfg.quick ? " (--quick)" : "");
-    emit("Headless OSMesa / llvmpipe, SingleThreaded, viewport %dx%d, fixed near/far, malloc "
+    emit("Headless %s; SingleThreaded, viewport %dx%d, fixed near/far, malloc "
          "M_MMAP_THRESHOLD 32 MiB / M_TRIM_THRESHOLD 1 GiB / M_TOP_PAD 64 MiB. **Scale %.3g**: "
          "every scene has %.3g times the paper's objects (and so triangles); the triangles per "
          "object are the paper's. %d rounds, variants interleaved, %d warm-up + %d timed frames "
          "per variant per round, medians. Frame = wall clock of one viewer frame (update, cull, "
          "draw, glFinish); cull and draw from osgViewer's camera stats.\n\n",
-         cfg.width, cfg.height, cfg.scale, cfg.scale, cfg.rounds, cfg.warmup, cfg.frames);
+         g_renderer.c_str(), cfg.width, cfg.height, cfg.scale, cfg.scale, cfg.rounds, cfg.warmup,
+         cfg.frames);
     emit("## The experiment table\n\n");
     emit("Scenes: the helix example (HelixScene.h): each sphere under its own non-linear "
          "TrilinearTransform, all below one global bending DeformationGrid (the 'spheres' row is "

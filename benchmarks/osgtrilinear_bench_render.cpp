@@ -398,7 +398,8 @@ void runFrameBenchmark(const Config& cfg)
                 verticesPerSphere, trianglesPerSphere * unsigned(objects),
                 verticesPerSphere * unsigned(objects), cfg.frameWidth, cfg.frameHeight,
                 cfg.frameRounds, cfg.warmupFrames, cfg.framesPerRound);
-    std::printf("GL: %s / %s / %s\n\n", gl.vendor.c_str(), gl.renderer.c_str(), gl.version.c_str());
+    std::printf("GL: %s / %s / %s\nheadless: %s\n\n", gl.vendor.c_str(), gl.renderer.c_str(),
+                gl.version.c_str(), viewer->getContext()->describe().c_str());
     std::printf("| variant | what | median frame ms | p10-p90 ms | frames/s | median cull ms | "
                 "first frame ms | drawables |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");

@@ -110,17 +110,55 @@ install(TARGETS osgTrilinear EXPORT osgTrilinearTargets
 install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
     PATTERN "Headless*" EXCLUDE)
 
-# The headless renderer (OSMesa) of the tests, examples and benchmarks: a library of its own, so
-# that the nodekit never links OSMesa. Not installed.
+# The headless renderer (OSMesa or EGL) of the tests, examples and benchmarks: a library of its
+# own, so that the nodekit never links a GL backend. Not installed.
+#
+# OSG binds GL entry points in the global symbol scope (direct calls and dlsym(RTLD_DEFAULT)),
+# where the first library loaded wins, and OSMesa and GLVND (libOpenGL/libGL, for EGL) both
+# define every GL name. osgTrilinearGL defines them too, as jumps through slots that the chosen
+# backend fills (src/headless/GLDispatch.cpp), and every executable that links the headless
+# library gets it as its FIRST needed library, ahead of the objects and of everything else on its
+# link line. libOSMesa is opened at run time, only when the OSMesa backend is chosen.
+include(${PROJECT_SOURCE_DIR}/cmake/GLDispatch.cmake)
+osgtrilinear_generate_gl_dispatch("${OSMESA_LINK_LIBRARIES}" "${CMAKE_CURRENT_BINARY_DIR}/gl"
+    gl_entry_sources)
+if(gl_entry_sources)
+    set(gl_trampolines 1)
+else()
+    set(gl_trampolines 0)
+endif()
+add_library(osgTrilinearGL SHARED src/headless/GLDispatch.cpp src/headless/GLDispatch.h
+    ${gl_entry_sources})
+target_compile_definitions(osgTrilinearGL PRIVATE OSGTRILINEAR_GL_LIBRARY
+    OSGTRILINEAR_GL_TRAMPOLINES=${gl_trampolines})
+set_target_properties(osgTrilinearGL PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(osgTrilinearGL PRIVATE ${CMAKE_DL_LIBS})
+
+# The soname dlopen() asks for (libOSMesa.so.8 for libOSMesa.so -> libOSMesa.so.8.0.0).
+get_filename_component(osmesa_real "${OSMESA_LINK_LIBRARIES}" REALPATH)
+get_filename_component(osmesa_name "${osmesa_real}" NAME)
+string(REGEX MATCH "^lib[A-Za-z0-9_]+\\.so\\.[0-9]+" osmesa_soname "${osmesa_name}")
+if(NOT osmesa_soname)
+    set(osmesa_soname "libOSMesa.so.8")
+endif()
+
 add_library(osgTrilinearHeadless SHARED
     src/headless/HeadlessContext.cpp
+    src/headless/HeadlessEGL.cpp
+    src/headless/HeadlessOSMesa.cpp
+    src/headless/HeadlessSurface.h
     src/headless/HeadlessViewer.cpp
     include/osgTrilinear/HeadlessExport
     include/osgTrilinear/HeadlessContext
     include/osgTrilinear/Headless
 )
 add_library(osgTrilinear::Headless ALIAS osgTrilinearHeadless)
-target_compile_definitions(osgTrilinearHeadless PRIVATE OSGTRILINEAR_HEADLESS_LIBRARY)
+target_compile_definitions(osgTrilinearHeadless PRIVATE OSGTRILINEAR_HEADLESS_LIBRARY
+    OSGTRILINEAR_OSMESA_SONAME="${osmesa_soname}")
 set_target_properties(osgTrilinearHeadless PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -129,10 +167,15 @@ set_target_properties(osgTrilinearHeadless PROPERTIES
 target_include_directories(osgTrilinearHeadless PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(osgTrilinearHeadless SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
-target_link_libraries(osgTrilinearHeadless PUBLIC PkgConfig::OSMESA ${OPENSCENEGRAPH_LIBRARIES})
-# OSG binds GL entry points in the global symbol scope (dlsym(RTLD_DEFAULT)), where the first
-# library loaded wins: libOSMesa must come before libGL/libOpenGL (GLVND), or every GL call goes
-# to a context-less libGL. So every executable that links this library gets libOSMesa as its
-# FIRST needed library, ahead of the objects and of everything else on its link line.
-target_link_options(osgTrilinearHeadless INTERFACE
-    "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed ${OSMESA_LINK_LIBRARIES} -Wl,--pop-state>")
+target_include_directories(osgTrilinearHeadless SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(osgTrilinearHeadless PUBLIC osgTrilinearGL ${OPENSCENEGRAPH_LIBRARIES}
+    PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})
+if(gl_trampolines)
+    target_link_options(osgTrilinearHeadless INTERFACE
+        "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed $<TARGET_FILE:osgTrilinearGL> -Wl,--pop-state>")
+else()
+    # No trampolines for this processor: libOSMesa first, and EGL renders only through Mesa.
+    target_link_libraries(osgTrilinearHeadless PUBLIC PkgConfig::OSMESA)
+    target_link_options(osgTrilinearHeadless INTERFACE
+        "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed ${OSMESA_LINK_LIBRARIES} -Wl,--pop-state>")
+endif()

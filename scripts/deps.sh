@@ -4,7 +4,7 @@
 
 OSGTRILINEAR_PACKAGES=(
     g++ pkg-config cmake ninja-build clang
-    libopenscenegraph-dev openscenegraph libosmesa6-dev libegl-dev libglm-dev
+    libopenscenegraph-dev openscenegraph libosmesa6-dev libegl-dev libegl-mesa0 libglm-dev
     libgtest-dev libbenchmark-dev
     xvfb xauth
 )

@@ -51,7 +51,7 @@ add_library(osgTrilinearOracleSupport STATIC
 target_link_libraries(osgTrilinearOracleSupport PUBLIC
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport)
 
-# GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa, llvmpipe).
+# GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa or EGL, llvmpipe here).
 add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
 )
@@ -59,8 +59,13 @@ target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
 # Under AddressSanitizer, OSMesa's own small per-context leaks are suppressed.
 set(OSGTRILINEAR_GLTEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan-mesa.supp")
-gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+# The headless tests run with each backend: OSMesa, and EGL (on Mesa's surfaceless platform
+# here, on the GPU where one is). The other GL tests take the backend from OSGTRILINEAR_HEADLESS
+# (.ci/run runs them once with each).
+gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX .osmesa
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=osmesa")
+gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX .egl
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=egl")
 
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp

@@ -60,6 +60,8 @@ inline int renderVariants(const char* program, const osgTrilinear::RenderOptions
     osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
     if (!viewer->valid())
         return 1;
+    // OSGTRILINEAR_HEADLESS=egl|osmesa picks the backend; say which one renders.
+    std::printf("%s: headless %s\n", program, viewer->getContext()->describe().c_str());
     for (const auto& [name, node] : variants)
     {
         const auto start = std::chrono::steady_clock::now();

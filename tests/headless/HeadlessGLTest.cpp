@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 using namespace osgTrilinear;
 using testsupport::pixelAt;
@@ -182,14 +184,49 @@ const char* modelName(ThreadingModel model)
 
 } // namespace
 
-TEST(HeadlessGLTest, LinksOSMesaBeforeLibGL)
+std::string libraryOf(void* symbol)
 {
-    // The symbol OSG binds for GL calls must be OSMesa's (the usage requirement of the target).
-    void* osmesa = dlopen("libOSMesa.so.8", RTLD_LAZY | RTLD_NOLOAD);
-    ASSERT_NE(osmesa, nullptr) << "libOSMesa is not loaded";
-    EXPECT_EQ(dlsym(RTLD_DEFAULT, "glGetString"), dlsym(osmesa, "glGetString"));
-    EXPECT_EQ(dlsym(RTLD_DEFAULT, "glDrawArrays"), dlsym(osmesa, "glDrawArrays"));
-    dlclose(osmesa);
+    Dl_info info;
+    return symbol && dladdr(symbol, &info) && info.dli_fname ? info.dli_fname : "";
+}
+
+bool contains(const std::string& s, const char* part)
+{
+    return s.find(part) != std::string::npos;
+}
+
+TEST(HeadlessGLTest, GLCallsLeadToTheChosenBackend)
+{
+    // The backend follows OSGTRILINEAR_HEADLESS (ctest runs this binary with each value).
+    bool ok = false;
+    const HeadlessContext::Backend backend = HeadlessContext::getProcessBackend(&ok);
+    ASSERT_TRUE(ok);
+    const char* asked = std::getenv("OSGTRILINEAR_HEADLESS");
+    if (asked && std::string(asked) == "egl")
+        EXPECT_EQ(backend, HeadlessContext::EGL);
+    if (asked && std::string(asked) == "osmesa")
+        EXPECT_EQ(backend, HeadlessContext::OSMESA);
+
+    // OSG binds GL calls by name in the global scope: that must be the entry library (linked
+    // first), and its entry points must lead to the backend's own library.
+    EXPECT_TRUE(contains(libraryOf(dlsym(RTLD_DEFAULT, "glGetString")), "libosgTrilinearGL"))
+        << libraryOf(dlsym(RTLD_DEFAULT, "glGetString"));
+    EXPECT_TRUE(contains(libraryOf(dlsym(RTLD_DEFAULT, "glDrawArrays")), "libosgTrilinearGL"));
+    const std::string target = HeadlessContext::getGLLibrary();
+    std::printf("backend %s, GL calls lead to %s\n", HeadlessContext::getBackendName(backend),
+                target.c_str());
+    if (backend == HeadlessContext::OSMESA)
+        EXPECT_TRUE(contains(target, "libOSMesa")) << target;
+    else
+        EXPECT_TRUE(contains(target, "libOpenGL") || contains(target, "libGL.so")) << target;
+
+    // And a context of that backend renders through them.
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options());
+    ASSERT_TRUE(viewer->valid());
+    EXPECT_EQ(viewer->getContext()->getBackend(), backend);
+    std::printf("%s\n", viewer->getContext()->describe().c_str());
+    EXPECT_EQ(viewer->getContext()->getColorBuffer() != nullptr,
+              backend == HeadlessContext::OSMESA);
 }
 
 TEST(HeadlessGLTest, ReportsGL30OrLater)

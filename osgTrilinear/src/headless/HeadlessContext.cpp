@@ -5,20 +5,20 @@
 #include <osg/Notify>
 #include <osg/State>
 
-#include <GL/osmesa.h>
+#include "GLDispatch.h"
+#include "HeadlessSurface.h"
+
+#include <dlfcn.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
 
 namespace osgTrilinear
 {
 
 namespace
 {
-
-OSMesaContext asOSMesa(void* context)
-{
-    return static_cast<OSMesaContext>(context);
-}
 
 std::string glString(GLenum name)
 {
@@ -38,6 +38,54 @@ void parseVersion(const std::string& s, int& major, int& minor)
             return;
         }
     }
+}
+
+struct BackendChoice
+{
+    HeadlessContext::Backend backend = HeadlessContext::OSMESA;
+    bool ok = false;
+};
+
+// OSGTRILINEAR_HEADLESS: "osmesa", "egl", or unset / "auto" (EGL on a hardware device, else
+// OSMesa, else EGL on Mesa's software device).
+BackendChoice chooseBackend()
+{
+    const char* env = std::getenv("OSGTRILINEAR_HEADLESS");
+    const std::string asked = env ? env : "";
+    std::string why;
+    BackendChoice choice;
+    if (asked == "osmesa")
+    {
+        choice.ok = headless::loadOSMesa(why);
+    }
+    else if (asked == "egl")
+    {
+        choice.backend = HeadlessContext::EGL;
+        choice.ok = headless::loadEGL(false, why);
+    }
+    else
+    {
+        if (!asked.empty() && asked != "auto")
+            OSG_WARN << "osgTrilinear::HeadlessContext: OSGTRILINEAR_HEADLESS=" << asked
+                     << " is not osmesa, egl or auto; choosing automatically" << std::endl;
+        std::string whyEGL, whyOSMesa;
+        if (headless::loadEGL(true, whyEGL))
+            choice = {HeadlessContext::EGL, true};
+        else if (headless::loadOSMesa(whyOSMesa))
+            choice = {HeadlessContext::OSMESA, true};
+        else if (headless::loadEGL(false, why))
+            choice = {HeadlessContext::EGL, true};
+        else
+            why = whyOSMesa + "; " + why;
+    }
+    if (!choice.ok)
+        OSG_WARN << "osgTrilinear::HeadlessContext: the "
+                 << HeadlessContext::getBackendName(choice.backend)
+                 << " backend cannot be used: " << why << std::endl;
+    else
+        OSG_INFO << "osgTrilinear::HeadlessContext: backend "
+                 << HeadlessContext::getBackendName(choice.backend) << std::endl;
+    return choice;
 }
 
 } // namespace
@@ -70,6 +118,29 @@ osg::ref_ptr<osg::GraphicsContext::Traits> HeadlessContext::createTraits(int wid
     return traits;
 }
 
+HeadlessContext::Backend HeadlessContext::getProcessBackend(bool* ok)
+{
+    static const BackendChoice choice = chooseBackend(); // thread-safe, once
+    if (ok)
+        *ok = choice.ok;
+    return choice.backend;
+}
+
+std::string HeadlessContext::getGLLibrary()
+{
+    void* f = gldispatch::hasTrampolines() ? gldispatch::targetOf("glGetString")
+                                           : dlsym(RTLD_DEFAULT, "glGetString");
+    Dl_info info;
+    if (!f || !dladdr(f, &info) || !info.dli_fname)
+        return std::string();
+    return info.dli_fname;
+}
+
+const char* HeadlessContext::getBackendName(Backend backend)
+{
+    return backend == EGL ? "egl" : "osmesa";
+}
+
 HeadlessContext::HeadlessContext(osg::GraphicsContext::Traits* traits)
 {
     _traits = traits;
@@ -78,8 +149,12 @@ HeadlessContext::HeadlessContext(osg::GraphicsContext::Traits* traits)
         OSG_WARN << "osgTrilinear::HeadlessContext: invalid size, no context created" << std::endl;
         return;
     }
+    bool ok = false;
+    _backend = getProcessBackend(&ok);
+    if (!ok)
+        return; // said when the backend was chosen
 
-    OSMesaContext share = nullptr;
+    Surface* share = nullptr;
     if (_traits->sharedContext.valid())
     {
         auto* other = dynamic_cast<HeadlessContext*>(_traits->sharedContext.get());
@@ -90,28 +165,12 @@ HeadlessContext::HeadlessContext(osg::GraphicsContext::Traits* traits)
                      << std::endl;
             return;
         }
-        share = asOSMesa(other->_context);
+        share = other->_surface;
     }
-
-    // Compatibility profile: OSG's fixed-function state (Material, LightModel) needs it.
-    const int attribs[] = {OSMESA_FORMAT,
-                           OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS,
-                           _traits->depth > 0 ? 24 : 0,
-                           OSMESA_STENCIL_BITS,
-                           _traits->stencil > 0 ? 8 : 0,
-                           OSMESA_ACCUM_BITS,
-                           0,
-                           OSMESA_PROFILE,
-                           OSMESA_COMPAT_PROFILE,
-                           0};
-    _context = OSMesaCreateContextAttribs(attribs, share);
-    if (!_context)
-    {
-        OSG_WARN << "osgTrilinear::HeadlessContext: OSMesaCreateContextAttribs failed" << std::endl;
+    _surface = _backend == EGL ? headless::createEGLSurface(*_traits, share)
+                               : headless::createOSMesaSurface(*_traits, share);
+    if (!_surface)
         return;
-    }
-    _buffer.assign(std::size_t(_traits->width) * std::size_t(_traits->height) * 4u, 0);
 
     setState(new osg::State);
     getState()->setGraphicsContext(this);
@@ -133,9 +192,29 @@ HeadlessContext::~HeadlessContext()
     close(true);
 }
 
-bool HeadlessContext::isCurrentOnThisThread() const
+bool HeadlessContext::valid() const
 {
-    return _context && OSMesaGetCurrentContext() == asOSMesa(_context);
+    return _surface != nullptr;
+}
+
+GLenum HeadlessContext::getDefaultBuffer() const
+{
+    return _surface ? _surface->defaultBuffer() : GL_FRONT;
+}
+
+const unsigned char* HeadlessContext::getColorBuffer() const
+{
+    return _surface ? _surface->colorBuffer() : nullptr;
+}
+
+std::string HeadlessContext::describe() const
+{
+    if (!_surface)
+        return std::string(getBackendName(_backend)) + ": no context";
+    std::string s = std::string(getBackendName(_backend)) + ": " + _surface->platform();
+    if (_glInfo.valid())
+        s += " | " + _glInfo.renderer + " | OpenGL " + _glInfo.version;
+    return s;
 }
 
 bool HeadlessContext::realizeImplementation()
@@ -146,32 +225,24 @@ bool HeadlessContext::realizeImplementation()
         return false;
 
     // Read the GL strings now, restoring whatever context this thread had current.
-    OSMesaContext previous = OSMesaGetCurrentContext();
-    void* previousBuffer = nullptr;
-    GLint previousWidth = 0, previousHeight = 0, previousFormat = 0;
-    if (previous)
-        OSMesaGetColorBuffer(previous, &previousWidth, &previousHeight, &previousFormat,
-                             &previousBuffer);
-
-    if (!makeCurrentImplementation())
+    const std::function<void()> restore = _surface->saveCurrent();
+    if (!_surface->makeCurrent())
     {
-        OSG_WARN << "osgTrilinear::HeadlessContext: OSMesaMakeCurrent failed" << std::endl;
+        OSG_WARN << "osgTrilinear::HeadlessContext: making the " << getBackendName(_backend)
+                 << " context current failed" << std::endl;
         return false;
     }
     _glInfo = GLInfo::queryCurrent();
-
-    if (previous && previousBuffer)
-        OSMesaMakeCurrent(previous, previousBuffer, GL_UNSIGNED_BYTE, previousWidth,
-                          previousHeight);
-    else
-        OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    restore();
 
     if (!_glInfo.valid())
     {
-        // glGetString bound to libGL's (GLVND) instead of OSMesa's: OSG would fail the same way.
+        // The GL entry points do not lead to this backend's library: OSG would fail the same way.
         OSG_WARN << "osgTrilinear::HeadlessContext: glGetString(GL_VERSION) returned null with "
-                    "the OSMesa context current; libOSMesa must come before libGL/libOpenGL in "
-                    "the executable's link line (link osgTrilinear::Headless)"
+                    "the "
+                 << getBackendName(_backend)
+                 << " context current; the executable must link osgTrilinear::Headless (whose "
+                    "GL entry library must come before libGL/libOpenGL on its link line)"
                  << std::endl;
         return false;
     }
@@ -181,42 +252,33 @@ bool HeadlessContext::realizeImplementation()
 
 void HeadlessContext::closeImplementation()
 {
-    if (!_context)
-        return;
-    if (isCurrentOnThisThread())
-        OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-    OSMesaDestroyContext(asOSMesa(_context));
-    _context = nullptr;
+    delete _surface; // releases it from this thread first
+    _surface = nullptr;
     _realized = false;
 }
 
 bool HeadlessContext::makeCurrentImplementation()
 {
-    if (!_context)
-        return false;
-    return OSMesaMakeCurrent(asOSMesa(_context), _buffer.data(), GL_UNSIGNED_BYTE, _traits->width,
-                             _traits->height) == GL_TRUE;
+    return _surface && _surface->makeCurrent();
 }
 
 bool HeadlessContext::makeContextCurrentImplementation(osg::GraphicsContext* /*readContext*/)
 {
-    // OSMesa has no separate read drawable.
+    // One drawable per context: no separate read drawable.
     return makeCurrentImplementation();
 }
 
 bool HeadlessContext::releaseContextImplementation()
 {
-    if (isCurrentOnThisThread())
-        return OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0) == GL_TRUE;
-    return true;
+    return !_surface || _surface->release();
 }
 
 void HeadlessContext::bindPBufferToTextureImplementation(GLenum /*buffer*/) {}
 
 void HeadlessContext::swapBuffersImplementation()
 {
-    // Single-buffered: a swap only has to finish the rendering into the buffer.
-    if (isCurrentOnThisThread())
+    // Nothing is shown: a swap only has to finish the rendering into the buffer.
+    if (_surface && _surface->isCurrent())
         glFinish();
 }
 

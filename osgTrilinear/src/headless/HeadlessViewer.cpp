@@ -119,8 +119,8 @@ HeadlessViewer::HeadlessViewer(const RenderOptions& options) : _options(options)
     osg::Camera* camera = _viewer->getCamera();
     camera->setGraphicsContext(_context.get());
     camera->setViewport(new osg::Viewport(0, 0, options.width, options.height));
-    camera->setDrawBuffer(GL_FRONT); // the OSMesa buffer is single-buffered
-    camera->setReadBuffer(GL_FRONT);
+    camera->setDrawBuffer(_context->getDefaultBuffer()); // OSMesa: GL_FRONT, EGL: GL_BACK
+    camera->setReadBuffer(_context->getDefaultBuffer());
     camera->setClearColor(options.clearColor);
     if (options.projectionMatrix)
         camera->setProjectionMatrix(*options.projectionMatrix);
