@@ -96,7 +96,7 @@ run()
         render_args="${GPU_BENCH_RENDER_ARGS:-}"
     fi
     [ -n "$version" ] || echo "warning: no osgPlugins folder in $bundle" >&2
-    echo "== backend $OSGTRILINEAR_HEADLESS, vendor file ${__EGL_VENDOR_LIBRARY_FILENAMES:-(GLVND's folders)}" |
+    echo "== backend $OSGTRILINEAR_HEADLESS, vendor file ${__EGL_VENDOR_LIBRARY_FILENAMES:-GLVND folders}" |
         tee "$out/gl.txt"
     echo "== osgtrilinear_bench_paper $paper_args --out $out"
     # shellcheck disable=SC2086 # the arguments are meant to split
