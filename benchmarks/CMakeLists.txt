@@ -6,7 +6,7 @@ target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear
 # Release and read the markdown table it prints.
 add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp)
 target_link_libraries(osgtrilinear_bench_render PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear)
+    osgTrilinear::Headless osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     # Only that it runs: a few frames of small scenes, exit status 0.
     add_test(NAME RenderBenchmarkSmoke COMMAND osgtrilinear_bench_render --quick)
@@ -18,7 +18,7 @@ endif()
 add_executable(osgtrilinear_bench_attach osgtrilinear_bench_attach.cpp)
 target_include_directories(osgtrilinear_bench_attach PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
-target_link_libraries(osgtrilinear_bench_attach PRIVATE osgTrilinear::osgTrilinear)
+target_link_libraries(osgtrilinear_bench_attach PRIVATE osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     add_test(NAME AttachBenchmarkSmoke COMMAND osgtrilinear_bench_attach --quick)
     set_tests_properties(AttachBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark)
@@ -31,7 +31,7 @@ target_include_directories(osgtrilinear_bench_paper PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 target_link_libraries(osgtrilinear_bench_paper PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear)
+    osgTrilinear::Headless osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     # Only that it runs: a tiny configuration, exit status 0.
     add_test(NAME PaperBenchmarkSmoke
@@ -44,7 +44,7 @@ endif()
 # against a program that calls the nodekit's functions, the default program and plain OSG.
 add_executable(osgtrilinear_bench_programs osgtrilinear_bench_programs.cpp)
 target_link_libraries(osgtrilinear_bench_programs PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear)
+    osgTrilinear::Headless osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     add_test(NAME ProgramsBenchmarkSmoke COMMAND osgtrilinear_bench_programs --quick)
     set_tests_properties(ProgramsBenchmarkSmoke PROPERTIES TIMEOUT 60 LABELS benchmark

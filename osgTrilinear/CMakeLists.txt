@@ -1,4 +1,5 @@
 set(OSGTRILINEAR_MATH_HEADERS
+    include/osgTrilinear/math/Export
     include/osgTrilinear/math/Types
     include/osgTrilinear/math/Cuboid
     include/osgTrilinear/math/Grid
@@ -18,6 +19,9 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/Bake
     include/osgTrilinear/Capabilities
     include/osgTrilinear/Intersection
+)
+set(OSGTRILINEAR_ATTACHMENT_HEADERS
+    include/osgTrilinear/AttachmentExport
     include/osgTrilinear/Anchor
     include/osgTrilinear/AttachmentHost
     include/osgTrilinear/Attachment
@@ -47,6 +51,8 @@ set(OSGTRILINEAR_SOURCES
     src/SubgraphSignature.cpp
     src/ProgramAdapter.cpp
     src/ProgramBinding.cpp
+)
+set(OSGTRILINEAR_MATH_SOURCES
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp
@@ -54,12 +60,43 @@ set(OSGTRILINEAR_SOURCES
     src/math/Inverse.cpp
     src/math/Deformations.cpp
     src/math/Bounds.cpp
-    # Attachments (issue 5): anchors on deforming hosts drive DeformationGrids; uses osgAnimation.
+)
+# Attachments: anchors on deforming hosts drive DeformationGrids; uses osgAnimation.
+set(OSGTRILINEAR_ATTACHMENT_SOURCES
     src/attachment/Anchor.cpp
     src/attachment/AttachmentHost.cpp
     src/attachment/Attachment.cpp
     src/attachment/AnchorPlacement.cpp
 )
+
+# The math core: GLM and the standard library only. Its library is linked with --no-undefined
+# (a call into OpenSceneGraph fails the link), and an OpenSceneGraph include fails the configure.
+foreach(file ${OSGTRILINEAR_MATH_HEADERS} ${OSGTRILINEAR_MATH_SOURCES})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${file} osg_includes
+        REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](osg|OpenThreads)[A-Za-z]*/")
+    list(FILTER osg_includes EXCLUDE REGEX "osgTrilinear/math/")
+    if(osg_includes)
+        message(FATAL_ERROR "${file}: the math core must not include OpenSceneGraph or the nodes: "
+            "${osg_includes}")
+    endif()
+endforeach()
+add_library(osgTrilinearMath SHARED ${OSGTRILINEAR_MATH_SOURCES} ${OSGTRILINEAR_MATH_HEADERS})
+add_library(osgTrilinear::math ALIAS osgTrilinearMath)
+set_target_properties(osgTrilinearMath PROPERTIES EXPORT_NAME math)
+target_compile_definitions(osgTrilinearMath PRIVATE OSGTRILINEAR_MATH_LIBRARY)
+set_target_properties(osgTrilinearMath PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+target_include_directories(osgTrilinearMath PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(osgTrilinearMath PUBLIC glm::glm)
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_link_options(osgTrilinearMath PRIVATE "LINKER:--no-undefined")
+endif()
 
 # The GLSL files of shaders/ are compiled into the library (see Shaders.cpp for the override).
 set(OSGTRILINEAR_SHADER_FILES
@@ -83,7 +120,7 @@ add_custom_command(OUTPUT ${OSGTRILINEAR_EMBEDDED_SHADERS}
     VERBATIM)
 
 add_library(osgTrilinear SHARED ${OSGTRILINEAR_SOURCES} ${OSGTRILINEAR_EMBEDDED_SHADERS}
-    ${OSGTRILINEAR_HEADERS} ${OSGTRILINEAR_MATH_HEADERS})
+    ${OSGTRILINEAR_HEADERS})
 target_include_directories(osgTrilinear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(osgTrilinear::osgTrilinear ALIAS osgTrilinear)
 target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_LIBRARY
@@ -92,7 +129,8 @@ set_target_properties(osgTrilinear PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
     CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON)
+    VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
 target_include_directories(osgTrilinear PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -100,18 +138,32 @@ target_include_directories(osgTrilinear PUBLIC
 # machine (cmake/osgTrilinearConfig.cmake.in) instead of exporting this machine's paths.
 target_include_directories(osgTrilinear SYSTEM PUBLIC
     "$<BUILD_INTERFACE:${OPENSCENEGRAPH_INCLUDE_DIRS}>")
-target_link_libraries(osgTrilinear PUBLIC glm::glm "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>")
+target_link_libraries(osgTrilinear PUBLIC osgTrilinearMath glm::glm
+    "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>")
 
-install(TARGETS osgTrilinear EXPORT osgTrilinearTargets
+# Attachments: the nodes that follow a deforming host (osgAnimation's rigs and morphs included).
+add_library(osgTrilinearAttachment SHARED ${OSGTRILINEAR_ATTACHMENT_SOURCES}
+    ${OSGTRILINEAR_ATTACHMENT_HEADERS})
+add_library(osgTrilinear::Attachment ALIAS osgTrilinearAttachment)
+set_target_properties(osgTrilinearAttachment PROPERTIES EXPORT_NAME Attachment)
+target_compile_definitions(osgTrilinearAttachment PRIVATE OSGTRILINEAR_ATTACHMENT_LIBRARY)
+set_target_properties(osgTrilinearAttachment PROPERTIES
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+target_link_libraries(osgTrilinearAttachment PUBLIC osgTrilinear)
+
+install(TARGETS osgTrilinearMath osgTrilinear osgTrilinearAttachment EXPORT osgTrilinearTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The headless renderer is not installed: neither are its headers.
-install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-    PATTERN "Headless*" EXCLUDE)
+install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# The headless renderer (OSMesa or EGL) of the tests, examples and benchmarks: a library of its
-# own, so that the nodekit never links a GL backend. Not installed.
+# The headless renderer (OSMesa or EGL) of the tests, examples and benchmarks, installed for
+# users' own programs (osgTrilinear::Headless): a library of its own, so that the nodekit never
+# links a GL backend.
 #
 # OSG binds GL entry points in the global symbol scope (direct calls and dlsym(RTLD_DEFAULT)),
 # where the first library loaded wins, and OSMesa and GLVND (libOpenGL/libGL, for EGL) both
@@ -132,10 +184,12 @@ add_library(osgTrilinearGL SHARED src/headless/GLDispatch.cpp src/headless/GLDis
 target_compile_definitions(osgTrilinearGL PRIVATE OSGTRILINEAR_GL_LIBRARY
     OSGTRILINEAR_GL_TRAMPOLINES=${gl_trampolines})
 set_target_properties(osgTrilinearGL PROPERTIES
+    EXPORT_NAME GL
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
     CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON)
+    VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
 target_link_libraries(osgTrilinearGL PRIVATE ${CMAKE_DL_LIBS})
 
 # The soname dlopen() asks for (libOSMesa.so.8 for libOSMesa.so -> libOSMesa.so.8.0.0).
@@ -163,19 +217,29 @@ set_target_properties(osgTrilinearHeadless PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
     CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON)
+    VISIBILITY_INLINES_HIDDEN ON
+    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+set_target_properties(osgTrilinearHeadless PROPERTIES EXPORT_NAME Headless)
 target_include_directories(osgTrilinearHeadless PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(osgTrilinearHeadless SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(osgTrilinearHeadless SYSTEM PUBLIC
+    "$<BUILD_INTERFACE:${OPENSCENEGRAPH_INCLUDE_DIRS}>")
 target_include_directories(osgTrilinearHeadless SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
-target_link_libraries(osgTrilinearHeadless PUBLIC osgTrilinearGL ${OPENSCENEGRAPH_LIBRARIES}
-    PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})
+target_link_libraries(osgTrilinearHeadless PUBLIC osgTrilinearGL
+    "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>" PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})
 if(gl_trampolines)
+    # (in the installed package, the imported osgTrilinear::GL stands for the build's target)
     target_link_options(osgTrilinearHeadless INTERFACE
-        "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed $<TARGET_FILE:osgTrilinearGL> -Wl,--pop-state>")
+        "$<BUILD_INTERFACE:$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed $<TARGET_FILE:osgTrilinearGL> -Wl,--pop-state>>"
+        "$<INSTALL_INTERFACE:$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed $<TARGET_FILE:osgTrilinear::GL> -Wl,--pop-state>>")
 else()
     # No trampolines for this processor: libOSMesa first, and EGL renders only through Mesa.
-    target_link_libraries(osgTrilinearHeadless PUBLIC PkgConfig::OSMESA)
+    target_link_libraries(osgTrilinearHeadless PUBLIC "$<BUILD_INTERFACE:PkgConfig::OSMESA>")
     target_link_options(osgTrilinearHeadless INTERFACE
         "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:SHELL:-Wl,--push-state,--no-as-needed ${OSMESA_LINK_LIBRARIES} -Wl,--pop-state>")
 endif()
+install(TARGETS osgTrilinearGL osgTrilinearHeadless EXPORT osgTrilinearTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

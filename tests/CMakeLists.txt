@@ -11,7 +11,8 @@ add_executable(osgTrilinearMathTest
     math/InverseTest.cpp
     math/DeformationsTest.cpp
 )
-target_link_libraries(osgTrilinearMathTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+# The math core alone: a math test that needs OpenSceneGraph or the nodes fails to build.
+target_link_libraries(osgTrilinearMathTest PRIVATE osgTrilinear::math GTest::gtest_main)
 gtest_discover_tests(osgTrilinearMathTest DISCOVERY_TIMEOUT 60)
 
 # The node layer without a GL context: API, refused input, bounds, the linear matrix path.
@@ -35,7 +36,7 @@ add_executable(osgTrilinearAttachmentTest
 )
 target_include_directories(osgTrilinearAttachmentTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
-target_link_libraries(osgTrilinearAttachmentTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+target_link_libraries(osgTrilinearAttachmentTest PRIVATE osgTrilinear::Attachment GTest::gtest_main)
 gtest_discover_tests(osgTrilinearAttachmentTest DISCOVERY_TIMEOUT 60)
 
 # Support for the GL tests: image comparison (diff PNGs land in the test's working folder).
@@ -80,7 +81,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/DropInCorpusGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport
+    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport
     osgTrilinearOracleSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
@@ -98,7 +99,7 @@ target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE
 target_include_directories(osgTrilinearProgramsGLTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 target_link_libraries(osgTrilinearProgramsGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
+    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
     ${OSGPARTICLE_LIBRARY}
     GTest::gtest_main)
 gtest_discover_tests(osgTrilinearProgramsGLTest DISCOVERY_TIMEOUT 60
@@ -109,7 +110,7 @@ add_executable(osgTrilinearAttachmentGLTest
     attachment/AttachmentGLTest.cpp
 )
 target_link_libraries(osgTrilinearAttachmentGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearAttachmentGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
@@ -117,7 +118,7 @@ gtest_discover_tests(osgTrilinearAttachmentGLTest DISCOVERY_TIMEOUT 60
 if(OSGTRILINEAR_BUILD_PLUGINS)
     add_executable(osgTrilinearAttachmentSerializerTest attachment/AttachmentSerializerTest.cpp)
     target_link_libraries(osgTrilinearAttachmentSerializerTest PRIVATE
-        osgTrilinear::osgTrilinear GTest::gtest_main)
+        osgTrilinear::Attachment GTest::gtest_main)
     add_dependencies(osgTrilinearAttachmentSerializerTest osgdb_serializers_osgtrilinear)
     gtest_discover_tests(osgTrilinearAttachmentSerializerTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "OSG_LIBRARY_PATH=${PROJECT_BINARY_DIR}/lib")

@@ -1,2 +1,2 @@
 add_executable(osgtrilinear_attach osgtrilinear_attach.cpp FigureScene.h)
-target_link_libraries(osgtrilinear_attach PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Headless)
+target_link_libraries(osgtrilinear_attach PRIVATE osgTrilinear::Attachment osgTrilinear::Headless)

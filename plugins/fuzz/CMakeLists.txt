@@ -5,6 +5,6 @@ endif()
 # coverage; osgDB's own .osgt/.osgb reader (osgdb_osg) is loaded as a plugin.
 add_executable(osgTrilinearSerializerFuzzer SerializerFuzzer.cpp
     $<TARGET_OBJECTS:osgTrilinearSerializers>)
-target_link_libraries(osgTrilinearSerializerFuzzer PRIVATE osgTrilinear::osgTrilinear)
+target_link_libraries(osgTrilinearSerializerFuzzer PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Attachment)
 target_compile_options(osgTrilinearSerializerFuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(osgTrilinearSerializerFuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

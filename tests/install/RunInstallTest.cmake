@@ -49,7 +49,11 @@ endif()
 
 run("build" ${CMAKE_COMMAND} --build ${project_build})
 
-# The executable must run against the installed library, not the build tree's.
+# The executables must run against the installed libraries, not the build tree's.
+foreach(name osgtrilinear_install_math osgtrilinear_install_headless)
+    file(GLOB other ${project_build}/${name} ${project_build}/*/${name})
+    run("run ${name}" ${other})
+endforeach()
 file(GLOB exe ${project_build}/osgtrilinear_install_check ${project_build}/*/osgtrilinear_install_check)
 run("run" ${exe})
 execute_process(COMMAND ldd ${exe} OUTPUT_VARIABLE ldd_out ERROR_QUIET)

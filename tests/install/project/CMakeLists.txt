@@ -13,3 +13,12 @@ target_link_libraries(osgtrilinear_install_check PRIVATE osgTrilinear::osgTrilin
 # The package's version file must agree with the library it installed.
 target_compile_definitions(osgtrilinear_install_check PRIVATE
     EXPECTED_VERSION="${osgTrilinear_VERSION}")
+
+# The math core alone, with nothing of OpenSceneGraph.
+add_executable(osgtrilinear_install_math math_only.cpp)
+target_link_libraries(osgtrilinear_install_math PRIVATE osgTrilinear::math)
+
+# The headless renderer, for users' own programs.
+add_executable(osgtrilinear_install_headless headless.cpp)
+target_link_libraries(osgtrilinear_install_headless PRIVATE osgTrilinear::Headless
+    osgTrilinear::osgTrilinear)
