@@ -1,3 +1,14 @@
+# What every library of the nodekit shares: its version, hidden symbols but the exported ones,
+# and an install rpath that finds the other libraries of the nodekit beside it.
+function(osgtrilinear_library_properties target)
+    set_target_properties(${target} PROPERTIES
+        VERSION ${PROJECT_VERSION}
+        SOVERSION ${PROJECT_VERSION_MAJOR}
+        CXX_VISIBILITY_PRESET hidden
+        VISIBILITY_INLINES_HIDDEN ON
+        INSTALL_RPATH "$ORIGIN")
+endfunction()
+
 set(OSGTRILINEAR_MATH_HEADERS
     include/osgTrilinear/math/Export
     include/osgTrilinear/math/Types
@@ -84,12 +95,7 @@ add_library(osgTrilinearMath SHARED ${OSGTRILINEAR_MATH_SOURCES} ${OSGTRILINEAR_
 add_library(osgTrilinear::math ALIAS osgTrilinearMath)
 set_target_properties(osgTrilinearMath PROPERTIES EXPORT_NAME math)
 target_compile_definitions(osgTrilinearMath PRIVATE OSGTRILINEAR_MATH_LIBRARY)
-set_target_properties(osgTrilinearMath PROPERTIES
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
-    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+osgtrilinear_library_properties(osgTrilinearMath)
 target_include_directories(osgTrilinearMath PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -125,12 +131,7 @@ target_include_directories(osgTrilinear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(osgTrilinear::osgTrilinear ALIAS osgTrilinear)
 target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_LIBRARY
     OSGTRILINEAR_VERSION_STRING="${PROJECT_VERSION}")
-set_target_properties(osgTrilinear PROPERTIES
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
-    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+osgtrilinear_library_properties(osgTrilinear)
 target_include_directories(osgTrilinear PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -147,12 +148,7 @@ add_library(osgTrilinearAttachment SHARED ${OSGTRILINEAR_ATTACHMENT_SOURCES}
 add_library(osgTrilinear::Attachment ALIAS osgTrilinearAttachment)
 set_target_properties(osgTrilinearAttachment PROPERTIES EXPORT_NAME Attachment)
 target_compile_definitions(osgTrilinearAttachment PRIVATE OSGTRILINEAR_ATTACHMENT_LIBRARY)
-set_target_properties(osgTrilinearAttachment PROPERTIES
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
-    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+osgtrilinear_library_properties(osgTrilinearAttachment)
 target_link_libraries(osgTrilinearAttachment PUBLIC osgTrilinear)
 
 install(TARGETS osgTrilinearMath osgTrilinear osgTrilinearAttachment EXPORT osgTrilinearTargets
@@ -183,13 +179,8 @@ add_library(osgTrilinearGL SHARED src/headless/GLDispatch.cpp src/headless/GLDis
     ${gl_entry_sources})
 target_compile_definitions(osgTrilinearGL PRIVATE OSGTRILINEAR_GL_LIBRARY
     OSGTRILINEAR_GL_TRAMPOLINES=${gl_trampolines})
-set_target_properties(osgTrilinearGL PROPERTIES
-    EXPORT_NAME GL
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
-    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+osgtrilinear_library_properties(osgTrilinearGL)
+set_target_properties(osgTrilinearGL PROPERTIES EXPORT_NAME GL)
 target_link_libraries(osgTrilinearGL PRIVATE ${CMAKE_DL_LIBS})
 
 # The soname dlopen() asks for (libOSMesa.so.8 for libOSMesa.so -> libOSMesa.so.8.0.0).
@@ -213,12 +204,7 @@ add_library(osgTrilinearHeadless SHARED
 add_library(osgTrilinear::Headless ALIAS osgTrilinearHeadless)
 target_compile_definitions(osgTrilinearHeadless PRIVATE OSGTRILINEAR_HEADLESS_LIBRARY
     OSGTRILINEAR_OSMESA_SONAME="${osmesa_soname}")
-set_target_properties(osgTrilinearHeadless PROPERTIES
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON
-    INSTALL_RPATH "$ORIGIN") # the other libraries of the nodekit lie beside it
+osgtrilinear_library_properties(osgTrilinearHeadless)
 set_target_properties(osgTrilinearHeadless PROPERTIES EXPORT_NAME Headless)
 target_include_directories(osgTrilinearHeadless PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
