@@ -22,6 +22,8 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/AttachmentHost
     include/osgTrilinear/Attachment
     include/osgTrilinear/AnchorPlacement
+    include/osgTrilinear/LatticeCage
+    include/osgTrilinear/LatticeEditor
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
@@ -47,6 +49,9 @@ set(OSGTRILINEAR_SOURCES
     src/SubgraphSignature.cpp
     src/ProgramAdapter.cpp
     src/ProgramBinding.cpp
+    # The lattice's display and its editor (issue 13).
+    src/LatticeCage.cpp
+    src/LatticeEditor.cpp
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp
