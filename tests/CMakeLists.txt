@@ -79,6 +79,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/UserShaderGLTest.cpp
     nodes/StagedEvaluationGLTest.cpp
     nodes/DropInCorpusGLTest.cpp
+    nodes/LatticeEditorGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport

@@ -216,33 +216,39 @@ bool LatticeEditor::press(const osgGA::GUIEventAdapter& ea, const osg::Camera& c
     return true;
 }
 
-bool LatticeEditor::dragTarget(const osg::Camera& camera, double x, double y, bool shift,
+int LatticeEditor::dragAxis(const osg::Camera& camera, double x, double y, bool shift) const
+{
+    int axis = int(_constraint) - 1;
+    if (axis >= 0 || !shift)
+        return axis;
+    // The world axis whose screen direction is nearest the drag's.
+    osg::Vec2d drag = osg::Vec2d(x, y) - _pressPixel, a0;
+    osg::Vec3d origin, dir;
+    if (drag.normalize() <= 0.0 || !project(camera, _anchor, a0) || !ray(camera, x, y, origin, dir))
+        return -1;
+    const double scale = 1e-3 * std::max(1.0, (_anchor - origin).length());
+    double best = -1.0;
+    for (int a = 0; a < 3; ++a)
+    {
+        osg::Vec2d a1;
+        if (!project(camera, _anchor + axes[a] * scale, a1))
+            continue;
+        osg::Vec2d s = a1 - a0;
+        if (s.normalize() > 0.0 && std::fabs(s * drag) > best)
+        {
+            best = std::fabs(s * drag);
+            axis = a;
+        }
+    }
+    return axis;
+}
+
+bool LatticeEditor::dragTarget(const osg::Camera& camera, double x, double y, int axis,
                                osg::Vec3d& target) const
 {
     osg::Vec3d origin, dir;
     if (!ray(camera, x, y, origin, dir))
         return false;
-    int axis = int(_constraint) - 1;
-    if (axis < 0 && shift)
-    {
-        // The world axis whose screen direction is nearest the drag's.
-        osg::Vec2d drag = osg::Vec2d(x, y) - _pressPixel, a0;
-        const double scale = 1e-3 * std::max(1.0, (_anchor - origin).length());
-        double best = -1.0;
-        if (drag.normalize() > 0.0 && project(camera, _anchor, a0))
-            for (int a = 0; a < 3; ++a)
-            {
-                osg::Vec2d a1;
-                if (!project(camera, _anchor + axes[a] * scale, a1))
-                    continue;
-                osg::Vec2d s = a1 - a0;
-                if (s.normalize() > 0.0 && std::fabs(s * drag) > best)
-                {
-                    best = std::fabs(s * drag);
-                    axis = a;
-                }
-            }
-    }
     if (axis >= 0)
     {
         // The point of the axis line through the anchor nearest the ray.
@@ -269,10 +275,13 @@ bool LatticeEditor::drag(const osgGA::GUIEventAdapter& ea, const osg::Camera& ca
 {
     const osg::Vec2d pixel = eventPixel(ea, camera);
     const bool shift = (ea.getModKeyMask() & osgGA::GUIEventAdapter::MODKEY_SHIFT) != 0;
-    osg::Vec3d target;
-    if (!dragTarget(camera, pixel.x(), pixel.y(), shift, target))
+    // The displacement of the point under the cursor since the press, in the drag's constraint.
+    const int axis = dragAxis(camera, pixel.x(), pixel.y(), shift);
+    osg::Vec3d target, start;
+    if (!dragTarget(camera, pixel.x(), pixel.y(), axis, target) ||
+        !dragTarget(camera, _pressPixel.x(), _pressPixel.y(), axis, start))
         return true;
-    const osg::Vec3d delta = target - _anchor;
+    const osg::Vec3d delta = target - start;
     const osg::NodePath& path = _cage->getPathAbove();
     std::map<unsigned int, osg::Vec3d> positions;
     for (const auto& w : _weights)
