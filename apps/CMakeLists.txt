@@ -1,0 +1,2 @@
+# Applications installed with the nodekit.
+add_subdirectory(osgtrilinear_edit)

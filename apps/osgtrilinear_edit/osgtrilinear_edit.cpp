@@ -1,0 +1,199 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// osgtrilinear_edit: opens a model (or a file with deformations), shows the cages of its lattices,
+// edits them with the mouse (osgTrilinear::LatticeEditor), saves, bakes, renders headless.
+#include "EditScene.h"
+
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/LatticeEditor>
+
+#include <osg/ArgumentParser>
+#include <osgGA/TrackballManipulator>
+#include <osgViewer/ViewerEventHandlers>
+
+#include <iostream>
+
+namespace
+{
+
+const char* const Kinds[] = {"twist", "bend", "taper", "cylinder", "torus"};
+
+void usage(osg::ArgumentParser& args)
+{
+    osg::ApplicationUsage* u = args.getApplicationUsage();
+    u->setApplicationName(args.getApplicationName());
+    u->setCommandLineUsage(args.getApplicationName() + " [options] model");
+    u->addCommandLineOption("--grid <nx> <ny> <nz>",
+                            "put a new lattice of nx*ny*nz cells around the model");
+    u->addCommandLineOption("--twist <angle>[,axis]",
+                            "put a twist around the model (also --bend, "
+                            "--taper, --cylinder, --torus: the .deform kinds)");
+    u->addCommandLineOption("--out <file>", "save here ('s' in the viewer; at once with --batch)");
+    u->addCommandLineOption("--bake <file>",
+                            "write the deformed scene as plain geometry, then exit");
+    u->addCommandLineOption("--headless <png>", "render one image off-screen, then exit");
+    u->addCommandLineOption("--size <w> <h>", "the headless image's size (default 640 480)");
+    u->addCommandLineOption("--falloff <radius>", "proportional editing radius (world units)");
+    u->addCommandLineOption("--batch", "no viewer: do --out, --bake, --headless and exit");
+    u->addKeyboardMouseBinding("Left drag on a point", "move it (x/y/z held: along that axis)");
+    u->addKeyboardMouseBinding("Ctrl+click", "add a point to the selection");
+    u->addKeyboardMouseBinding("u / U", "undo / redo");
+    u->addKeyboardMouseBinding("r", "snap the selection (or all) back to rest");
+    u->addKeyboardMouseBinding("[ / ]", "smaller / larger falloff radius");
+    u->addKeyboardMouseBinding("n", "edit the next lattice");
+    u->addKeyboardMouseBinding("c", "show / hide the cages");
+    u->addKeyboardMouseBinding("s", "save to --out (default <model>.edited.osgt)");
+    u->addKeyboardMouseBinding("i", "OSG's frame statistics");
+}
+
+// The viewer's own keys: next lattice, cages on/off, save.
+class EditKeys : public osgGA::GUIEventHandler
+{
+public:
+    EditKeys(osg::Node* scene, osg::Group* cages,
+             const std::vector<osg::ref_ptr<osgTrilinear::LatticeEditor>>& editors,
+             const std::string& out)
+        : _scene(scene), _cages(cages), _editors(editors), _out(out)
+    {
+        activate(0);
+    }
+
+    bool handle(const osgGA::GUIEventAdapter& ea, osgGA::GUIActionAdapter&) override
+    {
+        if (ea.getEventType() != osgGA::GUIEventAdapter::KEYDOWN || ea.getHandled())
+            return false;
+        std::string error;
+        switch (ea.getKey())
+        {
+        case 'n':
+            activate((_active + 1) % std::max<std::size_t>(1, _editors.size()));
+            return true;
+        case 'c':
+            _cages->setNodeMask(_cages->getNodeMask() ? 0u : ~0u);
+            return true;
+        case 's':
+            if (edit::saveScene(*_scene, _out, error))
+                std::cout << "saved " << _out << std::endl;
+            else
+                std::cerr << "osgtrilinear_edit: " << error << std::endl;
+            return true;
+        default:
+            return false;
+        }
+    }
+
+private:
+    void activate(std::size_t n)
+    {
+        _active = n;
+        for (std::size_t e = 0; e < _editors.size(); ++e)
+        {
+            _editors[e]->setEnabled(e == n);
+            _editors[e]->getCage()->setPointSize(e == n ? 8.0f : 4.0f);
+        }
+        if (n < _editors.size())
+            std::cout << "editing lattice " << n << std::endl;
+    }
+
+    osg::ref_ptr<osg::Node> _scene;
+    osg::ref_ptr<osg::Group> _cages;
+    std::vector<osg::ref_ptr<osgTrilinear::LatticeEditor>> _editors;
+    std::string _out;
+    std::size_t _active = 0;
+};
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    osg::ArgumentParser args(&argc, argv);
+    usage(args);
+    if (args.read("-h") || args.read("--help") || argc < 2)
+    {
+        args.getApplicationUsage()->write(std::cout);
+        return argc < 2 ? 1 : 0;
+    }
+    edit::findPluginsBesideProgram();
+
+    osg::Vec3i res(0, 0, 0);
+    const bool grid = args.read("--grid", res.x(), res.y(), res.z());
+    std::string kind, value;
+    for (const char* k : Kinds)
+        if (args.read(std::string("--") + k, value))
+            kind = std::string(k) + "(" + value + ")";
+    std::string out, bake, headless;
+    args.read("--out", out);
+    args.read("--bake", bake);
+    args.read("--headless", headless);
+    int width = 640, height = 480;
+    args.read("--size", width, height);
+    double falloff = 0.0;
+    args.read("--falloff", falloff);
+    const bool batch = args.read("--batch") || !bake.empty() || !headless.empty();
+    args.reportRemainingOptionsAsUnrecognized();
+    if (args.errors() || argc != 2 || width <= 0 || height <= 0 ||
+        (grid && res.x() * res.y() * res.z() <= 0))
+    {
+        args.writeErrorMessages(std::cerr);
+        std::cerr << "usage: " << args.getApplicationName() << " [options] model (--help)"
+                  << std::endl;
+        return 1;
+    }
+    const std::string input = argv[1];
+    if (out.empty() && !batch)
+        out = input + ".edited.osgt";
+
+    std::string error;
+    osg::ref_ptr<osg::Node> scene = edit::loadModel(input, error);
+    if (scene && (grid || !kind.empty()))
+        scene = edit::wrapModel(scene.get(), kind, res, error);
+    if (!scene)
+    {
+        std::cerr << "osgtrilinear_edit: " << error << std::endl;
+        return 1;
+    }
+    const std::vector<osgTrilinear::DeformationNode*> nodes = edit::findDeformations(scene.get());
+    std::cout << edit::describe(nodes);
+
+    std::vector<osgTrilinear::LatticeCage*> cages;
+    osg::ref_ptr<osg::Group> cageGroup = edit::makeCages(nodes, cages);
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->addChild(scene.get());
+    root->addChild(cageGroup.get());
+
+    int rc = 0;
+    const auto fail = [&rc](const std::string& message)
+    {
+        std::cerr << "osgtrilinear_edit: " << message << std::endl;
+        rc = 1;
+    };
+    if (batch)
+    {
+        if (!out.empty() && !edit::saveScene(*scene, out, error))
+            fail(error);
+        if (!bake.empty() && !edit::bakeScene(*scene, bake, error))
+            fail(error);
+        osgTrilinear::RenderOptions options;
+        options.width = width;
+        options.height = height;
+        if (!headless.empty() && !osgTrilinear::renderToPNG(root.get(), headless, options))
+            fail("could not render '" + headless + "'");
+        return rc;
+    }
+
+    osgViewer::Viewer viewer(args);
+    std::vector<osg::ref_ptr<osgTrilinear::LatticeEditor>> editors;
+    for (osgTrilinear::LatticeCage* cage : cages)
+    {
+        editors.push_back(new osgTrilinear::LatticeEditor(cage));
+        editors.back()->setFalloffRadius(falloff);
+    }
+    for (const auto& e : editors)
+        viewer.addEventHandler(e.get());
+    viewer.addEventHandler(new EditKeys(scene.get(), cageGroup.get(), editors, out));
+    osg::ref_ptr<osgViewer::StatsHandler> stats = new osgViewer::StatsHandler;
+    stats->setKeyEventTogglesOnScreenStats('i');
+    viewer.addEventHandler(stats.get());
+    viewer.setCameraManipulator(new osgGA::TrackballManipulator);
+    viewer.setSceneData(root.get());
+    return viewer.run();
+}
