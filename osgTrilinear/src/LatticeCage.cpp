@@ -369,11 +369,14 @@ void LatticeCage::rebuild(const osg::NodePath& above, const osg::Matrixd& toCage
     {
         ss->setAttribute(new osg::Depth(osg::Depth::ALWAYS, 0.0, 1.0, false));
         ss->setRenderBinDetails(1000, "RenderBin");
+        // The points over the lines that meet them.
+        _points->getOrCreateStateSet()->setRenderBinDetails(1001, "RenderBin");
     }
     else
     {
         ss->removeAttribute(osg::StateAttribute::DEPTH);
         ss->setRenderBinToInherit();
+        _points->getOrCreateStateSet()->setRenderBinToInherit();
     }
     dirtyBound();
 }

@@ -47,3 +47,16 @@ target_link_libraries(osgTrilinearPluginsGLTest PRIVATE
 add_dependencies(osgTrilinearPluginsGLTest osgdb_serializers_osgtrilinear osgdb_deform)
 gtest_discover_tests(osgTrilinearPluginsGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}" TIMEOUT 240)
+
+# osgtrilinear_edit run as a program (apps/): bake, save, headless image.
+if(OSGTRILINEAR_BUILD_APPS)
+    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolGLTest.cpp)
+    target_compile_definitions(osgTrilinearEditToolGLTest PRIVATE ${plugin_test_definitions}
+        OSGTRILINEAR_EDIT_TOOL="$<TARGET_FILE:osgtrilinear_edit>")
+    target_link_libraries(osgTrilinearEditToolGLTest PRIVATE
+        osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    add_dependencies(osgTrilinearEditToolGLTest osgtrilinear_edit osgdb_serializers_osgtrilinear
+        osgdb_deform)
+    gtest_discover_tests(osgTrilinearEditToolGLTest DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};${plugin_test_env}")
+endif()
