@@ -1,10 +1,13 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The .deform pseudo-loader: "model.osgt.twist(180).deform" loads model.osgt and wraps it in an
 // osgTrilinear::DeformationGrid fitted to the model's bounding box. The kinds, their arguments
-// and axes are listed in DeformSpec.cpp (usage()) and plugins/README.md.
+// and axes are listed in DeformSpec.cpp (usage()) and plugins/README.md. "model.osgt.bake.deform"
+// (or any kind with the option DeformBake) reads the scene baked into plain geometry
+// (osgTrilinear::bakeDeformations), e.g. for osgconv.
 
 #include "DeformSpec.h"
 
+#include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
 
 #include <osg/ComputeBoundsVisitor>
@@ -30,6 +33,7 @@ public:
         supportsOption("DeformResolution=<n>|<nx,ny,nz>",
                        "cells of the grid (default: per kind, fine along the bent axes)");
         supportsOption("DeformMode=PRECISE|HARDWARE", "evaluation mode of the grid");
+        supportsOption("DeformBake", "return the deformed scene baked into plain geometry");
     }
 
     const char* className() const override { return "osgTrilinear deformation pseudo-loader"; }
@@ -44,6 +48,16 @@ public:
     {
         if (!acceptsExtension(osgDB::getLowerCaseFileExtension(fileName)))
             return ReadResult::FILE_NOT_HANDLED;
+
+        bool bake = false;
+        std::string baked;
+        if (isBakeName(fileName, baked))
+        {
+            osg::ref_ptr<osg::Node> model = osgDB::readRefNodeFile(baked, options);
+            if (!model)
+                return failure(fileName, "could not load the model '" + baked + "'");
+            return osgTrilinear::bakeDeformations(*model).release();
+        }
 
         deform::Spec spec;
         math::Status s = deform::parse(fileName, spec);
@@ -64,6 +78,8 @@ public:
                     if (!s)
                         return failure(fileName, s.message());
                 }
+                else if (token == "DeformBake")
+                    bake = true;
                 else if (token.compare(0, 11, "DeformMode=") == 0)
                 {
                     mode = token.substr(11);
@@ -97,10 +113,23 @@ public:
             node->setEvaluationMode(osgTrilinear::DeformationNode::HARDWARE);
         node->setName(osgDB::getSimpleFileName(fileName));
         node->addChild(model.get());
+        if (bake)
+            return osgTrilinear::bakeDeformations(*node).release();
         return node.release();
     }
 
 private:
+    // "<model>.bake.deform": the model's file name in model.
+    static bool isBakeName(const std::string& fileName, std::string& model)
+    {
+        const std::string suffix = ".bake.deform";
+        if (fileName.size() <= suffix.size() ||
+            osgDB::convertToLowerCase(fileName.substr(fileName.size() - suffix.size())) != suffix)
+            return false;
+        model = fileName.substr(0, fileName.size() - suffix.size());
+        return true;
+    }
+
     static ReadResult failure(const std::string& fileName, const std::string& message)
     {
         const std::string text = "osgdb_deform: cannot read '" + fileName + "': " + message;

@@ -7,6 +7,7 @@
 #include <osg/MatrixTransform>
 
 #include <cmath>
+#include <functional>
 
 using namespace plugintest;
 using osgTrilinear::DeformationGrid;
@@ -91,4 +92,81 @@ TEST_F(Osgconv, ConvertsADeformPseudoFile)
     osg::ref_ptr<osg::Node> converted = osgDB::readRefNodeFile(perTest("tools_twisted.osgb"));
     ASSERT_TRUE(dynamic_cast<DeformationGrid*>(converted.get()));
     EXPECT_TRUE(sameScene(direct.get(), converted.get()));
+}
+
+namespace
+{
+
+// The vertices of every Vec3Array geometry below node, each mapped by map, in traversal order;
+// counts the transforms met.
+struct VertexList : public osg::NodeVisitor
+{
+    explicit VertexList(std::function<osg::Vec3d(const osg::Vec3d&)> f)
+        : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN), map(std::move(f))
+    {
+    }
+    void apply(osg::Transform& t) override
+    {
+        ++transforms;
+        traverse(t);
+    }
+    void apply(osg::Geometry& g) override
+    {
+        if (const osg::Vec3Array* v = dynamic_cast<const osg::Vec3Array*>(g.getVertexArray()))
+            for (const osg::Vec3& p : *v)
+                points.push_back(map(p));
+    }
+    std::function<osg::Vec3d(const osg::Vec3d&)> map;
+    std::vector<osg::Vec3d> points;
+    unsigned int transforms = 0;
+};
+
+void expectSamePoints(const std::vector<osg::Vec3d>& a, const std::vector<osg::Vec3d>& b)
+{
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 8u);
+    for (std::size_t n = 0; n < a.size(); ++n)
+        EXPECT_LT((a[n] - b[n]).length(), 1e-5) << n; // float vertices
+}
+
+} // namespace
+
+// osgconv bakes through the pseudo-loader: "<file>.bake.deform" is the scene as plain geometry,
+// each vertex the exact nested evaluation (the nodes' CPU deform(), inner first).
+TEST_F(Osgconv, BakesThroughTheBakeKind)
+{
+    convert("'" + perTest("tools_scene.osgt") + ".bake.deform'", perTest("tools_baked.osgt"));
+    osg::ref_ptr<osg::Node> baked = osgDB::readRefNodeFile(perTest("tools_baked.osgt"));
+    ASSERT_TRUE(baked);
+    EXPECT_EQ(readText(perTest("tools_baked.osgt")).find("osgTrilinear"), std::string::npos);
+    DeformationGrid* grid = dynamic_cast<DeformationGrid*>(original.get());
+    ASSERT_TRUE(grid);
+    TrilinearTransform* t = dynamic_cast<TrilinearTransform*>(grid->getChild(0));
+    ASSERT_TRUE(t);
+    VertexList expected([&](const osg::Vec3d& p) { return grid->deform(t->deform(p)); });
+    VertexList got([](const osg::Vec3d& p) { return p; });
+    original->accept(expected);
+    baked->accept(got);
+    EXPECT_EQ(got.transforms, 0u);
+    expectSamePoints(got.points, expected.points);
+}
+
+// ... and with -O DeformBake any kind comes out baked.
+TEST_F(Osgconv, BakesAKindWithTheDeformBakeOption)
+{
+    ASSERT_TRUE(osgDB::writeNodeFile(*makeBoxGeode(osg::Vec3(2.0f, 1.0f, 1.0f), 3),
+                                     perTest("tools_box.osgt")));
+    const std::string pseudo = perTest("tools_box.osgt") + ".twist(90).deform";
+    convert("'" + pseudo + "' -O DeformBake", perTest("tools_twist_baked.osgb"));
+    osg::ref_ptr<osg::Node> baked = osgDB::readRefNodeFile(perTest("tools_twist_baked.osgb"));
+    osg::ref_ptr<DeformationGrid> grid =
+        dynamic_cast<DeformationGrid*>(osgDB::readRefNodeFile(pseudo).get());
+    ASSERT_TRUE(baked);
+    ASSERT_TRUE(grid);
+    VertexList expected([&](const osg::Vec3d& p) { return grid->deform(p); });
+    VertexList got([](const osg::Vec3d& p) { return p; });
+    grid->accept(expected);
+    baked->accept(got);
+    EXPECT_EQ(got.transforms, 0u);
+    expectSamePoints(got.points, expected.points);
 }
