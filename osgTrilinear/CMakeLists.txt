@@ -24,6 +24,7 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/AnchorPlacement
     include/osgTrilinear/LatticeCage
     include/osgTrilinear/LatticeEditor
+    include/osgTrilinear/UpdateLattice
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
@@ -52,6 +53,7 @@ set(OSGTRILINEAR_SOURCES
     # The lattice's display and its editor (issue 13).
     src/LatticeCage.cpp
     src/LatticeEditor.cpp
+    src/UpdateLattice.cpp
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp

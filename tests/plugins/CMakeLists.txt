@@ -29,6 +29,7 @@ add_executable(osgTrilinearPluginsTest
     BadFileTest.cpp
     DeformLoaderTest.cpp
     ToolsTest.cpp
+    KeyframedLatticeTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
 target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)

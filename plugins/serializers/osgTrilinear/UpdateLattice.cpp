@@ -1,0 +1,94 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// UpdateLattice: the named lattice poses. The weight channels are osgAnimation's (an
+// Animation's FloatLinearChannels in the BasicAnimationManager), written by OSG's wrappers.
+
+// osg::Object is a virtual base of the callback: the wrappers must cast dynamically (as
+// OpenSceneGraph's own osgAnimation wrappers do).
+#undef OBJECT_CAST
+#define OBJECT_CAST dynamic_cast
+
+#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/math/Grid>
+
+#include "SerializerUtil.h"
+
+#include <osgDB/ObjectWrapper>
+#include <osgDB/Serializer>
+
+namespace
+{
+
+using osgTrilinear::UpdateLattice;
+namespace ser = osgTrilinear::serializers;
+
+bool checkPoses(const UpdateLattice& cb)
+{
+    return !cb.getPoses().empty();
+}
+
+// Counts are bounded (poses by 4096, points by math::Grid::MaxControlPoints) before any
+// allocation.
+bool readPoses(osgDB::InputStream& is, UpdateLattice& cb)
+{
+    const char* where = "UpdateLattice::Poses";
+    if (ser::failedBefore(is))
+        return false;
+    const unsigned int count = is.readSize();
+    if (ser::failedBefore(is))
+        return false;
+    if (count > 4096)
+        return ser::fail(is, where, std::to_string(count) + " poses (at most 4096)");
+    std::vector<UpdateLattice::Pose> poses(count);
+    is >> is.BEGIN_BRACKET;
+    for (UpdateLattice::Pose& pose : poses)
+    {
+        is.readWrappedString(pose.name);
+        const unsigned int points = is.readSize();
+        if (ser::failedBefore(is))
+            return false;
+        if (points > osgTrilinear::math::Grid::MaxControlPoints)
+            return ser::fail(is, where, std::to_string(points) + " points in a pose");
+        pose.points.resize(points);
+        is >> is.BEGIN_BRACKET;
+        for (osg::Vec3d& p : pose.points)
+            if (!ser::readFinite(is, where, p))
+                return false;
+        is >> is.END_BRACKET;
+    }
+    is >> is.END_BRACKET;
+    if (ser::failedBefore(is))
+        return false;
+    cb.setPoses(poses);
+    return true;
+}
+
+bool writePoses(osgDB::OutputStream& os, const UpdateLattice& cb)
+{
+    os.writeSize(static_cast<unsigned int>(cb.getPoses().size()));
+    os << os.BEGIN_BRACKET << std::endl;
+    for (const UpdateLattice::Pose& pose : cb.getPoses())
+    {
+        os.writeWrappedString(pose.name);
+        os.writeSize(static_cast<unsigned int>(pose.points.size()));
+        os << os.BEGIN_BRACKET << std::endl;
+        for (const osg::Vec3d& p : pose.points)
+        {
+            ser::writeVec3d(os, p);
+            os << std::endl;
+        }
+        os << os.END_BRACKET << std::endl;
+    }
+    os << os.END_BRACKET << std::endl;
+    return true;
+}
+
+} // namespace
+
+REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_UpdateLattice,
+                               new osgTrilinear::UpdateLattice, osgTrilinear::UpdateLattice,
+                               "osg::Object osg::Callback osg::NodeCallback "
+                               "osgTrilinear::UpdateLattice")
+{
+    // Version 0 of the osgTrilinear domain.
+    ADD_USER_SERIALIZER(Poses);
+}
