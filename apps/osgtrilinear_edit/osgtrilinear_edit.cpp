@@ -5,6 +5,7 @@
 
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/LatticeEditor>
+#include <osgTrilinear/UpdateLattice>
 
 #include <osg/ArgumentParser>
 #include <osgGA/TrackballManipulator>
@@ -42,6 +43,7 @@ void usage(osg::ArgumentParser& args)
     u->addKeyboardMouseBinding("n", "edit the next lattice");
     u->addKeyboardMouseBinding("c", "show / hide the cages");
     u->addKeyboardMouseBinding("s", "save to --out (default <model>.edited.osgt)");
+    u->addKeyboardMouseBinding("k", "record the lattice as a pose (osgTrilinear::UpdateLattice)");
     u->addKeyboardMouseBinding("i", "OSG's frame statistics");
 }
 
@@ -70,6 +72,9 @@ public:
         case 'c':
             _cages->setNodeMask(_cages->getNodeMask() ? 0u : ~0u);
             return true;
+        case 'k':
+            recordPose();
+            return true;
         case 's':
             if (edit::saveScene(*_scene, _out, error))
                 std::cout << "saved " << _out << std::endl;
@@ -82,6 +87,30 @@ public:
     }
 
 private:
+    // The lattice being edited, as a pose of its UpdateLattice (made on first use).
+    void recordPose()
+    {
+        if (_active >= _editors.size())
+            return;
+        osgTrilinear::DeformationNode* node = _editors[_active]->getCage()->getDeformation();
+        osgTrilinear::UpdateLattice* cb =
+            dynamic_cast<osgTrilinear::UpdateLattice*>(node->getUpdateCallback());
+        if (!cb && node->getUpdateCallback())
+        {
+            std::cerr << "osgtrilinear_edit: the lattice has another update callback" << std::endl;
+            return;
+        }
+        if (!cb)
+        {
+            cb = new osgTrilinear::UpdateLattice(node->getName().empty() ? "lattice"
+                                                                         : node->getName());
+            node->setUpdateCallback(cb);
+        }
+        const std::string name = "pose" + std::to_string(cb->getPoses().size());
+        cb->recordPose(name, *node);
+        std::cout << "recorded " << name << " of '" << cb->getName() << "'" << std::endl;
+    }
+
     void activate(std::size_t n)
     {
         _active = n;
