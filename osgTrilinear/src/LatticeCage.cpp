@@ -12,6 +12,8 @@
 #include <osg/Notify>
 #include <osg/Point>
 
+#include <cstdint>
+
 namespace osgTrilinear
 {
 

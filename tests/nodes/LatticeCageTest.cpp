@@ -4,10 +4,11 @@
 // with the nodes' own evaluation; the arrays follow edits and are left alone when hidden.
 #include "NodeTestUtil.h"
 
+#include "../attachment/AttachmentTestUtil.h" // update traversals without a viewer
+
 #include <osgTrilinear/LatticeCage>
 
 #include <osg/MatrixTransform>
-#include <osgUtil/UpdateVisitor>
 
 using namespace nodetest;
 using osgTrilinear::LatticeCage;
@@ -72,11 +73,10 @@ struct NestedScene
 
     void runUpdate()
     {
-        osg::ref_ptr<osgUtil::UpdateVisitor> uv = new osgUtil::UpdateVisitor;
-        osg::ref_ptr<osg::FrameStamp> fs = new osg::FrameStamp;
-        uv->setFrameStamp(fs.get());
-        root->accept(*uv);
+        attachtest::update(root.get(), frame, 0.04 * frame);
+        ++frame;
     }
+    unsigned int frame = 0;
 };
 
 std::vector<osg::Vec3d> arrayOf(const osg::Geometry* g)

@@ -5,11 +5,12 @@
 // time and the documented blend between.
 #include "PluginTestUtil.h"
 
+#include "../attachment/AttachmentTestUtil.h" // update traversals without a viewer
+
 #include <osgTrilinear/UpdateLattice>
 
 #include <osgAnimation/BasicAnimationManager>
 #include <osgAnimation/Channel>
-#include <osgUtil/UpdateVisitor>
 
 using namespace plugintest;
 using namespace osgTrilinear;
@@ -73,17 +74,6 @@ osg::ref_ptr<osg::Group> makeScene()
     return root;
 }
 
-void updateAt(osg::Node* root, double time, unsigned int frame)
-{
-    osg::ref_ptr<osgUtil::UpdateVisitor> uv = new osgUtil::UpdateVisitor;
-    osg::ref_ptr<osg::FrameStamp> fs = new osg::FrameStamp;
-    fs->setFrameNumber(frame);
-    fs->setReferenceTime(time);
-    fs->setSimulationTime(time);
-    uv->setFrameStamp(fs.get());
-    root->accept(*uv);
-}
-
 } // namespace
 
 TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
@@ -112,13 +102,14 @@ TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
     ASSERT_TRUE(manager);
     ASSERT_EQ(manager->getAnimationList().size(), 1u);
 
-    updateAt(root.get(), 0.0, 0); // links the channels
+    attachtest::update(root.get(), 0, 0.0); // links the channels
     manager->playAnimation(manager->getAnimationList()[0].get());
-    updateAt(root.get(), 0.0, 1);
+    attachtest::update(root.get(), 1, 0.0);
     EXPECT_EQ(grid->getControlPoints(), restLattice());
-    updateAt(root.get(), 1.0, 2);
+    attachtest::update(root.get(), 2, 1.0);
     EXPECT_EQ(grid->getControlPoints(), pose(1.0));
-    updateAt(root.get(), 1.5, 3); // half of each: rest + (bend - rest) / 2 + (squash - rest) / 2
+    attachtest::update(root.get(), 3,
+                       1.5); // half of each: rest + (bend - rest) / 2 + (squash - rest) / 2
     const std::vector<osg::Vec3d> rest = restLattice(), a = pose(1.0), b = pose(-2.0);
     for (std::size_t n = 0; n < rest.size(); ++n)
         EXPECT_LT((grid->getControlPoints()[n] -
@@ -126,7 +117,7 @@ TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
                       .length(),
                   1e-6)
             << n;
-    updateAt(root.get(), 2.0, 4);
+    attachtest::update(root.get(), 4, 2.0);
     EXPECT_EQ(grid->getControlPoints(), pose(-2.0));
 }
 
