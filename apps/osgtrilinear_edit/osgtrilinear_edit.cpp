@@ -159,8 +159,11 @@ int main(int argc, char** argv)
     args.read("--falloff", falloff);
     const bool batch = args.read("--batch") || !bake.empty() || !headless.empty();
     args.reportRemainingOptionsAsUnrecognized();
-    if (args.errors() || argc != 2 || width <= 0 || height <= 0 ||
-        (grid && res.x() * res.y() * res.z() <= 0))
+    if (grid && (res.x() < 1 || res.y() < 1 || res.z() < 1))
+        args.reportError("--grid needs at least one cell per axis");
+    if (width <= 0 || height <= 0)
+        args.reportError("--size needs a positive width and height");
+    if (args.errors() || argc != 2)
     {
         args.writeErrorMessages(std::cerr);
         std::cerr << "usage: " << args.getApplicationName() << " [options] model (--help)"
