@@ -21,6 +21,7 @@ add_library(osgTrilinearSerializers OBJECT
     serializers/osgTrilinear/Anchor.cpp
     serializers/osgTrilinear/Attachment.cpp
     serializers/osgTrilinear/UpdateLattice.cpp
+    serializers/osgTrilinear/PlayingAnimationManager.cpp
     serializers/osgTrilinear/LibraryWrapper.cpp
 )
 set_target_properties(osgTrilinearSerializers PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -126,4 +126,23 @@ void UpdateLattice::operator()(osg::Node* node, osg::NodeVisitor* nv)
     traverse(node, nv);
 }
 
+PlayingAnimationManager::PlayingAnimationManager(const PlayingAnimationManager& m,
+                                                 const osg::CopyOp& copyop)
+    : osg::Object(m, copyop), osg::Callback(m, copyop), osgAnimation::BasicAnimationManager(m,
+                                                                                            copyop)
+{
+}
+
+void PlayingAnimationManager::operator()(osg::Node* node, osg::NodeVisitor* nv)
+{
+    // The first update links and sets the start time; the animations play from there.
+    osgAnimation::BasicAnimationManager::operator()(node, nv);
+    if (!_started && nv && nv->getFrameStamp())
+    {
+        _started = true;
+        for (const osg::ref_ptr<osgAnimation::Animation>& a : getAnimationList())
+            playAnimation(a.get());
+    }
+}
+
 } // namespace osgTrilinear

@@ -49,7 +49,7 @@ osgAnimation::FloatLinearChannel* weightChannel(const std::string& name,
     return c;
 }
 
-osg::ref_ptr<osg::Group> makeScene()
+osg::ref_ptr<osg::Group> makeScene(osgAnimation::BasicAnimationManager* manager)
 {
     osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
     grid->setDomain(osg::BoundingBoxd(0.0, 0.0, 0.0, 2.0, 1.0, 1.0));
@@ -65,12 +65,10 @@ osg::ref_ptr<osg::Group> makeScene()
     anim->addChannel(weightChannel("bend", {{0.0, 0.0f}, {1.0, 1.0f}, {2.0, 0.0f}}));
     anim->addChannel(weightChannel("squash", {{0.0, 0.0f}, {1.0, 0.0f}, {2.0, 1.0f}}));
     anim->setPlayMode(osgAnimation::Animation::ONCE);
-    osg::ref_ptr<osgAnimation::BasicAnimationManager> manager =
-        new osgAnimation::BasicAnimationManager;
     manager->registerAnimation(anim.get());
     osg::ref_ptr<osg::Group> root = new osg::Group;
     root->addChild(grid.get());
-    root->setUpdateCallback(manager.get());
+    root->setUpdateCallback(manager);
     return root;
 }
 
@@ -79,7 +77,7 @@ osg::ref_ptr<osg::Group> makeScene()
 TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
 {
     usePluginsOfThisBuild();
-    osg::ref_ptr<osg::Group> original = makeScene();
+    osg::ref_ptr<osg::Group> original = makeScene(new osgAnimation::BasicAnimationManager);
     ASSERT_TRUE(osgDB::writeNodeFile(*original, perTest("keyed.osgt")));
     const std::string text = readText(perTest("keyed.osgt"));
     EXPECT_EQ(text.find("Unsupported wrapper"), std::string::npos);
@@ -124,7 +122,7 @@ TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
 TEST(KeyframedLattice, BadPosesAreRefused)
 {
     usePluginsOfThisBuild();
-    osg::ref_ptr<osg::Group> original = makeScene();
+    osg::ref_ptr<osg::Group> original = makeScene(new osgAnimation::BasicAnimationManager);
     ASSERT_TRUE(osgDB::writeNodeFile(*original, perTest("keyed.osgt")));
     std::string text = readText(perTest("keyed.osgt"));
     // A pose count far past the limit fails the read instead of allocating.
@@ -135,4 +133,26 @@ TEST(KeyframedLattice, BadPosesAreRefused)
     NotifyCapture capture;
     EXPECT_FALSE(osgDB::readRefNodeFile(perTest("bad.osgt")));
     EXPECT_TRUE(capture.contains("UpdateLattice::Poses")) << capture.text();
+}
+
+// A PlayingAnimationManager plays its animations from its first update, with no playAnimation()
+// call (as in osgviewer): the poses come at the keyed times after that first update.
+TEST(KeyframedLattice, PlayingManagerPlaysAFileWithoutACall)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Group> original = makeScene(new PlayingAnimationManager);
+    ASSERT_TRUE(osgDB::writeNodeFile(*original, perTest("playing.osgb")));
+    osg::ref_ptr<osg::Group> root =
+        dynamic_cast<osg::Group*>(osgDB::readRefNodeFile(perTest("playing.osgb")).get());
+    ASSERT_TRUE(root);
+    ASSERT_TRUE(dynamic_cast<PlayingAnimationManager*>(root->getUpdateCallback()));
+    DeformationGrid* grid = dynamic_cast<DeformationGrid*>(root->getChild(0));
+    ASSERT_TRUE(grid);
+    attachtest::update(root.get(), 0, 5.0);
+    attachtest::update(root.get(), 1, 5.0);
+    EXPECT_EQ(grid->getControlPoints(), restLattice());
+    attachtest::update(root.get(), 2, 6.0);
+    EXPECT_EQ(grid->getControlPoints(), pose(1.0));
+    attachtest::update(root.get(), 3, 7.0);
+    EXPECT_EQ(grid->getControlPoints(), pose(-2.0));
 }

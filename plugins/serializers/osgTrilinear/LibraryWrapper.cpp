@@ -10,5 +10,6 @@ USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationGrid)
 USE_SERIALIZER_WRAPPER(osgTrilinear_Anchor)
 USE_SERIALIZER_WRAPPER(osgTrilinear_Attachment)
 USE_SERIALIZER_WRAPPER(osgTrilinear_UpdateLattice)
+USE_SERIALIZER_WRAPPER(osgTrilinear_PlayingAnimationManager)
 
 extern "C" void wrapper_serializer_library_osgtrilinear(void) {}
