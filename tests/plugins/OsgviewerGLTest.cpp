@@ -8,10 +8,12 @@
 #include "PluginTestUtil.h"
 
 #include <osgTrilinear/Headless>
+#include <osgTrilinear/UpdateLattice>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>
 
+#include <osgAnimation/Channel>
 #include <osgDB/FileNameUtils>
 #include <osgDB/FileUtils>
 
@@ -105,6 +107,84 @@ osgTrilinear::RenderOptions viewerLikeOptions()
     return options; // fovy 30, OSG's clear colour, headlight, home view: as osgviewer
 }
 
+// Runs osgviewer on file under Xvfb and returns the screen copy that matches reference best
+// (null on failure, with what went wrong in output).
+osg::ref_ptr<osg::Image> osgviewerShot(const std::string& file, const osg::Image& reference,
+                                       std::string& output)
+{
+    // osgviewer under Xvfb; the script copies the screen every 0.1 s while osgviewer runs.
+    const std::string fbdir = osgDB::getCurrentWorkingDirectory() + "/" + perTest("viewer_fb");
+    const std::string shots = osgDB::getCurrentWorkingDirectory() + "/" + perTest("viewer_shots");
+    const std::string script = perTest("viewer_capture.sh");
+    if (std::system(
+            ("rm -rf '" + fbdir + "' '" + shots + "' && mkdir -p '" + fbdir + "' '" + shots + "'")
+                .c_str()) != 0)
+        return nullptr;
+    writeText(script,
+              "#!/bin/sh\n"
+              "# $1: Xvfb's -fbdir, $2: where the shots go\n"
+              "osgviewer --window 0 0 " +
+                  std::to_string(Width) + " " + std::to_string(Height) + " '" + file +
+                  "' &\n"
+                  "pid=$!\n"
+                  "i=0\n"
+                  "while kill -0 $pid 2>/dev/null; do\n"
+                  "    sleep 0.1\n"
+                  "    cp \"$1/Xvfb_screen0\" \"$2/shot_$i.xwd\" 2>/dev/null && i=$((i+1))\n"
+                  "done\n"
+                  "wait $pid\n"
+                  "rc=$?\n"
+                  "echo \"osgviewer exit status $rc, $i screen copies\"\n"
+                  "exit $rc\n");
+    const int rc = run(toolEnvironment() +
+                           "OSG_RUN_FRAME_COUNT=90 OSG_RUN_MAX_FRAME_RATE=30 xvfb-run -a -s "
+                           "\"-screen 0 640x480x24 -fbdir " +
+                           fbdir + "\" sh " + script + " '" + fbdir + "' '" + shots + "'",
+                       output);
+    if (rc != 0 || output.find("Unsupported wrapper class") != std::string::npos)
+        return nullptr;
+
+    // The copy that matches the reference best (the first ones may predate the window, the
+    // last ones its closing).
+    osg::ref_ptr<osg::Image> best;
+    double bestFraction = 2.0;
+    int copies = 0;
+    for (int i = 0;; ++i)
+    {
+        const std::string path = shots + "/shot_" + std::to_string(i) + ".xwd";
+        if (!osgDB::fileExists(path))
+            break;
+        ++copies;
+        osg::ref_ptr<osg::Image> shot = readXwdWindow(path);
+        if (!shot)
+            continue;
+        const testsupport::ImageDifference diff =
+            testsupport::compareImages(reference, *shot, 24, false);
+        if (diff.comparable && diff.fractionOverThreshold < bestFraction)
+        {
+            bestFraction = diff.fractionOverThreshold;
+            best = shot;
+        }
+    }
+    output += std::to_string(copies) +
+              " screen copies; best: " + std::to_string(bestFraction * 100.0) +
+              "% of the pixels differ from the headless render by more than 24\n";
+    return best;
+}
+
+// What osgviewer shows: like the headless render of the file, not like the undeformed box.
+void expectDeformedShot(const osg::Image& best, const osg::Image& reference,
+                        const osg::Image& undeformed)
+{
+    EXPECT_TRUE(testsupport::imagesMatch(reference, best, 24, 0.01, "osgviewer_vs_headless"));
+    const osg::Vec4ub background = testsupport::toUByte(osg::Vec4(0.2f, 0.2f, 0.4f, 1.0f));
+    EXPECT_GT(testsupport::countNonBackground(best, background, 8), 5000u);
+    const testsupport::ImageDifference plain =
+        testsupport::compareImages(undeformed, best, 24, false);
+    EXPECT_GT(plain.fractionOverThreshold, 0.03)
+        << "the osgviewer image looks like the undeformed box";
+}
+
 } // namespace
 
 TEST(OsgviewerGLTest, ShowsTheDeformedSceneOfAWrittenFile)
@@ -126,73 +206,59 @@ TEST(OsgviewerGLTest, ShowsTheDeformedSceneOfAWrittenFile)
     ASSERT_TRUE(undeformed.valid());
     testsupport::writeTestImage(*reference, "headless");
 
-    // osgviewer under Xvfb; the script copies the screen every 0.1 s while osgviewer runs.
-    const std::string fbdir = osgDB::getCurrentWorkingDirectory() + "/viewer_fb";
-    const std::string shots = osgDB::getCurrentWorkingDirectory() + "/viewer_shots";
-    ASSERT_EQ(std::system(("rm -rf '" + fbdir + "' '" + shots + "' && mkdir -p '" + fbdir + "' '" +
-                           shots + "'")
-                              .c_str()),
-              0);
-    writeText("viewer_capture.sh",
-              "#!/bin/sh\n"
-              "# $1: Xvfb's -fbdir, $2: where the shots go\n"
-              "osgviewer --window 0 0 " +
-                  std::to_string(Width) + " " + std::to_string(Height) +
-                  " viewer_scene.osgt &\n"
-                  "pid=$!\n"
-                  "i=0\n"
-                  "while kill -0 $pid 2>/dev/null; do\n"
-                  "    sleep 0.1\n"
-                  "    cp \"$1/Xvfb_screen0\" \"$2/shot_$i.xwd\" 2>/dev/null && i=$((i+1))\n"
-                  "done\n"
-                  "wait $pid\n"
-                  "rc=$?\n"
-                  "echo \"osgviewer exit status $rc, $i screen copies\"\n"
-                  "exit $rc\n");
     std::string output;
-    const int rc = run(toolEnvironment() +
-                           "OSG_RUN_FRAME_COUNT=90 OSG_RUN_MAX_FRAME_RATE=30 xvfb-run -a -s "
-                           "\"-screen 0 640x480x24 -fbdir " +
-                           fbdir + "\" sh viewer_capture.sh '" + fbdir + "' '" + shots + "'",
-                       output);
-    ASSERT_EQ(rc, 0) << output;
-    EXPECT_EQ(output.find("Unsupported wrapper class"), std::string::npos) << output;
-
-    // The copy that matches the headless render best (the first ones may predate the window,
-    // the last ones its closing).
-    osg::ref_ptr<osg::Image> best;
-    double bestFraction = 2.0;
-    int copies = 0;
-    for (int i = 0;; ++i)
-    {
-        const std::string path = shots + "/shot_" + std::to_string(i) + ".xwd";
-        if (!osgDB::fileExists(path))
-            break;
-        ++copies;
-        osg::ref_ptr<osg::Image> shot = readXwdWindow(path);
-        if (!shot)
-            continue;
-        const testsupport::ImageDifference diff =
-            testsupport::compareImages(*reference, *shot, 24, false);
-        if (diff.comparable && diff.fractionOverThreshold < bestFraction)
-        {
-            bestFraction = diff.fractionOverThreshold;
-            best = shot;
-        }
-    }
-    ASSERT_GT(copies, 0) << output;
+    osg::ref_ptr<osg::Image> best = osgviewerShot("viewer_scene.osgt", *reference, output);
+    std::cout << output;
     ASSERT_TRUE(best.valid()) << "no readable screen copy\n" << output;
     testsupport::writeTestImage(*best, "osgviewer");
-    std::cout << copies << " screen copies; best: " << bestFraction * 100.0
-              << "% of the pixels differ from the headless render by more than 24\n";
+    expectDeformedShot(*best, *reference, *undeformed);
+}
 
-    // osgviewer drew the deformed scene: like the headless render of the file...
-    EXPECT_TRUE(testsupport::imagesMatch(*reference, *best, 24, 0.01, "osgviewer_vs_headless"));
-    const osg::Vec4ub background = testsupport::toUByte(osg::Vec4(0.2f, 0.2f, 0.4f, 1.0f));
-    EXPECT_GT(testsupport::countNonBackground(*best, background, 8), 5000u);
-    // ... and not like the same box undeformed.
-    const testsupport::ImageDifference plain =
-        testsupport::compareImages(*undeformed, *best, 24, false);
-    EXPECT_GT(plain.fractionOverThreshold, 0.03)
-        << "the osgviewer image looks like the undeformed box";
+// osgviewer plays a keyframed lattice: the twist is a pose of an UpdateLattice whose weight
+// channel holds 1 from t = 0 on, played by a PlayingAnimationManager (nothing calls
+// playAnimation); the lattice at rest is the identity, so an unplayed file shows the plain box.
+TEST(OsgviewerGLTest, PlaysAKeyframedLattice)
+{
+    usePluginsOfThisBuild();
+    ASSERT_TRUE(onPath("xvfb-run")) << "xvfb-run (package xvfb) is not installed";
+    ASSERT_TRUE(onPath("osgviewer")) << "osgviewer (package openscenegraph) is not installed";
+    osg::ref_ptr<osgTrilinear::DeformationGrid> twisted =
+        dynamic_cast<osgTrilinear::DeformationGrid*>(makeScene(true).get());
+    ASSERT_TRUE(twisted);
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid(*twisted);
+    grid->resetToIdentity();
+    osg::ref_ptr<osgTrilinear::UpdateLattice> cb = new osgTrilinear::UpdateLattice("lattice");
+    cb->addPose("twist", twisted->getControlPoints());
+    grid->setUpdateCallback(cb.get());
+    osg::ref_ptr<osgAnimation::FloatLinearChannel> channel = new osgAnimation::FloatLinearChannel;
+    channel->setName("twist");
+    channel->setTargetName("lattice");
+    auto* keys = channel->getOrCreateSampler()->getOrCreateKeyframeContainer();
+    keys->push_back(osgAnimation::FloatKeyframe(0.0, 1.0f));
+    keys->push_back(osgAnimation::FloatKeyframe(1000.0, 1.0f));
+    osg::ref_ptr<osgAnimation::Animation> animation = new osgAnimation::Animation;
+    animation->addChannel(channel.get());
+    osg::ref_ptr<osgTrilinear::PlayingAnimationManager> manager =
+        new osgTrilinear::PlayingAnimationManager;
+    manager->registerAnimation(animation.get());
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->addChild(grid.get());
+    root->setUpdateCallback(manager.get());
+    ASSERT_TRUE(osgDB::writeNodeFile(*root, perTest("keyed.osgt")));
+
+    // osgviewer's home comes from the bound of the first frame, the lattice at rest: the box's.
+    osgTrilinear::RenderOptions options = viewerLikeOptions();
+    options.viewMatrix = osgTrilinear::HeadlessViewer::computeHomeViewMatrix(
+        makeScene(false)->getBound(),
+        osg::Matrixd::perspective(options.fovy, double(Width) / Height, 1.0, 100.0));
+    osg::ref_ptr<osg::Image> reference = osgTrilinear::renderToImage(twisted.get(), options);
+    osg::ref_ptr<osg::Image> undeformed =
+        osgTrilinear::renderToImage(makeScene(false).get(), options);
+    ASSERT_TRUE(reference.valid() && undeformed.valid());
+    std::string output;
+    osg::ref_ptr<osg::Image> best = osgviewerShot(perTest("keyed.osgt"), *reference, output);
+    std::cout << output;
+    ASSERT_TRUE(best.valid()) << "no readable screen copy\n" << output;
+    testsupport::writeTestImage(*best, "osgviewer_keyed");
+    expectDeformedShot(*best, *reference, *undeformed);
 }
