@@ -130,6 +130,51 @@ private:
     std::size_t _active = 0;
 };
 
+// --out, --bake and --headless without a viewer; the exit status.
+int runBatch(const osg::Node& scene, osg::Node* root, const std::string& out,
+             const std::string& bake, const std::string& headless, int width, int height)
+{
+    int rc = 0;
+    std::string error;
+    const auto fail = [&rc](const std::string& message)
+    {
+        std::cerr << "osgtrilinear_edit: " << message << std::endl;
+        rc = 1;
+    };
+    if (!out.empty() && !edit::saveScene(scene, out, error))
+        fail(error);
+    if (!bake.empty() && !edit::bakeScene(scene, bake, error))
+        fail(error);
+    osgTrilinear::RenderOptions options; // the camera of a viewer: fovy 30, the trackball's home
+    options.width = width;
+    options.height = height;
+    if (!headless.empty() && !osgTrilinear::renderToPNG(root, headless, options))
+        fail("could not render '" + headless + "'");
+    return rc;
+}
+
+// The viewer: one editor per lattice, the program's keys, OSG's statistics on 'i'.
+int runViewer(osgViewer::Viewer& viewer, osg::Node* root, osg::Node* scene, osg::Group* cageGroup,
+              const std::vector<osgTrilinear::LatticeCage*>& cages, double falloff,
+              const std::string& out)
+{
+    std::vector<osg::ref_ptr<osgTrilinear::LatticeEditor>> editors;
+    for (osgTrilinear::LatticeCage* cage : cages)
+    {
+        editors.push_back(new osgTrilinear::LatticeEditor(cage));
+        editors.back()->setFalloffRadius(falloff);
+    }
+    for (const auto& e : editors)
+        viewer.addEventHandler(e.get());
+    viewer.addEventHandler(new EditKeys(scene, cageGroup, editors, out));
+    osg::ref_ptr<osgViewer::StatsHandler> stats = new osgViewer::StatsHandler;
+    stats->setKeyEventTogglesOnScreenStats('i');
+    viewer.addEventHandler(stats.get());
+    viewer.setCameraManipulator(new osgGA::TrackballManipulator);
+    viewer.setSceneData(root);
+    return viewer.run();
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -192,40 +237,9 @@ int main(int argc, char** argv)
     root->addChild(scene.get());
     root->addChild(cageGroup.get());
 
-    int rc = 0;
-    const auto fail = [&rc](const std::string& message)
-    {
-        std::cerr << "osgtrilinear_edit: " << message << std::endl;
-        rc = 1;
-    };
     if (batch)
-    {
-        if (!out.empty() && !edit::saveScene(*scene, out, error))
-            fail(error);
-        if (!bake.empty() && !edit::bakeScene(*scene, bake, error))
-            fail(error);
-        osgTrilinear::RenderOptions options;
-        options.width = width;
-        options.height = height;
-        if (!headless.empty() && !osgTrilinear::renderToPNG(root.get(), headless, options))
-            fail("could not render '" + headless + "'");
-        return rc;
-    }
+        return runBatch(*scene, root.get(), out, bake, headless, width, height);
 
     osgViewer::Viewer viewer(args);
-    std::vector<osg::ref_ptr<osgTrilinear::LatticeEditor>> editors;
-    for (osgTrilinear::LatticeCage* cage : cages)
-    {
-        editors.push_back(new osgTrilinear::LatticeEditor(cage));
-        editors.back()->setFalloffRadius(falloff);
-    }
-    for (const auto& e : editors)
-        viewer.addEventHandler(e.get());
-    viewer.addEventHandler(new EditKeys(scene.get(), cageGroup.get(), editors, out));
-    osg::ref_ptr<osgViewer::StatsHandler> stats = new osgViewer::StatsHandler;
-    stats->setKeyEventTogglesOnScreenStats('i');
-    viewer.addEventHandler(stats.get());
-    viewer.setCameraManipulator(new osgGA::TrackballManipulator);
-    viewer.setSceneData(root.get());
-    return viewer.run();
+    return runViewer(viewer, root.get(), scene.get(), cageGroup.get(), cages, falloff, out);
 }
