@@ -349,8 +349,7 @@ bool LatticeEditor::key(const osgGA::GUIEventAdapter& ea, bool down)
 
 bool LatticeEditor::handle(const osgGA::GUIEventAdapter& ea, osgGA::GUIActionAdapter& aa)
 {
-    if (!_enabled || ea.getHandled() || !_cage || !_cage->getDeformation() ||
-        !_cage->getNodeMask())
+    if (!_enabled || ea.getHandled() || !_cage || !_cage->getDeformation() || !_cage->getNodeMask())
         return false;
     osgViewer::View* view = dynamic_cast<osgViewer::View*>(&aa);
     const osg::Camera* camera = view ? view->getCamera() : nullptr;
