@@ -30,6 +30,9 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/Bake
     include/osgTrilinear/Capabilities
     include/osgTrilinear/Intersection
+    include/osgTrilinear/LatticeCage
+    include/osgTrilinear/LatticeEditor
+    include/osgTrilinear/UpdateLattice
 )
 set(OSGTRILINEAR_ATTACHMENT_HEADERS
     include/osgTrilinear/AttachmentExport
@@ -62,6 +65,10 @@ set(OSGTRILINEAR_SOURCES
     src/SubgraphSignature.cpp
     src/ProgramAdapter.cpp
     src/ProgramBinding.cpp
+    # The lattice's display and its editor.
+    src/LatticeCage.cpp
+    src/LatticeEditor.cpp
+    src/UpdateLattice.cpp
 )
 set(OSGTRILINEAR_MATH_SOURCES
     src/math/Types.cpp

@@ -20,6 +20,8 @@ add_library(osgTrilinearSerializers OBJECT
     serializers/osgTrilinear/DeformationGrid.cpp
     serializers/osgTrilinear/Anchor.cpp
     serializers/osgTrilinear/Attachment.cpp
+    serializers/osgTrilinear/UpdateLattice.cpp
+    serializers/osgTrilinear/PlayingAnimationManager.cpp
     serializers/osgTrilinear/LibraryWrapper.cpp
 )
 set_target_properties(osgTrilinearSerializers PROPERTIES POSITION_INDEPENDENT_CODE ON)

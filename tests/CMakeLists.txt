@@ -22,6 +22,7 @@ add_executable(osgTrilinearNodesTest
     nodes/DeformationGridTest.cpp
     nodes/LinearPathTest.cpp
     nodes/NonLinearBoundTest.cpp
+    nodes/LatticeCageTest.cpp
 )
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
@@ -79,6 +80,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/UserShaderGLTest.cpp
     nodes/StagedEvaluationGLTest.cpp
     nodes/DropInCorpusGLTest.cpp
+    nodes/LatticeEditorGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport
