@@ -2,6 +2,7 @@ set(OSGTRILINEAR_MATH_HEADERS
     include/osgTrilinear/math/Types
     include/osgTrilinear/math/Cuboid
     include/osgTrilinear/math/Grid
+    include/osgTrilinear/math/Cubic
     include/osgTrilinear/math/Compose
     include/osgTrilinear/math/Inverse
     include/osgTrilinear/math/Deformations
@@ -50,6 +51,7 @@ set(OSGTRILINEAR_SOURCES
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp
+    src/math/Cubic.cpp
     src/math/Compose.cpp
     src/math/Inverse.cpp
     src/math/Deformations.cpp

@@ -9,6 +9,7 @@ add_executable(osgTrilinearMathTest
     math/GridTest.cpp
     math/ComposeTest.cpp
     math/InverseTest.cpp
+    math/CubicTest.cpp
     math/DeformationsTest.cpp
 )
 target_link_libraries(osgTrilinearMathTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)

@@ -38,6 +38,12 @@ Box imageBounds(const Grid& grid, const Box& local)
                     t0[a] = std::max(lo[a], cellLo) - c[a];
                     t1[a] = std::min(hi[a], cellHi) - c[a];
                 }
+                if (grid.isCubic())
+                {
+                    // The tensor Bezier points of the piece (CubicCell::bounds: a proof).
+                    grid.cubicCell(c).bounds(t0, t1, result);
+                    continue;
+                }
                 const Coefficients coeff = grid.cell(i, j, k).coefficients();
                 for (int m = 0; m < 8; ++m)
                 {

@@ -83,6 +83,7 @@ Status Grid::create(const IVec3& res, const Box& domain, Grid& out)
         return s;
     out._res = res;
     out._domain = domain;
+    out._interp = Interpolation::Trilinear;
     out.resetToIdentity();
     return Status();
 }
@@ -95,6 +96,7 @@ Status Grid::fromCuboid(const Cuboid& cuboid, const Box& domain, Grid& out)
         return s;
     out._res = IVec3(1);
     out._domain = domain;
+    out._interp = Interpolation::Trilinear;
     out._points.assign(cuboid.corners().begin(), cuboid.corners().end());
     return Status();
 }
@@ -118,6 +120,19 @@ Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Grid
             return Status::error(msg.str());
         }
     }
+    out = std::move(g);
+    return Status();
+}
+
+Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Interpolation kind,
+                    Grid& out)
+{
+    Grid g;
+    if (Status s = sample(res, domain, f, g); !s)
+        return s;
+    if (kind == Interpolation::CubicBSpline)
+        fitCubicBSpline(res, g._points.data());
+    g._interp = kind;
     out = std::move(g);
     return Status();
 }
@@ -199,11 +214,18 @@ void Grid::locate(const Vec3& u, IVec3& c, Vec3& t) const
     c.z = locateAxis(u.z, _res.z, t.z);
 }
 
+CubicCell Grid::cubicCell(const IVec3& c) const
+{
+    return CubicCell::gather(*this, c, isCubic() ? _interp : Interpolation::CubicBSpline);
+}
+
 Vec3 Grid::evaluateUnit(const Vec3& u) const
 {
     IVec3 c;
     Vec3 t;
     locate(u, c, t);
+    if (isCubic())
+        return cubicCell(c).evaluate(t);
     // The trilinear polynomial of the cell as nested lerps: the same map as the direct form.
     const std::size_t sx = 1, sy = std::size_t(_res.x + 1), sz = sy * std::size_t(_res.y + 1);
     const Vec3* p = _points.data() + index(c.x, c.y, c.z);
@@ -224,6 +246,25 @@ void Grid::evaluate(const Vec3* in, Vec3* out, std::size_t count) const
     const double kx = scale.x, ky = scale.y, kz = scale.z;
     const double mx = _res.x - 1, my = _res.y - 1, mz = _res.z - 1;
     const std::size_t sy = std::size_t(_res.x + 1), sz = sy * std::size_t(_res.y + 1);
+    if (isCubic())
+    {
+        // Consecutive points often share a cell: its taps are gathered once for a run.
+        IVec3 current(-1);
+        CubicCell cell;
+        for (std::size_t n = 0; n < count; ++n)
+        {
+            IVec3 c;
+            Vec3 t;
+            locate(_domain.toUnit(in[n]), c, t);
+            if (c != current)
+            {
+                cell = cubicCell(c);
+                current = c;
+            }
+            out[n] = cell.evaluate(t);
+        }
+        return;
+    }
 
 #if OSGTRILINEAR_GRID_AVX2
     // Large batches on AVX2: the control points are copied into 32-byte slots, each with its
@@ -369,13 +410,13 @@ Mat3 Grid::jacobian(const Vec3& q) const
     IVec3 c;
     Vec3 t;
     locate(_domain.toUnit(q), c, t);
-    const Mat3 ju = cell(c.x, c.y, c.z).jacobian(t);
+    const Mat3 ju = isCubic() ? cubicCell(c).jacobian(t) : cell(c.x, c.y, c.z).jacobian(t);
     // du_cell/dq = n / extent per axis: scale column a by that factor.
     const Vec3 s = Vec3(_res) / _domain.size();
     return Mat3(ju[0] * s.x, ju[1] * s.y, ju[2] * s.z);
 }
 
-Box Grid::bounds() const
+Box Grid::pointBounds() const
 {
     Box b = Box::empty();
     for (const Vec3& p : _points)
@@ -383,9 +424,21 @@ Box Grid::bounds() const
     return b;
 }
 
+Box Grid::bounds() const
+{
+    if (_interp != Interpolation::CatmullRom)
+        return pointBounds();
+    Box b = Box::empty();
+    for (int k = 0; k < _res.z; ++k)
+        for (int j = 0; j < _res.y; ++j)
+            for (int i = 0; i < _res.x; ++i)
+                cubicCell(IVec3(i, j, k)).bounds(Vec3(0.0), Vec3(1.0), b);
+    return b;
+}
+
 double Grid::size() const
 {
-    const Vec3 e = bounds().size();
+    const Vec3 e = pointBounds().size();
     return std::max({e.x, e.y, e.z});
 }
 
@@ -422,6 +475,20 @@ Status Grid::refine(const IVec3& factors, Grid& out) const
     Grid g;
     if (Status s = create(res, _domain, g); !s)
         return s;
+    if (isCubic())
+    {
+        // Each new node in the cubic cell that holds it (no extrapolation): trilinear result.
+        for (int k = 0; k <= res.z; ++k)
+            for (int j = 0; j <= res.y; ++j)
+                for (int i = 0; i <= res.x; ++i)
+                {
+                    const IVec3 idx(i, j, k), c = glm::min(idx / factors, _res - 1);
+                    const Vec3 t = Vec3(idx - c * factors) / Vec3(factors);
+                    g._points[g.index(i, j, k)] = cubicCell(c).evaluate(t);
+                }
+        out = std::move(g);
+        return Status();
+    }
     // Each new node is evaluated in the old cell that holds it (exact: no extrapolation), by the
     // same nested lerps as evaluateUnit(), straight on the control points.
     const std::size_t sy = std::size_t(_res.x + 1), sz = sy * std::size_t(_res.y + 1);
@@ -463,9 +530,12 @@ std::vector<IVec3> Grid::foldedCells() const
             for (int i = 0; i < _res.x; ++i)
             {
                 const Coefficients c = cell(i, j, k).coefficients();
-                bool bad = !(glm::determinant(c.jacobian(Vec3(0.5))) > 0.0);
+                const CubicCell cubic = isCubic() ? cubicCell(IVec3(i, j, k)) : CubicCell();
+                auto det = [&](const Vec3& t)
+                { return glm::determinant(isCubic() ? cubic.jacobian(t) : c.jacobian(t)); };
+                bool bad = !(det(Vec3(0.5)) > 0.0);
                 for (int n = 0; n < 8 && !bad; ++n)
-                    bad = !(glm::determinant(c.jacobian(Cuboid::unitCorner(n))) > 0.0);
+                    bad = !(det(Cuboid::unitCorner(n)) > 0.0);
                 if (bad)
                     folded.emplace_back(i, j, k);
             }

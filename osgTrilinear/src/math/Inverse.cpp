@@ -18,19 +18,21 @@ enum class Newton
 };
 
 // Newton's iteration for T(t) = p on one cell, from its centre; t stays within [lo, hi].
-Newton solveCell(const Coefficients& c, const Vec3& p, double tol, int maxIterations, double lo,
+// cell(t, j) returns T(t) and sets j = dT/dt (trilinear coefficients or cubic taps).
+template <class Cell>
+Newton solveCell(const Cell& cell, const Vec3& p, double tol, int maxIterations, double lo,
                  double hi, Vec3& t, double& residual, int& iterations)
 {
     t = Vec3(0.5);
     for (iterations = 0; iterations <= maxIterations; ++iterations)
     {
-        const Vec3 r = c.evaluate(t) - p;
+        Mat3 j;
+        const Vec3 r = cell(t, j) - p;
         residual = glm::length(r);
         if (residual <= tol)
             return Newton::Converged;
         if (iterations == maxIterations)
             break;
-        const Mat3 j = c.jacobian(t);
         const double det = glm::determinant(j);
         if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
             return Newton::Failed;
@@ -70,13 +72,30 @@ InverseResult inverse(const Grid& grid, const Vec3& p, const InverseOptions& opt
 
     auto tryCell = [&](const IVec3& c, bool extrapolate)
     {
-        const Coefficients coeff = grid.cell(c.x, c.y, c.z).coefficients();
         Vec3 t;
         double residual = 0.0;
         int iterations = 0;
         const double range = extrapolate ? 1e6 : 2.0;
-        if (solveCell(coeff, p, tol, options.maxIterations, -range, 1.0 + range, t, residual,
-                      iterations) != Newton::Converged)
+        Newton outcome;
+        if (grid.isCubic())
+        {
+            const CubicCell cubic = grid.cubicCell(c);
+            auto f = [&](const Vec3& u, Mat3& j) { return cubic.evaluate(u, j); };
+            outcome = solveCell(f, p, tol, options.maxIterations, -range, 1.0 + range, t, residual,
+                                iterations);
+        }
+        else
+        {
+            const Coefficients coeff = grid.cell(c.x, c.y, c.z).coefficients();
+            auto f = [&](const Vec3& u, Mat3& j)
+            {
+                j = coeff.jacobian(u);
+                return coeff.evaluate(u);
+            };
+            outcome = solveCell(f, p, tol, options.maxIterations, -range, 1.0 + range, t, residual,
+                                iterations);
+        }
+        if (outcome != Newton::Converged)
         {
             sawFailure = true;
             return false;
@@ -97,10 +116,15 @@ InverseResult inverse(const Grid& grid, const Vec3& p, const InverseOptions& opt
         for (int j = 0; j < n.y; ++j)
             for (int i = 0; i < n.x; ++i)
             {
-                Box b = Box::empty();
-                for (int m = 0; m < 8; ++m)
-                    b.expand(grid.point(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1)));
                 const IVec3 c(i, j, k);
+                // The box that holds the cell's image: its corners (trilinear) or the Bezier
+                // points of its cubic (CubicCell::bounds).
+                Box b = Box::empty();
+                if (grid.isCubic())
+                    grid.cubicCell(c).bounds(Vec3(0.0), Vec3(1.0), b);
+                else
+                    for (int m = 0; m < 8; ++m)
+                        b.expand(grid.point(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1)));
                 if (b.contains(p, boxMargin) && tryCell(c, false))
                     return result;
                 const bool onBoundary =
