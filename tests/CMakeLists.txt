@@ -22,6 +22,7 @@ add_executable(osgTrilinearNodesTest
     nodes/DeformationGridTest.cpp
     nodes/LinearPathTest.cpp
     nodes/NonLinearBoundTest.cpp
+    nodes/CubicNodeTest.cpp
 )
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)

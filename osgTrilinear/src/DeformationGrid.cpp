@@ -54,6 +54,16 @@ std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
     return pts;
 }
 
+void DeformationGrid::setInterpolation(Interpolation kind)
+{
+    editInterpolation("setInterpolation", math::Interpolation(int(kind)));
+}
+
+DeformationGrid::Interpolation DeformationGrid::getInterpolation() const
+{
+    return Interpolation(int(_grid.interpolation()));
+}
+
 void DeformationGrid::setDomain(const osg::BoundingBoxd& domain)
 {
     editDomain("setDomain", domain);

@@ -114,6 +114,22 @@ bool DeformationNode::editResolution(const char* method, const math::IVec3& reso
     return true;
 }
 
+bool DeformationNode::editInterpolation(const char* method, math::Interpolation kind)
+{
+    if (kind != math::Interpolation::Trilinear && kind != math::Interpolation::CatmullRom &&
+        kind != math::Interpolation::CubicBSpline)
+    {
+        OSG_WARN << "osgTrilinear::" << className() << "::" << method << ": unknown interpolation "
+                 << int(kind) << "; node unchanged" << std::endl;
+        return false;
+    }
+    if (kind == _grid.interpolation())
+        return true;
+    _grid.setInterpolation(kind);
+    gridChanged();
+    return true;
+}
+
 void DeformationNode::editIdentity()
 {
     _grid.resetToIdentity();

@@ -248,8 +248,22 @@ math::Box fitDomain(const math::Box& bound)
     return box;
 }
 
+math::Status parseSmooth(const std::string& text, math::Interpolation& kind)
+{
+    if (text.empty() || text == "CUBIC_BSPLINE")
+        kind = math::Interpolation::CubicBSpline;
+    else if (text == "CATMULL_ROM")
+        kind = math::Interpolation::CatmullRom;
+    else if (text == "TRILINEAR")
+        kind = math::Interpolation::Trilinear;
+    else
+        return math::Status::error("DeformSmooth '" + text +
+                                   "' is not CUBIC_BSPLINE, CATMULL_ROM or TRILINEAR");
+    return math::Status();
+}
+
 math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3& res,
-                      math::Grid& grid)
+                      math::Grid& grid, math::Interpolation kind)
 {
     const std::vector<double>& n = spec.numbers;
     const math::Vec3 size = box.size();
@@ -275,7 +289,7 @@ math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3&
     }
     else
         return math::Status::error("unknown deformation '" + spec.kind + "'");
-    return math::Grid::sample(res, box, f, grid);
+    return math::Grid::sample(res, box, f, kind, grid);
 }
 
 } // namespace deform

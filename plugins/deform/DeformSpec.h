@@ -35,9 +35,14 @@ math::Status parseResolution(const std::string& text, math::IVec3& res);
 /** The default resolution, per kind: fine along the axes the deformation bends, 1 elsewhere. */
 math::IVec3 defaultResolution(const Spec& spec);
 
-/** Samples the deformation of spec, fitted to box, into grid. */
+/** Samples the deformation of spec, fitted to box, into a grid of the given interpolation
+ *  (a B-spline grid's control points fitted to pass through the deformation at the lattice). */
 math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3& res,
-                      math::Grid& grid);
+                      math::Grid& grid, math::Interpolation kind = math::Interpolation::Trilinear);
+
+/** Parses the smooth option's value: "" or CUBIC_BSPLINE (the B-spline fit), CATMULL_ROM,
+ *  TRILINEAR. */
+math::Status parseSmooth(const std::string& text, math::Interpolation& kind);
 
 /** The domain for a model's bounding box: axes of zero extent get a small positive one. */
 math::Box fitDomain(const math::Box& bound);

@@ -30,6 +30,8 @@ public:
         supportsOption("DeformResolution=<n>|<nx,ny,nz>",
                        "cells of the grid (default: per kind, fine along the bent axes)");
         supportsOption("DeformMode=PRECISE|HARDWARE", "evaluation mode of the grid");
+        supportsOption("DeformSmooth[=CUBIC_BSPLINE|CATMULL_ROM|TRILINEAR]",
+                       "a cubic grid (default of the bare option: the B-spline fit)");
     }
 
     const char* className() const override { return "osgTrilinear deformation pseudo-loader"; }
@@ -52,6 +54,7 @@ public:
 
         math::IVec3 res = deform::defaultResolution(spec);
         std::string mode;
+        math::Interpolation kind = math::Interpolation::Trilinear;
         if (options)
         {
             std::istringstream tokens(options->getOptionString());
@@ -61,6 +64,12 @@ public:
                 if (token.compare(0, 17, "DeformResolution=") == 0)
                 {
                     s = deform::parseResolution(token.substr(17), res);
+                    if (!s)
+                        return failure(fileName, s.message());
+                }
+                else if (token == "DeformSmooth" || token.compare(0, 13, "DeformSmooth=") == 0)
+                {
+                    s = deform::parseSmooth(token.size() > 13 ? token.substr(13) : "", kind);
                     if (!s)
                         return failure(fileName, s.message());
                 }
@@ -87,7 +96,7 @@ public:
             math::Vec3(b.xMin(), b.yMin(), b.zMin()), math::Vec3(b.xMax(), b.yMax(), b.zMax())));
 
         math::Grid grid;
-        s = deform::makeGrid(spec, box, res, grid);
+        s = deform::makeGrid(spec, box, res, grid, kind);
         if (!s)
             return failure(fileName, s.message());
 

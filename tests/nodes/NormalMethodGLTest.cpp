@@ -221,3 +221,45 @@ TEST(NormalMethodGLTest, MethodIsInheritedFromTheNearestNodeThatSetsOne)
     EXPECT_LT((inherited[0] - own[0]).length(), 1e-6);
     EXPECT_GT((inherited[0] - direct[0]).length(), 1e-3);
 }
+
+TEST(NormalMethodGLTest, CubicGridsHaveNoTangentSpaceSeams)
+{
+    // The border pairs of the test above, TANGENT_SPACE, on the same control points interpolated
+    // three ways: the trilinear normal jumps, the cubic ones (C1: J is continuous) do not.
+    std::vector<osg::Vec3d> points, normals;
+    const double e = 1e-5;
+    for (int i = 0; i < 50; ++i)
+    {
+        const double y = 0.05 + 0.9 * i / 49.0;
+        for (double x : {1.0 / 3.0, 2.0 / 3.0})
+        {
+            points.emplace_back(x - e, y, 0.4);
+            points.emplace_back(x + e, y, 0.4);
+            normals.emplace_back(0.0, 0.0, 1.0);
+            normals.emplace_back(0.0, 0.0, 1.0);
+        }
+    }
+    osg::ref_ptr<DeformationGrid> grid = coarseGrid();
+    grid->setNormalMethod(DeformationNode::TANGENT_SPACE);
+    double jump[3] = {0.0, 0.0, 0.0};
+    for (DeformationGrid::Interpolation kind :
+         {DeformationGrid::TRILINEAR, DeformationGrid::CATMULL_ROM, DeformationGrid::CUBIC_BSPLINE})
+    {
+        grid->setInterpolation(kind);
+        const std::vector<osg::Vec3d> got = gpuNormals(grid.get(), points, normals);
+        for (std::size_t i = 0; i < points.size(); i += 2)
+        {
+            jump[kind] = std::max(jump[kind], (got[i] - got[i + 1]).length());
+            // The GPU normal is the CPU's cofactor normal of the cubic Jacobian.
+            osg::Vec3d c[3];
+            jacobianColumns(*grid, points[i], c);
+            EXPECT_LT((got[i] - normalized(c[0] ^ c[1])).length(), 1e-4);
+        }
+    }
+    std::printf("TANGENT_SPACE normal jump across cell borders: trilinear %.3g, catmull-rom %.3g, "
+                "b-spline %.3g\n",
+                jump[0], jump[1], jump[2]);
+    EXPECT_GT(jump[0], 1e-2);
+    EXPECT_LE(jump[1], 1e-4);
+    EXPECT_LE(jump[2], 1e-4);
+}

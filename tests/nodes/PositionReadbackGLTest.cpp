@@ -37,7 +37,8 @@ Readback makeReadback(osg::Node* scene)
     return r;
 }
 
-double readbackError(DeformationNode::EvaluationMode mode, double& size)
+double readbackError(DeformationNode::EvaluationMode mode, double& size,
+                     DeformationGrid::Interpolation kind = DeformationGrid::TRILINEAR)
 {
     namespace m = osgTrilinear::math;
     const m::Box box(m::Vec3(-1.0, -1.0, -0.5), m::Vec3(1.0, 1.0, 0.5));
@@ -52,6 +53,7 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size)
     EXPECT_TRUE(g.setPoints(pts).ok());
     osg::ref_ptr<DeformationGrid> node = new DeformationGrid;
     node->setGrid(g);
+    node->setInterpolation(kind);
     node->setEvaluationMode(mode);
     size = glm::length(box.size());
 
@@ -81,7 +83,8 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size)
     viewer->renderFrame();
     viewer->renderFrame();
 
-    const bool inside = mode == DeformationNode::PRECISE;
+    // HARDWARE B-spline clamps outside the domain; HARDWARE Catmull-Rom takes the exact path.
+    const bool inside = mode == DeformationNode::PRECISE || kind == DeformationGrid::CATMULL_ROM;
     double worst = 0.0;
     int compared = 0;
     const float* data = reinterpret_cast<const float*>(r.image->data());
@@ -120,4 +123,24 @@ TEST(PositionReadbackGLTest, HardwareModeErrorIsReported)
         error / size);
     // llvmpipe filters with full float weights; real GPUs with about 8 bits (docs/PLATFORM.md).
     EXPECT_LE(error, 1e-2 * size);
+}
+
+// Cubic grids (docs/DESIGN.md section 3a): the same grid under Catmull-Rom and the B-spline, the
+// GPU against the CPU's cubic evaluation, inside the domain and beyond it (PRECISE extrapolates
+// with the boundary cell's cubic).
+TEST(PositionReadbackGLTest, CubicGridsMatchTheCpuInBothModes)
+{
+    for (DeformationGrid::Interpolation kind :
+         {DeformationGrid::CATMULL_ROM, DeformationGrid::CUBIC_BSPLINE})
+        for (DeformationNode::EvaluationMode mode :
+             {DeformationNode::PRECISE, DeformationNode::HARDWARE})
+        {
+            double size = 0.0;
+            const double error = readbackError(mode, size, kind);
+            std::printf("%s %s: max position error %.3g of the domain diagonal\n",
+                        kind == DeformationGrid::CATMULL_ROM ? "catmull-rom" : "b-spline",
+                        mode == DeformationNode::PRECISE ? "PRECISE" : "HARDWARE", error / size);
+            // HARDWARE B-spline: eight filtered fetches, exact with llvmpipe's float weights.
+            EXPECT_LE(error, 1e-5 * size);
+        }
 }

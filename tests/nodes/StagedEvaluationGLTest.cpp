@@ -261,6 +261,42 @@ TEST(StagedEvaluationGLTest, ReadbackSeesABrokenInnerStage)
     EXPECT_GT(relativeReadbackError(reference, r), 1e-2);
 }
 
+TEST(StagedEvaluationGLTest, CubicGridsAsOuterAndAsInnerStage)
+{
+    // A cubic grid as the outer stage is evaluated exactly (with a cuboid as inner stage: depth
+    // 2, exact); below a trilinear outer grid it is refined into trilinear cells within the
+    // composition's tolerance (1e-3 of the inner grid's diagonal), measured here on the GPU.
+    const m::Box innerBox(m::Vec3(-1.0, -1.0, -0.5), m::Vec3(1.0, 1.0, 0.5));
+    const osg::Matrixd tilt =
+        osg::Matrixd::rotate(0.3, osg::Vec3d(0, 0, 1)) * osg::Matrixd::translate(0.1, -0.1, 0.05);
+    for (DeformationGrid::Interpolation kind :
+         {DeformationGrid::CATMULL_ROM, DeformationGrid::CUBIC_BSPLINE})
+    {
+        Chain outer;
+        outer.nodes = {outerGrid(), matrix(tilt), bentCuboid(UnitBox, 1.0).get()};
+        static_cast<DeformationGrid*>(outer.nodes[0].get())->setInterpolation(kind);
+        outer.leafBox = osg::BoundingBoxd(-0.9, -0.9, -0.45, 0.85, 0.9, 0.45);
+        outer.link();
+        Readback r = makeReadback(outer, 21u);
+        const double outerError = renderAndCompare(outer, r);
+
+        Chain inner;
+        osg::ref_ptr<DeformationGrid> twisted =
+            sampled(innerBox, m::IVec3(3, 3, 2), m::twist(innerBox, m::Axis::Z, 1.2));
+        twisted->setInterpolation(kind);
+        inner.nodes = {outerGrid(), matrix(tilt), twisted.get()};
+        inner.leafBox = osg::BoundingBoxd(-0.9, -0.9, -0.45, 0.9, 0.9, 0.45);
+        inner.link();
+        Readback ri = makeReadback(inner, 22u);
+        const double innerError = renderAndCompare(inner, ri);
+        std::printf("%s: outer stage error %.3g, refined inner stage error %.3g of the diagonal\n",
+                    kind == DeformationGrid::CATMULL_ROM ? "catmull-rom" : "b-spline", outerError,
+                    innerError);
+        EXPECT_LE(outerError, 1e-5);
+        EXPECT_LE(innerError, 1e-3);
+    }
+}
+
 namespace
 {
 

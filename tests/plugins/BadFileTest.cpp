@@ -74,7 +74,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"transform-domain-empty.osgt", "empty or of zero extent"},
         // An evaluation mode that does not exist.
         BadFile{"mode-unknown.osgt", "unknown mode 'FAST'"},
-        BadFile{"mode-unknown.osgb", "unknown mode 7"}),
+        BadFile{"mode-unknown.osgb", "unknown mode 7"},
+        // An interpolation that does not exist, a resolution word that is not a number.
+        BadFile{"interpolation-unknown.osgt", "unknown interpolation 'QUINTIC'"},
+        BadFile{"interpolation-unknown.osgb", "unknown interpolation 9"},
+        BadFile{"resolution-word.osgt", "'two' is not a resolution"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;

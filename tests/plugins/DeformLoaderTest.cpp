@@ -9,6 +9,7 @@
 #include <osg/MatrixTransform>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 using namespace plugintest;
@@ -172,6 +173,52 @@ TEST_F(DeformLoader, OptionsSetResolutionAndMode)
     EXPECT_EQ(last->getEvaluationMode(), osgTrilinear::DeformationNode::HARDWARE);
 }
 
+TEST_F(DeformLoader, SmoothSamplesTheKindsIntoCubicGrids)
+{
+    // The torus at a coarse 8x4x1: the B-spline grid passes through the analytic torus at the
+    // lattice (its control points fitted) and stays much closer to it in between than the
+    // trilinear one; Catmull-Rom's control points are the samples themselves.
+    const std::string spec = perTest("deform_model.osgt") + ".torus(360,360).deform";
+    const double bigR = Size.x() / (2 * Pi), smallR = Size.y() / (2 * Pi);
+    auto torus = [&](const osg::Vec3d& q)
+    {
+        const double a = 2 * Pi * along(q, 0), b = 2 * Pi * along(q, 1);
+        const double r = smallR + (q.z() - Min.z()), ring = bigR + r * std::cos(b);
+        return osg::Vec3d(ring * std::cos(a), ring * std::sin(a), r * std::sin(b));
+    };
+    double deviation[3] = {0.0, 0.0, 0.0}, atLattice[3] = {0.0, 0.0, 0.0};
+    const char* options[3] = {"DeformResolution=8,4,1", "DeformResolution=8,4,1 DeformSmooth",
+                              "DeformResolution=8,4,1 DeformSmooth=CATMULL_ROM"};
+    const DeformationGrid::Interpolation kinds[3] = {
+        DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE, DeformationGrid::CATMULL_ROM};
+    for (int m = 0; m < 3; ++m)
+    {
+        osg::ref_ptr<osgDB::Options> o = new osgDB::Options(options[m]);
+        osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(spec, o.get());
+        auto* grid = dynamic_cast<DeformationGrid*>(node.get());
+        ASSERT_NE(grid, nullptr);
+        EXPECT_EQ(grid->getInterpolation(), kinds[m]);
+        const osg::BoundingBoxd d = grid->getDomain();
+        for (int j = 0; j <= 16; ++j)
+            for (int i = 0; i <= 32; ++i)
+            {
+                const osg::Vec3d q(d.xMin() + (d.xMax() - d.xMin()) * i / 32.0,
+                                   d.yMin() + (d.yMax() - d.yMin()) * j / 16.0, d.zMin());
+                const double e = (grid->deform(q) - torus(q)).length();
+                deviation[m] = std::max(deviation[m], e);
+                if (i % 4 == 0 && j % 4 == 0)
+                    atLattice[m] = std::max(atLattice[m], e);
+            }
+    }
+    std::printf("torus 8x4x1 by the loader, max deviation: trilinear %.3g, b-spline %.3g, "
+                "catmull-rom %.3g\n",
+                deviation[0], deviation[1], deviation[2]);
+    for (int m = 0; m < 3; ++m)
+        EXPECT_LT(atLattice[m], 1e-5); // the float bounding box of the model
+    EXPECT_LT(deviation[1], 0.6 * deviation[0]);
+    EXPECT_LT(deviation[2], 0.8 * deviation[0]);
+}
+
 TEST_F(DeformLoader, LoadedSceneRoundTripsThroughOsgt)
 {
     NotifyCapture notes;
@@ -208,26 +255,27 @@ TEST_P(DeformLoaderBadSpec, FailsWithAMessage)
 
 INSTANTIATE_TEST_SUITE_P(
     Specs, DeformLoaderBadSpec,
-    ::testing::Values(BadSpec{".twist().deform", "twist takes twist(angle[,axis])", ""},
-                      BadSpec{".twist(abc).deform", "'abc' is not a finite number", ""},
-                      BadSpec{".twist(90,w).deform", "axis 'w' is not x, y or z", ""},
-                      BadSpec{".twist(90,x,1).deform", "twist takes", ""},
-                      BadSpec{".twist(nan).deform", "is not a finite number", ""},
-                      BadSpec{".twist(1e999).deform", "is not a finite number", ""},
-                      BadSpec{".twirl(90).deform", "unknown deformation 'twirl'", ""},
-                      BadSpec{".twist(90.deform", "does not end in", ""},
-                      BadSpec{".twist90).deform", "has no '('", ""},
-                      BadSpec{".(90).deform", "has no '<model file>.<kind>('", ""},
-                      BadSpec{".torus(360).deform", "torus takes", ""},
-                      BadSpec{".torus(0,360).deform", "angles must not be 0", ""},
-                      BadSpec{".cylinder(90,-1).deform", "radii must be positive", ""},
-                      BadSpec{".taper((2)).deform", "unbalanced parentheses", ""},
-                      BadSpec{"_missing.osgt.twist(90).deform", "could not load the model", ""},
-                      BadSpec{".twist(90).deform", "DeformResolution '0'", "DeformResolution=0"},
-                      BadSpec{".twist(90).deform", "DeformResolution '2,2'",
-                              "DeformResolution=2,2"},
-                      BadSpec{".twist(90).deform", "exceeds the cap", "DeformResolution=5000,1,1"},
-                      BadSpec{".twist(90).deform", "DeformMode 'FAST'", "DeformMode=FAST"}),
+    ::testing::Values(
+        BadSpec{".twist().deform", "twist takes twist(angle[,axis])", ""},
+        BadSpec{".twist(abc).deform", "'abc' is not a finite number", ""},
+        BadSpec{".twist(90,w).deform", "axis 'w' is not x, y or z", ""},
+        BadSpec{".twist(90,x,1).deform", "twist takes", ""},
+        BadSpec{".twist(nan).deform", "is not a finite number", ""},
+        BadSpec{".twist(1e999).deform", "is not a finite number", ""},
+        BadSpec{".twirl(90).deform", "unknown deformation 'twirl'", ""},
+        BadSpec{".twist(90.deform", "does not end in", ""},
+        BadSpec{".twist90).deform", "has no '('", ""},
+        BadSpec{".(90).deform", "has no '<model file>.<kind>('", ""},
+        BadSpec{".torus(360).deform", "torus takes", ""},
+        BadSpec{".torus(0,360).deform", "angles must not be 0", ""},
+        BadSpec{".cylinder(90,-1).deform", "radii must be positive", ""},
+        BadSpec{".taper((2)).deform", "unbalanced parentheses", ""},
+        BadSpec{"_missing.osgt.twist(90).deform", "could not load the model", ""},
+        BadSpec{".twist(90).deform", "DeformResolution '0'", "DeformResolution=0"},
+        BadSpec{".twist(90).deform", "DeformResolution '2,2'", "DeformResolution=2,2"},
+        BadSpec{".twist(90).deform", "exceeds the cap", "DeformResolution=5000,1,1"},
+        BadSpec{".twist(90).deform", "DeformMode 'FAST'", "DeformMode=FAST"},
+        BadSpec{".twist(90).deform", "DeformSmooth 'QUINTIC'", "DeformSmooth=QUINTIC"}),
     [](const ::testing::TestParamInfo<BadSpec>& info)
     { return "Case" + std::to_string(info.index); });
 

@@ -158,6 +158,8 @@ inline ::testing::AssertionResult sameDeformation(const osgTrilinear::Deformatio
     const osgTrilinear::math::Grid& gb = b->getGrid();
     if (ga.resolution() != gb.resolution())
         return ::testing::AssertionFailure() << "resolution differs";
+    if (ga.interpolation() != gb.interpolation())
+        return ::testing::AssertionFailure() << "interpolation differs";
     if (ga.pointCount() != gb.pointCount())
         return ::testing::AssertionFailure() << "point count differs";
     for (std::size_t i = 0; i < ga.pointCount(); ++i)

@@ -65,6 +65,14 @@ osg::ref_ptr<osg::Node> gridWith(const std::string& property)
         g->setEvaluationMode(DeformationNode::HARDWARE);
     else if (property == "NormalMethod")
         g->setNormalMethod(DeformationNode::DIRECT);
+    else if (property == "CatmullRom")
+    {
+        g->setResolution(3, 2, 2);
+        g->setControlPoint(1, 1, 1, Odd);
+        g->setInterpolation(DeformationGrid::CATMULL_ROM);
+    }
+    else if (property == "BSplineOneCell") // written although the resolution is the default
+        g->setInterpolation(DeformationGrid::CUBIC_BSPLINE);
     else if (property == "All")
     {
         // A wavy sheet, from explicit formulas: the committed version-0 samples hold it.
@@ -111,7 +119,7 @@ std::vector<Case> allCases()
              {"Default", "Domain", "Corners", "EvaluationMode", "NormalMethod", "All"})
             cases.push_back({"TrilinearTransform", p, format});
         for (const char* p : {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode",
-                              "NormalMethod", "All"})
+                              "NormalMethod", "CatmullRom", "BSplineOneCell", "All"})
             cases.push_back({"DeformationGrid", p, format});
     }
     return cases;
@@ -151,7 +159,10 @@ TEST_P(SerializerRoundTrip, EveryValueReadsBack)
     // The property is in the file by name (the text formats), so the check above compared a
     // value that was really written.
     // (The normal method is written inside EvaluationMode, by its name.)
-    const std::string written = c.property != "NormalMethod"     ? c.property
+    // (The interpolation is written inside Resolution, by its name.)
+    const std::string written = c.property == "CatmullRom"       ? "CATMULL_ROM"
+                                : c.property == "BSplineOneCell" ? "1:CUBIC_BSPLINE"
+                                : c.property != "NormalMethod"   ? c.property
                                 : c.node == "TrilinearTransform" ? "TANGENT_SPACE"
                                                                  : "DIRECT";
     if (c.format != "osgb" && c.property != "Default" && c.property != "All")

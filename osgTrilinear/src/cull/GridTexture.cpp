@@ -13,7 +13,9 @@ GridTexture::GridTexture(const std::string& prefix) : _prefix(prefix)
     _resolution = new osg::Uniform(osg::Uniform::INT_VEC3, prefix + "resolution");
     _domainMin = new osg::Uniform((prefix + "domainMin").c_str(), osg::Vec3f());
     _domainScale = new osg::Uniform((prefix + "domainScale").c_str(), osg::Vec3f());
-    for (osg::Uniform* u : {_resolution.get(), _domainMin.get(), _domainScale.get()})
+    _interpolation = new osg::Uniform((prefix + "interpolation").c_str(), 0);
+    for (osg::Uniform* u :
+         {_resolution.get(), _domainMin.get(), _domainScale.get(), _interpolation.get()})
         u->setDataVariance(osg::Object::DYNAMIC);
 }
 
@@ -21,7 +23,8 @@ void GridTexture::update(const math::Grid& grid, bool linearFilter, const math::
                          const math::Vec3& pointOrigin)
 {
     const math::IVec3 n = grid.resolution();
-    const int s = n.x + 1, t = n.y + 1, r = n.z + 1;
+    const int ghosts = grid.isCubic() ? 2 : 0;
+    const int s = n.x + 1 + ghosts, t = n.y + 1 + ghosts, r = n.z + 1 + ghosts;
     if (!_image || _image->s() != s || _image->t() != t || _image->r() != r)
     {
         _image = new osg::Image;
@@ -54,20 +57,31 @@ void GridTexture::update(const math::Grid& grid, bool linearFilter, const math::
 
     _pointOrigin = pointOrigin;
     float* data = reinterpret_cast<float*>(_image->data());
-    for (const math::Vec3& point : grid.points())
+    auto store = [&](const math::Vec3& point)
     {
         const math::Vec3 p = point - pointOrigin;
         *data++ = float(p.x);
         *data++ = float(p.y);
         *data++ = float(p.z);
         *data++ = 1.0f;
+    };
+    if (grid.isCubic())
+    {
+        for (int k = -1; k <= n.z + 1; ++k)
+            for (int j = -1; j <= n.y + 1; ++j)
+                for (int i = -1; i <= n.x + 1; ++i)
+                    store(grid.extendedPoint(i, j, k));
     }
+    else
+        for (const math::Vec3& point : grid.points())
+            store(point);
     _image->dirty();
     counters::countUpload();
 
     _resolution->set(n.x, n.y, n.z);
     _domainMin->set(osg::Vec3f(toOsg(grid.domain().min - domainOrigin)));
     _domainScale->set(osg::Vec3f(toOsg(math::Vec3(n) / grid.domain().size())));
+    _interpolation->set(int(grid.interpolation()));
 }
 
 void GridTexture::addTo(osg::StateSet& stateSet, unsigned int unit) const
@@ -75,7 +89,8 @@ void GridTexture::addTo(osg::StateSet& stateSet, unsigned int unit) const
     if (!_texture)
         return;
     stateSet.setTextureAttribute(unit, _texture.get());
-    for (osg::Uniform* u : {_resolution.get(), _domainMin.get(), _domainScale.get()})
+    for (osg::Uniform* u :
+         {_resolution.get(), _domainMin.get(), _domainScale.get(), _interpolation.get()})
         stateSet.addUniform(u);
 }
 

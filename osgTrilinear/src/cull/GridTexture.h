@@ -14,10 +14,14 @@ namespace osgTrilinear
 {
 
 /**
- * One grid on the GPU: an RGBA32F Texture3D (texel (i,j,k) = control point (i,j,k)) and three
- * uniforms named <prefix>resolution (cells per axis), <prefix>domainMin and <prefix>domainScale
- * (cells per local unit). The texture object stays the same while the resolution does, so a
- * StateSet that holds it needs no change when the points move.
+ * One grid on the GPU: an RGBA32F Texture3D (texel (i,j,k) = control point (i,j,k)) and four
+ * uniforms named <prefix>resolution (cells per axis), <prefix>domainMin, <prefix>domainScale
+ * (cells per local unit) and <prefix>interpolation (math::Interpolation as an int). A cubic grid
+ * is stored with its layer of ghost points (docs/DESIGN.md section 3a) around it: texel
+ * (i+1, j+1, k+1) = control point (i, j, k), (n+3) texels per axis, so the shader's 4x4x4
+ * neighbourhood of cell c is texels c .. c+3 everywhere, extrapolation included. The texture object
+ * stays the same while the resolution does, so a StateSet that holds it needs no change when the
+ * points move.
  */
 class GridTexture
 {
@@ -47,7 +51,7 @@ private:
     std::string _prefix;
     osg::ref_ptr<osg::Image> _image;
     osg::ref_ptr<osg::Texture3D> _texture;
-    osg::ref_ptr<osg::Uniform> _resolution, _domainMin, _domainScale;
+    osg::ref_ptr<osg::Uniform> _resolution, _domainMin, _domainScale, _interpolation;
     unsigned int _generation = 0;
     math::Vec3 _pointOrigin{0.0};
 };

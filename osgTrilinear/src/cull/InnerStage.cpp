@@ -68,9 +68,24 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
     math::compose(toMath(entry.between), node.getGrid(), local);
     if (entry.parent->kind == DeformationPath::NO_INNER)
     {
-        entry.inner = std::move(local);
-        entry.error = 0.0;
-        entry.capped = false;
+        // The inner stage is trilinear on the GPU: a cubic grid is refined into trilinear
+        // cells within the composition's tolerance (exact for a trilinear grid).
+        math::ComposeResult result;
+        const math::Status status = math::linearize(local, math::ComposeOptions(), result);
+        if (!status)
+        {
+            OSG_WARN << "osgTrilinear: refining the cubic " << node.className() << " \""
+                     << node.getName() << "\" into trilinear cells failed: " << status.message()
+                     << std::endl;
+            return false;
+        }
+        if (result.capped && !entry.capped)
+            OSG_NOTICE << "osgTrilinear: refining the cubic " << node.className() << " \""
+                       << node.getName() << "\" reached the resolution cap; error " << result.error
+                       << " over tolerance " << result.tolerance << std::endl;
+        entry.inner = std::move(result.grid);
+        entry.error = result.error;
+        entry.capped = result.capped;
     }
     else
     {

@@ -101,6 +101,46 @@ double compositionError(const Grid& g, const Grid& l, const Grid& c)
     return worst;
 }
 
+Status linearize(const Grid& grid, const ComposeOptions& options, ComposeResult& out)
+{
+    if (!(options.relativeTolerance > 0.0) || !std::isfinite(options.relativeTolerance))
+        return Status::error("linearization tolerance must be positive and finite");
+    ComposeResult r;
+    if (!grid.isCubic())
+    {
+        r.grid = grid;
+        out = std::move(r);
+        return Status();
+    }
+    // The identity of the domain as the outer map: G o L = L, measured like a composition.
+    Grid identity;
+    if (Status s = Grid::create(IVec3(1), grid.domain(), identity); !s)
+        return s;
+    const IVec3 n = grid.resolution();
+    IVec3 factors(1);
+    for (;;)
+    {
+        if (Status s = grid.refine(factors, r.grid); !s)
+            return s;
+        r.tolerance = options.relativeTolerance * r.grid.bounds().diagonal();
+        r.error = compositionError(identity, grid, r.grid);
+        if (r.error <= r.tolerance)
+            break;
+        IVec3 next = factors * 2;
+        for (int a = 0; a < 3; ++a)
+            if (n[a] * next[a] > std::max(options.maxResolution, n[a]))
+                next[a] = factors[a];
+        if (next == factors || !Grid::checkResolution(n * next).ok())
+        {
+            r.capped = true;
+            break;
+        }
+        factors = next;
+    }
+    out = std::move(r);
+    return Status();
+}
+
 Status compose(const Grid& g, const Grid& l, const ComposeOptions& options, ComposeResult& out)
 {
     if (!(options.relativeTolerance > 0.0) || !std::isfinite(options.relativeTolerance))

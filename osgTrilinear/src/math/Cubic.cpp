@@ -20,25 +20,6 @@ const double BSplineBasis[4][4] = {{1.0 / 6.0, -0.5, 0.5, -1.0 / 6.0},
                                    {1.0 / 6.0, 0.5, 0.5, -0.5},
                                    {0.0, 0.0, 0.0, 1.0 / 6.0}};
 
-// The control point at (i, j, k), one index beyond the lattice extrapolated per axis.
-Vec3 extended(const Grid& g, int i, int j, int k)
-{
-    const IVec3 n = g.resolution();
-    if (i < 0)
-        return 2.0 * extended(g, 0, j, k) - extended(g, 1, j, k);
-    if (i > n.x)
-        return 2.0 * extended(g, n.x, j, k) - extended(g, n.x - 1, j, k);
-    if (j < 0)
-        return 2.0 * extended(g, i, 0, k) - extended(g, i, 1, k);
-    if (j > n.y)
-        return 2.0 * extended(g, i, n.y, k) - extended(g, i, n.y - 1, k);
-    if (k < 0)
-        return 2.0 * extended(g, i, j, 0) - extended(g, i, j, 1);
-    if (k > n.z)
-        return 2.0 * extended(g, i, j, n.z) - extended(g, i, j, n.z - 1);
-    return g.point(i, j, k);
-}
-
 // M[k][m]: the Bernstein coefficients on [t0, t0 + h] of weight m (see CubicCell::bounds).
 void bezierMatrix(Interpolation kind, double t0, double h, double M[4][4])
 {
@@ -100,7 +81,7 @@ CubicCell CubicCell::gather(const Grid& grid, const IVec3& c, Interpolation kind
     for (int z = 0; z < 4; ++z)
         for (int y = 0; y < 4; ++y)
             for (int x = 0; x < 4; ++x)
-                cell.p[z][y][x] = extended(grid, c.x - 1 + x, c.y - 1 + y, c.z - 1 + z);
+                cell.p[z][y][x] = grid.extendedPoint(c.x - 1 + x, c.y - 1 + y, c.z - 1 + z);
     return cell;
 }
 

@@ -163,6 +163,24 @@ void Grid::resetToIdentity()
                 _points[index(i, j, k)] = latticePoint(i, j, k);
 }
 
+Vec3 Grid::extendedPoint(int i, int j, int k) const
+{
+    // One axis at a time: a ghost of a ghost is the tensor-product extension.
+    if (i < 0)
+        return 2.0 * extendedPoint(0, j, k) - extendedPoint(1, j, k);
+    if (i > _res.x)
+        return 2.0 * extendedPoint(_res.x, j, k) - extendedPoint(_res.x - 1, j, k);
+    if (j < 0)
+        return 2.0 * extendedPoint(i, 0, k) - extendedPoint(i, 1, k);
+    if (j > _res.y)
+        return 2.0 * extendedPoint(i, _res.y, k) - extendedPoint(i, _res.y - 1, k);
+    if (k < 0)
+        return 2.0 * extendedPoint(i, j, 0) - extendedPoint(i, j, 1);
+    if (k > _res.z)
+        return 2.0 * extendedPoint(i, j, _res.z) - extendedPoint(i, j, _res.z - 1);
+    return point(i, j, k);
+}
+
 Vec3 Grid::latticePoint(int i, int j, int k) const
 {
     return _domain.fromUnit(Vec3(double(i) / _res.x, double(j) / _res.y, double(k) / _res.z));

@@ -1,5 +1,11 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // DeformationGrid: the domain box, the resolution and the control points (x fastest).
+//
+// The interpolation (added after version 0) lives in the version-0 property Resolution, so that
+// the binary layout holds (see DeformationNode.cpp and plugins/README.md): binary, the first
+// integer is nx | (interpolation << 16) (version-0 files hold nx alone: TRILINEAR); ASCII/XML,
+// the first word is nx, followed by ':' and the interpolation's name when that is not
+// TRILINEAR (e.g. "Resolution 8:CUBIC_BSPLINE 4 1").
 
 #include <osgTrilinear/DeformationGrid>
 
@@ -8,6 +14,8 @@
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
 
+#include <cerrno>
+#include <cstdlib>
 #include <vector>
 
 namespace
@@ -52,7 +60,36 @@ bool writeDomain(osgDB::OutputStream& os, const DeformationGrid& node)
 
 bool checkResolution(const DeformationGrid& node)
 {
-    return node.getResolution() != osg::Vec3i(1, 1, 1);
+    return node.getResolution() != osg::Vec3i(1, 1, 1) ||
+           node.getInterpolation() != DeformationGrid::TRILINEAR;
+}
+
+const char* const InterpolationNames[3] = {"TRILINEAR", "CATMULL_ROM", "CUBIC_BSPLINE"};
+
+// ASCII/XML: "nx" or "nx:NAME"; sets nx and kind, or fails the stream.
+bool parseFirstWord(osgDB::InputStream& is, const std::string& word, int& nx, int& kind)
+{
+    const char* where = "DeformationGrid::Resolution";
+    const std::size_t colon = word.find(':');
+    const std::string number = word.substr(0, colon);
+    errno = 0;
+    char* end = nullptr;
+    const long value = std::strtol(number.c_str(), &end, 10);
+    if (number.empty() || *end != '\0' || errno != 0 || value < -65536 || value > 65536)
+        return ser::fail(is, where, "'" + number + "' is not a resolution");
+    nx = int(value);
+    if (colon == std::string::npos)
+        return true;
+    const std::string name = word.substr(colon + 1);
+    kind = -1;
+    for (int m = 0; m < 3; ++m)
+        if (name == InterpolationNames[m])
+            kind = m;
+    if (kind < 0)
+        return ser::fail(is, where,
+                         "unknown interpolation '" + name +
+                             "' (expected TRILINEAR, CATMULL_ROM or CUBIC_BSPLINE)");
+    return true;
 }
 
 // The resolution is checked against math::Grid's caps before anything is allocated.
@@ -60,21 +97,48 @@ bool readResolution(osgDB::InputStream& is, DeformationGrid& node)
 {
     if (ser::failedBefore(is))
         return false;
-    int nx = 0, ny = 0, nz = 0;
-    is >> nx >> ny >> nz;
+    int nx = 0, ny = 0, nz = 0, kind = DeformationGrid::TRILINEAR;
+    if (is.isBinary())
+    {
+        is >> nx;
+        if (nx >= 0)
+        {
+            kind = (nx >> 16) & 0x7fff;
+            nx &= 0xffff;
+        }
+    }
+    else
+    {
+        std::string word;
+        is >> word;
+        if (ser::failedBefore(is) || !parseFirstWord(is, word, nx, kind))
+            return false;
+    }
+    is >> ny >> nz;
     if (ser::failedBefore(is))
         return false;
     const math::Status s = math::Grid::checkResolution(math::IVec3(nx, ny, nz));
     if (!s)
         return ser::fail(is, "DeformationGrid::Resolution", s.message());
+    if (kind < DeformationGrid::TRILINEAR || kind > DeformationGrid::CUBIC_BSPLINE)
+        return ser::fail(is, "DeformationGrid::Resolution",
+                         "unknown interpolation " + std::to_string(kind) + " (expected 0 to 2)");
     node.setResolution(nx, ny, nz);
+    node.setInterpolation(DeformationGrid::Interpolation(kind));
     return true;
 }
 
 bool writeResolution(osgDB::OutputStream& os, const DeformationGrid& node)
 {
     const osg::Vec3i r = node.getResolution();
-    os << r.x() << r.y() << r.z() << std::endl;
+    const int kind = int(node.getInterpolation());
+    if (os.isBinary())
+        os << (r.x() | (kind << 16));
+    else if (kind != DeformationGrid::TRILINEAR)
+        os << std::to_string(r.x()) + ":" + InterpolationNames[kind];
+    else
+        os << r.x();
+    os << r.y() << r.z() << std::endl;
     return true;
 }
 
