@@ -261,6 +261,26 @@ void releaseDefaultPrograms(osgTrilinear::HeadlessViewer& viewer)
 // ------------------------------------------------------------------------------------------
 // Part 1: frame time.
 
+// The per-vertex cost of each unlit deformed variant: its median frame time less the linear
+// unlit one's (a0, variant 4), per vertex drawn; and its ratio to trilinear in the same mode.
+void printInterpolationCost(const std::vector<Variant>& variants, double vertices)
+{
+    auto cost = [&](std::size_t i)
+    { return (median(variants[i].wall) - median(variants[4].wall)) * 1e6 / vertices; };
+    std::printf("| per-vertex deformation cost (unlit, less (a0)) | ns per vertex | / trilinear, "
+                "same mode |\n|---|---:|---:|\n");
+    const std::size_t rows[5] = {3, 5, 6, 7, 8};
+    for (std::size_t r = 0; r < 5; ++r)
+    {
+        const std::size_t i = rows[r];
+        const std::size_t base = i == 8 ? 7 : 3; // (h0) for HARDWARE, (b0) for PRECISE
+        std::printf("| (%s) %s | %.2f | %.2f |\n", variants[i].key.c_str(),
+                    variants[i].description.c_str(), cost(i),
+                    cost(base) > 0.0 ? cost(i) / cost(base) : 0.0);
+    }
+    std::printf("\n");
+}
+
 void runFrameBenchmark(const Config& cfg)
 {
     namespace m = osgTrilinear::math;
@@ -347,7 +367,7 @@ void runFrameBenchmark(const Config& cfg)
 
     osg::ref_ptr<osg::Switch> sw = new osg::Switch;
     sw->getOrCreateStateSet()->setAttributeAndModes(makeMaterial().get());
-    std::vector<Variant> variants(5);
+    std::vector<Variant> variants(9);
     variants[0].key = "a";
     variants[0].description = "linear: MatrixTransforms, fixed-function lighting";
     variants[1].key = "b";
@@ -358,11 +378,44 @@ void runFrameBenchmark(const Config& cfg)
     variants[3].description = "DeformationGrid, default program, GL_LIGHTING OFF";
     variants[4].key = "a0";
     variants[4].description = "linear, GL_LIGHTING OFF";
+    // The interpolations (docs/DESIGN.md section 3a), unlit like (b0), so that the difference to
+    // (a0) is the deformation's per-vertex cost.
+    struct Interpolated
+    {
+        const char* key;
+        const char* description;
+        osgTrilinear::DeformationGrid::Interpolation kind;
+        osgTrilinear::DeformationNode::EvaluationMode mode;
+    };
+    const Interpolated interpolated[4] = {
+        {"b0-cr", "Catmull-Rom, PRECISE (64 texelFetch), unlit",
+         osgTrilinear::DeformationGrid::CATMULL_ROM, osgTrilinear::DeformationNode::PRECISE},
+        {"b0-bs", "cubic B-spline, PRECISE (64 texelFetch), unlit",
+         osgTrilinear::DeformationGrid::CUBIC_BSPLINE, osgTrilinear::DeformationNode::PRECISE},
+        {"h0", "trilinear, HARDWARE (4 filtered fetches), unlit",
+         osgTrilinear::DeformationGrid::TRILINEAR, osgTrilinear::DeformationNode::HARDWARE},
+        {"h0-bs", "cubic B-spline, HARDWARE (8 + 24 filtered fetches), unlit",
+         osgTrilinear::DeformationGrid::CUBIC_BSPLINE, osgTrilinear::DeformationNode::HARDWARE}};
+    std::vector<osg::ref_ptr<osg::Group>> interpolatedGroups;
+    for (int i = 0; i < 4; ++i)
+    {
+        variants[5 + i].key = interpolated[i].key;
+        variants[5 + i].description = interpolated[i].description;
+        osg::ref_ptr<osgTrilinear::DeformationGrid> d = makeDeformed();
+        d->setInterpolation(interpolated[i].kind);
+        d->setEvaluationMode(interpolated[i].mode);
+        osg::ref_ptr<osg::Group> g = new osg::Group;
+        g->addChild(d.get());
+        g->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+        interpolatedGroups.push_back(g);
+    }
     sw->addChild(linear.get());
     sw->addChild(deformed.get());
     sw->addChild(minimal.get());
     sw->addChild(deformedUnlitGroup.get());
     sw->addChild(linearUnlit.get());
+    for (const osg::ref_ptr<osg::Group>& g : interpolatedGroups)
+        sw->addChild(g.get());
 
     // The viewer (and its OSMesa context) is created after mallopt(), in main().
     osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
@@ -428,6 +481,7 @@ void runFrameBenchmark(const Config& cfg)
                 ratio(fps(1), fps(3)), median(variants[1].wall) - median(variants[3].wall));
     std::printf("| (a)/(a0) cost of fixed-function lighting | %.3f | lighting adds %.2f ms |\n\n",
                 ratio(fps(0), fps(4)), median(variants[0].wall) - median(variants[4].wall));
+    printInterpolationCost(variants, double(objects) * verticesPerSphere);
     releaseDefaultPrograms(*viewer);
     for (const Variant& v : variants)
         if (v.countsDiffer)
