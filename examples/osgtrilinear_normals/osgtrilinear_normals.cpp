@@ -1,11 +1,13 @@
 // The paper's Figure 5: the two normal methods on the same deformed, finely tessellated sheet.
 // A coarse grid bends it around a cylinder with a chord per cell. DIRECT (n' = J n) shades it
 // smoothly across the cell borders; TANGENT_SPACE (n' = cof(J) n, orthogonal to the deformed
-// surface) shows each cell's own facet, with seams at the borders.
+// surface) shows each cell's own facet, with seams at the borders. The third panel is
+// TANGENT_SPACE on the same bend sampled into a cubic B-spline grid (docs/DESIGN.md section 3a):
+// C2, so no seams and no facets.
 //
 //   osgtrilinear_normals                      interactive ('n' cycles the normal method)
-//   osgtrilinear_normals --headless <folder>  writes normals_direct.png, normals_tangent.png
-//                                             and normals_side_by_side.png
+//   osgtrilinear_normals --headless <folder>  writes normals_direct.png, normals_tangent.png,
+//                                             normals_cubic.png and normals_side_by_side.png
 //   --size WxH                                image or window size (default 800x600)
 #include "NormalsScene.h"
 
@@ -70,12 +72,23 @@ int renderHeadless(const normals::Scene& scene, const std::string& folder, int w
     viewer->setSceneData(scene.root.get());
     const std::pair<const char*, Method> variants[] = {
         {"normals_direct.png", osgTrilinear::DeformationNode::DIRECT},
-        {"normals_tangent.png", osgTrilinear::DeformationNode::TANGENT_SPACE}};
-    osg::ref_ptr<osg::Image> images[2];
-    for (int v = 0; v < 2; ++v)
+        {"normals_tangent.png", osgTrilinear::DeformationNode::TANGENT_SPACE},
+        {"normals_cubic.png", osgTrilinear::DeformationNode::TANGENT_SPACE}};
+    const osgTrilinear::math::Grid trilinear = scene.grid->getGrid();
+    osg::ref_ptr<osg::Image> images[3];
+    for (int v = 0; v < 3; ++v)
     {
         const auto start = std::chrono::steady_clock::now();
         scene.grid->setNormalMethod(variants[v].second);
+        if (v == 2)
+        {
+            const normals::Layout layout;
+            osgTrilinear::math::Grid smooth;
+            osgTrilinear::math::Grid::sample(
+                trilinear.resolution(), trilinear.domain(), normals::bendOf(layout),
+                osgTrilinear::math::Interpolation::CubicBSpline, smooth);
+            scene.grid->setGrid(smooth);
+        }
         const osgTrilinear::FrameCapture frame = viewer->renderFrame();
         const std::string path = folder + "/" + variants[v].first;
         if (!frame.drawn || !frame.color.valid() ||
@@ -88,13 +101,16 @@ int renderHeadless(const normals::Scene& scene, const std::string& folder, int w
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
-        std::printf("wrote %s (%dx%d, %.0f ms): %s\n", path.c_str(), width, height, ms,
-                    describe(variants[v].second));
+        std::printf("wrote %s (%dx%d, %.0f ms): %s%s\n", path.c_str(), width, height, ms,
+                    describe(variants[v].second), v == 2 ? " (cubic B-spline grid: no seams)" : "");
     }
+    scene.grid->setGrid(trilinear);
     const std::string path = folder + "/normals_side_by_side.png";
-    if (!osgTrilinear::writePNG(sideBySide(*images[0], *images[1]).get(), path))
+    if (!osgTrilinear::writePNG(sideBySide(*sideBySide(*images[0], *images[1]), *images[2]).get(),
+                                path))
         return 1;
-    std::printf("wrote %s (direct left, tangent space right)\n", path.c_str());
+    std::printf("wrote %s (direct, tangent space, tangent space on a B-spline grid)\n",
+                path.c_str());
     return 0;
 }
 

@@ -8,6 +8,8 @@
 #include "NodeTestUtil.h"
 
 #include <osg/Geode>
+#include <osgUtil/IntersectionVisitor>
+#include <osgUtil/LineSegmentIntersector>
 
 #include <gtest/gtest.h>
 
@@ -26,6 +28,27 @@ osg::ref_ptr<DeformationGrid> spikedGrid()
     for (int k = 0; k <= 2; ++k)
         for (int j = 0; j <= 2; ++j)
             g->setControlPoint(2, j, k, g->getControlPoint(2, j, k) + osg::Vec3d(0.0, 0.0, 0.6));
+    return g;
+}
+
+// The unit square at height z as n x n quads of triangles (something a ray can hit).
+osg::ref_ptr<osg::Geometry> triangleSheet(double z, unsigned int n)
+{
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    osg::ref_ptr<osg::DrawElementsUInt> tris = new osg::DrawElementsUInt(GL_TRIANGLES);
+    for (unsigned int j = 0; j <= n; ++j)
+        for (unsigned int i = 0; i <= n; ++i)
+            v->push_back(osg::Vec3(float(i) / n, float(j) / n, float(z)));
+    for (unsigned int j = 0; j < n; ++j)
+        for (unsigned int i = 0; i < n; ++i)
+        {
+            const unsigned int a = i + (n + 1) * j, b = a + 1, c = a + n + 1, d = c + 1;
+            for (unsigned int index : {a, b, d, a, d, c})
+                tris->push_back(index);
+        }
+    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+    g->setVertexArray(v.get());
+    g->addPrimitiveSet(tris.get());
     return g;
 }
 
@@ -110,4 +133,35 @@ TEST(CubicNodeTest, CopyKeepsTheInterpolation)
     osg::ref_ptr<DeformationGrid> copy = new DeformationGrid(*g);
     EXPECT_EQ(copy->getInterpolation(), DeformationGrid::CATMULL_ROM);
     EXPECT_EQ(copy->deform(osg::Vec3d(0.3, 0.5, 0.5)), g->deform(osg::Vec3d(0.3, 0.5, 0.5)));
+}
+
+TEST(CubicNodeTest, PickingHitsTheCubicSurface)
+{
+    // A sheet at z = 0.5 under the spiked grid: the spike lifts z by 0.6 times the interpolation's
+    // profile in x. A vertical ray at x = 0.125 hits where the CPU's cubic evaluation puts the
+    // sheet: below 0.5 for Catmull-Rom (its overshoot), at 0.5 for trilinear.
+    for (DeformationGrid::Interpolation kind :
+         {DeformationGrid::TRILINEAR, DeformationGrid::CATMULL_ROM, DeformationGrid::CUBIC_BSPLINE})
+    {
+        osg::ref_ptr<DeformationGrid> g = spikedGrid();
+        g->setInterpolation(kind);
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(triangleSheet(0.5, 64).get());
+        g->addChild(geode.get());
+        const osg::Vec3d q(0.125, 0.4, 0.5);
+        const osg::Vec3d expected = g->deform(q);
+        osg::ref_ptr<osgUtil::LineSegmentIntersector> picker =
+            new osgUtil::LineSegmentIntersector(osg::Vec3d(expected.x(), expected.y(), 5.0),
+                                                osg::Vec3d(expected.x(), expected.y(), -5.0));
+        osgUtil::IntersectionVisitor iv(picker.get());
+        g->accept(iv);
+        ASSERT_TRUE(picker->containsIntersections());
+        const osg::Vec3d hit = picker->getFirstIntersection().getWorldIntersectPoint();
+        // The bake is piecewise linear between the 64x64 sheet's vertices.
+        EXPECT_NEAR(hit.z(), expected.z(), 2e-3);
+        if (kind == DeformationGrid::CATMULL_ROM)
+            EXPECT_LT(hit.z(), 0.5 - 1e-2);
+        if (kind == DeformationGrid::TRILINEAR)
+            EXPECT_NEAR(hit.z(), 0.5, 1e-6);
+    }
 }
