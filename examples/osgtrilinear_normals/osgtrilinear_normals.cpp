@@ -101,8 +101,9 @@ int renderHeadless(const normals::Scene& scene, const std::string& folder, int w
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
-        std::printf("wrote %s (%dx%d, %.0f ms): %s%s\n", path.c_str(), width, height, ms,
-                    describe(variants[v].second), v == 2 ? " (cubic B-spline grid: no seams)" : "");
+        std::printf("wrote %s (%dx%d, %.0f ms): %s\n", path.c_str(), width, height, ms,
+                    v == 2 ? "TANGENT_SPACE on the bend as a cubic B-spline grid: no seams"
+                           : describe(variants[v].second));
     }
     scene.grid->setGrid(trilinear);
     const std::string path = folder + "/normals_side_by_side.png";
