@@ -9,6 +9,7 @@ add_executable(osgTrilinearMathTest
     math/GridTest.cpp
     math/ComposeTest.cpp
     math/InverseTest.cpp
+    math/CubicTest.cpp
     math/DeformationsTest.cpp
 )
 # The math core alone: a math test that needs OpenSceneGraph or the nodes fails to build.
@@ -23,6 +24,7 @@ add_executable(osgTrilinearNodesTest
     nodes/LinearPathTest.cpp
     nodes/NonLinearBoundTest.cpp
     nodes/LatticeCageTest.cpp
+    nodes/CubicNodeTest.cpp
 )
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)

@@ -34,6 +34,8 @@ public:
                        "cells of the grid (default: per kind, fine along the bent axes)");
         supportsOption("DeformMode=PRECISE|HARDWARE", "evaluation mode of the grid");
         supportsOption("DeformBake", "return the deformed scene baked into plain geometry");
+        supportsOption("DeformSmooth[=CUBIC_BSPLINE|CATMULL_ROM|TRILINEAR]",
+                       "a cubic grid (default of the bare option: the B-spline fit)");
     }
 
     const char* className() const override { return "osgTrilinear deformation pseudo-loader"; }
@@ -66,6 +68,7 @@ public:
 
         math::IVec3 res = deform::defaultResolution(spec);
         std::string mode;
+        math::Interpolation kind = math::Interpolation::Trilinear;
         if (options)
         {
             std::istringstream tokens(options->getOptionString());
@@ -80,6 +83,12 @@ public:
                 }
                 else if (token == "DeformBake")
                     bake = true;
+                else if (token == "DeformSmooth" || token.compare(0, 13, "DeformSmooth=") == 0)
+                {
+                    s = deform::parseSmooth(token.size() > 13 ? token.substr(13) : "", kind);
+                    if (!s)
+                        return failure(fileName, s.message());
+                }
                 else if (token.compare(0, 11, "DeformMode=") == 0)
                 {
                     mode = token.substr(11);
@@ -103,7 +112,7 @@ public:
             math::Vec3(b.xMin(), b.yMin(), b.zMin()), math::Vec3(b.xMax(), b.yMax(), b.zMax())));
 
         math::Grid grid;
-        s = deform::makeGrid(spec, box, res, grid);
+        s = deform::makeGrid(spec, box, res, grid, kind);
         if (!s)
             return failure(fileName, s.message());
 
