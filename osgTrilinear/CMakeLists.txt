@@ -37,6 +37,9 @@ set(OSGTRILINEAR_SOURCES
     src/cull/DeformedCulling.cpp
     src/cull/CpuDeformation.cpp
     src/cull/Counters.cpp
+    src/cull/DeformedSpace.cpp
+    src/cull/DeformedPlacement.cpp
+    src/cull/DeformedDepth.cpp
     src/Shaders.cpp
     src/Bake.cpp
     src/Capabilities.cpp

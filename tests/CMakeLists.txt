@@ -73,6 +73,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/UserShaderGLTest.cpp
     nodes/StagedEvaluationGLTest.cpp
     nodes/DropInCorpusGLTest.cpp
+    nodes/PlacedNodesGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport

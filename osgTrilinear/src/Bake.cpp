@@ -3,6 +3,7 @@
 
 #include <osg/Geode>
 #include <osg/Geometry>
+#include <osg/LOD>
 #include <osg/LightSource>
 #include <osg/Notify>
 
@@ -193,6 +194,10 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
             static_cast<osg::Group*>(group->clone(osg::CopyOp::SHALLOW_COPY));
         g->removeChildren(0, g->getNumChildren());
         bakeChildren(*group, *g, map, normals);
+        // A LOD chooses by the distance of its deformed centre (as the GPU path does).
+        if (osg::LOD* lod = dynamic_cast<osg::LOD*>(g.get()))
+            lod->setCenter(
+                osg::Vec3(map(osg::Vec3d(static_cast<const osg::LOD*>(group)->getCenter()))));
         return g;
     }
     if (const osg::Drawable* drawable = node.asDrawable())

@@ -1,13 +1,16 @@
 #include "FixedFunctionState.h"
 
+#include <osg/Billboard>
 #include <osg/Fog>
 #include <osg/Geometry>
 #include <osg/Group>
+#include <osg/LOD>
 #include <osg/LightModel>
 #include <osg/Material>
 #include <osg/NodeVisitor>
 #include <osg/Point>
 #include <osg/TexGen>
+#include <osg/Transform>
 
 #include <cstdlib>
 #include <cstring>
@@ -308,6 +311,24 @@ public:
         traverse(node);
     }
 
+    // Nodes placed from the model-view matrix during cull (noted on the way, at no cost).
+    bool placed = false;
+    void apply(osg::LOD& node) override
+    {
+        placed = true;
+        apply(static_cast<osg::Node&>(node));
+    }
+    void apply(osg::Billboard& node) override
+    {
+        placed = true;
+        apply(static_cast<osg::Node&>(node));
+    }
+    void apply(osg::Transform& node) override
+    {
+        placed = placed || node.asAutoTransform() != nullptr;
+        apply(static_cast<osg::Node&>(node));
+    }
+
 private:
     void mixModes(const osg::StateSet::ModeList& modes)
     {
@@ -394,18 +415,26 @@ public:
 
 } // namespace
 
-std::size_t fixedFunctionStateSignature(osg::Node& subgraph)
+std::size_t fixedFunctionStateSignature(osg::Node& subgraph, bool& placed)
 {
     SignatureVisitor visitor;
     subgraph.accept(visitor);
+    placed = placed || visitor.placed;
     return visitor.hash;
+}
+
+std::size_t fixedFunctionStateSignature(osg::Node& subgraph)
+{
+    bool placed = false;
+    return fixedFunctionStateSignature(subgraph, placed);
 }
 
 bool SubgraphStateWatch::update(osg::Group& node)
 {
     std::size_t signature = node.getNumChildren();
+    _placed = false;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        signature = signature * 31 + fixedFunctionStateSignature(*node.getChild(i));
+        signature = signature * 31 + fixedFunctionStateSignature(*node.getChild(i), _placed);
     if (_valid && signature == _signature)
         return false;
     MirrorVisitor mirror;

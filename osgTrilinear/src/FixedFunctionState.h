@@ -71,6 +71,10 @@ void writeFixedFunctionDefines(osg::StateSet& stateSet, const FixedFunctionDefin
  *  and the attribute fields the defines depend on), to notice changes without a notification. */
 std::size_t fixedFunctionStateSignature(osg::Node& subgraph);
 
+/** As above; placed is set when the subgraph holds an osg::LOD, osg::Billboard or
+ *  osg::AutoTransform (nodes placed during cull from the model-view matrix). */
+std::size_t fixedFunctionStateSignature(osg::Node& subgraph, bool& placed);
+
 /**
  * Keeps the defines of a deformation's subgraph in step with its StateSets: a signature of
  * their state is taken at every cull (a walk over the subgraph's nodes and StateSets, no GL), and
@@ -86,9 +90,14 @@ public:
     /** Mirrors again at the next update(), whatever the signature says. */
     void invalidate() { _valid = false; }
 
+    /** Whether the subgraph held, at the last update(), a node placed from the model-view
+     *  matrix during cull (LOD, Billboard, AutoTransform). */
+    bool hasPlacedNodes() const { return _placed; }
+
 private:
     std::size_t _signature = 0;
     bool _valid = false;
+    bool _placed = false;
 };
 
 } // namespace osgTrilinear

@@ -1,6 +1,7 @@
 #include "PositionalState.h"
 
 #include "Convert.h"
+#include "cull/DeformedSpace.h"
 
 #include <osg/Light>
 #include <osgUtil/CullVisitor>
@@ -30,25 +31,6 @@ osg::Vec3d anchorOf(const osg::StateAttribute& attribute)
             return osg::Vec3d(p.x(), p.y(), p.z()) / p.w();
     }
     return osg::Vec3d();
-}
-
-// x -> g(q) + J (x - q) as an OSG (row-vector) matrix.
-osg::Matrixd localAffine(const math::Grid& grid, const osg::Vec3d& q)
-{
-    const math::Vec3 mq = convert::toMath(q);
-    const math::Vec3 g = grid.evaluate(mq);
-    const math::Mat3 J = grid.jacobian(mq);
-    const math::Vec3 t = g - J * mq;
-    osg::Matrixd m;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-            m(r, c) = J[r][c]; // row r: the image of axis r
-    m(3, 0) = t.x;
-    m(3, 1) = t.y;
-    m(3, 2) = t.z;
-    m(0, 3) = m(1, 3) = m(2, 3) = 0.0;
-    m(3, 3) = 1.0;
-    return m;
 }
 
 } // namespace
@@ -82,7 +64,7 @@ void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor
         // The node's local space: the cull pushed the translation to its domain origin.
         const osg::Matrixd local = inOuterSpace ? osg::Matrixd(*matrix) : *matrix * fromOrigin;
         const osg::Vec3d q = anchorOf(*list[i].first) * local;
-        const osg::Matrixd placed = local * localAffine(grid, q);
+        const osg::Matrixd placed = local * localAffineMap(grid, q);
         if (outermost)
             matrix = new osg::RefMatrix(placed * outerModelView);
         else

@@ -8,6 +8,7 @@
 #include <osgTrilinear/math/Deformations>
 
 #include <osg/ComputeBoundsVisitor>
+#include <osg/MatrixTransform>
 
 #include <algorithm>
 #include <cmath>
@@ -113,6 +114,17 @@ osg::ref_ptr<osgTrilinear::DeformationGrid> makeBarelyNonLinearGrid(const osg::B
     return grid;
 }
 
+osg::ref_ptr<osgTrilinear::DeformationGrid> makeBarelyNonLinearMotion(const osg::BoundingBox& b,
+                                                                      const osg::Matrixd& motion)
+{
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = makeBarelyNonLinearGrid(b);
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 2; ++i)
+                grid->setControlPoint(i, j, k, grid->getControlPoint(i, j, k) * motion);
+    return grid;
+}
+
 osg::ref_ptr<osgTrilinear::DeformationGrid> makeRealDeformation(const osg::BoundingBox& b)
 {
     namespace m = osgTrilinear::math;
@@ -157,6 +169,23 @@ OracleOutcome runIdentityOracle(const OracleSceneBuilder& build,
     insertDeformation(deformed, makeBarelyNonLinearGrid(modelBox(deformed)).get());
     if (adjustDeformed)
         adjustDeformed(deformed);
+    const unsigned int before = uploads();
+    o.actual = renderOracleView(deformed.root.get(), deformed.view);
+    o.gpuPathTaken = uploads() > before;
+    o.difference = compareOracleRenders(o.expected, o.actual);
+    return o;
+}
+
+OracleOutcome runMotionOracle(const OracleSceneBuilder& build, const osg::Matrixd& motion)
+{
+    OracleOutcome o;
+    OracleScene plain = build();
+    osg::ref_ptr<osg::MatrixTransform> moved = new osg::MatrixTransform(motion);
+    plain.parent->replaceChild(plain.model.get(), moved.get());
+    moved->addChild(plain.model.get());
+    o.expected = renderOracleView(plain.root.get(), plain.view);
+    OracleScene deformed = build();
+    insertDeformation(deformed, makeBarelyNonLinearMotion(modelBox(deformed), motion).get());
     const unsigned int before = uploads();
     o.actual = renderOracleView(deformed.root.get(), deformed.view);
     o.gpuPathTaken = uploads() > before;

@@ -97,6 +97,13 @@ osg::ref_ptr<osgTrilinear::DeformationGrid> makeBarelyNonLinearGrid(const osg::B
 /** A clearly visible deformation of the box (a bend and a twist sampled into an 8x8x8 grid). */
 osg::ref_ptr<osgTrilinear::DeformationGrid> makeRealDeformation(const osg::BoundingBox& box);
 
+/** A DeformationGrid that is the rigid motion (rotation and translation, an OSG row-vector
+ *  matrix) on the box padded by half its size, with one corner moved by 1e-4 of the extent
+ *  (non-linear, so the GPU path is taken): moves the model as far as it likes while plain OSG
+ *  with an osg::MatrixTransform of the same motion stays the oracle. */
+osg::ref_ptr<osgTrilinear::DeformationGrid> makeBarelyNonLinearMotion(const osg::BoundingBox& box,
+                                                                      const osg::Matrixd& motion);
+
 /** The model's bounding box (ComputeBoundsVisitor). */
 osg::BoundingBox modelBox(const OracleScene& scene);
 
@@ -116,6 +123,10 @@ struct OracleOutcome
  *  change its state during the frames through its view's beforeFrame). */
 OracleOutcome runIdentityOracle(const OracleSceneBuilder& build,
                                 const std::function<void(OracleScene&)>& adjustDeformed = nullptr);
+
+/** The model below an osg::MatrixTransform of motion, drawn by plain OSG (expected), against
+ *  the model below makeBarelyNonLinearMotion() of the same motion (actual). */
+OracleOutcome runMotionOracle(const OracleSceneBuilder& build, const osg::Matrixd& motion);
 
 /** The CPU bake of the real deformation (expected) against the GPU path (actual). */
 OracleOutcome runBakeOracle(const OracleSceneBuilder& build);

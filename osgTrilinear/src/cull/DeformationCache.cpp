@@ -7,6 +7,8 @@
 #include "SubgraphSignature.h"
 #include "cull/Counters.h"
 #include "cull/DeformedCulling.h"
+#include "cull/DeformedDepth.h"
+#include "cull/DeformedPlacement.h"
 #include "cull/InnerStage.h"
 #include "cull/PathStateSets.h"
 
@@ -35,26 +37,59 @@ struct Active
 {
     const osgUtil::CullVisitor* cv;
     std::shared_ptr<DeformationPath> path;
+    DeformedSpace space;  ///< where the frames below land in eye space
+    bool placed;          ///< the subgraph holds LODs, billboards or AutoTransforms
+    NestedSpaces* nested; ///< the outermost deformation's list of nested paths below
 };
 thread_local std::vector<Active> t_active;
 
-std::shared_ptr<DeformationPath> activeParent(const osgUtil::CullVisitor* cv)
+const Active* activeEntry(const osgUtil::CullVisitor* cv)
 {
     for (auto it = t_active.rbegin(); it != t_active.rend(); ++it)
         if (it->cv == cv)
-            return it->path;
+            return &*it;
     return nullptr;
+}
+
+std::shared_ptr<DeformationPath> activeParent(const osgUtil::CullVisitor* cv)
+{
+    const Active* a = activeEntry(cv);
+    return a ? a->path : nullptr;
 }
 
 // The path is active while its subgraph is traversed.
 struct ActivePath
 {
-    ActivePath(const osgUtil::CullVisitor& cv, std::shared_ptr<DeformationPath> path)
+    ActivePath(const osgUtil::CullVisitor& cv, Active active)
     {
-        t_active.push_back(Active{&cv, std::move(path)});
+        active.cv = &cv;
+        t_active.push_back(std::move(active));
     }
     ~ActivePath() { t_active.pop_back(); }
 };
+
+// The space below the node on the path entered: the outermost deformation's grid and
+// model-view matrix, and for a nested path its inner stage.
+DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& entry,
+                         const osgUtil::CullVisitor& cv)
+{
+    DeformedSpace space;
+    if (const Active* parent = entry.parent ? activeEntry(&cv) : nullptr)
+    {
+        space = parent->space;
+        space.innerLinear =
+            parent->space.inner ? entry.between * parent->space.innerLinear : entry.between;
+        space.inner = &entry.inner;
+    }
+    else
+    {
+        space.outer = &node.getGrid();
+        space.outerModelView = *cv.getModelViewMatrix();
+        space.referenceViewPoint = cv.getReferenceViewPoint();
+    }
+    space.origin = convert::toOsg(entry.domainOrigin);
+    return space;
+}
 
 unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 {
@@ -83,21 +118,37 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     }
     const DeformedCulling culling(node, cv, !entry->parent);
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
+    const Active* parent = entry->parent ? activeEntry(&cv) : nullptr;
+    NestedSpaces nested; // the outermost's: nested paths below, for the depths
+    const Active active{&cv, entry, spaceBelow(node, *entry, cv),
+                        parent ? parent->placed : _subgraphState.hasPlacedNodes(),
+                        parent ? parent->nested : &nested};
+    if (parent)
+        active.nested->emplace_back(stateSet, active.space);
     cv.pushStateSet(stateSet);
-    cv.pushModelViewMatrix(entry->toLocalOrigin.get(), osg::Transform::ABSOLUTE_RF);
+    // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
+    // placement below does not handle), the eye point the domain origin.
+    cv.pushModelViewMatrix(entry->toLocalOrigin.get(),
+                           osg::Transform::ABSOLUTE_RF_INHERIT_VIEWPOINT);
     // Application programs below the outermost deformation draw with derived programs.
     osgUtil::StateGraph* programRoot = entry->parent ? nullptr : cv.getCurrentStateGraph();
     if (programRoot)
         _programs.beginSubgraph(*programRoot);
+    const DepthSortMark depthSorted = programRoot ? markDepthSorted(cv) : DepthSortMark();
     {
-        const ActivePath active(cv, entry);
+        const ActivePath activePath(cv, active);
         const PositionalStateMark positional = markPositionalState(cv);
-        node.osg::Transform::traverse(cv);
+        if (active.placed)
+            cullChildrenPlaced(node, cv, active.space);
+        else
+            node.osg::Transform::traverse(cv);
         deformPositionalState(positional, cv, entry->parent ? entry->inner : node.getGrid(),
                               !entry->parent, modelView, convert::toOsg(entry->domainOrigin));
     }
     const bool programsAdapted =
         !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());
+    if (programRoot && programsAdapted)
+        deformDepths(depthSorted, cv, *programRoot, active.space, nested);
     cv.popModelViewMatrix();
     cv.popStateSet();
     if (!programsAdapted)

@@ -1,0 +1,100 @@
+#include "cull/DeformedDepth.h"
+
+#include <osgUtil/CullVisitor>
+#include <osgUtil/RenderStage>
+
+#include <functional>
+
+namespace osgTrilinear
+{
+
+namespace
+{
+
+bool sortsByDepth(const osgUtil::RenderBin& bin)
+{
+    switch (bin.getSortMode())
+    {
+    case osgUtil::RenderBin::SORT_FRONT_TO_BACK:
+    case osgUtil::RenderBin::SORT_BACK_TO_FRONT:
+    case osgUtil::RenderBin::SORT_BY_STATE_THEN_FRONT_TO_BACK:
+        return true;
+    default:
+        return bin.getSortCallback() != nullptr; // it may read the depths
+    }
+}
+
+void forEachBin(const osgUtil::RenderBin& bin,
+                const std::function<void(const osgUtil::RenderBin&)>& f)
+{
+    f(bin);
+    for (const auto& child : bin.getRenderBinList())
+        forEachBin(*child.second, f);
+}
+
+// The space of the leaves of sg: the innermost nested deformation above it, else the outermost;
+// null when sg is not below root.
+const DeformedSpace* spaceOf(const osgUtil::StateGraph* sg, const osgUtil::StateGraph& root,
+                             const DeformedSpace& space, const NestedSpaces& nested)
+{
+    const DeformedSpace* found = nullptr;
+    for (; sg; sg = sg->_parent)
+    {
+        if (sg == &root)
+            return found ? found : &space;
+        if (!found)
+            for (const auto& n : nested)
+                if (n.first == sg->getStateSet())
+                    found = &n.second;
+    }
+    return nullptr;
+}
+
+} // namespace
+
+DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv)
+{
+    DepthSortMark mark;
+    mark.stage = cv.getCurrentRenderStage();
+    if (mark.stage)
+        forEachBin(*mark.stage,
+                   [&mark](const osgUtil::RenderBin& bin)
+                   {
+                       if (sortsByDepth(bin))
+                           mark.bins.emplace_back(&bin, bin.getStateGraphList().size());
+                   });
+    return mark;
+}
+
+void deformDepths(const DepthSortMark& mark, osgUtil::CullVisitor& cv,
+                  const osgUtil::StateGraph& root, const DeformedSpace& space,
+                  const NestedSpaces& nested)
+{
+    if (!mark.stage || mark.stage != cv.getCurrentRenderStage())
+        return;
+    forEachBin(*mark.stage,
+               [&](const osgUtil::RenderBin& bin)
+               {
+                   if (!sortsByDepth(bin))
+                       return;
+                   std::size_t first = 0; // a bin made during the subgraph's cull: all of it
+                   for (const auto& b : mark.bins)
+                       if (b.first == &bin)
+                           first = b.second;
+                   const osgUtil::RenderBin::StateGraphList& list = bin.getStateGraphList();
+                   for (std::size_t i = first; i < list.size(); ++i)
+                   {
+                       const DeformedSpace* s = spaceOf(list[i], root, space, nested);
+                       if (!s)
+                           continue;
+                       for (const osg::ref_ptr<osgUtil::RenderLeaf>& leaf : list[i]->_leaves)
+                       {
+                           const osg::BoundingBox& bb = leaf->getDrawable()->getBoundingBox();
+                           if (bb.valid() && leaf->_modelview.valid())
+                               leaf->_depth = float(-s->toEye(bb.center(), *leaf->_modelview).z());
+                       }
+                   }
+               });
+}
+
+} // namespace osgTrilinear

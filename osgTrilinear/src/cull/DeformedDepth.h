@@ -1,0 +1,51 @@
+// Depth sorting below a non-linear deformation by the deformed depth of each drawable (internal).
+#pragma once
+
+#include "cull/DeformedSpace.h"
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace osg
+{
+class StateSet;
+}
+
+namespace osgUtil
+{
+class CullVisitor;
+class RenderBin;
+class RenderStage;
+class StateGraph;
+} // namespace osgUtil
+
+namespace osgTrilinear
+{
+
+/** The render bins that sort by depth, and how many state graphs each held, before an outermost
+ *  deformation's subgraph is culled. */
+struct DepthSortMark
+{
+    osgUtil::RenderStage* stage = nullptr;
+    std::vector<std::pair<const osgUtil::RenderBin*, std::size_t>> bins;
+};
+
+DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv);
+
+/** A nested deformation's StateSet and where the frames below it land. */
+using NestedSpaces = std::vector<std::pair<const osg::StateSet*, DeformedSpace>>;
+
+/**
+ * After the subgraph is culled: the render leaves it added to render bins that sort by depth
+ * (the transparent bin, any bin sorting back to front or front to back) get the deformed depth of
+ * their drawable's bound centre (osgUtil::CullVisitor's depth of the undeformed one is of the
+ * inner model-view matrix). root is the deformation's state graph node; leaves below the
+ * StateSet of a nested deformation (nested) are placed through its inner stage. Bins that do not
+ * sort by depth, and subgraphs that add nothing to those that do, cost a look at the stage's bins.
+ */
+void deformDepths(const DepthSortMark& mark, osgUtil::CullVisitor& cv,
+                  const osgUtil::StateGraph& root, const DeformedSpace& space,
+                  const NestedSpaces& nested);
+
+} // namespace osgTrilinear
