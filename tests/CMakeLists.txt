@@ -155,3 +155,12 @@ set_tests_properties(InstallTest PROPERTIES TIMEOUT 300 LABELS install)
 if(OSGTRILINEAR_BUILD_PLUGINS)
     add_subdirectory(plugins)
 endif()
+
+# Deformed content below osgShadow's ShadowedScene, against the CPU bake.
+find_package(osgShadow REQUIRED)
+add_executable(osgTrilinearShadowGLTest nodes/ShadowGLTest.cpp)
+target_include_directories(osgTrilinearShadowGLTest SYSTEM PRIVATE ${OSGSHADOW_INCLUDE_DIR})
+target_link_libraries(osgTrilinearShadowGLTest PRIVATE
+    osgTrilinearOracleSupport ${OSGSHADOW_LIBRARY} GTest::gtest_main)
+gtest_discover_tests(osgTrilinearShadowGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

@@ -4,11 +4,13 @@
 
 #include <osg/Notify>
 #include <osg/Shader>
+#include <osg/State>
 #include <osg/observer_ptr>
 
 #include <OpenThreads/Mutex>
 #include <OpenThreads/ScopedLock>
 
+#include <atomic>
 #include <cctype>
 #include <cstring>
 #include <map>
@@ -363,6 +365,37 @@ void addShadersOf(const osg::Program& from, osg::Program& to)
         to.addShader(const_cast<osg::Shader*>(from.getShader(i)));
 }
 
+// A derived program that notes when it cannot be used: OSG falls back to the fixed pipeline for
+// a program that failed to compile or link (known only in the draw thread, when it is applied);
+// the next cull sends the subgraph to the CPU path instead.
+class DerivedProgram : public osg::Program
+{
+public:
+    DerivedProgram(const osg::Program& original, const osg::CopyOp& copyop)
+        : osg::Program(original, copyop)
+    {
+    }
+
+    void apply(osg::State& state) const override
+    {
+        osg::Program::apply(state);
+        // Not linked: OSG left no program object applied (the GPU path has GLSL).
+        if (!state.getLastAppliedProgramObject() && getNumShaders() > 0)
+            _failed = true;
+    }
+
+    bool failed() const { return _failed; }
+
+private:
+    mutable std::atomic<bool> _failed{false};
+};
+
+bool derivedProgramFailed(const osg::Program* derived)
+{
+    const DerivedProgram* d = dynamic_cast<const DerivedProgram*>(derived);
+    return d && d->failed();
+}
+
 osg::ref_ptr<osg::Program> derive(const osg::Program& original,
                                   DeformationNode::EvaluationMode mode, std::string& reason)
 {
@@ -392,7 +425,7 @@ osg::ref_ptr<osg::Program> derive(const osg::Program& original,
         }
     }
 
-    osg::ref_ptr<osg::Program> derived = new osg::Program(original, osg::CopyOp::SHALLOW_COPY);
+    osg::ref_ptr<osg::Program> derived = new DerivedProgram(original, osg::CopyOp::SHALLOW_COPY);
     derived->setName(original.getName() + " (osgTrilinear)");
     if (vertex.empty())
     {
@@ -501,6 +534,13 @@ osg::Program* deformingProgram(const osg::Program& program, DeformationNode::Eva
         if (e.derived)
             OSG_INFO << "osgTrilinear: derived a deforming program from \"" << program.getName()
                      << "\"" << std::endl;
+    }
+    if (derivedProgramFailed(e.derived.get()))
+    {
+        if (reason)
+            *reason = "its derived program failed to compile or link (OpenSceneGraph's log has "
+                      "the GLSL errors)";
+        return nullptr;
     }
     if (reason)
         *reason = e.reason;

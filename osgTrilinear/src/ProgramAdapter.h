@@ -35,7 +35,8 @@ ShaderRewrite rewriteVertexShader(const std::string& source, const std::string& 
  * The program to draw an application's program with below a non-linear deformation: the program
  * itself when its vertex shaders call the nodekit's functions, a derived program (cached per
  * program and mode; rebuilt when the program's shaders change), or null when it cannot be
- * adapted (reason says why).
+ * adapted (reason says why) or when its derived program failed to compile or link in a context
+ * (noticed when it was first applied there; until the program's shaders change).
  */
 osg::Program* deformingProgram(const osg::Program& program, DeformationNode::EvaluationMode mode,
                                std::string* reason);

@@ -463,6 +463,43 @@ TEST(AppProgramFallbackGLTest, GeometryShaderProgramIsDeformedOnTheCpuAndWarnsOn
     }
 }
 
+// A program whose derived program does not compile (here: neither does the original, a call to
+// a function it never defines; plain OSG draws it with the fixed pipeline) is deformed on the CPU
+// from the frame after the failure: drawn like the bake with the same program, never at the
+// inner model-view matrix.
+TEST(AppProgramFallbackGLTest, DerivedProgramThatFailsToCompileIsDeformedOnTheCpu)
+{
+    const char* const BrokenVertex = R"(#version 120
+void main()
+{
+    gl_FrontColor = gl_Color;
+    gl_Position = ftransform() + undefinedOffset();
+}
+)";
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    program->setName("user_that_does_not_compile");
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, BrokenVertex));
+    std::string reason;
+    ASSERT_NE(getDeformingProgram(program.get(), DeformationNode::PRECISE, &reason), nullptr)
+        << "the rewrite adapts it; only the GL compiler rejects it";
+
+    osg::ref_ptr<DeformationGrid> grid = bentGrid();
+    osg::ref_ptr<osg::Group> scene =
+        deformedScene(grid.get(), program.get(), Placement::Below, false);
+    nodetest::ScopedNotifyCapture notes;
+    osg::ref_ptr<osg::Image> deformed = render(scene.get());
+    osg::ref_ptr<osg::Image> reference =
+        render(plainScene(baked(*grid, makeContent().get()).get(), program.get(), false));
+    expectMatch(reference.get(), deformed.get(), "fallback_failed_compile");
+    EXPECT_EQ(getDeformingProgram(program.get(), DeformationNode::PRECISE, &reason), nullptr);
+    EXPECT_NE(reason.find("compile"), std::string::npos) << reason;
+    unsigned int warnings = 0;
+    for (const std::string& m : notes->messages)
+        warnings += m.find("user_that_does_not_compile") != std::string::npos &&
+                    m.find("osgTrilinear") != std::string::npos;
+    EXPECT_GE(warnings, 1u) << "a warning naming the program";
+}
+
 // Where a program cannot be adapted the reasons are given; where it can, the derived program
 // keeps the other stages and is cached.
 TEST(AppProgramGLTest, DerivedProgramsAreCachedAndKeepTheOtherStages)

@@ -14,9 +14,12 @@
 #include <support/DropInOracle.h>
 #include <support/TestScenes.h>
 
+#include <osgTrilinear/Statistics>
+
 #include <osg/AutoTransform>
 #include <osg/Billboard>
 #include <osg/BlendFunc>
+#include <osg/ComputeBoundsVisitor>
 #include <osg/Geode>
 #include <osg/LOD>
 #include <osg/MatrixTransform>
@@ -99,13 +102,13 @@ osg::ref_ptr<osg::Geometry> quadOf(float half, const osg::Vec4& tint, float y = 
 // units. Undeformed, the eye is 12.5 of them from its centre (the near child, red); moved away
 // 18 (the far child, blue). wrong: the children swapped (what choosing by the undeformed centre
 // draws after the motion).
-OracleScene lodScene(bool paged, bool wrong)
+OracleScene lodScene(bool paged, bool wrong, float switchAt = 15.0f)
 {
     osg::ref_ptr<osg::LOD> lod = paged ? new osg::PagedLOD : new osg::LOD;
     osg::ref_ptr<osg::Node> nearChild = sphereOf(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f), 2.0f);
     osg::ref_ptr<osg::Node> farChild = sphereOf(osg::Vec4(0.1f, 0.2f, 0.9f, 1.0f), 2.0f);
-    lod->addChild(wrong ? farChild.get() : nearChild.get(), 0.0f, 15.0f);
-    lod->addChild(wrong ? nearChild.get() : farChild.get(), 15.0f, 1e6f);
+    lod->addChild(wrong ? farChild.get() : nearChild.get(), 0.0f, switchAt);
+    lod->addChild(wrong ? nearChild.get() : farChild.get(), switchAt, 1e6f);
     osg::ref_ptr<osg::MatrixTransform> half =
         new osg::MatrixTransform(osg::Matrixd::scale(0.5, 0.5, 0.5));
     half->addChild(lod.get());
@@ -255,6 +258,60 @@ TEST(PlacedNodesGLTest, TransparentBinSortedByDeformedDepth)
         "Transparent", right, []() { return transparentScene(true); }, turnedAround());
     expectWithin("identity", "Transparent", runIdentityOracle(right));
     expectWithin("motion", "Transparent", runMotionOracle(right, turnedAround()));
+}
+
+// The content below two motions: plain OSG with two MatrixTransforms (expected) against two
+// barely non-linear grids of the same motions, one nested in the other (actual): what is placed
+// is placed through the nested path's inner stage.
+OracleOutcome runNestedMotionOracle(const OracleSceneBuilder& build, const osg::Matrixd& inner,
+                                    const osg::Matrixd& outer)
+{
+    const auto wrap = [&](bool plain)
+    {
+        OracleScene s = build();
+        osg::Group* model = s.model->asGroup();
+        osg::ref_ptr<osg::Node> content = model->getChild(0);
+        osg::ComputeBoundsVisitor cbv;
+        content->accept(cbv);
+        osg::ref_ptr<osg::Group> t;
+        if (plain)
+            t = new osg::MatrixTransform(inner);
+        else
+            t = makeBarelyNonLinearMotion(cbv.getBoundingBox(), inner);
+        model->replaceChild(content.get(), t.get());
+        t->addChild(content.get());
+        return s;
+    };
+    OracleOutcome o;
+    o.expected = renderMoved(wrap(true), outer);
+    OracleScene deformed = wrap(false);
+    insertDeformation(deformed, makeBarelyNonLinearMotion(modelBox(deformed), outer).get());
+    const unsigned int before = osgTrilinear::getDeformationStatistics().uploads;
+    o.actual = renderOracleView(deformed.root.get(), deformed.view);
+    o.gpuPathTaken = osgTrilinear::getDeformationStatistics().uploads > before;
+    o.difference = compareOracleRenders(o.expected, o.actual);
+    return o;
+}
+
+TEST(PlacedNodesGLTest, NestedDeformationsPlaceThroughTheInnerStage)
+{
+    // The inner motion carries the LOD's centre 20.8 of its units from the eye (the outer alone:
+    // 18): the near child up to 19.5.
+    const osg::Matrixd inner = osg::Matrixd::rotate(osg::DegreesToRadians(60.0), osg::Y_AXIS) *
+                               osg::Matrixd::translate(0.0, 1.5, 0.0);
+    expectWithin("nested", "LOD",
+                 runNestedMotionOracle([]() { return lodScene(false, false, 19.5f); }, inner,
+                                       awayFromEye()));
+    expectWithin("nested", "PointBillboard",
+                 runNestedMotionOracle([]()
+                                       { return billboardScene(osg::Billboard::POINT_ROT_EYE); },
+                                       inner, turnedAround()));
+    // Turned around twice: the undeformed order is the right one, the outer motion's alone not.
+    const osg::Matrixd turn =
+        osg::Matrixd::rotate(osg::PI, osg::Z_AXIS) * osg::Matrixd::translate(0.0, 0.5, 0.0);
+    expectWithin(
+        "nested", "Transparent",
+        runNestedMotionOracle([]() { return transparentScene(false); }, turn, turnedAround()));
 }
 
 } // namespace
