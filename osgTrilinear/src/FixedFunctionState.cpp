@@ -107,25 +107,6 @@ int colorModeIndex(const osg::Material& material)
     }
 }
 
-// The shader's numbering of osg::TexGen modes.
-int texGenModeIndex(const osg::TexGen& texGen)
-{
-    switch (texGen.getMode())
-    {
-    case osg::TexGen::OBJECT_LINEAR:
-        return 1;
-    case osg::TexGen::EYE_LINEAR:
-        return 2;
-    case osg::TexGen::SPHERE_MAP:
-        return 3;
-    case osg::TexGen::REFLECTION_MAP:
-        return 4;
-    case osg::TexGen::NORMAL_MAP:
-        return 5;
-    }
-    return 2;
-}
-
 bool hasPointAttenuation(const osg::Point& point)
 {
     return point.getDistanceAttenuation() != osg::Vec3(1.0f, 0.0f, 0.0f);
@@ -414,6 +395,24 @@ public:
 };
 
 } // namespace
+
+int texGenModeIndex(const osg::TexGen& texGen)
+{
+    switch (texGen.getMode())
+    {
+    case osg::TexGen::OBJECT_LINEAR:
+        return 1;
+    case osg::TexGen::EYE_LINEAR:
+        return 2;
+    case osg::TexGen::SPHERE_MAP:
+        return 3;
+    case osg::TexGen::REFLECTION_MAP:
+        return 4;
+    case osg::TexGen::NORMAL_MAP:
+        return 5;
+    }
+    return 2;
+}
 
 std::size_t fixedFunctionStateSignature(osg::Node& subgraph, bool& placed)
 {

@@ -6,6 +6,7 @@
 #include <osg/Group>
 #include <osg/Node>
 #include <osg/StateSet>
+#include <osg/TexGen>
 
 #include <array>
 #include <cstddef>
@@ -50,6 +51,9 @@ struct DefineValue
 };
 
 using FixedFunctionDefines = std::array<DefineValue, FIXED_FUNCTION_DEFINE_COUNT>;
+
+/** The default program's number of a TexGen mode (1 OBJECT_LINEAR ... 5 NORMAL_MAP). */
+int texGenModeIndex(const osg::TexGen& texGen);
 
 /** The name of a define ("OSGTRILINEAR_LIGHT0", ...). */
 const char* fixedFunctionDefineName(int index);

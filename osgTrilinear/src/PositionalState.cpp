@@ -1,9 +1,11 @@
 #include "PositionalState.h"
 
 #include "Convert.h"
+#include "FixedFunctionState.h"
 #include "cull/DeformedSpace.h"
 
 #include <osg/Light>
+#include <osg/TexGen>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/RenderStage>
 
@@ -69,6 +71,51 @@ void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor
             matrix = new osg::RefMatrix(placed * outerModelView);
         else
             matrix = new OuterSpaceMatrix(placed);
+    }
+}
+
+namespace
+{
+
+bool reachingTexGen(const osgUtil::StateGraph* sg, unsigned int unit)
+{
+    for (; sg; sg = sg->_parent)
+        if (sg->getStateSet() &&
+            sg->getStateSet()->getTextureAttribute(unit, osg::StateAttribute::TEXGEN))
+            return true;
+    return false;
+}
+
+} // namespace
+
+void defineTexGenNodeModes(osgUtil::CullVisitor& cv, const osgUtil::StateGraph* reaching,
+                           osg::StateSet& stateSet)
+{
+    osgUtil::RenderStage* stage = cv.getCurrentRenderStage();
+    if (!stage)
+        return;
+    const osgUtil::PositionalStateContainer::TexUnitAttrMatrixListMap& units =
+        stage->getPositionalStateContainer()->getTexUnitAttrMatrixListMap();
+    for (unsigned int u = 0; u < unsigned(FixedFunctionTextureUnits); ++u)
+    {
+        const osg::TexGen* texGen = nullptr;
+        const auto it = units.find(u);
+        if (it != units.end())
+            for (const auto& entry : it->second)
+                if (const osg::TexGen* t = dynamic_cast<const osg::TexGen*>(entry.first.get()))
+                    texGen = t; // the last one applied wins
+        const char* name = fixedFunctionDefineName(DEFINE_TEXGEN_MODE0 + int(u));
+        const osg::StateSet::DefinePair* current = stateSet.getDefinePair(name);
+        // (EYE_LINEAR is what the program takes where no mode is defined.)
+        if (!texGen || texGen->getMode() == osg::TexGen::EYE_LINEAR || reachingTexGen(reaching, u))
+        {
+            if (current)
+                stateSet.removeDefine(name);
+            continue;
+        }
+        const std::string value = std::to_string(texGenModeIndex(*texGen));
+        if (!current || current->first != value)
+            stateSet.setDefine(name, value);
     }
 }
 

@@ -13,7 +13,13 @@ namespace osgUtil
 {
 class CullVisitor;
 class RenderStage;
+class StateGraph;
 } // namespace osgUtil
+
+namespace osg
+{
+class StateSet;
+}
 
 namespace osgTrilinear
 {
@@ -41,5 +47,17 @@ PositionalStateMark markPositionalState(osgUtil::CullVisitor& cv);
 void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor& cv,
                            const math::Grid& grid, bool outermost,
                            const osg::Matrixd& outerModelView, const osg::Vec3d& domainOrigin);
+
+/**
+ * The modes of the osg::TexGenNodes culled into the render stage so far (positional texture
+ * state, applied for the whole stage), as the default program's per-unit TexGen mode defines on
+ * an outermost deformation's StateSet: without them a unit with texture generation on and no
+ * TexGen in a StateSet is taken as EYE_LINEAR (which needs no define). Units where a StateSet
+ * reaching the deformation
+ * (reaching: the state graph node above it) has a TexGen of its own are left alone, as are
+ * StateSets below with one (their defines are nearer the drawables).
+ */
+void defineTexGenNodeModes(osgUtil::CullVisitor& cv, const osgUtil::StateGraph* reaching,
+                           osg::StateSet& stateSet);
 
 } // namespace osgTrilinear

@@ -274,6 +274,43 @@ std::vector<CorpusCase> corpus()
                     s.root->getOrCreateStateSet()->setTextureMode(0, m, osg::StateAttribute::ON);
             return s;
         });
+    // TexGenNodes of the other modes: positional state, their mode reaches the default program
+    // from the render stage (above the deformation: culled before it; below it: inside).
+    add("TexGenNodeSphereMapAbove",
+        [](bool on)
+        {
+            OracleScene s = sphereScene();
+            modelState(s)->setTextureAttributeAndModes(0, makeCheckerTexture().get());
+            osg::ref_ptr<osg::TexGenNode> node = new osg::TexGenNode;
+            node->setTextureUnit(0);
+            node->setTexGen(texGen(on ? osg::TexGen::SPHERE_MAP : osg::TexGen::EYE_LINEAR).get());
+            node->addChild(s.model.get());
+            s.root->replaceChild(s.model.get(), node.get());
+            s.parent = node;
+            for (GLenum m : {GL_TEXTURE_GEN_S, GL_TEXTURE_GEN_T})
+                s.root->getOrCreateStateSet()->setTextureMode(0, m, osg::StateAttribute::ON);
+            return s;
+        });
+    add(
+        "TexGenNodeObjectLinearBelow",
+        [](bool on)
+        {
+            OracleScene s = sphereScene();
+            modelState(s)->setTextureAttributeAndModes(0, makeCheckerTexture().get());
+            osg::ref_ptr<osg::TexGenNode> node = new osg::TexGenNode;
+            node->setTextureUnit(0);
+            node->setTexGen(
+                texGen(on ? osg::TexGen::OBJECT_LINEAR : osg::TexGen::SPHERE_MAP).get());
+            osg::Group* model = s.model->asGroup();
+            osg::ref_ptr<osg::Node> geode = model->getChild(0);
+            node->addChild(geode.get());
+            model->replaceChild(geode.get(), node.get());
+            for (GLenum m :
+                 {GL_TEXTURE_GEN_S, GL_TEXTURE_GEN_T, GL_TEXTURE_GEN_R, GL_TEXTURE_GEN_Q})
+                modelState(s)->setTextureMode(0, m, osg::StateAttribute::ON);
+            return s;
+        },
+        false);
     add(
         "TexGenOnlySAndT",
         [](bool on)

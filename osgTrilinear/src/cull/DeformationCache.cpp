@@ -37,9 +37,8 @@ struct Active
 {
     const osgUtil::CullVisitor* cv;
     std::shared_ptr<DeformationPath> path;
-    DeformedSpace space;  ///< where the frames below land in eye space
-    bool placed;          ///< the subgraph holds LODs, billboards or AutoTransforms
-    NestedSpaces* nested; ///< the outermost deformation's list of nested paths below
+    DeformedSpace space; ///< where the frames below land in eye space
+    bool placed;         ///< the subgraph holds LODs, billboards or AutoTransforms
 };
 thread_local std::vector<Active> t_active;
 
@@ -71,14 +70,15 @@ struct ActivePath
 // The space below the node on the path entered: the outermost deformation's grid and
 // model-view matrix, and for a nested path its inner stage.
 DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& entry,
-                         const osgUtil::CullVisitor& cv)
+                         const osgUtil::CullVisitor& cv, bool placed)
 {
     DeformedSpace space;
     if (const Active* parent = entry.parent ? activeEntry(&cv) : nullptr)
     {
         space = parent->space;
-        space.innerLinear =
-            parent->space.inner ? entry.between * parent->space.innerLinear : entry.between;
+        if (placed) // (only the placement of LODs reads it)
+            space.innerLinear =
+                parent->space.inner ? entry.between * parent->space.innerLinear : entry.between;
         space.inner = &entry.inner;
     }
     else
@@ -119,12 +119,10 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     const DeformedCulling culling(node, cv, !entry->parent);
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->parent ? activeEntry(&cv) : nullptr;
-    NestedSpaces nested; // the outermost's: nested paths below, for the depths
-    const Active active{&cv, entry, spaceBelow(node, *entry, cv),
-                        parent ? parent->placed : _subgraphState.hasPlacedNodes(),
-                        parent ? parent->nested : &nested};
+    const bool placed = parent ? parent->placed : _subgraphState.hasPlacedNodes();
+    const Active active{&cv, entry, spaceBelow(node, *entry, cv, placed), placed};
     if (parent)
-        active.nested->emplace_back(stateSet, active.space);
+        markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
     // placement below does not handle), the eye point the domain origin.
@@ -145,10 +143,12 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         deformPositionalState(positional, cv, entry->parent ? entry->inner : node.getGrid(),
                               !entry->parent, modelView, convert::toOsg(entry->domainOrigin));
     }
+    if (programRoot)
+        defineTexGenNodeModes(cv, programRoot->_parent, *stateSet);
     const bool programsAdapted =
         !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());
     if (programRoot && programsAdapted)
-        deformDepths(depthSorted, cv, *programRoot, active.space, nested);
+        deformDepths(depthSorted, cv, *programRoot, active.space);
     cv.popModelViewMatrix();
     cv.popStateSet();
     if (!programsAdapted)

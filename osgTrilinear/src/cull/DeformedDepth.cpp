@@ -1,5 +1,8 @@
 #include "cull/DeformedDepth.h"
 
+#include "Convert.h"
+#include "cull/PathCache.h"
+
 #include <osgUtil/CullVisitor>
 #include <osgUtil/RenderStage>
 
@@ -32,22 +35,35 @@ void forEachBin(const osgUtil::RenderBin& bin,
         forEachBin(*child.second, f);
 }
 
-// The space of the leaves of sg: the innermost nested deformation above it, else the outermost;
-// null when sg is not below root.
-const DeformedSpace* spaceOf(const osgUtil::StateGraph* sg, const osgUtil::StateGraph& root,
-                             const DeformedSpace& space, const NestedSpaces& nested)
+class NestedMark : public osg::Referenced
 {
-    const DeformedSpace* found = nullptr;
+public:
+    explicit NestedMark(const std::shared_ptr<DeformationPath>& path) : path(path) {}
+    std::weak_ptr<DeformationPath> path;
+};
+
+// The space of the leaves of sg: through the innermost nested deformation above it, else the
+// outermost's; false when sg is not below root.
+bool spaceOf(const osgUtil::StateGraph* sg, const osgUtil::StateGraph& root, DeformedSpace& space)
+{
+    std::shared_ptr<DeformationPath> nested;
     for (; sg; sg = sg->_parent)
     {
         if (sg == &root)
-            return found ? found : &space;
-        if (!found)
-            for (const auto& n : nested)
-                if (n.first == sg->getStateSet())
-                    found = &n.second;
+        {
+            if (nested)
+            {
+                space.inner = &nested->inner;
+                space.origin = convert::toOsg(nested->domainOrigin);
+            }
+            return true;
+        }
+        if (!nested && sg->getStateSet())
+            if (const NestedMark* m =
+                    dynamic_cast<const NestedMark*>(sg->getStateSet()->getUserData()))
+                nested = m->path.lock();
     }
-    return nullptr;
+    return false;
 }
 
 } // namespace
@@ -66,9 +82,15 @@ DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv)
     return mark;
 }
 
+void markNestedStateSet(osg::StateSet& stateSet, const std::shared_ptr<DeformationPath>& path)
+{
+    const NestedMark* m = dynamic_cast<const NestedMark*>(stateSet.getUserData());
+    if (!m || m->path.lock() != path)
+        stateSet.setUserData(new NestedMark(path));
+}
+
 void deformDepths(const DepthSortMark& mark, osgUtil::CullVisitor& cv,
-                  const osgUtil::StateGraph& root, const DeformedSpace& space,
-                  const NestedSpaces& nested)
+                  const osgUtil::StateGraph& root, const DeformedSpace& space)
 {
     if (!mark.stage || mark.stage != cv.getCurrentRenderStage())
         return;
@@ -84,9 +106,10 @@ void deformDepths(const DepthSortMark& mark, osgUtil::CullVisitor& cv,
                    const osgUtil::RenderBin::StateGraphList& list = bin.getStateGraphList();
                    for (std::size_t i = first; i < list.size(); ++i)
                    {
-                       const DeformedSpace* s = spaceOf(list[i], root, space, nested);
-                       if (!s)
+                       DeformedSpace leafSpace = space;
+                       if (!spaceOf(list[i], root, leafSpace))
                            continue;
+                       const DeformedSpace* s = &leafSpace;
                        for (const osg::ref_ptr<osgUtil::RenderLeaf>& leaf : list[i]->_leaves)
                        {
                            const osg::BoundingBox& bb = leaf->getDrawable()->getBoundingBox();
