@@ -50,10 +50,16 @@ OracleScene shadowScene(Technique technique)
     osg::ref_ptr<osgShadow::ShadowedScene> shadowed = new osgShadow::ShadowedScene;
     shadowed->setReceivesShadowTraversalMask(ReceivesShadow);
     shadowed->setCastsShadowTraversalMask(CastsShadow);
+    // Small shadow textures: the test's cost is mostly theirs.
+    shadowed->getShadowSettings()->setTextureSize(osg::Vec2s(512, 512));
     if (technique == Technique::ViewDependent)
         shadowed->setShadowTechnique(new osgShadow::ViewDependentShadowMap);
     else if (technique == Technique::ShadowMap)
-        shadowed->setShadowTechnique(new osgShadow::ShadowMap);
+    {
+        osg::ref_ptr<osgShadow::ShadowMap> map = new osgShadow::ShadowMap;
+        map->setTextureSize(osg::Vec2s(512, 512));
+        shadowed->setShadowTechnique(map.get());
+    }
     s.root->addChild(shadowed.get());
     s.parent = shadowed;
 
