@@ -14,19 +14,24 @@
 #include <support/DropInOracle.h>
 #include <support/TestScenes.h>
 
+#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 
 #include <osg/AutoTransform>
 #include <osg/Billboard>
 #include <osg/BlendFunc>
 #include <osg/ComputeBoundsVisitor>
+#include <osg/CullingSet>
 #include <osg/Geode>
 #include <osg/LOD>
 #include <osg/MatrixTransform>
 #include <osg/PagedLOD>
+#include <osg/Viewport>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -102,17 +107,39 @@ osg::ref_ptr<osg::Geometry> quadOf(float half, const osg::Vec4& tint, float y = 
 // units. Undeformed, the eye is 12.5 of them from its centre (the near child, red); moved away
 // 18 (the far child, blue). wrong: the children swapped (what choosing by the undeformed centre
 // draws after the motion).
-OracleScene lodScene(bool paged, bool wrong, float switchAt = 15.0f)
+OracleScene lodScene(bool paged, bool wrong, float switchAt = 15.0f, bool pixels = false)
 {
     osg::ref_ptr<osg::LOD> lod = paged ? new osg::PagedLOD : new osg::LOD;
     osg::ref_ptr<osg::Node> nearChild = sphereOf(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f), 2.0f);
     osg::ref_ptr<osg::Node> farChild = sphereOf(osg::Vec4(0.1f, 0.2f, 0.9f, 1.0f), 2.0f);
-    lod->addChild(wrong ? farChild.get() : nearChild.get(), 0.0f, switchAt);
-    lod->addChild(wrong ? nearChild.get() : farChild.get(), switchAt, 1e6f);
+    osg::Node* first = wrong ? farChild.get() : nearChild.get();
+    osg::Node* second = wrong ? nearChild.get() : farChild.get();
+    if (pixels)
+    {
+        // Pixel sizes: the far child below switchAt pixels, the near one above.
+        lod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
+        std::swap(first, second);
+    }
+    lod->addChild(first, 0.0f, switchAt);
+    lod->addChild(second, switchAt, 1e6f);
     osg::ref_ptr<osg::MatrixTransform> half =
         new osg::MatrixTransform(osg::Matrixd::scale(0.5, 0.5, 0.5));
     half->addChild(lod.get());
     return sceneOf(half.get());
+}
+
+// OSG's pixel size of a sphere seen by the oracle's camera (to put a LOD's switch between two
+// positions; the pictures are still plain OSG's).
+float pixelSizeSeen(const osg::Vec3d& centre, float radius)
+{
+    const OracleView view;
+    const osg::Matrixd projection =
+        osg::Matrixd::perspective(osgTrilinear::RenderOptions().fovy,
+                                  double(view.width) / view.height, view.zNear, view.zFar);
+    osg::ref_ptr<osg::Viewport> viewport = new osg::Viewport(0, 0, view.width, view.height);
+    const osg::Vec4 v = osg::CullingSet::computePixelSizeVector(
+        *viewport, projection, osg::Matrixd::lookAt(view.eye, view.center, view.up));
+    return radius / float(osg::Vec4(osg::Vec3(centre), 1.0f) * v);
 }
 
 // Billboards rotating about the eye (two drawables) or about an axis.
@@ -230,6 +257,23 @@ TEST(PlacedNodesGLTest, LodChoosesByTheDeformedCentre)
         expectWithin("identity", name, runIdentityOracle(right));
         expectWithin("motion", name, runMotionOracle(right, awayFromEye()));
     }
+}
+
+TEST(PlacedNodesGLTest, LodByPixelSizeAtTheDeformedCentre)
+{
+    // The LOD's bound: the spheres' box (radius 2 each) halved by the transform above it.
+    const float radius = 0.5f * sphereOf(osg::Vec4(), 2.0f)->getBound().radius();
+    const float undeformed = pixelSizeSeen(osg::Vec3d(), radius);
+    const float moved = pixelSizeSeen(osg::Vec3d(0.0, 3.0, 0.0) * awayFromEye(), radius);
+    ASSERT_GT(undeformed, moved * 1.2f);
+    const float switchAt = std::sqrt(undeformed * moved);
+    const OracleSceneBuilder right = [switchAt]()
+    { return lodScene(false, false, switchAt, true); };
+    expectCanFail(
+        "PixelLOD", right, [switchAt]() { return lodScene(false, true, switchAt, true); },
+        awayFromEye());
+    expectWithin("identity", "PixelLOD", runIdentityOracle(right));
+    expectWithin("motion", "PixelLOD", runMotionOracle(right, awayFromEye()));
 }
 
 TEST(PlacedNodesGLTest, BillboardsFaceTheEyeWhereTheyAreDeformed)
