@@ -1,13 +1,16 @@
 #include "FixedFunctionState.h"
 
+#include <osg/Billboard>
 #include <osg/Fog>
 #include <osg/Geometry>
 #include <osg/Group>
+#include <osg/LOD>
 #include <osg/LightModel>
 #include <osg/Material>
 #include <osg/NodeVisitor>
 #include <osg/Point>
 #include <osg/TexGen>
+#include <osg/Transform>
 
 #include <cstdlib>
 #include <cstring>
@@ -102,25 +105,6 @@ int colorModeIndex(const osg::Material& material)
     default:
         return 0;
     }
-}
-
-// The shader's numbering of osg::TexGen modes.
-int texGenModeIndex(const osg::TexGen& texGen)
-{
-    switch (texGen.getMode())
-    {
-    case osg::TexGen::OBJECT_LINEAR:
-        return 1;
-    case osg::TexGen::EYE_LINEAR:
-        return 2;
-    case osg::TexGen::SPHERE_MAP:
-        return 3;
-    case osg::TexGen::REFLECTION_MAP:
-        return 4;
-    case osg::TexGen::NORMAL_MAP:
-        return 5;
-    }
-    return 2;
 }
 
 bool hasPointAttenuation(const osg::Point& point)
@@ -308,6 +292,24 @@ public:
         traverse(node);
     }
 
+    // Nodes placed from the model-view matrix during cull (noted on the way, at no cost).
+    bool placed = false;
+    void apply(osg::LOD& node) override
+    {
+        placed = true;
+        apply(static_cast<osg::Node&>(node));
+    }
+    void apply(osg::Billboard& node) override
+    {
+        placed = true;
+        apply(static_cast<osg::Node&>(node));
+    }
+    void apply(osg::Transform& node) override
+    {
+        placed = placed || node.asAutoTransform() != nullptr;
+        apply(static_cast<osg::Node&>(node));
+    }
+
 private:
     void mixModes(const osg::StateSet::ModeList& modes)
     {
@@ -394,18 +396,44 @@ public:
 
 } // namespace
 
-std::size_t fixedFunctionStateSignature(osg::Node& subgraph)
+int texGenModeIndex(const osg::TexGen& texGen)
+{
+    switch (texGen.getMode())
+    {
+    case osg::TexGen::OBJECT_LINEAR:
+        return 1;
+    case osg::TexGen::EYE_LINEAR:
+        return 2;
+    case osg::TexGen::SPHERE_MAP:
+        return 3;
+    case osg::TexGen::REFLECTION_MAP:
+        return 4;
+    case osg::TexGen::NORMAL_MAP:
+        return 5;
+    }
+    return 2;
+}
+
+std::size_t fixedFunctionStateSignature(osg::Node& subgraph, bool& placed)
 {
     SignatureVisitor visitor;
     subgraph.accept(visitor);
+    placed = placed || visitor.placed;
     return visitor.hash;
+}
+
+std::size_t fixedFunctionStateSignature(osg::Node& subgraph)
+{
+    bool placed = false;
+    return fixedFunctionStateSignature(subgraph, placed);
 }
 
 bool SubgraphStateWatch::update(osg::Group& node)
 {
     std::size_t signature = node.getNumChildren();
+    _placed = false;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        signature = signature * 31 + fixedFunctionStateSignature(*node.getChild(i));
+        signature = signature * 31 + fixedFunctionStateSignature(*node.getChild(i), _placed);
     if (_valid && signature == _signature)
         return false;
     MirrorVisitor mirror;

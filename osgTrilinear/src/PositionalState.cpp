@@ -1,8 +1,11 @@
 #include "PositionalState.h"
 
 #include "Convert.h"
+#include "FixedFunctionState.h"
+#include "cull/DeformedSpace.h"
 
 #include <osg/Light>
+#include <osg/TexGen>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/RenderStage>
 
@@ -30,25 +33,6 @@ osg::Vec3d anchorOf(const osg::StateAttribute& attribute)
             return osg::Vec3d(p.x(), p.y(), p.z()) / p.w();
     }
     return osg::Vec3d();
-}
-
-// x -> g(q) + J (x - q) as an OSG (row-vector) matrix.
-osg::Matrixd localAffine(const math::Grid& grid, const osg::Vec3d& q)
-{
-    const math::Vec3 mq = convert::toMath(q);
-    const math::Vec3 g = grid.evaluate(mq);
-    const math::Mat3 J = grid.jacobian(mq);
-    const math::Vec3 t = g - J * mq;
-    osg::Matrixd m;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-            m(r, c) = J[r][c]; // row r: the image of axis r
-    m(3, 0) = t.x;
-    m(3, 1) = t.y;
-    m(3, 2) = t.z;
-    m(0, 3) = m(1, 3) = m(2, 3) = 0.0;
-    m(3, 3) = 1.0;
-    return m;
 }
 
 } // namespace
@@ -82,11 +66,56 @@ void deformPositionalState(const PositionalStateMark& mark, osgUtil::CullVisitor
         // The node's local space: the cull pushed the translation to its domain origin.
         const osg::Matrixd local = inOuterSpace ? osg::Matrixd(*matrix) : *matrix * fromOrigin;
         const osg::Vec3d q = anchorOf(*list[i].first) * local;
-        const osg::Matrixd placed = local * localAffine(grid, q);
+        const osg::Matrixd placed = local * localAffineMap(grid, q);
         if (outermost)
             matrix = new osg::RefMatrix(placed * outerModelView);
         else
             matrix = new OuterSpaceMatrix(placed);
+    }
+}
+
+namespace
+{
+
+bool reachingTexGen(const osgUtil::StateGraph* sg, unsigned int unit)
+{
+    for (; sg; sg = sg->_parent)
+        if (sg->getStateSet() &&
+            sg->getStateSet()->getTextureAttribute(unit, osg::StateAttribute::TEXGEN))
+            return true;
+    return false;
+}
+
+} // namespace
+
+void defineTexGenNodeModes(osgUtil::CullVisitor& cv, const osgUtil::StateGraph* reaching,
+                           osg::StateSet& stateSet)
+{
+    osgUtil::RenderStage* stage = cv.getCurrentRenderStage();
+    if (!stage)
+        return;
+    const osgUtil::PositionalStateContainer::TexUnitAttrMatrixListMap& units =
+        stage->getPositionalStateContainer()->getTexUnitAttrMatrixListMap();
+    for (unsigned int u = 0; u < unsigned(FixedFunctionTextureUnits); ++u)
+    {
+        const osg::TexGen* texGen = nullptr;
+        const auto it = units.find(u);
+        if (it != units.end())
+            for (const auto& entry : it->second)
+                if (const osg::TexGen* t = dynamic_cast<const osg::TexGen*>(entry.first.get()))
+                    texGen = t; // the last one applied wins
+        const char* name = fixedFunctionDefineName(DEFINE_TEXGEN_MODE0 + int(u));
+        const osg::StateSet::DefinePair* current = stateSet.getDefinePair(name);
+        // (EYE_LINEAR is what the program takes where no mode is defined.)
+        if (!texGen || texGen->getMode() == osg::TexGen::EYE_LINEAR || reachingTexGen(reaching, u))
+        {
+            if (current)
+                stateSet.removeDefine(name);
+            continue;
+        }
+        const std::string value = std::to_string(texGenModeIndex(*texGen));
+        if (!current || current->first != value)
+            stateSet.setDefine(name, value);
     }
 }
 
