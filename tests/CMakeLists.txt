@@ -154,3 +154,13 @@ set_tests_properties(InstallTest PROPERTIES TIMEOUT 300 LABELS install)
 if(OSGTRILINEAR_BUILD_PLUGINS)
     add_subdirectory(plugins)
 endif()
+
+# Churn (issue 14): the per-path state under graphs that change every frame, paged content.
+add_executable(osgTrilinearChurnGLTest
+    churn/ChurnTestUtil.h
+    churn/ChurnGLTest.cpp
+)
+target_link_libraries(osgTrilinearChurnGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearChurnGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

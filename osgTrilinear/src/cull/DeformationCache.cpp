@@ -22,14 +22,6 @@ namespace osgTrilinear
 namespace
 {
 
-// One lock for every deformation cache: cull threads of several cameras may meet on the same
-// path (its parent entries belong to other nodes), and composing is rare.
-OpenThreads::Mutex& cacheMutex()
-{
-    static OpenThreads::Mutex mutex;
-    return mutex;
-}
-
 // The non-linear deformations entered by the cull visitors of this thread, innermost last.
 struct Active
 {
@@ -73,8 +65,10 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     }
     std::shared_ptr<DeformationPath> entry;
     osg::StateSet* stateSet = nullptr;
+    PathCache::Entries dropped; // released after the lock
     {
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+        PathCache::beginFrame(frameNumber(cv), dropped);
         entry = enterPath(node, cv);
         if (!entry)
             return; // no valid stage to draw with (warned)
@@ -182,8 +176,10 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
     // evaluation; the copy is culled and drawn as plain geometry.
     const std::size_t signature = subgraphSignature(node);
     osg::ref_ptr<osg::Node> baked;
+    PathCache::Entries dropped; // released after the lock
     {
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+        PathCache::beginFrame(frameNumber(cv), dropped);
         std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameNumber(cv));
         if (!entry->baked || entry->bakedSignature != signature)
         {
@@ -203,7 +199,7 @@ void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVis
 
 void DeformationCache::dirtySubgraphState()
 {
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     _subgraphState.invalidate();
 }
 
@@ -215,20 +211,21 @@ void DeformationCache::prepareSubgraph(DeformationNode& node)
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
     resizeDerivedPrograms(maxSize);
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->resizeGLObjectBuffers(maxSize);
-    for (const std::shared_ptr<DeformationPath>& p : _paths.paths())
-    {
-        if (p->innerTexture && p->innerTexture->valid())
-            p->innerTexture->getTexture()->resizeGLObjectBuffers(maxSize);
-        if (p->nestedStateSet)
-            p->nestedStateSet->resizeGLObjectBuffers(maxSize);
-        for (auto& v : p->views)
-            v.second.stateSet->resizeGLObjectBuffers(maxSize);
-        if (p->baked)
-            p->baked->resizeGLObjectBuffers(maxSize);
-    }
+    _paths.forEach(
+        [maxSize](DeformationPath& p)
+        {
+            if (p.innerTexture && p.innerTexture->valid())
+                p.innerTexture->getTexture()->resizeGLObjectBuffers(maxSize);
+            if (p.nestedStateSet)
+                p.nestedStateSet->resizeGLObjectBuffers(maxSize);
+            for (auto& v : p.views)
+                v.second.stateSet->resizeGLObjectBuffers(maxSize);
+            if (p.baked)
+                p.baked->resizeGLObjectBuffers(maxSize);
+        });
 }
 
 void DeformationCache::releaseGLObjects(osg::State* state) const
@@ -236,20 +233,21 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
     // The StateSets pushed in cull carry the default program and the grid textures: release
     // them with the node, or a context created later under the same ID would meet stale names.
     releaseDerivedPrograms(state);
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(cacheMutex());
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->releaseGLObjects(state);
-    for (const std::shared_ptr<DeformationPath>& p : _paths.paths())
-    {
-        if (p->innerTexture && p->innerTexture->valid())
-            p->innerTexture->getTexture()->releaseGLObjects(state);
-        if (p->nestedStateSet)
-            p->nestedStateSet->releaseGLObjects(state);
-        for (const auto& v : p->views)
-            v.second.stateSet->releaseGLObjects(state);
-        if (p->baked)
-            p->baked->releaseGLObjects(state);
-    }
+    _paths.forEach(
+        [state](const DeformationPath& p)
+        {
+            if (p.innerTexture && p.innerTexture->valid())
+                p.innerTexture->getTexture()->releaseGLObjects(state);
+            if (p.nestedStateSet)
+                p.nestedStateSet->releaseGLObjects(state);
+            for (const auto& v : p.views)
+                v.second.stateSet->releaseGLObjects(state);
+            if (p.baked)
+                p.baked->releaseGLObjects(state);
+        });
     _picking.releaseGLObjects(state);
 }
 

@@ -13,8 +13,11 @@
 #include <osg/StateSet>
 #include <osg/Uniform>
 
+#include <OpenThreads/Mutex>
+
 #include <map>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace osgUtil
@@ -91,7 +94,8 @@ struct DeformationPath
         unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is set for
         LightingState lighting;               ///< the lighting defines that are set
         bool lightingSet = false;
-        ProgramSlot program; ///< the program it carries
+        ProgramSlot program;        ///< the program it carries
+        unsigned int lastFrame = 0; ///< the frame it was last pushed in (dropped when unseen)
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
@@ -118,19 +122,54 @@ struct DeformationPath
     DeformationPath& operator=(const DeformationPath&) = delete;
 };
 
-/** The paths of one node, found by their node path; paths no traversal reached for a while are
- *  dropped. */
+/** The lock of every deformation cache (and of the registry of path caches): cull threads of
+ *  several cameras may meet on the same path (its parent entries belong to other nodes). */
+OpenThreads::Mutex& pathCacheMutex();
+
+/**
+ * The paths of one node, found by their node path.
+ *
+ * A path that no cull traversal reached in a frame is dropped when the next frame's cull
+ * begins (beginFrame()): every cache that holds paths is in a registry, so paths of nodes that
+ * left the graph are dropped too, and the sweep costs what the paths kept (those seen in the
+ * frame before) cost, never what all paths ever seen did. Every member is called with
+ * pathCacheMutex() held, the destructor excepted (it takes the lock).
+ */
 class PathCache
 {
 public:
+    using Entries = std::vector<std::shared_ptr<DeformationPath>>;
+
+    PathCache() = default;
+    ~PathCache();
+    PathCache(const PathCache&) = delete;
+    PathCache& operator=(const PathCache&) = delete;
+
     /** The entry of a path, made on first use; marks it seen in this frame. */
     std::shared_ptr<DeformationPath> find(const osg::NodePath& path, unsigned int frame);
 
-    const std::vector<std::shared_ptr<DeformationPath>>& paths() const { return _paths; }
+    template <typename F> void forEach(F f) const
+    {
+        for (const auto& p : _paths)
+            f(*p.second);
+    }
+
+    std::size_t size() const { return _paths.size(); }
+
+    /** Called by every cull step before find(): when frame differs from the frame culled so
+     *  far, drops (into dropped, to be released once the lock is given back: releasing a path
+     *  can delete nodes) every path and per-view state not seen in the frame culled so far. */
+    static void beginFrame(unsigned int frame, Entries& dropped);
 
 private:
-    std::vector<std::shared_ptr<DeformationPath>> _paths;
-    unsigned int _lastPrune = 0;
+    struct PathHash
+    {
+        std::size_t operator()(const osg::NodePath& path) const;
+    };
+
+    void sweep(unsigned int keepFrame, Entries& dropped);
+
+    std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
 };
 
 } // namespace osgTrilinear

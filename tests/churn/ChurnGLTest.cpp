@@ -1,0 +1,331 @@
+// Churn (issue 14): thousands of frames in which random subgraphs are added below, shared
+// between, moved between and removed from nested deformations while the deformations animate.
+// The per-path state the nodekit keeps must follow the graph: at sampled frames the cached
+// paths (DeformationStatistics::cachedPaths) equal the deformed paths that exist, counted here
+// by walking the graph; resident memory after warm-up stays flat.
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/Statistics>
+#include <osgTrilinear/TrilinearTransform>
+
+#include "ChurnTestUtil.h"
+
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/MatrixTransform>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <malloc.h>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace osgTrilinear;
+using namespace churntest;
+
+namespace
+{
+
+// A non-linear cuboid over box, its top corners pulled by amount (never linear for amount > 0).
+osg::ref_ptr<TrilinearTransform> bentCuboid(const osg::BoundingBoxd& box, double amount)
+{
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    t->setDomain(box);
+    for (unsigned int i = 0; i < 8; ++i)
+    {
+        osg::Vec3d c((i & 1) ? box.xMax() : box.xMin(), (i & 2) ? box.yMax() : box.yMin(),
+                     (i & 4) ? box.zMax() : box.zMin());
+        if (i == 7)
+            c += osg::Vec3d(0.2, -0.1, 0.15) * amount;
+        t->setCorner(i, c);
+    }
+    return t;
+}
+
+osg::ref_ptr<DeformationGrid> bentGrid(const osg::BoundingBoxd& box, int n)
+{
+    osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+    g->setDomain(box);
+    g->setResolution(n, n, 2);
+    g->setControlPoint(n / 2, n / 2, 1,
+                       g->getControlPoint(n / 2, n / 2, 1) +
+                           osg::Vec3d(0.0, 0.0, 0.2 * box.zMax()));
+    return g;
+}
+
+const osg::BoundingBoxd LeafBox(-0.2, -0.2, -0.1, 0.2, 0.2, 0.1);
+
+// The scene: fixed nested deformations with holders (groups) at every depth, and random
+// subgraphs (leaves, or a deformation that takes leaves itself) that come and go.
+//   root - holder 0 (not deformed)
+//        - A (grid, animated) - holder 1
+//                             - matrix - B (cuboid, animated) - holder 2
+//                                                             - C (grid, animated) - holder 3
+//        - D (cuboid, animated) - holder 4
+class ChurnScene
+{
+public:
+    explicit ChurnScene(unsigned int seed) : _rng(seed)
+    {
+        root = new osg::Group;
+        for (int i = 0; i < 5; ++i)
+            _holders.push_back(new osg::Group);
+        _a = bentGrid(osg::BoundingBoxd(-3, -3, -1.5, 3, 3, 1.5), 4);
+        _b = bentCuboid(osg::BoundingBoxd(-1.5, -1.5, -1, 1.5, 1.5, 1), 0.2);
+        _c = bentGrid(osg::BoundingBoxd(-1, -1, -0.5, 1, 1, 0.5), 3);
+        _d = bentCuboid(osg::BoundingBoxd(-1, -1, -1, 1, 1, 1), 0.8);
+        osg::ref_ptr<osg::MatrixTransform> m =
+            new osg::MatrixTransform(osg::Matrixd::rotate(0.3, osg::Vec3d(0, 0, 1)));
+        root->addChild(_holders[0].get());
+        root->addChild(_a.get());
+        _a->addChild(_holders[1].get());
+        _a->addChild(m.get());
+        m->addChild(_b.get());
+        _b->addChild(_holders[2].get());
+        _b->addChild(_c.get());
+        _c->addChild(_holders[3].get());
+        osg::ref_ptr<osg::MatrixTransform> dPlace =
+            new osg::MatrixTransform(osg::Matrixd::translate(4.0, 0.0, 0.0));
+        root->addChild(dPlace.get());
+        dPlace->addChild(_d.get());
+        _d->addChild(_holders[4].get());
+
+        // One tiny shared drawable: the subgraphs are new nodes, their geometry is not.
+        osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+        v->push_back(osg::Vec3(-0.3f, -0.3f, 0.0f));
+        v->push_back(osg::Vec3(0.3f, -0.3f, 0.1f));
+        v->push_back(osg::Vec3(0.0f, 0.3f, 0.2f));
+        _geometry = new osg::Geometry;
+        _geometry->setVertexArray(v.get());
+        _geometry->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLES, 0, 3));
+    }
+
+    osg::ref_ptr<osg::Group> root;
+
+    /** The deformations move (every frame the outer ones, now and then the inner ones). */
+    void animate(unsigned int frame)
+    {
+        const double s = std::sin(frame * 0.05), c = std::cos(frame * 0.07);
+        _a->setControlPoint(1, 2, 1, osg::Vec3d(-1.5, 0.0, 1.5 + 0.3 * s));
+        _d->setCorner(7, osg::Vec3d(1.2 + 0.1 * c, 1.1, 1.15 + 0.1 * s));
+        // (Each inner edit composes every path below again: now and then.)
+        if (frame % 400 == 0)
+            _b->setCorner(7, osg::Vec3d(1.6 + 0.05 * s, 1.55, 1.05 + 0.03 * c));
+        if (frame % 600 == 0)
+            _c->setControlPoint(1, 1, 1, osg::Vec3d(0.0, 0.0, 0.55 + 0.03 * c));
+    }
+
+    /** A random edit of the graph. */
+    void churn() { edit(); }
+
+    std::size_t liveSubgraphs() const { return _live.size(); }
+
+private:
+    void edit();
+    osg::ref_ptr<osg::Node> makeSubgraph();
+    osg::Group* randomTarget(const osg::Node* sub);
+    void detach(const osg::ref_ptr<osg::Node>& sub, osg::Group* parent);
+
+    std::size_t pick(std::size_t n) { return std::size_t(_rng() % n); }
+
+    std::mt19937 _rng;
+    osg::ref_ptr<DeformationGrid> _a, _c;
+    osg::ref_ptr<TrilinearTransform> _b, _d;
+    std::vector<osg::ref_ptr<osg::Group>> _holders;
+    osg::ref_ptr<osg::Geometry> _geometry;
+    std::vector<osg::ref_ptr<osg::Node>> _live;     ///< subgraphs with a parent
+    std::vector<osg::ref_ptr<osg::Node>> _limbo;    ///< removed subgraphs kept alive
+    std::vector<osg::ref_ptr<osg::Group>> _targets; ///< live deformation subgraphs (take leaves)
+};
+
+osg::ref_ptr<osg::Node> ChurnScene::makeSubgraph()
+{
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(_geometry.get());
+    const double amount = 0.05 + 0.005 * double(pick(10));
+    switch (pick(5))
+    {
+    case 0:
+        return geode.get();
+    case 1:
+    {
+        osg::ref_ptr<osg::MatrixTransform> m = new osg::MatrixTransform(
+            osg::Matrixd::translate(0.1 * double(pick(5)), -0.1 * double(pick(5)), 0.0));
+        m->addChild(geode.get());
+        return m.get();
+    }
+    case 2:
+    {
+        osg::ref_ptr<TrilinearTransform> t = bentCuboid(LeafBox, amount);
+        t->addChild(geode.get());
+        return t.get();
+    }
+    case 3:
+    {
+        osg::ref_ptr<osg::Group> g = new osg::Group;
+        osg::ref_ptr<TrilinearTransform> t = bentCuboid(LeafBox, amount);
+        t->addChild(geode.get());
+        g->addChild(t.get());
+        g->addChild(geode.get());
+        return g.get();
+    }
+    default:
+    {
+        osg::ref_ptr<DeformationGrid> d = bentGrid(LeafBox, 2 + int(pick(2)));
+        d->addChild(geode.get());
+        return d.get();
+    }
+    }
+}
+
+// A holder, or (for a leaf without deformations) a deformation subgraph that is live. Below C
+// (holder 3) go leaves only: a deformation there would be the fourth on its path, whose
+// composition reaches the resolution cap (a 64^3 grid per path: README, known limits).
+osg::Group* ChurnScene::randomTarget(const osg::Node* sub)
+{
+    const bool leaf =
+        dynamic_cast<const osg::Geode*>(sub) || dynamic_cast<const osg::MatrixTransform*>(sub);
+    if (leaf && !_targets.empty() && pick(3) == 0)
+        return _targets[pick(_targets.size())].get();
+    std::size_t h = pick(_holders.size());
+    if (!leaf && h == 3)
+        h = pick(3);
+    return _holders[h].get();
+}
+
+void ChurnScene::detach(const osg::ref_ptr<osg::Node>& sub, osg::Group* parent)
+{
+    parent->removeChild(sub.get());
+    if (sub->getNumParents() > 0)
+        return;
+    _live.erase(std::find(_live.begin(), _live.end(), sub));
+    // A deformation that leaves the graph lets go of the leaves it took.
+    auto t = std::find(_targets.begin(), _targets.end(), sub);
+    if (t != _targets.end())
+    {
+        osg::ref_ptr<osg::Group> target = *t;
+        _targets.erase(t);
+        std::vector<osg::ref_ptr<osg::Node>> children;
+        for (unsigned int i = 0; i < target->getNumChildren(); ++i)
+            if (std::find(_live.begin(), _live.end(), target->getChild(i)) != _live.end())
+                children.push_back(target->getChild(i));
+        for (const osg::ref_ptr<osg::Node>& child : children)
+            detach(child, target.get());
+    }
+    if (_limbo.size() < 6)
+        _limbo.push_back(sub);
+}
+
+void ChurnScene::edit()
+{
+    const std::size_t MaxLive = 28;
+    const unsigned int op = unsigned(pick(10));
+    if (_live.empty() || (op < 3 && _live.size() < MaxLive))
+    {
+        // Add a new subgraph (or one that was removed and kept).
+        osg::ref_ptr<osg::Node> sub;
+        if (!_limbo.empty() && pick(2) == 0)
+        {
+            sub = _limbo.back();
+            _limbo.pop_back();
+        }
+        else
+            sub = makeSubgraph();
+        randomTarget(sub.get())->addChild(sub.get());
+        _live.push_back(sub);
+        if (!dynamic_cast<osg::Geode*>(sub.get()) &&
+            !dynamic_cast<osg::MatrixTransform*>(sub.get()))
+            _targets.push_back(sub->asGroup());
+        return;
+    }
+    osg::ref_ptr<osg::Node> sub = _live[pick(_live.size())];
+    osg::ref_ptr<osg::Group> parent = sub->getParent(unsigned(pick(sub->getNumParents())));
+    osg::Group* target = randomTarget(sub.get());
+    if (op < 5 && sub->getNumParents() < 3 && target != parent && !target->containsNode(sub.get()))
+        target->addChild(sub.get()); // shared by one more parent
+    else if (op < 8 && target != parent && !target->containsNode(sub.get()))
+    {
+        target->addChild(sub.get()); // moved
+        parent->removeChild(sub.get());
+    }
+    else
+        detach(sub, parent.get());
+}
+
+} // namespace
+
+TEST(ChurnGLTest, CachedPathsFollowTheGraphAndMemoryStaysFlat)
+{
+    // 10,000 frames in Release; a few thousand under the sanitizers (OSGTRILINEAR_CHURN_FRAMES
+    // overrides). The memory check needs frame 10,000 and a build without sanitizers.
+    const unsigned int frames =
+        framesFromEnvironment("OSGTRILINEAR_CHURN_FRAMES", sanitized() ? 1500u : 10000u);
+    const unsigned int SampleEvery = 50;
+    RenderOptions options;
+    options.width = options.height = 16;
+    options.captureColor = false;
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options);
+    ASSERT_TRUE(viewer->valid());
+    // Every path is entered every frame: no culling (the count below walks every child).
+    viewer->getCamera()->setCullingMode(osg::CullSettings::NO_CULLING);
+    ChurnScene scene(20261214u);
+    viewer->setSceneData(scene.root.get());
+    viewer->setViewMatrix(
+        osg::Matrixd::lookAt(osg::Vec3d(1, -14, 6), osg::Vec3d(1, 0, 0), osg::Vec3d(0, 0, 1)));
+    resetDeformationStatistics();
+    unsigned int maxCached = 0, maxLive = 0, samples = 0, mismatches = 0;
+    std::size_t rss1000 = 0, rssLast = 0;
+    for (unsigned int frame = 1; frame <= frames; ++frame)
+    {
+        // The sampled frame sees the graph of the frame before: every path unseen in that one
+        // was dropped when this frame's cull began.
+        const bool sample = frame % SampleEvery == 0;
+        if (!sample)
+            scene.churn();
+        scene.animate(frame);
+        ASSERT_TRUE(viewer->renderFrame().drawn) << "frame " << frame;
+        if (!sample)
+            continue;
+        const unsigned int live = countDeformedPaths(*scene.root);
+        const unsigned int cached = getDeformationStatistics().cachedPaths;
+        ++samples;
+        maxCached = std::max(maxCached, cached);
+        maxLive = std::max(maxLive, live);
+        if (cached != live && ++mismatches <= 5)
+            ADD_FAILURE() << "frame " << frame << ": " << cached << " cached paths, " << live
+                          << " deformed paths in the graph";
+        if (frame == 1000)
+            rss1000 = residentBytes();
+        rssLast = residentBytes();
+        if (frame % 1000 == 0 && std::getenv("CHURN_TRACE"))
+        {
+            struct mallinfo2 mi = mallinfo2();
+            std::printf("frame %u rss %.1f heap-in-use %.1f MiB arena %.1f mmap %.1f\n", frame,
+                        rssLast / 1048576.0, mi.uordblks / 1048576.0, mi.arena / 1048576.0,
+                        mi.hblkhd / 1048576.0);
+        }
+    }
+    EXPECT_EQ(mismatches, 0u);
+    std::printf("churn: %u frames, %u samples, max cached paths %u, max live paths %u, "
+                "%u compositions, RSS frame 1000 %.1f MiB, frame %u %.1f MiB\n",
+                frames, samples, maxCached, maxLive, getDeformationStatistics().compositions,
+                rss1000 / 1048576.0, frames, rssLast / 1048576.0);
+    EXPECT_GT(maxLive, 30u); // the churn did build nested, shared paths
+    if (frames >= 10000 && !sanitized())
+    {
+        ASSERT_GT(rss1000, 0u);
+        const double growth = (double(rssLast) - double(rss1000)) / double(rss1000);
+        EXPECT_LE(std::abs(growth), 0.05) << "resident memory changed by " << growth * 100.0
+                                          << "% between frame 1000 and frame " << frames;
+    }
+    // A scene of one other deformation: the churned scene's paths go at its second frame,
+    // though its nodes live on (held by the test).
+    osg::ref_ptr<TrilinearTransform> lone = bentCuboid(LeafBox, 0.5);
+    viewer->setSceneData(lone.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+}
