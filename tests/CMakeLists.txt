@@ -164,3 +164,17 @@ target_link_libraries(osgTrilinearChurnGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearChurnGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+if(OSGTRILINEAR_BUILD_PLUGINS)
+    # The tiles hold deformation nodes: the DatabasePager reads them with this build's plugin.
+    add_executable(osgTrilinearPagedGLTest
+        churn/ChurnTestUtil.h
+        churn/PagedGLTest.cpp
+    )
+    target_compile_definitions(osgTrilinearPagedGLTest PRIVATE
+        OSGTRILINEAR_PLUGIN_LIB_DIR="${PROJECT_BINARY_DIR}/lib")
+    target_link_libraries(osgTrilinearPagedGLTest PRIVATE
+        osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    add_dependencies(osgTrilinearPagedGLTest osgdb_serializers_osgtrilinear)
+    gtest_discover_tests(osgTrilinearPagedGLTest DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+endif()
