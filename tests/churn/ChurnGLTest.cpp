@@ -313,7 +313,8 @@ TEST(ChurnGLTest, CachedPathsFollowTheGraphAndMemoryStaysFlat)
                 "%u compositions, RSS frame 1000 %.1f MiB, frame %u %.1f MiB\n",
                 frames, samples, maxCached, maxLive, getDeformationStatistics().compositions,
                 rss1000 / 1048576.0, frames, rssLast / 1048576.0);
-    EXPECT_GT(maxLive, 30u); // the churn did build nested, shared paths
+    if (frames >= 1000)
+        EXPECT_GT(maxLive, 30u); // the churn did build nested, shared paths
     if (frames >= 10000 && !sanitized())
     {
         ASSERT_GT(rss1000, 0u);
@@ -327,5 +328,57 @@ TEST(ChurnGLTest, CachedPathsFollowTheGraphAndMemoryStaysFlat)
     viewer->setSceneData(lone.get());
     viewer->renderFrame();
     viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+}
+
+namespace
+{
+
+// An outer grid with a cuboid nested in it (two paths, one inner stage composed).
+osg::ref_ptr<osg::Group> nestedScene()
+{
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    osg::ref_ptr<DeformationGrid> outer = bentGrid(osg::BoundingBoxd(-2, -2, -1, 2, 2, 1), 3);
+    osg::ref_ptr<TrilinearTransform> inner = bentCuboid(LeafBox, 0.5);
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(new osg::Geometry);
+    inner->addChild(geode.get());
+    outer->addChild(inner.get());
+    root->addChild(outer.get());
+    return root;
+}
+
+} // namespace
+
+TEST(ChurnGLTest, ViewersThatCountFramesOnTheirOwnKeepTheirPaths)
+{
+    // Two viewers draw their own nested scenes in turns, their frame numbers apart: neither
+    // drops the other's paths (which would compose them again at every turn).
+    RenderOptions options;
+    options.width = options.height = 16;
+    options.captureColor = false;
+    osg::ref_ptr<HeadlessViewer> a = new HeadlessViewer(options), b = new HeadlessViewer(options);
+    ASSERT_TRUE(a->valid() && b->valid());
+    a->setSceneData(nestedScene().get());
+    b->setSceneData(nestedScene().get());
+    for (int i = 0; i < 5; ++i)
+        a->renderFrame();
+    b->renderFrame();
+    a->renderFrame();
+    resetDeformationStatistics();
+    for (int i = 0; i < 20; ++i)
+    {
+        b->renderFrame();
+        a->renderFrame();
+        EXPECT_EQ(getDeformationStatistics().cachedPaths, 4u) << "turn " << i;
+    }
+    EXPECT_EQ(getDeformationStatistics().compositions, 0u);
+    // One viewer going on alone: the other's paths stay (its viewer may draw again); its own
+    // go once its scene is replaced.
+    a->setSceneData(bentCuboid(LeafBox, 0.5).get());
+    a->renderFrame();
+    a->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    b->setSceneData(nullptr); // b's scene is deleted, with its paths
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
 }

@@ -68,7 +68,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     PathCache::Entries dropped; // released after the lock
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        PathCache::beginFrame(frameNumber(cv), dropped);
+        PathCache::beginFrame(frameMarkOf(cv), dropped);
         entry = enterPath(node, cv);
         if (!entry)
             return; // no valid stage to draw with (warned)
@@ -102,7 +102,7 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
                                                              osgUtil::CullVisitor& cv)
 {
     const unsigned int frame = frameNumber(cv);
-    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
+    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameMarkOf(cv));
     std::shared_ptr<DeformationPath> parent = activeParent(&cv);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
@@ -179,8 +179,8 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
     PathCache::Entries dropped; // released after the lock
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        PathCache::beginFrame(frameNumber(cv), dropped);
-        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameNumber(cv));
+        PathCache::beginFrame(frameMarkOf(cv), dropped);
+        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameMarkOf(cv));
         if (!entry->baked || entry->bakedSignature != signature)
         {
             entry->baked = bakeChildren(node, resolveNormalMethod(cv.getNodePath()));

@@ -2,6 +2,10 @@
 
 #include "cull/Counters.h"
 
+#include <osg/FrameStamp>
+#include <osgUtil/CullVisitor>
+#include <osgUtil/RenderStage>
+
 #include <OpenThreads/ReentrantMutex>
 #include <OpenThreads/ScopedLock>
 
@@ -14,14 +18,20 @@ namespace osgTrilinear
 namespace
 {
 
-// The caches that hold paths, and the frame culled so far. Never destroyed: nodes may be
-// released by static destructors after this unit's own.
+// The caches that hold paths, and the frame each view (frame counter) culls. Never destroyed:
+// nodes may be released by static destructors after this unit's own.
 struct Registry
 {
     std::unordered_set<PathCache*> caches;
-    unsigned int frame = 0;
-    bool started = false;
+    std::unordered_map<const void*, unsigned int> frames; ///< the frame of each counter
 };
+
+// Whether what was last seen in seen is to be dropped now that keep is over: seen by the same
+// viewer, in an earlier frame.
+bool unseenSince(const FrameMark& seen, const FrameMark& keep)
+{
+    return seen.counter == keep.counter && seen.frame != keep.frame;
+}
 
 Registry& registry()
 {
@@ -37,6 +47,22 @@ OpenThreads::Mutex& pathCacheMutex()
     // deformation nodes, whose caches then leave the registry.
     static OpenThreads::ReentrantMutex* mutex = new OpenThreads::ReentrantMutex;
     return *mutex;
+}
+
+FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
+{
+    FrameMark m;
+    const osg::FrameStamp* stamp = cv.getFrameStamp();
+    m.frame = stamp ? stamp->getFrameNumber() : 0;
+    const osgUtil::RenderStage* stage = cv.getRenderStage();
+    const osg::Camera* camera = stage ? stage->getCamera() : nullptr;
+    if (camera && camera->getView())
+        m.counter = camera->getView();
+    else if (camera)
+        m.counter = camera;
+    else
+        m.counter = stamp;
+    return m;
 }
 
 DeformationPath::DeformationPath()
@@ -68,7 +94,7 @@ PathCache::~PathCache()
     // (The paths are released here, without the lock.)
 }
 
-std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, unsigned int frame)
+std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame)
 {
     std::shared_ptr<DeformationPath>& p = _paths[path];
     if (!p)
@@ -78,33 +104,35 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, unsi
         p = std::make_shared<DeformationPath>();
         p->path = path;
     }
-    p->lastFrame = frame;
+    p->lastSeen = frame;
     return p;
 }
 
-void PathCache::beginFrame(unsigned int frame, Entries& dropped)
+void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
 {
     Registry& r = registry();
-    if (r.started && frame == r.frame)
+    auto known = r.frames.find(frame.counter);
+    if (known != r.frames.end() && known->second == frame.frame)
         return;
-    if (r.started)
+    if (known != r.frames.end())
     {
+        // What this viewer reached last, in a frame before its previous one, goes.
+        const FrameMark keep{frame.counter, known->second};
         for (auto it = r.caches.begin(); it != r.caches.end();)
         {
-            (*it)->sweep(r.frame, dropped);
+            (*it)->sweep(keep, dropped);
             it = (*it)->_paths.empty() ? r.caches.erase(it) : std::next(it);
         }
     }
-    r.frame = frame;
-    r.started = true;
+    r.frames[frame.counter] = frame.frame;
 }
 
-void PathCache::sweep(unsigned int keepFrame, Entries& dropped)
+void PathCache::sweep(const FrameMark& keep, Entries& dropped)
 {
     for (auto it = _paths.begin(); it != _paths.end();)
     {
         DeformationPath& p = *it->second;
-        if (p.lastFrame != keepFrame)
+        if (unseenSince(p.lastSeen, keep))
         {
             dropped.push_back(std::move(it->second));
             it = _paths.erase(it);
@@ -112,7 +140,7 @@ void PathCache::sweep(unsigned int keepFrame, Entries& dropped)
         }
         // The state of views (cull visitors) that did not push the path in that frame.
         for (auto v = p.views.begin(); v != p.views.end();)
-            v = v->second.lastFrame != keepFrame ? p.views.erase(v) : std::next(v);
+            v = unseenSince(v->second.lastSeen, keep) ? p.views.erase(v) : std::next(v);
         ++it;
     }
 }

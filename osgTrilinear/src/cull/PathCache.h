@@ -25,8 +25,26 @@ namespace osgUtil
 class CullVisitor;
 }
 
+namespace osg
+{
+class FrameStamp;
+}
+
 namespace osgTrilinear
 {
+
+/** A frame of one view: who counts the frames (several viewers count them each on their own)
+ *  and the frame number. */
+struct FrameMark
+{
+    const void* counter = nullptr;
+    unsigned int frame = 0;
+};
+
+/** The frame a cull visitor traverses: counted by the osg::View of its root camera (osgViewer
+ *  gives each SceneView its own copy of the frame stamp, so the stamp is no key), else by that
+ *  camera, else by the frame stamp. */
+FrameMark frameMarkOf(osgUtil::CullVisitor& cv);
 
 /**
  * One path from the scene root to a non-linear deformation node.
@@ -94,8 +112,8 @@ struct DeformationPath
         unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is set for
         LightingState lighting;               ///< the lighting defines that are set
         bool lightingSet = false;
-        ProgramSlot program;        ///< the program it carries
-        unsigned int lastFrame = 0; ///< the frame it was last pushed in (dropped when unseen)
+        ProgramSlot program; ///< the program it carries
+        FrameMark lastSeen;  ///< the frame it was last pushed in (dropped when unseen)
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
@@ -110,7 +128,7 @@ struct DeformationPath
 
     /** The frame in which a nested path below this one was last culled (outermost paths). */
     unsigned int nestedFrame = ~0u;
-    unsigned int lastFrame = 0;
+    FrameMark lastSeen; ///< the frame a cull last reached the path in
 
     // The CPU path: the children deformed on the CPU, and what they were made from.
     osg::ref_ptr<osg::Node> baked;
@@ -132,8 +150,10 @@ OpenThreads::Mutex& pathCacheMutex();
  * A path that no cull traversal reached in a frame is dropped when the next frame's cull
  * begins (beginFrame()): every cache that holds paths is in a registry, so paths of nodes that
  * left the graph are dropped too, and the sweep costs what the paths kept (those seen in the
- * frame before) cost, never what all paths ever seen did. Every member is called with
- * pathCacheMutex() held, the destructor excepted (it takes the lock).
+ * frame before) cost, never what all paths ever seen did. Frames are those of the view that
+ * last reached a path (frameMarkOf()): viewers that count their frames each on their own do not
+ * drop each other's paths. Every member is called with pathCacheMutex() held, the destructor
+ * excepted (it takes the lock).
  */
 class PathCache
 {
@@ -146,7 +166,7 @@ public:
     PathCache& operator=(const PathCache&) = delete;
 
     /** The entry of a path, made on first use; marks it seen in this frame. */
-    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, unsigned int frame);
+    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const FrameMark& frame);
 
     template <typename F> void forEach(F f) const
     {
@@ -156,10 +176,11 @@ public:
 
     std::size_t size() const { return _paths.size(); }
 
-    /** Called by every cull step before find(): when frame differs from the frame culled so
-     *  far, drops (into dropped, to be released once the lock is given back: releasing a path
-     *  can delete nodes) every path and per-view state not seen in the frame culled so far. */
-    static void beginFrame(unsigned int frame, Entries& dropped);
+    /** Called by every cull step before find(): when frame is a new frame of its viewer, drops
+     *  (into dropped, to be released once the lock is given back: releasing a path can delete
+     *  nodes) every path and per-view state that this viewer reached last, but not in its frame
+     *  before. */
+    static void beginFrame(const FrameMark& frame, Entries& dropped);
 
 private:
     struct PathHash
@@ -167,7 +188,7 @@ private:
         std::size_t operator()(const osg::NodePath& path) const;
     };
 
-    void sweep(unsigned int keepFrame, Entries& dropped);
+    void sweep(const FrameMark& keep, Entries& dropped);
 
     std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
 };

@@ -88,7 +88,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv)
 {
     DeformationPath::View& v = entry.views[&cv];
-    v.lastFrame = cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
+    v.lastSeen = frameMarkOf(cv);
     if (!v.stateSet)
     {
         v.stateSet = newDynamicStateSet();
