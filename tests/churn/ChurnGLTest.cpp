@@ -314,7 +314,9 @@ TEST(ChurnGLTest, CachedPathsFollowTheGraphAndMemoryStaysFlat)
                 frames, samples, maxCached, maxLive, getDeformationStatistics().compositions,
                 rss1000 / 1048576.0, frames, rssLast / 1048576.0);
     if (frames >= 1000)
+    {
         EXPECT_GT(maxLive, 30u); // the churn did build nested, shared paths
+    }
     if (frames >= 10000 && !sanitized())
     {
         ASSERT_GT(rss1000, 0u);
@@ -373,12 +375,20 @@ TEST(ChurnGLTest, ViewersThatCountFramesOnTheirOwnKeepTheirPaths)
         EXPECT_EQ(getDeformationStatistics().cachedPaths, 4u) << "turn " << i;
     }
     EXPECT_EQ(getDeformationStatistics().compositions, 0u);
-    // One viewer going on alone: the other's paths stay (its viewer may draw again); its own
-    // go once its scene is replaced.
+    // One viewer going on alone: the other's paths stay (it may draw again); its own go once
+    // its scene is replaced.
     a->setSceneData(bentCuboid(LeafBox, 0.5).get());
     a->renderFrame();
     a->renderFrame();
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
-    b->setSceneData(nullptr); // b's scene is deleted, with its paths
+    // A viewer that stopped drawing for more than eight frames of the others loses its paths
+    // (b drew last before a's last frame in the turns: three of a's since).
+    for (int i = 0; i < 5; ++i)
+        a->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    a->renderFrame();
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+    // And gets them back when it draws again.
+    b->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
 }

@@ -5,6 +5,7 @@
 #include <osg/FrameStamp>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/RenderStage>
+#include <osgViewer/View>
 
 #include <OpenThreads/ReentrantMutex>
 #include <OpenThreads/ScopedLock>
@@ -15,31 +16,52 @@
 namespace osgTrilinear
 {
 
+// A viewer that started no frame while this many frames of others began is gone (destroyed or
+// paused): what it reached last is dropped (it composes again if it comes back).
+const unsigned int IdleFrames = 8;
+
+// The caches that hold paths, and the frame each viewer (frame counter) culls. Never destroyed:
+// nodes may be released by static destructors after this unit's own.
+struct PathRegistry
+{
+    struct Counter
+    {
+        unsigned int frame = 0;
+        unsigned int generation = 0; ///< the value of frames started at its last frame
+    };
+    std::unordered_set<PathCache*> caches;
+    std::unordered_map<const void*, Counter> counters;
+    unsigned int framesStarted = 0; ///< by all viewers
+};
+
 namespace
 {
 
-// The caches that hold paths, and the frame each view (frame counter) culls. Never destroyed:
-// nodes may be released by static destructors after this unit's own.
-struct Registry
+PathRegistry& registry()
 {
-    std::unordered_set<PathCache*> caches;
-    std::unordered_map<const void*, unsigned int> frames; ///< the frame of each counter
-};
-
-// Whether what was last seen in seen is to be dropped now that keep is over: seen by the same
-// viewer, in an earlier frame.
-bool unseenSince(const FrameMark& seen, const FrameMark& keep)
-{
-    return seen.counter == keep.counter && seen.frame != keep.frame;
-}
-
-Registry& registry()
-{
-    static Registry* r = new Registry;
+    static PathRegistry* r = new PathRegistry;
     return *r;
 }
 
 } // namespace
+
+// What a sweep keeps: for the viewer starting a frame, what it reached in its frame before;
+// for the others, what they reached while they go on.
+struct KeepRule
+{
+    const PathRegistry& registry;
+    FrameMark previous; ///< the starting viewer's frame before (none: nothing of it is kept)
+    bool hasPrevious;
+
+    bool drops(const FrameMark& seen) const
+    {
+        if (seen.counter == previous.counter)
+            return !hasPrevious || seen.frame != previous.frame;
+        auto c = registry.counters.find(seen.counter);
+        return c == registry.counters.end() ||
+               registry.framesStarted - c->second.generation > IdleFrames;
+    }
+};
 
 OpenThreads::Mutex& pathCacheMutex()
 {
@@ -54,10 +76,16 @@ FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
     FrameMark m;
     const osg::FrameStamp* stamp = cv.getFrameStamp();
     m.frame = stamp ? stamp->getFrameNumber() : 0;
-    const osgUtil::RenderStage* stage = cv.getRenderStage();
-    const osg::Camera* camera = stage ? stage->getCamera() : nullptr;
-    if (camera && camera->getView())
-        m.counter = camera->getView();
+    // The viewer of the view of the root camera: views of a CompositeViewer count frames
+    // together. (osgViewer gives each SceneView a copy of the frame stamp: no key.)
+    osgUtil::RenderStage* stage = cv.getRenderStage();
+    osg::Camera* camera = stage ? stage->getCamera() : nullptr;
+    osg::View* view = camera ? camera->getView() : nullptr;
+    osgViewer::View* viewerView = dynamic_cast<osgViewer::View*>(view);
+    if (viewerView && viewerView->getViewerBase())
+        m.counter = viewerView->getViewerBase();
+    else if (view)
+        m.counter = view;
     else if (camera)
         m.counter = camera;
     else
@@ -110,29 +138,33 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
 
 void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
 {
-    Registry& r = registry();
-    auto known = r.frames.find(frame.counter);
-    if (known != r.frames.end() && known->second == frame.frame)
+    PathRegistry& r = registry();
+    auto known = r.counters.find(frame.counter);
+    if (known != r.counters.end() && known->second.frame == frame.frame)
         return;
-    if (known != r.frames.end())
+    ++r.framesStarted;
+    const bool hasPrevious = known != r.counters.end();
+    const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
+                        hasPrevious};
+    for (auto it = r.caches.begin(); it != r.caches.end();)
     {
-        // What this viewer reached last, in a frame before its previous one, goes.
-        const FrameMark keep{frame.counter, known->second};
-        for (auto it = r.caches.begin(); it != r.caches.end();)
-        {
-            (*it)->sweep(keep, dropped);
-            it = (*it)->_paths.empty() ? r.caches.erase(it) : std::next(it);
-        }
+        (*it)->sweep(keep, dropped);
+        it = (*it)->_paths.empty() ? r.caches.erase(it) : std::next(it);
     }
-    r.frames[frame.counter] = frame.frame;
+    // Idle viewers are forgotten (what they reached went above).
+    for (auto it = r.counters.begin(); it != r.counters.end();)
+        it = it->first != frame.counter && r.framesStarted - it->second.generation > IdleFrames
+                 ? r.counters.erase(it)
+                 : std::next(it);
+    r.counters[frame.counter] = PathRegistry::Counter{frame.frame, r.framesStarted};
 }
 
-void PathCache::sweep(const FrameMark& keep, Entries& dropped)
+void PathCache::sweep(const KeepRule& keep, Entries& dropped)
 {
     for (auto it = _paths.begin(); it != _paths.end();)
     {
         DeformationPath& p = *it->second;
-        if (unseenSince(p.lastSeen, keep))
+        if (keep.drops(p.lastSeen))
         {
             dropped.push_back(std::move(it->second));
             it = _paths.erase(it);
@@ -140,7 +172,7 @@ void PathCache::sweep(const FrameMark& keep, Entries& dropped)
         }
         // The state of views (cull visitors) that did not push the path in that frame.
         for (auto v = p.views.begin(); v != p.views.end();)
-            v = unseenSince(v->second.lastSeen, keep) ? p.views.erase(v) : std::next(v);
+            v = keep.drops(v->second.lastSeen) ? p.views.erase(v) : std::next(v);
         ++it;
     }
 }

@@ -33,7 +33,7 @@ class FrameStamp;
 namespace osgTrilinear
 {
 
-/** A frame of one view: who counts the frames (several viewers count them each on their own)
+/** A frame of one viewer: who counts the frames (several viewers count them each on their own)
  *  and the frame number. */
 struct FrameMark
 {
@@ -41,9 +41,9 @@ struct FrameMark
     unsigned int frame = 0;
 };
 
-/** The frame a cull visitor traverses: counted by the osg::View of its root camera (osgViewer
- *  gives each SceneView its own copy of the frame stamp, so the stamp is no key), else by that
- *  camera, else by the frame stamp. */
+/** The frame a cull visitor traverses: counted by the viewer of its root camera's view
+ *  (osgViewer gives each SceneView its own copy of the frame stamp, so the stamp is no key),
+ *  else by that view, that camera or the frame stamp. */
 FrameMark frameMarkOf(osgUtil::CullVisitor& cv);
 
 /**
@@ -144,15 +144,18 @@ struct DeformationPath
  *  several cameras may meet on the same path (its parent entries belong to other nodes). */
 OpenThreads::Mutex& pathCacheMutex();
 
+struct KeepRule;
+
 /**
  * The paths of one node, found by their node path.
  *
  * A path that no cull traversal reached in a frame is dropped when the next frame's cull
  * begins (beginFrame()): every cache that holds paths is in a registry, so paths of nodes that
  * left the graph are dropped too, and the sweep costs what the paths kept (those seen in the
- * frame before) cost, never what all paths ever seen did. Frames are those of the view that
+ * frame before) cost, never what all paths ever seen did. Frames are those of the viewer that
  * last reached a path (frameMarkOf()): viewers that count their frames each on their own do not
- * drop each other's paths. Every member is called with pathCacheMutex() held, the destructor
+ * drop each other's paths, and what a viewer that stopped drawing reached goes after a few
+ * frames of the others. Every member is called with pathCacheMutex() held, the destructor
  * excepted (it takes the lock).
  */
 class PathCache
@@ -188,7 +191,7 @@ private:
         std::size_t operator()(const osg::NodePath& path) const;
     };
 
-    void sweep(const FrameMark& keep, Entries& dropped);
+    void sweep(const KeepRule& keep, Entries& dropped);
 
     std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
 };
