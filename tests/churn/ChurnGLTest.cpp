@@ -300,7 +300,9 @@ TEST(ChurnGLTest, CachedPathsFollowTheGraphAndMemoryStaysFlat)
         if (frame == 1000)
             rss1000 = residentBytes();
         rssLast = residentBytes();
-        if (frame % 1000 == 0 && std::getenv("CHURN_TRACE"))
+        // OSGTRILINEAR_CHURN_TRACE=1: the memory every 1,000 frames (a leak grows the heap in
+        // use; what the graph holds at the moment makes it swing).
+        if (frame % 1000 == 0 && std::getenv("OSGTRILINEAR_CHURN_TRACE"))
         {
             struct mallinfo2 mi = mallinfo2();
             std::printf("frame %u rss %.1f heap-in-use %.1f MiB arena %.1f mmap %.1f\n", frame,
