@@ -2,18 +2,96 @@
 
 #include "cull/Counters.h"
 
-#include <algorithm>
+#include <osg/FrameStamp>
+#include <osgUtil/CullVisitor>
+#include <osgUtil/RenderStage>
+#include <osgViewer/View>
+
+#include <OpenThreads/ReentrantMutex>
+#include <OpenThreads/ScopedLock>
+
+#include <cstdint>
+#include <unordered_set>
 
 namespace osgTrilinear
 {
 
+// A viewer that started no frame while this many frames of others began is gone (destroyed or
+// paused): what it reached last is dropped (it composes again if it comes back).
+const unsigned int IdleFrames = 8;
+
+// The caches that hold paths, and the frame each viewer (frame counter) culls. Never destroyed:
+// nodes may be released by static destructors after this unit's own.
+struct PathRegistry
+{
+    struct Counter
+    {
+        unsigned int frame = 0;
+        unsigned int generation = 0; ///< the value of frames started at its last frame
+    };
+    std::unordered_set<PathCache*> caches;
+    std::unordered_map<const void*, Counter> counters;
+    unsigned int framesStarted = 0; ///< by all viewers
+};
+
 namespace
 {
 
-// Paths unseen for this many frames are dropped.
-const unsigned int PruneAfterFrames = 240;
+PathRegistry& registry()
+{
+    static PathRegistry* r = new PathRegistry;
+    return *r;
+}
 
 } // namespace
+
+// What a sweep keeps: for the viewer starting a frame, what it reached in its frame before;
+// for the others, what they reached while they go on.
+struct KeepRule
+{
+    const PathRegistry& registry;
+    FrameMark previous; ///< the starting viewer's frame before (none: nothing of it is kept)
+    bool hasPrevious;
+
+    bool drops(const FrameMark& seen) const
+    {
+        if (seen.counter == previous.counter)
+            return !hasPrevious || seen.frame != previous.frame;
+        auto c = registry.counters.find(seen.counter);
+        return c == registry.counters.end() ||
+               registry.framesStarted - c->second.generation > IdleFrames;
+    }
+};
+
+OpenThreads::Mutex& pathCacheMutex()
+{
+    // Re-entrant: a path released while the lock is held (a CPU copy baked again) may hold
+    // deformation nodes, whose caches then leave the registry.
+    static OpenThreads::ReentrantMutex* mutex = new OpenThreads::ReentrantMutex;
+    return *mutex;
+}
+
+FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
+{
+    FrameMark m;
+    const osg::FrameStamp* stamp = cv.getFrameStamp();
+    m.frame = stamp ? stamp->getFrameNumber() : 0;
+    // The viewer of the view of the root camera: views of a CompositeViewer count frames
+    // together. (osgViewer gives each SceneView a copy of the frame stamp: no key.)
+    osgUtil::RenderStage* stage = cv.getRenderStage();
+    osg::Camera* camera = stage ? stage->getCamera() : nullptr;
+    osg::View* view = camera ? camera->getView() : nullptr;
+    osgViewer::View* viewerView = dynamic_cast<osgViewer::View*>(view);
+    if (viewerView && viewerView->getViewerBase())
+        m.counter = viewerView->getViewerBase();
+    else if (view)
+        m.counter = view;
+    else if (camera)
+        m.counter = camera;
+    else
+        m.counter = stamp;
+    return m;
+}
 
 DeformationPath::DeformationPath()
 {
@@ -25,28 +103,78 @@ DeformationPath::~DeformationPath()
     counters::countPaths(-1);
 }
 
-std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, unsigned int frame)
+std::size_t PathCache::PathHash::operator()(const osg::NodePath& path) const
 {
-    for (const std::shared_ptr<DeformationPath>& p : _paths)
-        if (p->path == path)
-        {
-            p->lastFrame = frame;
-            return p;
-        }
-    // Drop paths that no traversal has reached for a while (removed parents, closed views).
-    if (frame - _lastPrune > PruneAfterFrames)
+    std::uint64_t h = 1469598103934665603ull;
+    for (const osg::Node* n : path)
+        h = (h ^ std::uint64_t(reinterpret_cast<std::uintptr_t>(n))) * 1099511628211ull;
+    return std::size_t(h ^ (h >> 29));
+}
+
+PathCache::~PathCache()
+{
+    decltype(_paths) paths;
     {
-        _lastPrune = frame;
-        _paths.erase(std::remove_if(_paths.begin(), _paths.end(),
-                                    [frame](const std::shared_ptr<DeformationPath>& p)
-                                    { return frame - p->lastFrame > PruneAfterFrames; }),
-                     _paths.end());
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+        registry().caches.erase(this);
+        paths.swap(_paths);
     }
-    auto p = std::make_shared<DeformationPath>();
-    p->path = path;
-    p->lastFrame = frame;
-    _paths.push_back(p);
+    // (The paths are released here, without the lock.)
+}
+
+std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame)
+{
+    std::shared_ptr<DeformationPath>& p = _paths[path];
+    if (!p)
+    {
+        if (_paths.size() == 1)
+            registry().caches.insert(this);
+        p = std::make_shared<DeformationPath>();
+        p->path = path;
+    }
+    p->lastSeen = frame;
     return p;
+}
+
+void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
+{
+    PathRegistry& r = registry();
+    auto known = r.counters.find(frame.counter);
+    if (known != r.counters.end() && known->second.frame == frame.frame)
+        return;
+    ++r.framesStarted;
+    const bool hasPrevious = known != r.counters.end();
+    const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
+                        hasPrevious};
+    for (auto it = r.caches.begin(); it != r.caches.end();)
+    {
+        (*it)->sweep(keep, dropped);
+        it = (*it)->_paths.empty() ? r.caches.erase(it) : std::next(it);
+    }
+    // Idle viewers are forgotten (what they reached went above).
+    for (auto it = r.counters.begin(); it != r.counters.end();)
+        it = it->first != frame.counter && r.framesStarted - it->second.generation > IdleFrames
+                 ? r.counters.erase(it)
+                 : std::next(it);
+    r.counters[frame.counter] = PathRegistry::Counter{frame.frame, r.framesStarted};
+}
+
+void PathCache::sweep(const KeepRule& keep, Entries& dropped)
+{
+    for (auto it = _paths.begin(); it != _paths.end();)
+    {
+        DeformationPath& p = *it->second;
+        if (keep.drops(p.lastSeen))
+        {
+            dropped.push_back(std::move(it->second));
+            it = _paths.erase(it);
+            continue;
+        }
+        // The state of views (cull visitors) that did not push the path in that frame.
+        for (auto v = p.views.begin(); v != p.views.end();)
+            v = keep.drops(v->second.lastSeen) ? p.views.erase(v) : std::next(v);
+        ++it;
+    }
 }
 
 } // namespace osgTrilinear

@@ -13,8 +13,11 @@
 #include <osg/StateSet>
 #include <osg/Uniform>
 
+#include <OpenThreads/Mutex>
+
 #include <map>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace osgUtil
@@ -22,8 +25,26 @@ namespace osgUtil
 class CullVisitor;
 }
 
+namespace osg
+{
+class FrameStamp;
+}
+
 namespace osgTrilinear
 {
+
+/** A frame of one viewer: who counts the frames (several viewers count them each on their own)
+ *  and the frame number. */
+struct FrameMark
+{
+    const void* counter = nullptr;
+    unsigned int frame = 0;
+};
+
+/** The frame a cull visitor traverses: counted by the viewer of its root camera's view
+ *  (osgViewer gives each SceneView its own copy of the frame stamp, so the stamp is no key),
+ *  else by that view, that camera or the frame stamp. */
+FrameMark frameMarkOf(osgUtil::CullVisitor& cv);
 
 /**
  * One path from the scene root to a non-linear deformation node.
@@ -92,6 +113,7 @@ struct DeformationPath
         LightingState lighting;               ///< the lighting defines that are set
         bool lightingSet = false;
         ProgramSlot program; ///< the program it carries
+        FrameMark lastSeen;  ///< the frame it was last pushed in (dropped when unseen)
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
@@ -106,7 +128,7 @@ struct DeformationPath
 
     /** The frame in which a nested path below this one was last culled (outermost paths). */
     unsigned int nestedFrame = ~0u;
-    unsigned int lastFrame = 0;
+    FrameMark lastSeen; ///< the frame a cull last reached the path in
 
     // The CPU path: the children deformed on the CPU, and what they were made from.
     osg::ref_ptr<osg::Node> baked;
@@ -118,19 +140,60 @@ struct DeformationPath
     DeformationPath& operator=(const DeformationPath&) = delete;
 };
 
-/** The paths of one node, found by their node path; paths no traversal reached for a while are
- *  dropped. */
+/** The lock of every deformation cache (and of the registry of path caches): cull threads of
+ *  several cameras may meet on the same path (its parent entries belong to other nodes). */
+OpenThreads::Mutex& pathCacheMutex();
+
+struct KeepRule;
+
+/**
+ * The paths of one node, found by their node path.
+ *
+ * A path that no cull traversal reached in a frame is dropped when the next frame's cull
+ * begins (beginFrame()): every cache that holds paths is in a registry, so paths of nodes that
+ * left the graph are dropped too, and the sweep costs what the paths kept (those seen in the
+ * frame before) cost, never what all paths ever seen did. Frames are those of the viewer that
+ * last reached a path (frameMarkOf()): viewers that count their frames each on their own do not
+ * drop each other's paths, and what a viewer that stopped drawing reached goes after a few
+ * frames of the others. Every member is called with pathCacheMutex() held, the destructor
+ * excepted (it takes the lock).
+ */
 class PathCache
 {
 public:
-    /** The entry of a path, made on first use; marks it seen in this frame. */
-    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, unsigned int frame);
+    using Entries = std::vector<std::shared_ptr<DeformationPath>>;
 
-    const std::vector<std::shared_ptr<DeformationPath>>& paths() const { return _paths; }
+    PathCache() = default;
+    ~PathCache();
+    PathCache(const PathCache&) = delete;
+    PathCache& operator=(const PathCache&) = delete;
+
+    /** The entry of a path, made on first use; marks it seen in this frame. */
+    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const FrameMark& frame);
+
+    template <typename F> void forEach(F f) const
+    {
+        for (const auto& p : _paths)
+            f(*p.second);
+    }
+
+    std::size_t size() const { return _paths.size(); }
+
+    /** Called by every cull step before find(): when frame is a new frame of its viewer, drops
+     *  (into dropped, to be released once the lock is given back: releasing a path can delete
+     *  nodes) every path and per-view state that this viewer reached last, but not in its frame
+     *  before. */
+    static void beginFrame(const FrameMark& frame, Entries& dropped);
 
 private:
-    std::vector<std::shared_ptr<DeformationPath>> _paths;
-    unsigned int _lastPrune = 0;
+    struct PathHash
+    {
+        std::size_t operator()(const osg::NodePath& path) const;
+    };
+
+    void sweep(const KeepRule& keep, Entries& dropped);
+
+    std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
 };
 
 } // namespace osgTrilinear
