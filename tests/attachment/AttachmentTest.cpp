@@ -293,3 +293,36 @@ TEST(AttachmentTest, MorphGeometryHostFollowsTheWeights)
     const osg::Vec3d expected = flat + osg::Vec3d(flat.x(), flat.y(), flat.x() / 4.0) * 0.5;
     EXPECT_LE((a->getFrames()[0].origin - expected).length(), 1e-6);
 }
+
+TEST(AttachmentTest, CubicInterpolationDrivesASmoothGridThroughTheAnchors)
+{
+    // Anchors on the waving plane drive a Catmull-Rom grid: the refresh keeps the interpolation,
+    // the lattice is still the anchors' (Catmull-Rom interpolates its control points), and half
+    // way between two inner columns the attachment is the Catmull-Rom midpoint of four of them,
+    // (-P0 + 9 P1 + 9 P2 - P3) / 16, written out here.
+    PlaneScene s = makePlaneScene(true);
+    s.attachment->setInterpolation(osgTrilinear::DeformationGrid::CATMULL_ROM);
+    update(s.root.get(), 1, 0.7);
+    ASSERT_EQ(s.attachment->getInterpolation(), osgTrilinear::DeformationGrid::CATMULL_ROM);
+    EXPECT_LE(maxDistance(s.attachment->getControlPoints(), expectedPoints(s)), 1e-12);
+
+    const osg::BoundingBoxd domain = s.attachment->getDomain();
+    const osg::Vec3d size = domain._max - domain._min;
+    const auto local = [&](double i, double j, double k) {
+        return domain._min + osg::Vec3d(size.x() * i / 4.0, size.y() * j, size.z() * k);
+    };
+    for (int k = 0; k <= 1; ++k)
+        for (int j = 0; j <= 1; ++j)
+        {
+            // Between columns 1 and 2: neighbours 0..3; at the nodes the grid is the point.
+            const auto p = [&](int i) { return s.attachment->getControlPoint(i, j, k); };
+            const osg::Vec3d midpoint = (-p(0) + p(1) * 9.0 + p(2) * 9.0 - p(3)) / 16.0;
+            EXPECT_LE((s.attachment->deform(local(1.5, j, k)) - midpoint).length(), 1e-9);
+            EXPECT_LE((s.attachment->deform(local(2.0, j, k)) - p(2)).length(), 1e-9);
+        }
+
+    // The host moves: the next update rebuilds the cubic grid from the moved anchors.
+    update(s.root.get(), 2, 1.3);
+    EXPECT_EQ(s.attachment->getInterpolation(), osgTrilinear::DeformationGrid::CATMULL_ROM);
+    EXPECT_LE(maxDistance(s.attachment->getControlPoints(), expectedPoints(s)), 1e-12);
+}
