@@ -7,10 +7,16 @@
 #include <osgTrilinear/Attachment>
 
 #include <osg/Geode>
+#include <osgDB/FileUtils>
 #include <osgDB/ReadFile>
+#include <osgDB/Registry>
 #include <osgDB/WriteFile>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using osgTrilinear::Anchor;
 using osgTrilinear::Attachment;
@@ -41,12 +47,16 @@ osg::ref_ptr<osg::Group> makeScene(bool hostFirst)
     a->setWidth(0.7);
     a->setFollowHostTransforms(false);
     a->setDomain(osg::BoundingBoxd(-1.0, -2.0, -3.0, 1.0, 2.0, 3.0));
-    a->addChild(new osg::Geode);
+    // A child shared with the root: one object in the file (by its unique ID), one after reading.
+    osg::ref_ptr<osg::Geode> shared = new osg::Geode;
+    shared->setName("shared child");
+    a->addChild(shared.get());
     if (hostFirst)
         root->addChild(geode.get());
     root->addChild(a.get());
     if (!hostFirst)
         root->addChild(geode.get());
+    root->addChild(shared.get());
     return root;
 }
 
@@ -104,7 +114,11 @@ TEST(AttachmentSerializerTest, EveryPropertyRoundTripsAndTheHostIsShared)
             EXPECT_EQ(b->getWidth(), a->getWidth()) << path;
             EXPECT_EQ(b->getFollowHostTransforms(), a->getFollowHostTransforms());
             EXPECT_EQ(b->getDomain(), a->getDomain()) << path;
-            EXPECT_EQ(b->getNumChildren(), 1u);
+            ASSERT_EQ(b->getNumChildren(), 1u);
+            osg::Group* readRoot = read->asGroup();
+            EXPECT_EQ(b->getChild(0), readRoot->getChild(readRoot->getNumChildren() - 1))
+                << path << ": the shared child was read twice";
+            EXPECT_EQ(b->getChild(0)->getName(), "shared child");
             // The grid rebuilt from the read anchors on the read host.
             update(read.get(), 1, 0.0);
             EXPECT_GE(b->getRebuildCount(), 1u);
@@ -130,4 +144,103 @@ TEST(AttachmentSerializerTest, DefaultsAreNotWrittenAndReadBack)
     EXPECT_EQ(b->getWidth(), 1.0);
     EXPECT_TRUE(b->getFollowHostTransforms());
     std::remove("attachment_default.osgt");
+}
+
+namespace
+{
+
+std::string readWhole(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeWhole(const std::string& path, const std::string& text)
+{
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+// Replaces the first line of text that starts (after indentation) with key by replacement.
+std::string withLine(const std::string& text, const std::string& key, const std::string& line)
+{
+    std::istringstream in(text);
+    std::string out, l;
+    bool done = false;
+    while (std::getline(in, l))
+    {
+        const std::size_t first = l.find_first_not_of(' ');
+        if (!done && first != std::string::npos && l.compare(first, key.size(), key) == 0)
+        {
+            l = l.substr(0, first) + line;
+            done = true;
+        }
+        out += l + "\n";
+    }
+    EXPECT_TRUE(done) << "no line starting with " << key;
+    return out;
+}
+
+struct Warnings : public osg::NotifyHandler
+{
+    void notify(osg::NotifySeverity, const char* message) override { text += message; }
+    std::string text;
+};
+
+} // namespace
+
+TEST(AttachmentSerializerTest, BadAttachmentAndAnchorFilesFailWithAMessage)
+{
+    // A valid attachment, written alone (its host inline): each mutation of it must be a failed
+    // read with a message naming the problem. (The serializer fuzzer does not take attachments:
+    // an Anchor is read by osgDB's readObject, whose binary form trusts a string size, so the
+    // fuzzer finds OpenSceneGraph 3.6.5's own unbounded allocation there within seconds.)
+    osg::ref_ptr<osg::Group> scene = makeScene(true);
+    Attachment* a = attachmentOf(scene.get());
+    ASSERT_TRUE(osgDB::writeNodeFile(*a, "attachment_alone.osgt"));
+    const std::string valid = readWhole("attachment_alone.osgt");
+    std::remove("attachment_alone.osgt");
+    ASSERT_NE(valid.find("osgTrilinear::Anchor"), std::string::npos);
+    // The unmutated file reads (so that a failure below is the mutation's).
+    writeWhole("attachment_valid.osgt", valid);
+    ASSERT_TRUE(osgDB::readRefNodeFile("attachment_valid.osgt").valid());
+    std::remove("attachment_valid.osgt");
+
+    struct Bad
+    {
+        const char* name;
+        std::string text;
+        const char* expected;
+    };
+    const std::vector<Bad> bad = {
+        {"thickness-zero", withLine(valid, "Thickness ", "Thickness 0"), "zero thickness"},
+        {"width-negative", withLine(valid, "Width ", "Width -1"), "width must be positive"},
+        {"offset-nan", withLine(valid, "Offset ", "Offset nan"), "not finite"},
+        {"anchors-zero-columns", withLine(valid, "Anchors ", "Anchors 0 2 {"),
+         "each side must be in"},
+        {"anchors-huge", withLine(valid, "Anchors ", "Anchors 4000000000 4000000000 {"),
+         "each side must be in"},
+        {"anchors-more-than-written", withLine(valid, "Anchors ", "Anchors 3 3 {"), "Anchor"},
+        {"anchor-position-zero-sum", withLine(valid, "Position ", "Position 0 0 0"),
+         "barycentric coordinates sum to zero"},
+        {"anchor-tangent-inf", withLine(valid, "TangentPoint ", "TangentPoint inf 0 1"),
+         "TangentPoint"},
+        {"truncated", valid.substr(0, valid.find("TangentPoint")), "Failed"},
+    };
+    for (const Bad& b : bad)
+    {
+        const std::string path = std::string("attachment_bad_") + b.name + ".osgt";
+        writeWhole(path, b.text);
+        osg::ref_ptr<Warnings> warnings = new Warnings;
+        osg::ref_ptr<osg::NotifyHandler> previous = osg::getNotifyHandler();
+        osg::setNotifyHandler(warnings.get());
+        osgDB::ReaderWriter::ReadResult rr =
+            osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
+        osg::setNotifyHandler(previous.get());
+        EXPECT_FALSE(rr.validNode()) << b.name << " read as a scene";
+        EXPECT_TRUE(warnings->text.find(b.expected) != std::string::npos ||
+                    rr.message().find(b.expected) != std::string::npos)
+            << b.name << ": expected '" << b.expected << "' in\n"
+            << warnings->text << "\nread result: " << rr.message();
+        std::remove(path.c_str());
+    }
 }

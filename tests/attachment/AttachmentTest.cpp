@@ -308,9 +308,8 @@ TEST(AttachmentTest, CubicInterpolationDrivesASmoothGridThroughTheAnchors)
 
     const osg::BoundingBoxd domain = s.attachment->getDomain();
     const osg::Vec3d size = domain._max - domain._min;
-    const auto local = [&](double i, double j, double k) {
-        return domain._min + osg::Vec3d(size.x() * i / 4.0, size.y() * j, size.z() * k);
-    };
+    const auto local = [&](double i, double j, double k)
+    { return domain._min + osg::Vec3d(size.x() * i / 4.0, size.y() * j, size.z() * k); };
     for (int k = 0; k <= 1; ++k)
         for (int j = 0; j <= 1; ++j)
         {
