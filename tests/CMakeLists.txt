@@ -159,7 +159,9 @@ add_test(NAME InstallTest COMMAND ${CMAKE_COMMAND}
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
     "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/RunInstallTest.cmake)
-set_tests_properties(InstallTest PROPERTIES TIMEOUT 300 LABELS install)
+# (its headless program renders with OSMesa under the sanitizer: the same suppressions)
+set_tests_properties(InstallTest PROPERTIES TIMEOUT 300 LABELS install
+    ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
 # The osgDB plugins (plugins/): serializers, the .deform pseudo-loader, OSG's tools.
 if(OSGTRILINEAR_BUILD_PLUGINS)

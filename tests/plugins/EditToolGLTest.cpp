@@ -156,9 +156,9 @@ TEST(EditTool, SavedLatticesReloadWithTheirControlPoints)
                 EXPECT_LT((twist->getControlPoint(i, j, k) - expected).length(), 1e-12);
             }
     // The same file as the pseudo-loader's, bit for bit.
+    osg::ref_ptr<osgDB::Options> resolution = new osgDB::Options("DeformResolution=8,2,2");
     osg::ref_ptr<DeformationGrid> loader = dynamic_cast<DeformationGrid*>(
-        osgDB::readRefNodeFile(perTest("box.osgt") + ".twist(90,x).deform",
-                               new osgDB::Options("DeformResolution=8,2,2"))
+        osgDB::readRefNodeFile(perTest("box.osgt") + ".twist(90,x).deform", resolution.get())
             .get());
     ASSERT_TRUE(loader);
     EXPECT_EQ(twist->getControlPoints(), loader->getControlPoints());
