@@ -10,6 +10,8 @@
 #include <osg/MatrixTransform>
 #include <osgAnimation/MorphGeometry>
 
+#include <limits>
+
 using osgTrilinear::Anchor;
 using osgTrilinear::AnchorFrame;
 using osgTrilinear::Attachment;
@@ -215,9 +217,19 @@ TEST(AttachmentTest, BadInputIsRefusedWithAWarning)
     a->setWidth(-1.0);
     EXPECT_EQ(a->getThickness(), 1.0);
     EXPECT_EQ(a->getWidth(), 1.0);
+    a->setThickness(-2e30); // finite, beyond math::MaxCoordinate
+    a->setWidth(1e31);
+    a->setOffset(std::numeric_limits<double>::infinity());
+    a->setOffset(-1.5e30);
+    EXPECT_EQ(a->getThickness(), 1.0);
+    EXPECT_EQ(a->getWidth(), 1.0);
+    EXPECT_EQ(a->getOffset(), 0.0);
+    a->setOffset(-1e30); // the limit itself is accepted
+    EXPECT_EQ(a->getOffset(), -1e30);
     EXPECT_FALSE(a->refresh()); // no host
     EXPECT_NE(capture.text.find("do not make a 2 x 2"), std::string::npos);
     EXPECT_NE(capture.text.find("null anchor"), std::string::npos);
+    EXPECT_NE(capture.text.find("beyond +-1e30"), std::string::npos);
 }
 
 TEST(AttachmentTest, PatchAndSingleAnchorGrids)

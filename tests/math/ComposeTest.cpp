@@ -121,7 +121,7 @@ TEST(ComposeTest, MatrixCompositionRejectsNonFiniteMatricesWithoutChange)
         EXPECT_FALSE(compose(m, l, out).ok());
         EXPECT_TRUE(sameGrid(out, before));
     }
-    // Finite, but overflowing the points to infinity.
+    // Finite, but overflowing the points to infinity; then finite points beyond MaxCoordinate.
     const Mat4 huge(Mat3(1e300));
     ASSERT_TRUE(isFinite(huge));
     Grid far;
@@ -130,7 +130,11 @@ TEST(ComposeTest, MatrixCompositionRejectsNonFiniteMatricesWithoutChange)
     EXPECT_TRUE(sameGrid(out, before));
     Grid near;
     ASSERT_TRUE(Grid::create(IVec3(1), Box(Vec3(1.0), Vec3(2.0)), near).ok());
-    EXPECT_TRUE(compose(huge, near, out).ok()); // 2e300 is still finite
+    EXPECT_FALSE(compose(huge, near, out).ok()); // 2e300 is finite, but beyond 1e30
+    EXPECT_TRUE(sameGrid(out, before));
+    const Mat4 large(Mat3(0.4e30));
+    EXPECT_TRUE(compose(large, near, out).ok()); // 0.8e30
+    EXPECT_FALSE(compose(large, far, out).ok()); // 0.8e40
 }
 
 TEST(ComposeTest, AffineGridOrCuboidParentComposesExactly)
@@ -373,11 +377,12 @@ TEST(ComposeTest, ComposeRefinedRejectsBadFactorsAndNonFiniteResults)
         EXPECT_FALSE(composeRefined(g, l, f, out).ok());
     EXPECT_TRUE(sameGrid(out, before));
 
-    // A non-linear G with huge points, evaluated far outside its domain, overflows.
+    // A non-linear G with huge points, evaluated far outside its domain, leaves the range of
+    // math::MaxCoordinate (4e48 here).
     Grid huge;
     ASSERT_TRUE(Grid::sample(
                     IVec3(2), Box(),
-                    [](const Vec3& q) { return 1e300 * Vec3(q.x * q.y, q.y * q.z, q.z); }, huge)
+                    [](const Vec3& q) { return 1e28 * Vec3(q.x * q.y, q.y * q.z, q.z); }, huge)
                     .ok());
     Grid far;
     ASSERT_TRUE(Grid::create(IVec3(1), Box(Vec3(1e10), Vec3(2e10)), far).ok());

@@ -581,6 +581,49 @@ TEST(GridTest, SampleRejectsNonFiniteValuesAndMissingFunctionsWithoutChange)
     }
 }
 
+// The range cap: a finite 1.2e308 control point made a Catmull-Rom grid evaluate to NaN at its
+// domain's center (the ghost points and the weights overflow), which the serializer fuzzer found
+// in a file. Up to MaxCoordinate every kind stays finite, inside and beyond the domain.
+TEST(GridTest, CoordinatesAreCappedAtMaxCoordinateAndEveryKindStaysFiniteThere)
+{
+    Grid g;
+    ASSERT_TRUE(Grid::create(IVec3(3, 2, 2), Box(Vec3(-MaxCoordinate), Vec3(MaxCoordinate)), g));
+    const Snapshot before(g);
+    const double over = std::nextafter(MaxCoordinate, Inf);
+    EXPECT_FALSE(g.setPoint(1, 1, 1, Vec3(0.0, over, 0.0)).ok());
+    EXPECT_FALSE(g.setPoint(1, 1, 1, Vec3(0.0, 0.0, -1.2e308)).ok());
+    std::vector<Vec3> pts = g.points();
+    pts[3].x = -over;
+    EXPECT_FALSE(g.setPoints(pts).ok());
+    EXPECT_TRUE(before.same(g));
+    EXPECT_FALSE(g.setDomain(Box(Vec3(0.0), Vec3(1.0, 1.0, over))).ok());
+    EXPECT_FALSE(Box(Vec3(-1.7e308), Vec3(1.7e308)).checkDomain().ok()); // extent overflows
+    EXPECT_FALSE(Grid::sample(
+                     IVec3(2), Box(), [](const Vec3& q) { return q * 1e31; }, g)
+                     .ok());
+    EXPECT_TRUE(before.same(g));
+
+    // The worst finite case left: neighbours alternate between +MaxCoordinate and -MaxCoordinate.
+    for (std::size_t n = 0; n < pts.size(); ++n)
+        pts[n] = Vec3(n % 2 ? MaxCoordinate : -MaxCoordinate,
+                      (n / 2) % 2 ? -MaxCoordinate : MaxCoordinate, n % 3 ? MaxCoordinate : 0.0);
+    ASSERT_TRUE(g.setPoints(pts).ok());
+    for (Interpolation kind :
+         {Interpolation::Trilinear, Interpolation::CatmullRom, Interpolation::CubicBSpline})
+    {
+        g.setInterpolation(kind);
+        for (double u : {-0.5, 0.0, 0.37, 0.5, 1.0, 1.5})
+            for (double v : {-0.5, 0.5, 1.5})
+            {
+                const Vec3 q = g.domain().fromUnit(Vec3(u, v, 1.0 - u));
+                EXPECT_TRUE(isFinite(g.evaluate(q))) << int(kind) << " at " << u << ", " << v;
+                const Mat3 J = g.jacobian(q);
+                EXPECT_TRUE(isFinite(J[0]) && isFinite(J[1]) && isFinite(J[2])) << int(kind);
+            }
+        EXPECT_TRUE(isFinite(g.bounds().min) && isFinite(g.bounds().max)) << int(kind);
+    }
+}
+
 TEST(GridTest, SetPointAndSetPointsRejectBadInputWithoutChange)
 {
     Rng rng(37);

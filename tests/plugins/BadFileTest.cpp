@@ -60,6 +60,9 @@ INSTANTIATE_TEST_SUITE_P(
         // NaN and infinity.
         BadFile{"points-nan.osgt", "not finite"}, BadFile{"points-nan.osgb", "not finite"},
         BadFile{"corners-inf.osgb", "not finite"}, BadFile{"domain-inf.osgt", "not finite"},
+        // Finite values beyond math::MaxCoordinate.
+        BadFile{"points-huge.osgt", "beyond +-1e30"}, BadFile{"points-huge.osgb", "beyond +-1e30"},
+        BadFile{"domain-huge.osgt", "beyond +-1e30"}, BadFile{"corners-huge.osgb", "beyond +-1e30"},
         // Resolutions of 0, negative, past the caps.
         BadFile{"resolution-zero.osgt", "has an axis below 1"},
         BadFile{"resolution-negative.osgt", "has an axis below 1"},

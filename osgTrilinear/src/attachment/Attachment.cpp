@@ -1,6 +1,8 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #include <osgTrilinear/Attachment>
 
+#include <osgTrilinear/math/Types>
+
 #include <osg/Notify>
 
 #include <cmath>
@@ -71,12 +73,21 @@ Anchor* Attachment::getAnchor(unsigned int column, unsigned int row) const
     return _anchors[column + _columns * row].get();
 }
 
+namespace
+{
+// Finite and within the coordinate range the grids accept.
+bool inRange(double d)
+{
+    return std::isfinite(d) && std::abs(d) <= math::MaxCoordinate;
+}
+} // namespace
+
 void Attachment::setThickness(double thickness)
 {
-    if (!std::isfinite(thickness) || thickness == 0.0)
+    if (!inRange(thickness) || thickness == 0.0)
     {
         OSG_WARN << "osgTrilinear::Attachment::setThickness: " << thickness
-                 << " is zero or not finite, ignored" << std::endl;
+                 << " is zero, not finite or beyond +-1e30, ignored" << std::endl;
         return;
     }
     _thickness = thickness;
@@ -85,9 +96,10 @@ void Attachment::setThickness(double thickness)
 
 void Attachment::setOffset(double offset)
 {
-    if (!std::isfinite(offset))
+    if (!inRange(offset))
     {
-        OSG_WARN << "osgTrilinear::Attachment::setOffset: not finite, ignored" << std::endl;
+        OSG_WARN << "osgTrilinear::Attachment::setOffset: " << offset
+                 << " is not finite or beyond +-1e30, ignored" << std::endl;
         return;
     }
     _offset = offset;
@@ -96,10 +108,10 @@ void Attachment::setOffset(double offset)
 
 void Attachment::setWidth(double width)
 {
-    if (!std::isfinite(width) || !(width > 0.0))
+    if (!inRange(width) || !(width > 0.0))
     {
-        OSG_WARN << "osgTrilinear::Attachment::setWidth: " << width << " is not positive, ignored"
-                 << std::endl;
+        OSG_WARN << "osgTrilinear::Attachment::setWidth: " << width
+                 << " is not positive or beyond 1e30, ignored" << std::endl;
         return;
     }
     _width = width;

@@ -65,7 +65,12 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
 {
     // The linear transforms between the two deformations compose exactly with this grid.
     math::Grid local;
-    math::compose(toMath(entry.between), node.getGrid(), local);
+    if (const math::Status s = math::compose(toMath(entry.between), node.getGrid(), local); !s)
+    {
+        OSG_WARN << "osgTrilinear: composing " << node.className() << " \"" << node.getName()
+                 << "\" with the transforms above it failed: " << s.message() << std::endl;
+        return false;
+    }
     if (entry.parent->kind == DeformationPath::NO_INNER)
     {
         // The inner stage is trilinear on the GPU: a cubic grid is refined into trilinear

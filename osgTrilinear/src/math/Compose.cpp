@@ -15,10 +15,11 @@ Status compose(const Mat4& g, const Grid& l, Grid& out)
         return Status::error("composition matrix is not finite");
     Grid c = l;
     c.transform(g);
-    // A finite matrix can still overflow the points: keep the grid's finite invariant.
+    // A finite matrix can still overflow the points: keep the grid's range invariant.
     for (const Vec3& p : c.points())
-        if (!isFinite(p))
-            return Status::error("composition with the matrix overflows a control point");
+        if (!isInRange(p))
+            return Status::error("composition with the matrix takes a control point beyond "
+                                 "+-1e30 (math::MaxCoordinate)");
     out = std::move(c);
     return Status();
 }
@@ -31,8 +32,9 @@ Status composeRefined(const Grid& g, const Grid& l, const IVec3& factors, Grid& 
     std::vector<Vec3> pts(c.points().size());
     g.evaluate(c.points().data(), pts.data(), pts.size());
     for (const Vec3& p : pts)
-        if (!isFinite(p))
-            return Status::error("composition produced a non-finite control point");
+        if (!isInRange(p))
+            return Status::error("composition produced a control point that is not finite or "
+                                 "beyond +-1e30 (math::MaxCoordinate)");
     if (Status s = c.setPoints(pts); !s)
         return s;
     out = std::move(c);

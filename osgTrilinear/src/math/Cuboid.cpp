@@ -40,6 +40,8 @@ Status Cuboid::setCorner(int i, const Vec3& p)
     }
     if (!isFinite(p))
         return Status::error("corner point is not finite");
+    if (!isInRange(p))
+        return Status::error("corner point is beyond +-1e30 (math::MaxCoordinate)");
     _p[i] = p;
     return Status();
 }
@@ -49,6 +51,9 @@ Status Cuboid::check() const
     for (int i = 0; i < 8; ++i)
         if (!isFinite(_p[i]))
             return Status::error("corner " + std::to_string(i) + " is not finite");
+        else if (!isInRange(_p[i]))
+            return Status::error("corner " + std::to_string(i) +
+                                 " is beyond +-1e30 (math::MaxCoordinate)");
     return Status();
 }
 

@@ -112,11 +112,11 @@ Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Grid
     {
         const Vec3 q = p;
         p = f(q);
-        if (!isFinite(p))
+        if (!isInRange(p))
         {
             std::ostringstream msg;
-            msg << "sampled function is not finite at (" << q.x << ", " << q.y << ", " << q.z
-                << ")";
+            msg << "sampled function is " << (isFinite(p) ? "beyond +-1e30" : "not finite")
+                << " at (" << q.x << ", " << q.y << ", " << q.z << ")";
             return Status::error(msg.str());
         }
     }
@@ -197,6 +197,8 @@ Status Grid::setPoint(int i, int j, int k, const Vec3& p)
     }
     if (!isFinite(p))
         return Status::error("control point is not finite");
+    if (!isInRange(p))
+        return Status::error("control point is beyond +-1e30 (math::MaxCoordinate)");
     _points[index(i, j, k)] = p;
     return Status();
 }
@@ -213,6 +215,8 @@ Status Grid::setPoints(const std::vector<Vec3>& points)
     for (const Vec3& p : points)
         if (!isFinite(p))
             return Status::error("a control point is not finite");
+        else if (!isInRange(p))
+            return Status::error("a control point is beyond +-1e30 (math::MaxCoordinate)");
     _points = points;
     return Status();
 }

@@ -35,6 +35,8 @@ Status Box::checkDomain() const
 {
     if (!isFinite(min) || !isFinite(max))
         return Status::error("domain box is not finite");
+    if (!isInRange(min) || !isInRange(max))
+        return Status::error("domain box reaches beyond +-1e30 (math::MaxCoordinate)");
     if (!(max.x > min.x && max.y > min.y && max.z > min.z))
     {
         std::ostringstream msg;

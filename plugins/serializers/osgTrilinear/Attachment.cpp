@@ -97,6 +97,8 @@ bool readFiniteDouble(osgDB::InputStream& is, const char* where, double& d)
         return false;
     if (!std::isfinite(d))
         return ser::fail(is, where, "a value is not finite");
+    if (std::abs(d) > osgTrilinear::math::MaxCoordinate)
+        return ser::fail(is, where, "a value is beyond +-1e30 (math::MaxCoordinate)");
     return true;
 }
 

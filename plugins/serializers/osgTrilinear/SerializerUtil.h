@@ -102,6 +102,8 @@ inline bool readFinite(osgDB::InputStream& is, const std::string& where, osg::Ve
         return false;
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
         return fail(is, where, "a value is not finite (NaN or infinity)");
+    if (!math::isInRange(math::Vec3(x, y, z)))
+        return fail(is, where, "a value is beyond +-1e30 (math::MaxCoordinate)");
     v.set(x, y, z);
     return true;
 }

@@ -76,6 +76,7 @@ at = grid_b.index(res + count) + len(res + count)
 # Past the bracket of the point list: replace the x of the third point by NaN.
 p = grid_b.index(struct.pack("<d", 1.1122589405730869), at)
 write("points-nan.osgb", grid_b[:p] + struct.pack("<d", float("nan")) + grid_b[p + 8 :])
+p_nan = p
 
 domain_b = read("DeformationGrid_Domain.osgb")
 lo, hi = struct.pack("<3d", -1.5, -2.25, 0.125), struct.pack("<3d", 3.0, 1.0 / 3.0, 7.0)
@@ -90,4 +91,12 @@ write("corners-inf.osgb", tt_domain_b[:p] + struct.pack("<d", float("inf")) + tt
 mode_b = read("TrilinearTransform_EvaluationMode.osgb")
 mode = b"\x01" + struct.pack("<i", 1) + b"\x00\x01" + struct.pack("<I", 8)
 write("mode-unknown.osgb", replace_once(mode_b, mode, b"\x01" + struct.pack("<i", 7) + b"\x00\x01" + struct.pack("<I", 8)))
+# Finite values beyond math::MaxCoordinate (1e30): a 1.2e308 control point made a Catmull-Rom
+# grid evaluate to NaN (found by the fuzzer).
+huge_lines = list(lines)
+huge_lines[first + 3] = b"    0.5 1.2e+308 0.25 "
+write("points-huge.osgt", b"\n".join(huge_lines))
+write("points-huge.osgb", grid_b[:p_nan] + struct.pack("<d", -3.1e231) + grid_b[p_nan + 8 :])
+write("domain-huge.osgt", replace_once(domain_t, dom, b"Domain -1.7e308 -2.25 0.125 1.7e308 0.33333333333333331 7"))
+write("corners-huge.osgb", tt_domain_b[:p] + struct.pack("<d", 1e31) + tt_domain_b[p + 8 :])
 print("wrote", len(os.listdir(out)), "samples into", out)
