@@ -200,3 +200,12 @@ if(OSGTRILINEAR_BUILD_PLUGINS)
     gtest_discover_tests(osgTrilinearPagedGLTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 endif()
+
+# The threading contract: every threading model with animated deformations and two cull threads,
+# an application thread's edits through an update callback. .ci/run also builds it alone with
+# ThreadSanitizer (build-tsan/).
+add_executable(osgTrilinearThreadingGLTest threading/ThreadingGLTest.cpp)
+target_link_libraries(osgTrilinearThreadingGLTest PRIVATE
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearOracleSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearThreadingGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

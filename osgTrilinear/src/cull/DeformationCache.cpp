@@ -101,6 +101,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     std::shared_ptr<DeformationPath> entry;
     osg::StateSet* stateSet = nullptr;
     PathCache::Entries dropped; // released after the lock
+    bool placedBelow = false;
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
         PathCache::beginFrame(frameMarkOf(cv), dropped);
@@ -109,11 +110,13 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
             return; // no valid stage to draw with (warned)
         stateSet = entry->parent ? nestedStateSet(*entry)
                                  : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv);
+        // Read under the lock: another camera's cull thread may be updating the watch.
+        placedBelow = _subgraphState.hasPlacedNodes();
     }
     const DeformedCulling culling(node, cv, !entry->parent);
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->parent ? activeEntry(&cv) : nullptr;
-    const bool placed = parent ? parent->placed : _subgraphState.hasPlacedNodes();
+    const bool placed = parent ? parent->placed : placedBelow;
     const Active active{&cv, entry, spaceBelow(node, *entry, cv, placed), placed};
     if (parent)
         markNestedStateSet(*stateSet, entry); // for the depths of the leaves below

@@ -1,0 +1,299 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// The threading contract (issue 14, point 4), written to run under ThreadSanitizer (.ci/run's
+// build-tsan/) as well as in the plain builds:
+//
+// - every osgViewer threading model, with a second camera so that the two cull threads of
+//   CullThreadPerCameraDrawThreadPerContext share the deformation nodes and the nodekit's
+//   per-path state; the deformations are animated by update callbacks, as OSG requires of edits,
+//   and the frames run back to back through osgViewer::Viewer::frame(), so that the draw of one
+//   frame overlaps the update and cull of the next where the model allows it;
+// - an application thread that computes control points and hands them to an update callback
+//   (the pattern the DeformationNode header documents), against the same scene set directly;
+// - the oracle of each: the single-threaded picture of the same final state.
+
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/TrilinearTransform>
+
+#include "support/ImageCompare.h"
+#include "support/TestScenes.h"
+
+#include <osg/Geode>
+#include <osg/MatrixTransform>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+using osgTrilinear::DeformationGrid;
+using osgTrilinear::FrameCapture;
+using osgTrilinear::HeadlessViewer;
+using osgTrilinear::RenderOptions;
+using osgTrilinear::TrilinearTransform;
+using osgViewer::ViewerBase;
+
+namespace
+{
+
+const osg::BoundingBoxd Domain(-1.2, -1.2, -1.2, 1.2, 1.2, 1.2);
+
+// The outer grid's control points at animation phase t: a bend along x that changes with t.
+std::vector<osg::Vec3d> outerPoints(double t)
+{
+    std::vector<osg::Vec3d> points;
+    for (int k = 0; k <= 2; ++k)
+        for (int j = 0; j <= 2; ++j)
+            for (int i = 0; i <= 4; ++i)
+            {
+                const osg::Vec3d q(Domain.xMin() + 2.4 * i / 4.0, Domain.yMin() + 1.2 * j,
+                                   Domain.zMin() + 1.2 * k);
+                points.push_back(q + osg::Vec3d(0.0, 0.0, 0.5 * std::sin(q.x() * 1.3 + t)));
+            }
+    return points;
+}
+
+// The inner cuboid's corner 7 at phase t (the others stay at the domain's corners).
+osg::Vec3d innerCorner(double t)
+{
+    return osg::Vec3d(0.5 + 0.2 * std::cos(t), 0.5, 0.5 + 0.2 * std::sin(t));
+}
+
+// Two deformed paths to one sphere: below the outer grid directly, and through a shifted
+// MatrixTransform and a non-linear cuboid nested in it.
+struct Scene
+{
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    osg::ref_ptr<DeformationGrid> outer = new DeformationGrid;
+    osg::ref_ptr<TrilinearTransform> inner = new TrilinearTransform;
+
+    Scene()
+    {
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(testsupport::makeLatLongSphere(0.45f, 24, 12).get());
+        outer->setDomain(Domain);
+        outer->setResolution(4, 2, 2);
+        outer->setDataVariance(osg::Object::DYNAMIC);
+        inner->setDomain(osg::BoundingBoxd(-0.5, -0.5, -0.5, 0.5, 0.5, 0.5));
+        inner->setDataVariance(osg::Object::DYNAMIC);
+        osg::ref_ptr<osg::MatrixTransform> shift =
+            new osg::MatrixTransform(osg::Matrix::translate(0.6, 0.0, 0.0));
+        outer->addChild(geode.get());
+        outer->addChild(shift.get());
+        shift->addChild(inner.get());
+        inner->addChild(geode.get());
+        root->addChild(outer.get());
+        apply(0.0);
+    }
+
+    void apply(double t)
+    {
+        outer->setControlPoints(outerPoints(t));
+        inner->setCorner(7, innerCorner(t));
+    }
+};
+
+// Animates the scene from the frame number, in the update traversal.
+class Animate : public osg::NodeCallback
+{
+public:
+    explicit Animate(Scene& scene) : _scene(scene) {}
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        if (nv->getFrameStamp())
+            _scene.apply(phase(nv->getFrameStamp()->getFrameNumber()));
+        traverse(node, nv);
+    }
+    static double phase(unsigned int frame) { return 0.25 * frame; }
+
+private:
+    Scene& _scene;
+};
+
+RenderOptions options(ViewerBase::ThreadingModel model)
+{
+    RenderOptions o;
+    o.width = 96;
+    o.height = 72;
+    o.threadingModel = model;
+    o.viewMatrix = osg::Matrixd::lookAt(osg::Vec3d(0.3, -6.0, 1.0), osg::Vec3d(0.3, 0.0, 0.0),
+                                        osg::Vec3d(0.0, 0.0, 1.0));
+    o.computeNearFar = false;
+    return o;
+}
+
+// A viewer with a second camera (a slave on the same context, drawn after the master over the
+// whole viewport with another view, clearing depth only), so that
+// CullThreadPerCameraDrawThreadPerContext culls the scene in two threads at once; the capture
+// moves to the slave, so that the image holds both cameras' pictures.
+osg::ref_ptr<HeadlessViewer> makeViewer(ViewerBase::ThreadingModel model, osg::Node* scene)
+{
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options(model));
+    if (!viewer->valid())
+        return viewer;
+    osg::Camera* master = viewer->getCamera();
+    osg::ref_ptr<osg::Camera> slave = new osg::Camera;
+    slave->setGraphicsContext(master->getGraphicsContext());
+    slave->setViewport(new osg::Viewport(*master->getViewport()));
+    slave->setClearMask(GL_DEPTH_BUFFER_BIT);
+    slave->setDrawBuffer(master->getDrawBuffer());
+    slave->setReadBuffer(master->getReadBuffer());
+    slave->setRenderOrder(osg::Camera::POST_RENDER);
+    slave->setFinalDrawCallback(master->getFinalDrawCallback());
+    master->setFinalDrawCallback(nullptr);
+    viewer->getViewer()->addSlave(
+        slave.get(), osg::Matrixd(),
+        osg::Matrixd::rotate(0.6, 0.0, 0.0, 1.0) * osg::Matrixd::translate(-0.7, 0.4, 0.0), true);
+    // The threads are set up again, so that the slave has a cull thread of its own too.
+    viewer->getViewer()->stopThreading();
+    viewer->getViewer()->startThreading();
+    viewer->setSceneData(scene);
+    return viewer;
+}
+
+// The single-threaded picture of the scene at phase t, from a scene of its own.
+osg::ref_ptr<osg::Image> reference(double t)
+{
+    Scene scene;
+    scene.apply(t);
+    osg::ref_ptr<HeadlessViewer> viewer = makeViewer(ViewerBase::SingleThreaded, scene.root.get());
+    if (!viewer->valid())
+        return nullptr;
+    viewer->renderFrame(); // the programs are built in the first frame's draw
+    return viewer->renderFrame().color;
+}
+
+} // namespace
+
+class ThreadingModelGLTest : public ::testing::TestWithParam<ViewerBase::ThreadingModel>
+{
+};
+
+TEST_P(ThreadingModelGLTest, AnimatedInUpdateCallbacksDrawsTheSingleThreadedPicture)
+{
+    Scene scene;
+    scene.root->setUpdateCallback(new Animate(scene));
+    osg::ref_ptr<HeadlessViewer> viewer = makeViewer(GetParam(), scene.root.get());
+    ASSERT_TRUE(viewer->valid());
+    // Back to back: frame() does not wait for the draw, so the models overlap what they may.
+    for (int n = 0; n < 24; ++n)
+        viewer->getViewer()->frame();
+    const FrameCapture last = viewer->renderFrame();
+    ASSERT_TRUE(last.drawn && last.color);
+    osg::ref_ptr<osg::Image> expected = reference(Animate::phase(last.frameNumber));
+    ASSERT_TRUE(expected);
+    EXPECT_TRUE(testsupport::imagesMatch(*expected, *last.color, 1, 0.0,
+                                         "threading_model" + std::to_string(int(GetParam()))))
+        << "frame " << last.frameNumber;
+    // The animation is visible: the picture of another phase differs.
+    osg::ref_ptr<osg::Image> other = reference(Animate::phase(last.frameNumber) + 1.5);
+    ASSERT_TRUE(other);
+    EXPECT_GT(testsupport::compareImages(*other, *last.color, 8).pixelsOverThreshold, 20u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ThreadingModelGLTest,
+                         ::testing::Values(ViewerBase::SingleThreaded,
+                                           ViewerBase::CullDrawThreadPerContext,
+                                           ViewerBase::DrawThreadPerContext,
+                                           ViewerBase::CullThreadPerCameraDrawThreadPerContext),
+                         [](const ::testing::TestParamInfo<ViewerBase::ThreadingModel>& info)
+                         {
+                             switch (info.param)
+                             {
+                             case ViewerBase::SingleThreaded:
+                                 return std::string("SingleThreaded");
+                             case ViewerBase::CullDrawThreadPerContext:
+                                 return std::string("CullDrawThreadPerContext");
+                             case ViewerBase::DrawThreadPerContext:
+                                 return std::string("DrawThreadPerContext");
+                             default:
+                                 return std::string("CullThreadPerCameraDrawThreadPerContext");
+                             }
+                         });
+
+namespace
+{
+
+// What an application thread hands to the scene: the newest phase, taken by an update callback
+// (the documented pattern: the nodes are edited in the update traversal only).
+class Mailbox : public osg::NodeCallback
+{
+public:
+    explicit Mailbox(Scene& scene) : _scene(scene) {}
+    void post(double t, std::vector<osg::Vec3d> points, osg::Vec3d corner)
+    {
+        std::lock_guard<std::mutex> lock(_mutex);
+        _t = t;
+        _points = std::move(points);
+        _corner = corner;
+        _fresh = true;
+    }
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        {
+            std::lock_guard<std::mutex> lock(_mutex);
+            if (_fresh)
+            {
+                _scene.outer->setControlPoints(_points);
+                _scene.inner->setCorner(7, _corner);
+                _applied = _t;
+                _fresh = false;
+            }
+        }
+        traverse(node, nv);
+    }
+    double applied()
+    {
+        std::lock_guard<std::mutex> lock(_mutex);
+        return _applied;
+    }
+
+private:
+    Scene& _scene;
+    std::mutex _mutex;
+    double _t = 0.0, _applied = -1.0;
+    std::vector<osg::Vec3d> _points;
+    osg::Vec3d _corner;
+    bool _fresh = false;
+};
+
+} // namespace
+
+TEST(ThreadingGLTest, AnApplicationThreadEditsThroughAnUpdateCallback)
+{
+    Scene scene;
+    osg::ref_ptr<Mailbox> mailbox = new Mailbox(scene);
+    scene.root->setUpdateCallback(mailbox.get());
+    osg::ref_ptr<HeadlessViewer> viewer =
+        makeViewer(ViewerBase::CullThreadPerCameraDrawThreadPerContext, scene.root.get());
+    ASSERT_TRUE(viewer->valid());
+
+    std::atomic<bool> stop{false};
+    std::thread worker(
+        [&]
+        {
+            for (int n = 0; !stop.load(); ++n)
+            {
+                const double t = 0.1 * (n % 60);
+                mailbox->post(t, outerPoints(t), innerCorner(t));
+                std::this_thread::yield();
+            }
+        });
+    for (int n = 0; n < 20; ++n)
+        viewer->getViewer()->frame();
+    stop = true;
+    worker.join();
+    // The final state, posted once more after the worker stopped, then drawn.
+    const double t = 2.75;
+    mailbox->post(t, outerPoints(t), innerCorner(t));
+    const FrameCapture last = viewer->renderFrame();
+    ASSERT_TRUE(last.drawn && last.color);
+    EXPECT_EQ(mailbox->applied(), t);
+    osg::ref_ptr<osg::Image> expected = reference(t);
+    ASSERT_TRUE(expected);
+    EXPECT_TRUE(testsupport::imagesMatch(*expected, *last.color, 1, 0.0, "threading_mailbox"));
+}
