@@ -25,6 +25,7 @@ add_executable(osgTrilinearNodesTest
     nodes/NonLinearBoundTest.cpp
     nodes/LatticeCageTest.cpp
     nodes/CubicNodeTest.cpp
+    nodes/NodeApiTest.cpp
 )
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
@@ -84,6 +85,8 @@ add_executable(osgTrilinearNodesGLTest
     nodes/DropInCorpusGLTest.cpp
     nodes/LatticeEditorGLTest.cpp
     nodes/PlacedNodesGLTest.cpp
+    nodes/CompositionSettingsGLTest.cpp
+    nodes/GridUnitsGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport

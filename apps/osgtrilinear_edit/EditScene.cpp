@@ -4,7 +4,6 @@
 
 #include <osgTrilinear/Bake>
 
-#include <osg/ComputeBoundsVisitor>
 #include <osgDB/ObjectWrapper>
 #include <osgDB/ReadFile>
 #include <osgDB/Registry>
@@ -49,16 +48,14 @@ osg::ref_ptr<osgTrilinear::DeformationGrid> wrapModel(osg::Node* model, const st
                                                       const osg::Vec3i& res, std::string& error)
 {
     namespace math = osgTrilinear::math;
-    osg::ComputeBoundsVisitor bounds;
-    model->accept(bounds);
-    const osg::BoundingBox& b = bounds.getBoundingBox();
+    const osg::BoundingBoxd b = osgTrilinear::computeDomain(*model);
     if (!b.valid())
     {
         error = "the model has no geometry to put a lattice around";
         return nullptr;
     }
-    const math::Box domain = osgTrilinear::deform::fitDomain(math::Box(
-        math::Vec3(b.xMin(), b.yMin(), b.zMin()), math::Vec3(b.xMax(), b.yMax(), b.zMax())));
+    const math::Box domain(math::Vec3(b.xMin(), b.yMin(), b.zMin()),
+                           math::Vec3(b.xMax(), b.yMax(), b.zMax()));
     math::IVec3 r(res.x(), res.y(), res.z());
     math::Grid grid;
     math::Status s;

@@ -28,7 +28,8 @@ DeformationNode::DeformationNode() : _cache(std::make_shared<DeformationCache>()
 
 DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp& copyop)
     : osg::Transform(node, copyop), _grid(node._grid), _evaluationMode(node._evaluationMode),
-      _normalMethod(node._normalMethod), _revision(node._revision),
+      _normalMethod(node._normalMethod), _compositionTolerance(node._compositionTolerance),
+      _maxCompositionResolution(node._maxCompositionResolution), _revision(node._revision),
       _cache(std::make_shared<DeformationCache>())
 {
 }
@@ -100,10 +101,80 @@ bool DeformationNode::editPoints(const char* method, const std::vector<math::Vec
 
 bool DeformationNode::editDomain(const char* method, const osg::BoundingBoxd& domain)
 {
+    // The identity follows the domain, so that the order of setResolution() (which resets to
+    // the identity of the domain it finds) and setDomain() does not matter.
+    const bool identity = _grid.isIdentity();
     if (!report(method, _grid.setDomain(toMath(domain))))
         return false;
+    if (identity)
+        _grid.resetToIdentity();
     gridChanged();
     return true;
+}
+
+void DeformationNode::setCompositionTolerance(double relativeTolerance)
+{
+    if (!(relativeTolerance > 0.0 && relativeTolerance < 1.0))
+    {
+        OSG_WARN << "osgTrilinear::" << className()
+                 << "::setCompositionTolerance: " << relativeTolerance
+                 << " is not in (0, 1); unchanged" << std::endl;
+        return;
+    }
+    if (relativeTolerance == _compositionTolerance)
+        return;
+    _compositionTolerance = relativeTolerance;
+    ++_revision;
+}
+
+void DeformationNode::setMaxCompositionResolution(int cellsPerAxis)
+{
+    if (cellsPerAxis < 1 || cellsPerAxis > math::Grid::MaxResolutionPerAxis)
+    {
+        OSG_WARN << "osgTrilinear::" << className()
+                 << "::setMaxCompositionResolution: " << cellsPerAxis << " is not in 1.."
+                 << math::Grid::MaxResolutionPerAxis << "; unchanged" << std::endl;
+        return;
+    }
+    if (cellsPerAxis == _maxCompositionResolution)
+        return;
+    _maxCompositionResolution = cellsPerAxis;
+    ++_revision;
+}
+
+namespace
+{
+// The fitted domain of what a ComputeBoundsVisitor collected; invalid when it saw no geometry.
+osg::BoundingBoxd fittedDomain(osg::ComputeBoundsVisitor& bounds)
+{
+    const osg::BoundingBox& b = bounds.getBoundingBox();
+    if (!b.valid())
+        return osg::BoundingBoxd();
+    return toOsg(math::fitDomain(math::Box(math::Vec3(b.xMin(), b.yMin(), b.zMin()),
+                                           math::Vec3(b.xMax(), b.yMax(), b.zMax()))));
+}
+} // namespace
+
+bool DeformationNode::fitDomainToChildren()
+{
+    osg::ComputeBoundsVisitor bounds;
+    for (unsigned int i = 0; i < getNumChildren(); ++i)
+        getChild(i)->accept(bounds);
+    const osg::BoundingBoxd domain = fittedDomain(bounds);
+    if (!domain.valid())
+    {
+        OSG_WARN << "osgTrilinear::" << className() << "::fitDomainToChildren: \"" << getName()
+                 << "\" has no geometry below it; domain unchanged" << std::endl;
+        return false;
+    }
+    return editDomain("fitDomainToChildren", domain);
+}
+
+osg::BoundingBoxd computeDomain(osg::Node& subgraph)
+{
+    osg::ComputeBoundsVisitor bounds;
+    subgraph.accept(bounds);
+    return fittedDomain(bounds);
 }
 
 bool DeformationNode::editResolution(const char* method, const math::IVec3& resolution)

@@ -9,6 +9,7 @@
 #include <OpenThreads/Mutex>
 #include <OpenThreads/ScopedLock>
 
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -92,9 +93,34 @@ osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)
     return programs[index].get();
 }
 
+namespace
+{
+std::atomic<unsigned int> g_gridUnit{7}, g_innerGridUnit{15};
+} // namespace
+
 unsigned int getGridTextureUnit()
 {
-    return 7;
+    return g_gridUnit.load(std::memory_order_relaxed);
+}
+
+unsigned int getInnerGridTextureUnit()
+{
+    return g_innerGridUnit.load(std::memory_order_relaxed);
+}
+
+bool setGridTextureUnits(unsigned int grid, unsigned int innerGrid)
+{
+    // Within the 16 image units every OpenGL 3.0 vertex stage has.
+    if (grid > 15 || innerGrid > 15 || grid == innerGrid)
+    {
+        OSG_WARN << "osgTrilinear::setGridTextureUnits: units " << grid << " and " << innerGrid
+                 << " must be two different units of 0..15; unchanged (" << getGridTextureUnit()
+                 << ", " << getInnerGridTextureUnit() << ")" << std::endl;
+        return false;
+    }
+    g_gridUnit = grid;
+    g_innerGridUnit = innerGrid;
+    return true;
 }
 
 } // namespace osgTrilinear

@@ -40,6 +40,12 @@ void TrilinearTransform::setCorners(const osg::Vec3d corners[8])
     editPoints("setCorners", pts);
 }
 
+void TrilinearTransform::getCorners(osg::Vec3d corners[8]) const
+{
+    for (int i = 0; i < 8; ++i)
+        corners[i] = toOsg(_grid.points()[i]);
+}
+
 void TrilinearTransform::setDomain(const osg::BoundingBoxd& domain)
 {
     editDomain("setDomain", domain);

@@ -233,21 +233,6 @@ math::IVec3 defaultResolution(const Spec& spec)
     return res;
 }
 
-math::Box fitDomain(const math::Box& bound)
-{
-    math::Box box = bound;
-    const math::Vec3 size = box.size();
-    const double largest = std::max(size.x, std::max(size.y, size.z));
-    const double pad = largest > 0.0 ? 1e-3 * largest : 0.5;
-    for (int a = 0; a < 3; ++a)
-        if (!(size[a] > 0.0))
-        {
-            box.min[a] -= pad;
-            box.max[a] += pad;
-        }
-    return box;
-}
-
 math::Status parseSmooth(const std::string& text, math::Interpolation& kind)
 {
     if (text.empty() || text == "CUBIC_BSPLINE")

@@ -44,8 +44,5 @@ math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3&
  *  TRILINEAR. */
 math::Status parseSmooth(const std::string& text, math::Interpolation& kind);
 
-/** The domain for a model's bounding box: axes of zero extent get a small positive one. */
-math::Box fitDomain(const math::Box& bound);
-
 } // namespace deform
 } // namespace osgTrilinear

@@ -10,7 +10,6 @@
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
 
-#include <osg/ComputeBoundsVisitor>
 #include <osg/Notify>
 #include <osgDB/FileNameUtils>
 #include <osgDB/ReadFile>
@@ -103,13 +102,11 @@ public:
         if (!model)
             return failure(fileName, "could not load the model '" + spec.modelFile + "'");
 
-        osg::ComputeBoundsVisitor bounds;
-        model->accept(bounds);
-        const osg::BoundingBox& b = bounds.getBoundingBox();
+        const osg::BoundingBoxd b = osgTrilinear::computeDomain(*model);
         if (!b.valid())
             return failure(fileName, "the model '" + spec.modelFile + "' has no geometry");
-        const math::Box box = deform::fitDomain(math::Box(
-            math::Vec3(b.xMin(), b.yMin(), b.zMin()), math::Vec3(b.xMax(), b.yMax(), b.zMax())));
+        const math::Box box(math::Vec3(b.xMin(), b.yMin(), b.zMin()),
+                            math::Vec3(b.xMax(), b.yMax(), b.zMax()));
 
         math::Grid grid;
         s = deform::makeGrid(spec, box, res, grid, kind);

@@ -138,3 +138,72 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
     EXPECT_GT(moved, 0.05); // the host moves, the attachment with it
     EXPECT_LE(worst, 5e-6);
 }
+
+namespace
+{
+
+// The waving plane and a strip on it, the attachment placed after (or before) the host.
+struct OrderScene
+{
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    osg::ref_ptr<osg::Geometry> host = makePlane();
+    osg::ref_ptr<WaveCallback> wave = new WaveCallback;
+    osg::ref_ptr<Attachment> attachment = new Attachment;
+
+    explicit OrderScene(bool attachmentFirst)
+    {
+        host->setUpdateCallback(wave.get());
+        osg::ref_ptr<osg::Geode> hostGeode = new osg::Geode;
+        hostGeode->addDrawable(host.get());
+        std::vector<osg::ref_ptr<Anchor>> anchors;
+        for (unsigned int q = 0; q < 4; ++q)
+        {
+            const unsigned int a = 4 * 17 + 1 + 3 * q;
+            anchors.push_back(
+                new Anchor(a, a + 1, a + 18, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
+        }
+        attachment->setName("strip");
+        attachment->setHost(host.get());
+        attachment->setAnchors(anchors);
+        osg::ref_ptr<osg::Geode> content = new osg::Geode;
+        content->addDrawable(makePlane(4, 2).get());
+        attachment->addChild(content.get());
+        osg::Node* first = attachment.get();
+        osg::Node* second = hostGeode.get();
+        if (!attachmentFirst)
+            std::swap(first, second);
+        root->addChild(first);
+        root->addChild(second);
+    }
+};
+
+unsigned int lateWarnings(bool attachmentFirst)
+{
+    OrderScene scene(attachmentFirst);
+    RenderOptions o;
+    o.width = 32;
+    o.height = 32;
+    o.captureColor = false;
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+    EXPECT_TRUE(viewer->valid());
+    viewer->setSceneData(scene.root.get());
+    NotifyCapture capture;
+    for (int frame = 0; frame < 4; ++frame)
+    {
+        scene.wave->time = 0.5 * frame;
+        viewer->renderFrame();
+    }
+    unsigned int count = 0;
+    for (std::size_t at = capture.text.find("a frame late"); at != std::string::npos;
+         at = capture.text.find("a frame late", at + 1))
+        ++count;
+    return count;
+}
+
+} // namespace
+
+TEST(AttachmentGLTest, AnAttachmentBeforeItsHostWarnsOnceThatItFollowsAFrameLate)
+{
+    EXPECT_EQ(lateWarnings(false), 0u);
+    EXPECT_EQ(lateWarnings(true), 1u);
+}

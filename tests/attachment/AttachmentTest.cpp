@@ -337,3 +337,39 @@ TEST(AttachmentTest, CubicInterpolationDrivesASmoothGridThroughTheAnchors)
     EXPECT_EQ(s.attachment->getInterpolation(), osgTrilinear::DeformationGrid::CATMULL_ROM);
     EXPECT_LE(maxDistance(s.attachment->getControlPoints(), expectedPoints(s)), 1e-12);
 }
+
+TEST(AttachmentTest, TheGridBelongsToTheAnchorsAndTheAnchorsSayWhatTheyHold)
+{
+    PlaneScene s = makePlaneScene(false);
+    ASSERT_TRUE(s.attachment->refresh());
+    const osg::Vec3i res = s.attachment->getResolution();
+    const std::vector<osg::Vec3d> points = s.attachment->getControlPoints();
+    NotifyCapture capture;
+    s.attachment->setResolution(7, 7, 7);
+    s.attachment->setResolution(osg::Vec3i(2, 2, 2));
+    s.attachment->setControlPoint(0, 0, 0, osg::Vec3d(9, 9, 9));
+    s.attachment->setControlPoints(std::vector<osg::Vec3d>(points.size(), osg::Vec3d()));
+    s.attachment->resetToIdentity();
+    osgTrilinear::math::Grid identity;
+    s.attachment->setGrid(identity);
+    EXPECT_EQ(s.attachment->getResolution(), res);
+    EXPECT_EQ(s.attachment->getControlPoints(), points);
+    EXPECT_NE(capture.text.find("takes its grid from its anchors"), std::string::npos);
+    // The anchors set the resolution and refresh still writes the points.
+    s.attachment->setThickness(0.5);
+    ASSERT_TRUE(s.attachment->refresh());
+    EXPECT_NE(s.attachment->getControlPoints(), points);
+
+    // The accessors named for what they hold, and the former names, agree.
+    const Anchor& a = *s.anchors[2];
+    for (unsigned int i = 0; i < 3; ++i)
+        EXPECT_EQ(a.getVertexIndex(i), a.getVertex(i));
+    EXPECT_EQ(a.getBarycentric(), a.getPosition());
+    EXPECT_EQ(a.getTangentBarycentric(), a.getTangentPoint());
+    osg::ref_ptr<Anchor> b = new Anchor;
+    b->setBarycentric(osg::Vec3d(1.0, 2.0, 1.0)); // kept as given (normalised where used)
+    b->setTangentBarycentric(osg::Vec3d(0.0, 0.0, 1.0));
+    b->setBarycentric(osg::Vec3d(1.0, -1.0, 0.0)); // sums to zero: refused
+    EXPECT_EQ(b->getBarycentric(), osg::Vec3d(1.0, 2.0, 1.0));
+    EXPECT_EQ(b->getTangentBarycentric(), osg::Vec3d(0.0, 0.0, 1.0));
+}

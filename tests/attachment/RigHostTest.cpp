@@ -5,8 +5,13 @@
 
 #include "FigureScene.h"
 
+#include <osgTrilinear/AnchorPlacement>
+
+#include <osg/MatrixTransform>
+
 #include <cstdio>
 
+using osgTrilinear::Anchor;
 using osgTrilinear::AttachmentHost;
 using namespace attachtest;
 
@@ -117,4 +122,43 @@ TEST(RigHostTest, AnchorsFollowTheSkinnedSurfaceInTheSameUpdate)
         }
     }
     EXPECT_LE(worst, 1e-5);
+}
+
+// An editor click: a ray in world space onto the posed, transformed character. The oracle is
+// OSG's own software skinning (the RigGeometry's vertex array after the update) and OSG's world
+// matrix of the rig.
+TEST(RigHostTest, RayHitWorldPlacesOnThePosedMeshWhereTheUserClicks)
+{
+    figure::Figure sw = figure::makeFigure(small(false));
+    osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform(
+        osg::Matrixd::rotate(0.7, osg::Vec3d(0.3, 0.2, 1.0)) * osg::Matrixd::translate(4, -2, 1));
+    placed->addChild(sw.root.get());
+    sw.pose(1.7);
+    update(placed.get(), 1, 1.7);
+    const auto* skinned = static_cast<const osg::Vec3Array*>(sw.rig->getVertexArray());
+    const osg::Matrixd world = osg::computeLocalToWorld(sw.rig->getParentalNodePaths().front());
+    const std::vector<unsigned int> tris = osgTrilinear::placement::triangles(*sw.rig);
+    ASSERT_GT(tris.size(), 3u * 60u);
+    for (std::size_t t : {std::size_t(17), std::size_t(60), tris.size() / 3 - 5})
+    {
+        const osg::Vec3d a = osg::Vec3d((*skinned)[tris[3 * t]]) * world;
+        const osg::Vec3d b = osg::Vec3d((*skinned)[tris[3 * t + 1]]) * world;
+        const osg::Vec3d c = osg::Vec3d((*skinned)[tris[3 * t + 2]]) * world;
+        const osg::Vec3d clicked = a * 0.2 + b * 0.5 + c * 0.3;
+        osg::Vec3d n = (b - a) ^ (c - a);
+        n.normalize();
+        osg::ref_ptr<Anchor> anchor = osgTrilinear::placement::rayHitWorld(
+            *sw.rig, clicked + n * 0.01, clicked - n * 0.01, b - a);
+        ASSERT_TRUE(anchor) << "triangle " << t;
+        // Where the anchor lies on OSG's skinned mesh, in world space.
+        osg::Vec3d w = anchor->getBarycentric();
+        w /= w.x() + w.y() + w.z();
+        osg::Vec3d at;
+        for (unsigned int i = 0; i < 3; ++i)
+            at += osg::Vec3d((*skinned)[anchor->getVertexIndex(i)]) * w[i];
+        EXPECT_LT((at * world - clicked).length(), 1e-5) << "triangle " << t;
+    }
+    // A ray that misses the character gives no anchor.
+    EXPECT_FALSE(osgTrilinear::placement::rayHitWorld(
+        *sw.rig, osg::Vec3d(100, 100, 100), osg::Vec3d(101, 100, 100), osg::Vec3d(1, 0, 0)));
 }

@@ -400,10 +400,13 @@ TEST(StagedEvaluationGLTest, EveryDeformationClassTakesTheSinglePushCullStep)
     {
         // One of each class, non-linear, nested in each other with a matrix in between.
         osg::ref_ptr<osg::Group> grid = outerGrid();
-        osg::ref_ptr<Attachment> attachment = new Attachment; // no host: its grid is set directly
-        attachment->setResolution(2, 1, 1);
-        attachment->setDomain(UnitBox);
-        attachment->setControlPoint(1, 1, 1, osg::Vec3d(0.2, 1.3, 0.8));
+        // No host: its grid is set directly, through the DeformationGrid interface (an
+        // Attachment refuses grid edits of its own; no refresh overwrites them without a host).
+        osg::ref_ptr<Attachment> attachment = new Attachment;
+        DeformationGrid& asGrid = *attachment;
+        asGrid.setResolution(2, 1, 1);
+        asGrid.setDomain(UnitBox);
+        asGrid.setControlPoint(1, 1, 1, osg::Vec3d(0.2, 1.3, 0.8));
         ASSERT_FALSE(attachment->isLinear());
         osg::ref_ptr<TrilinearTransform> cuboid = bentCuboid(UnitBox, 1.0);
         osg::ref_ptr<osg::MatrixTransform> mt = new osg::MatrixTransform;

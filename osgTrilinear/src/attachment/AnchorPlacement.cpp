@@ -37,10 +37,11 @@ struct Surface
     const osg::Vec3d& p(std::size_t t, int c) const { return points[triangles[3 * t + c]]; }
 };
 
-bool surfaceOf(osg::Geometry& host, Surface& s)
+// The host's placement positions (a rig's bind pose), or its current pose when posed is true.
+bool surfaceOf(osg::Geometry& host, Surface& s, bool posed = false)
 {
     osg::ref_ptr<AttachmentHost> h = new AttachmentHost(&host);
-    if (!h->placementPositions(s.points))
+    if (!(posed ? h->allPositions(s.points) : h->placementPositions(s.points)))
         return false;
     s.triangles = triangles(host);
     // Triangles referring past the vertices are dropped.
@@ -163,15 +164,12 @@ osg::ref_ptr<Anchor> nearestPoint(osg::Geometry& host, const osg::Vec3d& point,
     return hit.found ? makeAnchor(s, hit.triangle, hit.point, tangent) : nullptr;
 }
 
-osg::ref_ptr<Anchor> rayHit(osg::Geometry& host, const osg::Vec3d& start, const osg::Vec3d& end,
-                            const osg::Vec3d& tangent)
+namespace
 {
-    Surface s;
-    if (!surfaceOf(host, s))
-        return nullptr;
-    const osg::Vec3d dir = end - start;
-    if (!(dir.length2() > 0.0))
-        return nullptr;
+
+// The first triangle the ray from start along dir hits (both faces, beyond start).
+Hit firstHit(const Surface& s, const osg::Vec3d& start, const osg::Vec3d& dir)
+{
     Hit hit;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t t = 0; t < s.count(); ++t)
@@ -199,7 +197,36 @@ osg::ref_ptr<Anchor> rayHit(osg::Geometry& host, const osg::Vec3d& start, const 
             hit.found = true;
         }
     }
+    return hit;
+}
+
+} // namespace
+
+osg::ref_ptr<Anchor> rayHit(osg::Geometry& host, const osg::Vec3d& start, const osg::Vec3d& end,
+                            const osg::Vec3d& tangent)
+{
+    Surface s;
+    if (!((end - start).length2() > 0.0) || !surfaceOf(host, s))
+        return nullptr;
+    const Hit hit = firstHit(s, start, end - start);
     return hit.found ? makeAnchor(s, hit.triangle, hit.point, tangent) : nullptr;
+}
+
+osg::ref_ptr<Anchor> rayHitWorld(osg::Geometry& host, const osg::Vec3d& start,
+                                 const osg::Vec3d& end, const osg::Vec3d& tangent)
+{
+    const osg::MatrixList worlds = host.getWorldMatrices();
+    osg::Matrixd toHost;
+    if (!worlds.empty() && !toHost.invert(worlds.front()))
+        return nullptr; // a singular world matrix: nothing to hit
+    const osg::Vec3d a = start * toHost, b = end * toHost;
+    Surface s;
+    if (!((b - a).length2() > 0.0) || !surfaceOf(host, s, true))
+        return nullptr;
+    const Hit hit = firstHit(s, a, b - a);
+    return hit.found
+               ? makeAnchor(s, hit.triangle, hit.point, osg::Matrixd::transform3x3(tangent, toHost))
+               : nullptr;
 }
 
 std::vector<osg::ref_ptr<Anchor>>

@@ -53,7 +53,7 @@ void Attachment::setAnchors(unsigned int columns, unsigned int rows,
     const osg::Vec3i res(columns > 1 ? int(columns) - 1 : 1, rows > 1 ? int(rows) - 1 : 1, 1);
     if (res != getResolution())
     {
-        setResolution(res.x(), res.y(), res.z());
+        DeformationGrid::setResolution(res.x(), res.y(), res.z());
         if (getResolution() != res)
             return; // refused (past the grid's caps), already warned
     }
@@ -228,7 +228,7 @@ void Attachment::rebuild(const std::vector<osg::Vec3d>& positions, const osg::Ma
                     f.origin + f.tangent * along + f.bitangent * across +
                     f.normal * (_offset + k * _thickness);
             }
-    setControlPoints(points);
+    DeformationGrid::setControlPoints(points);
     ++_rebuildCount;
 }
 
@@ -237,6 +237,63 @@ void Attachment::traverse(osg::NodeVisitor& nv)
     if (nv.getVisitorType() == osg::NodeVisitor::UPDATE_VISITOR)
         refresh(&nv);
     DeformationGrid::traverse(nv);
+}
+
+void Attachment::accept(osg::NodeVisitor& nv)
+{
+    // The host's cheap change test (read only): true here means the host moved on after the
+    // refresh of this frame's update traversal.
+    if (nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR && _host.valid() &&
+        _rebuildCount > 0 && !_warnedLate.load(std::memory_order_relaxed) && _host->changed() &&
+        !_warnedLate.exchange(true))
+        OSG_WARN << "osgTrilinear::Attachment: \"" << getName() << "\": the host \""
+                 << (getHost() ? getHost()->getName() : std::string())
+                 << "\" changed after this attachment's update, so it follows the host a frame "
+                    "late; place the attachment after its host in the scene graph (or call "
+                    "refresh() after the update traversal)"
+                 << std::endl;
+    DeformationGrid::accept(nv);
+}
+
+namespace
+{
+void refuseGridEdit(const Attachment& a, const char* method)
+{
+    OSG_WARN << "osgTrilinear::Attachment::" << method << ": \"" << a.getName()
+             << "\" takes its grid from its anchors (setAnchors(), setThickness(), setOffset(), "
+                "setWidth()); refused"
+             << std::endl;
+}
+} // namespace
+
+void Attachment::setResolution(int, int, int)
+{
+    refuseGridEdit(*this, "setResolution");
+}
+
+void Attachment::setResolution(const osg::Vec3i&)
+{
+    refuseGridEdit(*this, "setResolution");
+}
+
+void Attachment::setControlPoint(int, int, int, const osg::Vec3d&)
+{
+    refuseGridEdit(*this, "setControlPoint");
+}
+
+void Attachment::setControlPoints(const std::vector<osg::Vec3d>&)
+{
+    refuseGridEdit(*this, "setControlPoints");
+}
+
+void Attachment::setGrid(const math::Grid&)
+{
+    refuseGridEdit(*this, "setGrid");
+}
+
+void Attachment::resetToIdentity()
+{
+    refuseGridEdit(*this, "resetToIdentity");
 }
 
 } // namespace osgTrilinear

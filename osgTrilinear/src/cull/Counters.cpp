@@ -14,6 +14,8 @@ namespace
 std::atomic<unsigned int> g_compositions{0};
 std::atomic<unsigned int> g_uploads{0};
 std::atomic<int> g_paths{0};
+std::atomic<unsigned int> g_capped{0};
+std::atomic<double> g_largestError{0.0};
 
 } // namespace
 
@@ -23,6 +25,17 @@ namespace counters
 void countComposition()
 {
     ++g_compositions;
+}
+
+void countComposition(double error, bool capped)
+{
+    ++g_compositions;
+    if (capped)
+        ++g_capped;
+    double largest = g_largestError.load();
+    while (error > largest && !g_largestError.compare_exchange_weak(largest, error))
+    {
+    }
 }
 
 void countUpload()
@@ -42,6 +55,8 @@ DeformationStatistics getDeformationStatistics()
     DeformationStatistics s;
     s.compositions = g_compositions.load();
     s.uploads = g_uploads.load();
+    s.cappedCompositions = g_capped.load();
+    s.largestCompositionError = g_largestError.load();
     s.cachedPaths = static_cast<unsigned int>(std::max(0, g_paths.load()));
     return s;
 }
@@ -50,6 +65,8 @@ void resetDeformationStatistics()
 {
     g_compositions = 0;
     g_uploads = 0;
+    g_capped = 0;
+    g_largestError = 0.0;
 }
 
 } // namespace osgTrilinear

@@ -7,6 +7,8 @@ namespace counters
 {
 
 void countComposition();
+/** A composition of the inner stage: its error (parent units) and whether the cap stopped it. */
+void countComposition(double error, bool capped);
 void countUpload();
 /** Paths kept by every deformation's cache: +1 when one is made, -1 when one is dropped. */
 void countPaths(int delta);

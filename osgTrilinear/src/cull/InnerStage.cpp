@@ -71,12 +71,15 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
                  << "\" with the transforms above it failed: " << s.message() << std::endl;
         return false;
     }
+    math::ComposeOptions options;
+    options.relativeTolerance = node.getCompositionTolerance();
+    options.maxResolution = node.getMaxCompositionResolution();
     if (entry.parent->kind == DeformationPath::NO_INNER)
     {
         // The inner stage is trilinear on the GPU: a cubic grid is refined into trilinear
         // cells within the composition's tolerance (exact for a trilinear grid).
         math::ComposeResult result;
-        const math::Status status = math::linearize(local, math::ComposeOptions(), result);
+        const math::Status status = math::linearize(local, options, result);
         if (!status)
         {
             OSG_WARN << "osgTrilinear: refining the cubic " << node.className() << " \""
@@ -97,8 +100,7 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
         // Below two or more non-linear deformations: the parent's inner stage is sampled at a
         // resolution that bounds the error.
         math::ComposeResult result;
-        const math::Status status =
-            math::compose(entry.parent->inner, local, math::ComposeOptions(), result);
+        const math::Status status = math::compose(entry.parent->inner, local, options, result);
         if (!status)
         {
             OSG_WARN << "osgTrilinear: composing " << node.className() << " \"" << node.getName()
@@ -114,7 +116,7 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
         entry.error = result.error;
         entry.capped = result.capped;
     }
-    counters::countComposition();
+    counters::countComposition(entry.error, entry.capped);
     const math::Vec3& pointOrigin = outermostOf(entry).domainOrigin;
     if (entry.inner.resolution() == math::IVec3(1))
     {

@@ -56,13 +56,6 @@ DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path)
     return DeformationNode::DIRECT;
 }
 
-unsigned int getInnerGridTextureUnit()
-{
-    // Above the eight units of the fixed-function pipeline and the application's usual ones,
-    // within the 16 image units every OpenGL 3.0 context has.
-    return 15;
-}
-
 namespace
 {
 

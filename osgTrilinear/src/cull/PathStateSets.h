@@ -11,9 +11,6 @@ class CullVisitor;
 namespace osgTrilinear
 {
 
-/** The texture unit of a nested path's inner grid (15). */
-unsigned int getInnerGridTextureUnit();
-
 /** The StateSet of an outermost path for one cull visitor, made on first use: the outer stage
  *  (the node's grid texture), the model-view matrix at the node, the program and the lighting
  *  defines of the state that reaches the node (resolved from the cull visitor's state graph). */

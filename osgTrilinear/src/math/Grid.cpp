@@ -163,6 +163,17 @@ void Grid::resetToIdentity()
                 _points[index(i, j, k)] = latticePoint(i, j, k);
 }
 
+bool Grid::isIdentity(double relativeTolerance) const
+{
+    const double tolerance = relativeTolerance * _domain.diagonal();
+    for (int k = 0; k <= _res.z; ++k)
+        for (int j = 0; j <= _res.y; ++j)
+            for (int i = 0; i <= _res.x; ++i)
+                if (glm::length(_points[index(i, j, k)] - latticePoint(i, j, k)) > tolerance)
+                    return false;
+    return true;
+}
+
 Vec3 Grid::extendedPoint(int i, int j, int k) const
 {
     // One axis at a time: a ghost of a ghost is the tensor-product extension.

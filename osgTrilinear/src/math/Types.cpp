@@ -54,6 +54,21 @@ Status Box::checkDomain() const
     return Status();
 }
 
+Box fitDomain(const Box& bound)
+{
+    Box box = bound;
+    const Vec3 size = box.size();
+    const double largest = std::max({size.x, size.y, size.z});
+    const double pad = largest > 0.0 ? 1e-3 * largest : 0.5;
+    for (int a = 0; a < 3; ++a)
+        if (!(size[a] > 0.0))
+        {
+            box.min[a] -= pad;
+            box.max[a] += pad;
+        }
+    return box;
+}
+
 Box Box::empty()
 {
     const double inf = std::numeric_limits<double>::infinity();
