@@ -200,3 +200,11 @@ if(OSGTRILINEAR_BUILD_PLUGINS)
     gtest_discover_tests(osgTrilinearPagedGLTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 endif()
+
+# Views and contexts: a CompositeViewer's views and contexts coming and going, GL objects
+# released with their nodes (images against the CPU bake, GL object counts).
+add_executable(osgTrilinearViewsContextsGLTest churn/ViewsContextsGLTest.cpp)
+target_link_libraries(osgTrilinearViewsContextsGLTest PRIVATE
+    osgTrilinearOracleSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearViewsContextsGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

@@ -51,6 +51,13 @@ bool isDeformationAware(const osg::Program& program);
 void releaseDerivedPrograms(osg::State* state);
 void resizeDerivedPrograms(unsigned int maxSize);
 
+/** The same for the default programs (getDefaultProgram()): the StateSets that carry them are
+ *  per path and view and go when no cull reaches them, so a deformation node whose paths are
+ *  gone (hidden, culled away) would otherwise leave them with stale names for a later context
+ *  under the same ID. */
+void releaseDefaultPrograms(osg::State* state);
+void resizeDefaultPrograms(unsigned int maxSize);
+
 /** Warns once per program (or StateSet) and reason that its subgraph is deformed on the CPU. */
 void warnProgramOnCpu(const osg::Object& object, const std::string& reason);
 

@@ -73,12 +73,45 @@ osg::Program* getDeformingProgram(const osg::Program* program, DeformationNode::
     return deformingProgram(*program, mode, reason);
 }
 
-osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)
+namespace
+{
+
+// The default programs (PRECISE, HARDWARE), made on first use and kept for the process.
+OpenThreads::Mutex& defaultProgramMutex()
 {
     static OpenThreads::Mutex mutex;
+    return mutex;
+}
+
+osg::ref_ptr<osg::Program> (&defaultPrograms())[2]
+{
     static osg::ref_ptr<osg::Program> programs[2];
+    return programs;
+}
+
+} // namespace
+
+void releaseDefaultPrograms(osg::State* state)
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(defaultProgramMutex());
+    for (const osg::ref_ptr<osg::Program>& program : defaultPrograms())
+        if (program)
+            program->releaseGLObjects(state);
+}
+
+void resizeDefaultPrograms(unsigned int maxSize)
+{
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(defaultProgramMutex());
+    for (const osg::ref_ptr<osg::Program>& program : defaultPrograms())
+        if (program)
+            program->resizeGLObjectBuffers(maxSize);
+}
+
+osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)
+{
+    osg::ref_ptr<osg::Program>(&programs)[2] = defaultPrograms();
     const int index = mode == DeformationNode::HARDWARE ? 1 : 0;
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(defaultProgramMutex());
     if (!programs[index])
     {
         osg::ref_ptr<osg::Program> program = new osg::Program;

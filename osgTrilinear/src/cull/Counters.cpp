@@ -14,6 +14,7 @@ namespace
 std::atomic<unsigned int> g_compositions{0};
 std::atomic<unsigned int> g_uploads{0};
 std::atomic<int> g_paths{0};
+std::atomic<int> g_views{0};
 
 } // namespace
 
@@ -35,6 +36,11 @@ void countPaths(int delta)
     g_paths += delta;
 }
 
+void countViews(int delta)
+{
+    g_views += delta;
+}
+
 } // namespace counters
 
 DeformationStatistics getDeformationStatistics()
@@ -43,6 +49,7 @@ DeformationStatistics getDeformationStatistics()
     s.compositions = g_compositions.load();
     s.uploads = g_uploads.load();
     s.cachedPaths = static_cast<unsigned int>(std::max(0, g_paths.load()));
+    s.cachedViews = static_cast<unsigned int>(std::max(0, g_views.load()));
     return s;
 }
 

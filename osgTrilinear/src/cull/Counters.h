@@ -10,6 +10,8 @@ void countComposition();
 void countUpload();
 /** Paths kept by every deformation's cache: +1 when one is made, -1 when one is dropped. */
 void countPaths(int delta);
+/** Per-view states kept on outermost paths: +1 made, -1 dropped. */
+void countViews(int delta);
 
 } // namespace counters
 } // namespace osgTrilinear

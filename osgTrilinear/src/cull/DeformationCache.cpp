@@ -262,6 +262,7 @@ void DeformationCache::prepareSubgraph(DeformationNode& node)
 void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
     resizeDerivedPrograms(maxSize);
+    resizeDefaultPrograms(maxSize);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->resizeGLObjectBuffers(maxSize);
@@ -283,7 +284,9 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
 {
     // The StateSets pushed in cull carry the default program and the grid textures: release
     // them with the node, or a context created later under the same ID would meet stale names.
+    // The programs are shared and outlive the paths (whose StateSets may be gone already).
     releaseDerivedPrograms(state);
+    releaseDefaultPrograms(state);
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->releaseGLObjects(state);

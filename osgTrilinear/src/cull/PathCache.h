@@ -7,6 +7,7 @@
 
 #include "LightingState.h"
 #include "ProgramBinding.h"
+#include "cull/Counters.h"
 #include "cull/GridTexture.h"
 
 #include <osg/Node>
@@ -114,6 +115,14 @@ struct DeformationPath
         bool lightingSet = false;
         ProgramSlot program; ///< the program it carries
         FrameMark lastSeen;  ///< the frame it was last pushed in (dropped when unseen)
+        /** Counts the view in DeformationStatistics::cachedViews while it lives. */
+        struct Counted
+        {
+            Counted() { counters::countViews(1); }
+            Counted(const Counted&) { counters::countViews(1); }
+            Counted& operator=(const Counted&) = default;
+            ~Counted() { counters::countViews(-1); }
+        } counted;
     };
     std::map<const osgUtil::CullVisitor*, View> views;
 
