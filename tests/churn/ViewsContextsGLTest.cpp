@@ -30,6 +30,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -44,8 +47,10 @@ const int Side = 64; // each view's viewport; a context holds two side by side
 // The views' eyes (all look at the model's centre).
 const osg::Vec3d Eyes[] = {osg::Vec3d(1.5, -5.5, 2.5), osg::Vec3d(-5.0, -2.0, 2.0),
                            osg::Vec3d(4.0, 3.0, 3.0),  osg::Vec3d(0.5, 5.5, -1.5),
-                           osg::Vec3d(-3.0, 4.0, 4.0), osg::Vec3d(5.5, -1.0, -1.0)};
+                           osg::Vec3d(-3.0, 4.0, 4.0), osg::Vec3d(5.5, -1.0, -1.0),
+                           osg::Vec3d(-1.0, -5.5, 1.0)};
 const int NumEyes = int(sizeof(Eyes) / sizeof(Eyes[0]));
+const int UnlitEye = NumEyes - 1; // the view from it has no headlight
 
 OracleView viewFrom(int eye)
 {
@@ -54,6 +59,7 @@ OracleView viewFrom(int eye)
     v.eye = Eyes[eye];
     v.center = osg::Vec3d(0.3, 0.0, 0.3);
     v.frames = 1;
+    v.headlight = eye != UnlitEye;
     return v;
 }
 
@@ -138,29 +144,62 @@ GLCensus takeGLCensus()
     return c;
 }
 
-// Reads the view's viewport back after its camera has drawn (the viewer is single-threaded:
-// the callback runs inside frame()), and takes the GL census when asked.
+// Reads the view's viewport back after its camera has drawn (on the context's draw thread) and
+// takes the GL census when asked.
 class ViewCapture : public osg::Camera::DrawCallback
 {
 public:
     void operator()(osg::RenderInfo& info) const override
     {
         const osg::Viewport* vp = info.getCurrentCamera()->getViewport();
-        last.color = new osg::Image;
-        last.color->readPixels(int(vp->x()), int(vp->y()), int(vp->width()), int(vp->height()),
-                               GL_RGBA, GL_UNSIGNED_BYTE);
-        last.depth = new osg::Image;
-        last.depth->readPixels(int(vp->x()), int(vp->y()), int(vp->width()), int(vp->height()),
-                               GL_DEPTH_COMPONENT, GL_FLOAT);
-        if (census)
-            counted = takeGLCensus();
-        ++draws;
+        OracleRender r;
+        r.color = new osg::Image;
+        r.color->readPixels(int(vp->x()), int(vp->y()), int(vp->width()), int(vp->height()),
+                            GL_RGBA, GL_UNSIGNED_BYTE);
+        r.depth = new osg::Image;
+        r.depth->readPixels(int(vp->x()), int(vp->y()), int(vp->width()), int(vp->height()),
+                            GL_DEPTH_COMPONENT, GL_FLOAT);
+        const GLCensus c = census ? takeGLCensus() : GLCensus();
+        std::lock_guard<std::mutex> lock(_mutex);
+        _last = r;
+        _counted = c;
+        _frame = info.getState()->getFrameStamp()->getFrameNumber();
+        ++_draws;
+        _drawn.notify_all();
     }
 
-    mutable OracleRender last;
-    mutable GLCensus counted;
-    mutable unsigned int draws = 0;
-    bool census = false;
+    /** Waits until frame (or a later one) is drawn; false after 30 s. */
+    bool waitFor(unsigned int frame) const
+    {
+        std::unique_lock<std::mutex> lock(_mutex);
+        return _drawn.wait_for(lock, std::chrono::seconds(30),
+                               [&] { return _draws > 0 && _frame >= frame; });
+    }
+
+    OracleRender last() const
+    {
+        std::lock_guard<std::mutex> lock(_mutex);
+        return _last;
+    }
+    GLCensus counted() const
+    {
+        std::lock_guard<std::mutex> lock(_mutex);
+        return _counted;
+    }
+    unsigned int draws() const
+    {
+        std::lock_guard<std::mutex> lock(_mutex);
+        return _draws;
+    }
+
+    bool census = false; ///< set before the first frame
+
+private:
+    mutable std::mutex _mutex;
+    mutable std::condition_variable _drawn;
+    mutable OracleRender _last;
+    mutable GLCensus _counted;
+    mutable unsigned int _frame = 0, _draws = 0;
 };
 
 osg::ref_ptr<HeadlessContext> openContext()
@@ -190,7 +229,7 @@ ViewSlot addView(osgViewer::CompositeViewer& viewer, HeadlessContext* gc, int sl
     ViewSlot s;
     s.eye = eye;
     s.view = new osgViewer::View;
-    s.view->setLightingMode(osg::View::HEADLIGHT);
+    s.view->setLightingMode(ov.headlight ? osg::View::HEADLIGHT : osg::View::NO_LIGHT);
     osg::Camera* camera = s.view->getCamera();
     camera->setGraphicsContext(gc);
     camera->setViewport(new osg::Viewport(slot * Side, 0, Side, Side));
@@ -207,10 +246,28 @@ ViewSlot addView(osgViewer::CompositeViewer& viewer, HeadlessContext* gc, int sl
     return s;
 }
 
+// Removes views[index] from the viewer and destroys it (its camera leaves the context), with the
+// viewer's threads stopped as OSG requires while a context's cameras change.
+void removeView(osgViewer::CompositeViewer& viewer, std::vector<ViewSlot>& views, std::size_t index)
+{
+    viewer.stopThreading();
+    viewer.removeView(views[index].view.get());
+    views.erase(views.begin() + std::ptrdiff_t(index));
+    viewer.startThreading();
+}
+
+// Renders count frames, each drawn by every view before the next (draw threads included).
 void renderFrames(osgViewer::CompositeViewer& viewer, int count)
 {
     for (int i = 0; i < count; ++i)
+    {
         viewer.frame();
+        const unsigned int frame = viewer.getViewerFrameStamp()->getFrameNumber();
+        for (unsigned int v = 0; v < viewer.getNumViews(); ++v)
+            if (const ViewCapture* c = dynamic_cast<const ViewCapture*>(
+                    viewer.getView(v)->getCamera()->getFinalDrawCallback()))
+                ASSERT_TRUE(c->waitFor(frame)) << "view " << v << " did not draw frame " << frame;
+    }
 }
 
 // Every view's last picture against the oracle of its eye.
@@ -222,7 +279,7 @@ void expectViewsMatch(const std::vector<ViewSlot>& views, const std::vector<Orac
         const ViewSlot& v = views[i];
         OracleOutcome o;
         o.expected = oracles[v.eye];
-        o.actual = v.capture->last;
+        o.actual = v.capture->last();
         o.difference = compareOracleRenders(o.expected, o.actual);
         EXPECT_GT(o.difference.coveredExpected, 500u) << "the model fills the view";
         const std::string name =
@@ -243,7 +300,16 @@ unsigned int cachedViews()
 
 } // namespace
 
-TEST(ViewsContextsGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
+using ThreadingModel = osgViewer::ViewerBase::ThreadingModel;
+
+class ViewsContextsThreadingGLTest : public ::testing::TestWithParam<ThreadingModel>
+{
+};
+
+// Single-threaded, each camera culls and draws in turn; with a draw thread per context, every
+// camera of the frame is culled before the contexts draw (per-view state shared between views
+// would show).
+TEST_P(ViewsContextsThreadingGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
 {
     Scene scene = makeScene();
     const std::vector<OracleRender> oracles = bakeOracles(scene);
@@ -254,7 +320,7 @@ TEST(ViewsContextsGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
     ASSERT_TRUE(a && b);
     ASSERT_NE(contextID(a.get()), contextID(b.get()));
     osg::ref_ptr<osgViewer::CompositeViewer> viewer = new osgViewer::CompositeViewer;
-    viewer->setThreadingModel(osgViewer::ViewerBase::SingleThreaded);
+    viewer->setThreadingModel(GetParam());
     viewer->setKeyEventSetsDone(0);
     viewer->setQuitEventSetsDone(false);
     std::vector<ViewSlot> views;
@@ -267,15 +333,16 @@ TEST(ViewsContextsGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
     // (The first cull of a context may not know its GL version yet.)
     renderFrames(*viewer, 3);
     expectViewsMatch(views, oracles, "four");
-    // One path per deformation (three), one StateSet per view on each outermost path (two).
+    // One path per deformation (three); on each outermost path (two) a StateSet per view, or
+    // two where the draw has a thread of its own (osgViewer's Renderer then culls into two
+    // SceneViews, and so two cull visitors, in turn).
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
     const unsigned int perView = cachedViews() / 4;
-    EXPECT_EQ(perView, 2u);
+    EXPECT_EQ(perView, GetParam() == osgViewer::ViewerBase::SingleThreaded ? 2u : 4u);
     EXPECT_EQ(cachedViews(), 4 * perView);
 
     // A view removed at run time: the others draw on, its state goes at the next frame.
-    viewer->removeView(views[1].view.get());
-    views.erase(views.begin() + 1);
+    removeView(*viewer, views, 1);
     renderFrames(*viewer, 2);
     expectViewsMatch(views, oracles, "removed");
     EXPECT_EQ(cachedViews(), 3 * perView);
@@ -286,6 +353,16 @@ TEST(ViewsContextsGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
     expectViewsMatch(views, oracles, "added");
     EXPECT_EQ(cachedViews(), 4 * perView);
 
+    // A view replaced between two frames by one without a headlight: the new view's cull
+    // visitor may live where the old one did (the per-view state is found by it) and must not
+    // draw with the old view's matrices or lighting.
+    removeView(*viewer, views, 1);
+    views.insert(views.begin() + 1, addView(*viewer, a.get(), 1, UnlitEye, scene.root.get()));
+    renderFrames(*viewer, 1);
+    expectViewsMatch(views, oracles, "swapped");
+    renderFrames(*viewer, 1);
+    EXPECT_EQ(cachedViews(), 4 * perView);
+
     // Context b closes. The PRECISE model is hidden in the frames before (an application
     // switching it off): its paths and per-view state are gone when the window closes (the
     // HARDWARE one drawn), and b's GL objects must go all the same.
@@ -293,6 +370,7 @@ TEST(ViewsContextsGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
     renderFrames(*viewer, 2);
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
     const unsigned int idB = contextID(b.get());
+    viewer->stopThreading(); // (b's draw thread goes with it)
     for (int i = 3; i >= 2; --i)
         viewer->removeView(views[i].view.get());
     b->close(); // with b's cameras still attached, as osgViewer closes a window
@@ -307,14 +385,25 @@ TEST(ViewsContextsGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
     views.push_back(addView(*viewer, c.get(), 0, 5, scene.root.get()));
     views.push_back(addView(*viewer, c.get(), 1, 2, scene.root.get()));
     scene.root->setAllChildrenOn();
+    viewer->startThreading(); // (single-threaded: nothing to start)
     renderFrames(*viewer, 3);
     for (const ViewSlot& v : views)
-        EXPECT_GT(v.capture->draws, 0u);
+        EXPECT_GT(v.capture->draws(), 0u);
     expectViewsMatch(views, oracles, "replaced");
     EXPECT_EQ(cachedViews(), 4 * perView);
 
     viewer = nullptr;
 }
+
+INSTANTIATE_TEST_SUITE_P(Models, ViewsContextsThreadingGLTest,
+                         ::testing::Values(osgViewer::ViewerBase::SingleThreaded,
+                                           osgViewer::ViewerBase::DrawThreadPerContext),
+                         [](const ::testing::TestParamInfo<ThreadingModel>& info)
+                         {
+                             return info.param == osgViewer::ViewerBase::SingleThreaded
+                                        ? "SingleThreaded"
+                                        : "DrawThreadPerContext";
+                         });
 
 TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
 {
@@ -341,14 +430,14 @@ TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
     { return osg::get<osg::TextureObjectManager>(id)->getNumberActiveTextureObjects(); };
 
     renderFrames(*viewer, 2);
-    const GLCensus before = view.capture->counted;
+    const GLCensus before = view.capture->counted();
     const unsigned int texturesBefore = activeTextures();
     ASSERT_GT(before.textures, 0u); // the census sees the checker texture
 
     Scene deformed = makeScene();
     root->addChild(deformed.root.get());
     renderFrames(*viewer, 3);
-    const GLCensus during = view.capture->counted;
+    const GLCensus during = view.capture->counted();
     const unsigned int texturesDuring = activeTextures();
     // The outer and the inner grid, the default program (more if shaders count as programs).
     EXPECT_GE(during.textures, before.textures + 2);
@@ -361,7 +450,7 @@ TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
     root->removeChild(deformed.root.get());
     deformed.root->releaseGLObjects();
     renderFrames(*viewer, 2);
-    const GLCensus after = view.capture->counted;
+    const GLCensus after = view.capture->counted();
     EXPECT_EQ(after.textures, before.textures) << "grid textures left in the context";
     EXPECT_EQ(after.programs, before.programs) << "nodekit programs left in the context";
     EXPECT_EQ(activeTextures(), texturesBefore) << "OSG still counts the grid textures active";
@@ -369,7 +458,7 @@ TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
     // Drawn again, the subgraph makes its GL objects anew (no stale names: it shows).
     root->addChild(deformed.root.get());
     renderFrames(*viewer, 2);
-    EXPECT_EQ(view.capture->counted.textures, during.textures);
-    EXPECT_EQ(view.capture->counted.programs, during.programs);
+    EXPECT_EQ(view.capture->counted().textures, during.textures);
+    EXPECT_EQ(view.capture->counted().programs, during.programs);
     viewer = nullptr;
 }
