@@ -306,9 +306,8 @@ class ViewsContextsThreadingGLTest : public ::testing::TestWithParam<ThreadingMo
 {
 };
 
-// Single-threaded, each camera culls and draws in turn; with a draw thread per context, every
-// camera of the frame is culled before the contexts draw (per-view state shared between views
-// would show).
+// Single-threaded, and with a draw thread per context (every camera of a frame is then culled
+// before the contexts draw it).
 TEST_P(ViewsContextsThreadingGLTest, FourViewsOnTwoContextsComeAndGoAndAContextIsReplaced)
 {
     Scene scene = makeScene();
@@ -428,6 +427,8 @@ TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
     const unsigned int id = contextID(gc.get());
     auto activeTextures = [id]()
     { return osg::get<osg::TextureObjectManager>(id)->getNumberActiveTextureObjects(); };
+    auto deletedTextures = [id]()
+    { return osg::get<osg::TextureObjectManager>(id)->getNumberDeleted(); };
 
     renderFrames(*viewer, 2);
     const GLCensus before = view.capture->counted();
@@ -439,14 +440,16 @@ TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
     renderFrames(*viewer, 3);
     const GLCensus during = view.capture->counted();
     const unsigned int texturesDuring = activeTextures();
-    // The outer and the inner grid, the default program (more if shaders count as programs).
-    EXPECT_GE(during.textures, before.textures + 2);
-    EXPECT_GE(during.programs, before.programs + 1);
+    // A texture per grid on the GPU (the two outermost grids, the nested path's inner grid); the
+    // two default programs (OSG links one per define set: maybe more).
+    EXPECT_EQ(during.textures, before.textures + 3);
+    EXPECT_GE(during.programs, before.programs + 2);
     EXPECT_EQ(texturesDuring - texturesBefore, during.textures - before.textures)
         << "OSG's texture objects and GL's texture names agree";
 
     // The subgraph removed and released (as an application or the DatabasePager does); the
     // node itself lives on in the test. The deletions run at the next draw.
+    const unsigned int deletedBefore = deletedTextures();
     root->removeChild(deformed.root.get());
     deformed.root->releaseGLObjects();
     renderFrames(*viewer, 2);
@@ -454,6 +457,8 @@ TEST(ViewsContextsGLTest, GLObjectsAreReleasedWithTheirNodes)
     EXPECT_EQ(after.textures, before.textures) << "grid textures left in the context";
     EXPECT_EQ(after.programs, before.programs) << "nodekit programs left in the context";
     EXPECT_EQ(activeTextures(), texturesBefore) << "OSG still counts the grid textures active";
+    EXPECT_EQ(deletedTextures() - deletedBefore, texturesDuring - texturesBefore)
+        << "OSG deleted as many texture objects as the subgraph had made";
 
     // Drawn again, the subgraph makes its GL objects anew (no stale names: it shows).
     root->addChild(deformed.root.get());
