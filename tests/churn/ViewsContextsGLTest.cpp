@@ -332,12 +332,12 @@ TEST_P(ViewsContextsThreadingGLTest, FourViewsOnTwoContextsComeAndGoAndAContextI
     // (The first cull of a context may not know its GL version yet.)
     renderFrames(*viewer, 3);
     expectViewsMatch(views, oracles, "four");
-    // One path per deformation (three); on each outermost path (two) a StateSet per view, or
-    // two where the draw has a thread of its own (osgViewer's Renderer then culls into two
-    // SceneViews, and so two cull visitors, in turn).
+    // One path per deformation (three); on each outermost path (two) a StateSet per view, also
+    // where the draw has a thread of its own (osgViewer's Renderer then culls into two
+    // SceneViews in turn: keyed by their cull visitors, each view's state was dropped and made
+    // again at every frame, and there were two).
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
-    const unsigned int perView = cachedViews() / 4;
-    EXPECT_EQ(perView, GetParam() == osgViewer::ViewerBase::SingleThreaded ? 2u : 4u);
+    const unsigned int perView = 2;
     EXPECT_EQ(cachedViews(), 4 * perView);
 
     // A view removed at run time: the others draw on, its state goes at the next frame.

@@ -93,6 +93,12 @@ FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
     return m;
 }
 
+const void* viewKey(const osgUtil::CullVisitor& cv)
+{
+    return cv.getIdentifier() ? static_cast<const void*>(cv.getIdentifier())
+                              : static_cast<const void*>(&cv);
+}
+
 DeformationPath::DeformationPath()
 {
     counters::countPaths(1);

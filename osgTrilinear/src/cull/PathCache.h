@@ -102,7 +102,7 @@ struct DeformationPath
     /** A nested path's StateSet (shared by every view: what it holds belongs to the path). */
     osg::ref_ptr<osg::StateSet> nestedStateSet;
 
-    /** An outermost path's StateSet per cull visitor (camera, view): it holds the model-view
+    /** An outermost path's StateSet per view (camera, eye: viewKey()): it holds the model-view
      *  matrix at the deformation, the outer stage and the lighting state reaching it. */
     struct View
     {
@@ -124,7 +124,7 @@ struct DeformationPath
             ~Counted() { counters::countViews(-1); }
         } counted;
     };
-    std::map<const osgUtil::CullVisitor*, View> views;
+    std::map<const void*, View> views; ///< by viewKey()
 
     /** The path's normal method, and the epoch (normalMethodEpoch()) it was resolved in. */
     int normalMethod = 0;
@@ -148,6 +148,12 @@ struct DeformationPath
     DeformationPath(const DeformationPath&) = delete;
     DeformationPath& operator=(const DeformationPath&) = delete;
 };
+
+/** What an outermost path's per-view state is found by: the cull visitor's Identifier where it
+ *  has one, else the cull visitor. (osgViewer's Renderer culls into two SceneViews in turn when
+ *  the draw has a thread of its own; their cull visitors share the camera's Identifier, so the
+ *  state of a view is not dropped and made again at every frame.) */
+const void* viewKey(const osgUtil::CullVisitor& cv);
 
 /** The lock of every deformation cache (and of the registry of path caches): cull threads of
  *  several cameras may meet on the same path (its parent entries belong to other nodes). */

@@ -87,7 +87,7 @@ void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet, unsigne
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv)
 {
-    DeformationPath::View& v = entry.views[&cv];
+    DeformationPath::View& v = entry.views[viewKey(cv)];
     v.lastSeen = frameMarkOf(cv);
     if (!v.stateSet)
     {
