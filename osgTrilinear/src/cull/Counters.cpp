@@ -16,6 +16,7 @@ std::atomic<unsigned int> g_uploads{0};
 std::atomic<int> g_paths{0};
 std::atomic<unsigned int> g_capped{0};
 std::atomic<double> g_largestError{0.0};
+std::atomic<int> g_views{0};
 
 } // namespace
 
@@ -48,6 +49,11 @@ void countPaths(int delta)
     g_paths += delta;
 }
 
+void countViews(int delta)
+{
+    g_views += delta;
+}
+
 } // namespace counters
 
 DeformationStatistics getDeformationStatistics()
@@ -58,6 +64,7 @@ DeformationStatistics getDeformationStatistics()
     s.cappedCompositions = g_capped.load();
     s.largestCompositionError = g_largestError.load();
     s.cachedPaths = static_cast<unsigned int>(std::max(0, g_paths.load()));
+    s.cachedViews = static_cast<unsigned int>(std::max(0, g_views.load()));
     return s;
 }
 
