@@ -15,6 +15,7 @@ set(OSGTRILINEAR_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/${OSGTRILINEAR_OSG_PL
 # The serializers, as an object library: the plugin and the fuzzer link the same objects.
 add_library(osgTrilinearSerializers OBJECT
     serializers/osgTrilinear/SerializerUtil.h
+    serializers/osgTrilinear/AnchorValues.h
     serializers/osgTrilinear/DeformationNode.cpp
     serializers/osgTrilinear/TrilinearTransform.cpp
     serializers/osgTrilinear/DeformationGrid.cpp

@@ -124,6 +124,8 @@ if(OSGTRILINEAR_BUILD_PLUGINS)
     add_executable(osgTrilinearAttachmentSerializerTest attachment/AttachmentSerializerTest.cpp)
     target_link_libraries(osgTrilinearAttachmentSerializerTest PRIVATE
         osgTrilinear::Attachment GTest::gtest_main)
+    target_compile_definitions(osgTrilinearAttachmentSerializerTest PRIVATE
+        OSGTRILINEAR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
     add_dependencies(osgTrilinearAttachmentSerializerTest osgdb_serializers_osgtrilinear)
     gtest_discover_tests(osgTrilinearAttachmentSerializerTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "OSG_LIBRARY_PATH=${PROJECT_BINARY_DIR}/lib")

@@ -188,18 +188,74 @@ struct Warnings : public osg::NotifyHandler
 
 } // namespace
 
+TEST(AttachmentSerializerTest, CommittedSamplesOfBothAnchorFormsRead)
+{
+    // tests/data/plugins/v0/attachment-nested.* were written before the anchors went inline
+    // (nested osgTrilinear::Anchor objects), attachment-inline.* after; both hold a 4 x 2 quad
+    // plane host (15 vertices) in a Geode, then an Attachment "patch" of 3 x 2 anchors, anchor n
+    // on vertices n, n + 1, n + 6 at (n / 8, 1 / 3, 1 / 2), tangent point (0, 2 / 7, 5 / 7 + n),
+    // thickness -1/3, offset 0.0123456789012345, width 0.7, host transforms not followed, and a
+    // Geode "shared child" below the attachment and the root.
+    for (const char* form : {"nested", "inline"})
+        for (const char* ext : {"osgt", "osgb", "osgx"})
+        {
+            const std::string path = std::string(OSGTRILINEAR_TEST_DATA_DIR) +
+                                     "/plugins/v0/attachment-" + form + "." + ext;
+            const std::string text = readWhole(path);
+            ASSERT_FALSE(text.empty()) << path;
+            // The sample is of the form its name says (.osgx spells "::" as "--").
+            const std::string anchorClass = std::string("osgTrilinear") +
+                                            (std::string(ext) == "osgx" ? "--" : "::") + "Anchor";
+            EXPECT_EQ(text.find(anchorClass) != std::string::npos,
+                      std::string(form) == "nested")
+                << path;
+            osg::ref_ptr<osg::Node> read = osgDB::readRefNodeFile(path);
+            ASSERT_TRUE(read.valid()) << path;
+            Attachment* b = attachmentOf(read.get());
+            ASSERT_NE(b, nullptr) << path;
+            EXPECT_EQ(b->getName(), "patch");
+            ASSERT_NE(b->getHost(), nullptr) << path;
+            EXPECT_EQ(b->getHost(), geometryOf(read.get())) << path;
+            ASSERT_EQ(b->getNumColumns(), 3u) << path;
+            ASSERT_EQ(b->getNumRows(), 2u) << path;
+            for (unsigned int n = 0; n < 6; ++n)
+            {
+                const Anchor& x = *b->getAnchors()[n];
+                EXPECT_EQ(x.getVertex(0), n) << path;
+                EXPECT_EQ(x.getVertex(1), n + 1) << path;
+                EXPECT_EQ(x.getVertex(2), n + 6) << path;
+                EXPECT_EQ(x.getPosition(), osg::Vec3d(0.125 * n, 1.0 / 3.0, 0.5)) << path;
+                EXPECT_EQ(x.getTangentPoint(), osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0 + n)) << path;
+            }
+            EXPECT_EQ(b->getThickness(), -0.3333333333333333) << path;
+            EXPECT_EQ(b->getOffset(), 0.0123456789012345) << path;
+            EXPECT_EQ(b->getWidth(), 0.7) << path;
+            EXPECT_FALSE(b->getFollowHostTransforms()) << path;
+            ASSERT_EQ(b->getNumChildren(), 1u) << path;
+            EXPECT_EQ(b->getChild(0)->getName(), "shared child") << path;
+            EXPECT_EQ(b->getChild(0), read->asGroup()->getChild(2)) << path;
+            // The grid is built from the read anchors on the read host.
+            update(read.get(), 1, 0.0);
+            EXPECT_GE(b->getRebuildCount(), 1u) << path;
+            for (const osgTrilinear::AnchorFrame& f : b->getFrames())
+                EXPECT_TRUE(f.valid()) << path;
+        }
+}
+
 TEST(AttachmentSerializerTest, BadAttachmentAndAnchorFilesFailWithAMessage)
 {
     // A valid attachment, written alone (its host inline): each mutation of it must be a failed
-    // read with a message naming the problem. (The serializer fuzzer does not take attachments:
-    // an Anchor is read by osgDB's readObject, whose binary form trusts a string size, so the
-    // fuzzer finds OpenSceneGraph 3.6.5's own unbounded allocation there within seconds.)
+    // read with a message naming the problem. (The nested-object form of older files has its
+    // samples in tests/data/plugins/bad/.)
     osg::ref_ptr<osg::Group> scene = makeScene(true);
     Attachment* a = attachmentOf(scene.get());
     ASSERT_TRUE(osgDB::writeNodeFile(*a, "attachment_alone.osgt"));
     const std::string valid = readWhole("attachment_alone.osgt");
     std::remove("attachment_alone.osgt");
-    ASSERT_NE(valid.find("osgTrilinear::Anchor"), std::string::npos);
+    // The anchors are plain numbers (no nested osgTrilinear::Anchor objects, which the fuzzer
+    // could not mutate: their class names and osg::Object fields are OpenSceneGraph's).
+    ASSERT_NE(valid.find("Anchors INLINE 3 2 {"), std::string::npos);
+    EXPECT_EQ(valid.find("osgTrilinear::Anchor"), std::string::npos);
     // The unmutated file reads (so that a failure below is the mutation's).
     writeWhole("attachment_valid.osgt", valid);
     ASSERT_TRUE(osgDB::readRefNodeFile("attachment_valid.osgt").valid());
@@ -215,16 +271,26 @@ TEST(AttachmentSerializerTest, BadAttachmentAndAnchorFilesFailWithAMessage)
         {"thickness-zero", withLine(valid, "Thickness ", "Thickness 0"), "zero thickness"},
         {"width-negative", withLine(valid, "Width ", "Width -1"), "width must be positive"},
         {"offset-nan", withLine(valid, "Offset ", "Offset nan"), "not finite"},
-        {"anchors-zero-columns", withLine(valid, "Anchors ", "Anchors 0 2 {"),
+        {"anchors-zero-columns", withLine(valid, "Anchors ", "Anchors INLINE 0 2 {"),
          "each side must be in"},
-        {"anchors-huge", withLine(valid, "Anchors ", "Anchors 4000000000 4000000000 {"),
+        {"anchors-huge", withLine(valid, "Anchors ", "Anchors INLINE 4000000000 4000000000 {"),
          "each side must be in"},
-        {"anchors-more-than-written", withLine(valid, "Anchors ", "Anchors 3 3 {"), "Anchor"},
-        {"anchor-position-zero-sum", withLine(valid, "Position ", "Position 0 0 0"),
+        {"anchors-more-than-written", withLine(valid, "Anchors ", "Anchors INLINE 3 3 {"),
+         "anchor 6: '}' is not a vertex index"},
+        {"anchors-marker-unknown", withLine(valid, "Anchors ", "Anchors INLIN 3 2 {"),
+         "'INLIN' is neither INLINE nor a column count"},
+        {"anchor-vertex-word", withLine(valid, "10 11 20 ", "10 eleven 20 0.2 0.3 0.5 0 0.5 0.5"),
+         "'eleven' is not a vertex index"},
+        {"anchor-position-zero-sum", withLine(valid, "10 11 20 ", "10 11 20 0 0 0 0 0.5 0.5"),
          "barycentric coordinates sum to zero"},
-        {"anchor-tangent-inf", withLine(valid, "TangentPoint ", "TangentPoint inf 0 1"),
-         "TangentPoint"},
-        {"truncated", valid.substr(0, valid.find("TangentPoint")), "Failed"},
+        {"anchor-position-relative-zero-sum",
+         withLine(valid, "10 11 20 ", "10 11 20 1e20 -1e20 1 0 0.5 0.5"),
+         "barycentric coordinates sum to zero"},
+        {"anchor-tangent-inf", withLine(valid, "10 11 20 ", "10 11 20 0.2 0.3 0.5 inf 0 1"),
+         "anchor 0 (tangent point): a value is not finite"},
+        {"anchor-position-huge", withLine(valid, "10 11 20 ", "10 11 20 1e31 0.3 0.5 0 0.5 0.5"),
+         "beyond +-1e30"},
+        {"truncated", valid.substr(0, valid.find("12 13 22 ")), "Failed"},
     };
     for (const Bad& b : bad)
     {

@@ -26,21 +26,13 @@ osg::Vec3d normalised(const osg::Vec3d& b)
 
 bool validBarycentric(const char* method, const osg::Vec3d& b)
 {
-    if (!finite(b))
-    {
-        OSG_WARN << "osgTrilinear::Anchor::" << method
-                 << ": non-finite barycentric coordinates, ignored" << std::endl;
-        return false;
-    }
-    const double sum = b.x() + b.y() + b.z();
-    const double size = std::max({std::fabs(b.x()), std::fabs(b.y()), std::fabs(b.z())});
-    if (!(std::fabs(sum) > 1e-12 * std::max(1.0, size)))
-    {
-        OSG_WARN << "osgTrilinear::Anchor::" << method
-                 << ": barycentric coordinates sum to zero, ignored" << std::endl;
-        return false;
-    }
-    return true;
+    if (Anchor::isValidBarycentric(b))
+        return true;
+    OSG_WARN << "osgTrilinear::Anchor::" << method << ": "
+             << (finite(b) ? "barycentric coordinates sum to zero"
+                           : "non-finite barycentric coordinates")
+             << ", ignored" << std::endl;
+    return false;
 }
 
 } // namespace
@@ -59,6 +51,15 @@ const char* AnchorFrame::statusName(Status status)
         return "invalid vertex";
     }
     return "unknown";
+}
+
+bool Anchor::isValidBarycentric(const osg::Vec3d& b)
+{
+    if (!finite(b))
+        return false;
+    const double sum = b.x() + b.y() + b.z();
+    const double size = std::max({std::fabs(b.x()), std::fabs(b.y()), std::fabs(b.z())});
+    return std::fabs(sum) > 1e-12 * std::max(1.0, size);
 }
 
 Anchor::Anchor() = default;

@@ -1,13 +1,83 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Anchor: the triangle's three host vertex indices and the barycentric coordinates of the
-// position and of the tangent point.
+// position and of the tangent point. (An Attachment writes its anchors as plain numbers, with
+// the same readers; this wrapper reads the nested Anchor objects of older attachment files and
+// anchors written on their own.)
 
 #include <osgTrilinear/Anchor>
 
+#include "AnchorValues.h"
 #include "SerializerUtil.h"
 
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
+
+#include <cctype>
+#include <cstdlib>
+
+namespace osgTrilinear
+{
+namespace serializers
+{
+
+bool readIndex(osgDB::InputStream& is, const std::string& where, unsigned int& index)
+{
+    if (failedBefore(is))
+        return false;
+    if (is.isBinary())
+    {
+        is >> index;
+        return !failedBefore(is);
+    }
+    std::string token;
+    is >> token;
+    if (failedBefore(is))
+        return false;
+    // Decimal digits only, at most 10 of them, within an unsigned int.
+    bool digits = !token.empty() && token.size() <= 10;
+    for (char c : token)
+        digits = digits && std::isdigit(static_cast<unsigned char>(c));
+    const unsigned long long value = digits ? std::strtoull(token.c_str(), nullptr, 10) : 0;
+    if (!digits || value > 0xffffffffull)
+        return fail(is, where, "'" + token.substr(0, 40) + "' is not a vertex index");
+    index = static_cast<unsigned int>(value);
+    return true;
+}
+
+bool readBarycentric(osgDB::InputStream& is, const std::string& where, osg::Vec3d& b)
+{
+    if (failedBefore(is) || !readFinite(is, where, b))
+        return false;
+    if (!Anchor::isValidBarycentric(b))
+        return fail(is, where,
+                    "barycentric coordinates sum to zero (relative to the largest weight)");
+    return true;
+}
+
+bool readAnchorValues(osgDB::InputStream& is, const std::string& where, Anchor& anchor)
+{
+    unsigned int v[3] = {0, 0, 0};
+    osg::Vec3d position, tangentPoint;
+    if (!readIndex(is, where, v[0]) || !readIndex(is, where, v[1]) || !readIndex(is, where, v[2]) ||
+        !readBarycentric(is, where + " (position)", position) ||
+        !readBarycentric(is, where + " (tangent point)", tangentPoint))
+        return false;
+    anchor.setVertices(v[0], v[1], v[2]);
+    anchor.setPosition(position);
+    anchor.setTangentPoint(tangentPoint);
+    return true;
+}
+
+void writeAnchorValues(osgDB::OutputStream& os, const Anchor& anchor)
+{
+    os << anchor.getVertex(0) << anchor.getVertex(1) << anchor.getVertex(2);
+    writeVec3d(os, anchor.getPosition());
+    writeVec3d(os, anchor.getTangentPoint());
+    os << std::endl;
+}
+
+} // namespace serializers
+} // namespace osgTrilinear
 
 namespace
 {
@@ -22,29 +92,17 @@ bool checkVertices(const Anchor&)
 
 bool readVertices(osgDB::InputStream& is, Anchor& a)
 {
-    if (ser::failedBefore(is))
-        return false;
-    unsigned int v0 = 0, v1 = 0, v2 = 0;
-    is >> v0 >> v1 >> v2;
-    if (ser::failedBefore(is))
-        return false;
-    a.setVertices(v0, v1, v2);
+    unsigned int v[3] = {0, 0, 0};
+    for (unsigned int& i : v)
+        if (!ser::readIndex(is, "Anchor::Vertices", i))
+            return false;
+    a.setVertices(v[0], v[1], v[2]);
     return true;
 }
 
 bool writeVertices(osgDB::OutputStream& os, const Anchor& a)
 {
     os << a.getVertex(0) << a.getVertex(1) << a.getVertex(2) << std::endl;
-    return true;
-}
-
-// Barycentric coordinates must be finite and not sum to zero (what the setters accept).
-bool readBarycentric(osgDB::InputStream& is, const char* where, osg::Vec3d& b)
-{
-    if (ser::failedBefore(is) || !ser::readFinite(is, where, b))
-        return false;
-    if (!(std::fabs(b.x() + b.y() + b.z()) > 1e-12))
-        return ser::fail(is, where, "barycentric coordinates sum to zero");
     return true;
 }
 
@@ -56,7 +114,7 @@ bool checkPosition(const Anchor&)
 bool readPosition(osgDB::InputStream& is, Anchor& a)
 {
     osg::Vec3d b;
-    if (!readBarycentric(is, "Anchor::Position", b))
+    if (!ser::readBarycentric(is, "Anchor::Position", b))
         return false;
     a.setPosition(b);
     return true;
@@ -77,7 +135,7 @@ bool checkTangentPoint(const Anchor&)
 bool readTangentPoint(osgDB::InputStream& is, Anchor& a)
 {
     osg::Vec3d b;
-    if (!readBarycentric(is, "Anchor::TangentPoint", b))
+    if (!ser::readBarycentric(is, "Anchor::TangentPoint", b))
         return false;
     a.setTangentPoint(b);
     return true;

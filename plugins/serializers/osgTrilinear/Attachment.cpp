@@ -6,10 +6,15 @@
 
 #include <osgTrilinear/Attachment>
 
+#include "AnchorValues.h"
 #include "SerializerUtil.h"
 
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace
 {
@@ -48,34 +53,109 @@ bool checkAnchors(const Attachment& node)
     return !node.getAnchors().empty();
 }
 
-// Columns and rows first, bounded by the grid's caps, then that many Anchor objects.
-bool readAnchors(osgDB::InputStream& is, Attachment& node)
+// The anchor array. Written inline, as plain numbers: a marker (binary: the unsigned int
+// InlineAnchors; text: the word INLINE), columns and rows, then per anchor its three vertex
+// indices and the weights of its position and of its tangent point (text: in braces). Files
+// written before hold nested osgTrilinear::Anchor objects instead: columns and rows, then that
+// many objects in braces, read by osgDB's readObject (whose class names, block sizes and
+// osg::Object fields are OpenSceneGraph's to check). An older reader refuses an inline array
+// with a message (its column count is past the cap).
+const unsigned int InlineAnchors = 0xffffffffu;
+const char* const InlineWord = "INLINE";
+
+bool checkAnchorCounts(osgDB::InputStream& is, unsigned int columns, unsigned int rows)
 {
-    if (ser::failedBefore(is))
-        return false;
-    const char* where = "Attachment::Anchors";
-    unsigned int columns = 0, rows = 0;
-    is >> columns >> rows;
-    if (ser::failedBefore(is))
-        return false;
     const unsigned int cap = osgTrilinear::math::Grid::MaxResolutionPerAxis;
     if (columns == 0 || rows == 0 || columns > cap + 1 || rows > cap + 1)
-        return ser::fail(is, where,
+        return ser::fail(is, "Attachment::Anchors",
                          std::to_string(columns) + " x " + std::to_string(rows) +
                              " anchors: each side must be in [1, " + std::to_string(cap + 1) + "]");
+    return true;
+}
+
+// The marker, or the column count of the nested form (inline false).
+bool readAnchorsHead(osgDB::InputStream& is, bool& inlined, unsigned int& columns)
+{
+    if (is.isBinary())
+    {
+        unsigned int word = 0;
+        is >> word;
+        inlined = word == InlineAnchors;
+        columns = word;
+        return !ser::failedBefore(is);
+    }
+    std::string word;
+    is >> word;
+    if (ser::failedBefore(is))
+        return false;
+    inlined = word == InlineWord;
+    if (inlined)
+        return true;
+    bool digits = !word.empty() && word.size() <= 10;
+    for (char c : word)
+        digits = digits && c >= '0' && c <= '9';
+    if (!digits)
+        return ser::fail(is, "Attachment::Anchors",
+                         "'" + word.substr(0, 40) + "' is neither INLINE nor a column count");
+    const unsigned long long value = std::strtoull(word.c_str(), nullptr, 10);
+    columns = value > 0xffffffffull ? 0xffffffffu : static_cast<unsigned int>(value);
+    return true;
+}
+
+bool readInlineAnchors(osgDB::InputStream& is, unsigned int count,
+                       std::vector<osg::ref_ptr<Anchor>>& anchors)
+{
+    if (!is.isBinary())
+        is >> is.BEGIN_BRACKET;
+    // One anchor at a time: a count the file does not hold fails at its end, before the
+    // allocation grows past what was read.
+    for (unsigned int n = 0; n < count; ++n)
+    {
+        osg::ref_ptr<Anchor> a = new Anchor;
+        if (!ser::readAnchorValues(is, "Attachment::Anchors: anchor " + std::to_string(n), *a))
+            return false;
+        anchors.push_back(a);
+    }
+    if (!is.isBinary())
+        is >> is.END_BRACKET;
+    return !ser::failedBefore(is);
+}
+
+bool readNestedAnchors(osgDB::InputStream& is, unsigned int count,
+                       std::vector<osg::ref_ptr<Anchor>>& anchors)
+{
     is >> is.BEGIN_BRACKET;
-    std::vector<osg::ref_ptr<Anchor>> anchors;
-    for (unsigned int n = 0; n < columns * rows; ++n)
+    for (unsigned int n = 0; n < count; ++n)
     {
         osg::ref_ptr<Anchor> a = is.readObjectOfType<Anchor>();
         if (ser::failedBefore(is))
             return false;
         if (!a)
-            return ser::fail(is, where, "anchor " + std::to_string(n) + " is missing");
+            return ser::fail(is, "Attachment::Anchors",
+                             "anchor " + std::to_string(n) + " is missing");
         anchors.push_back(a);
     }
     is >> is.END_BRACKET;
+    return !ser::failedBefore(is);
+}
+
+bool readAnchors(osgDB::InputStream& is, Attachment& node)
+{
     if (ser::failedBefore(is))
+        return false;
+    bool inlined = false;
+    unsigned int columns = 0, rows = 0;
+    if (!readAnchorsHead(is, inlined, columns))
+        return false;
+    if (inlined)
+        is >> columns;
+    is >> rows;
+    if (ser::failedBefore(is) || !checkAnchorCounts(is, columns, rows))
+        return false;
+    std::vector<osg::ref_ptr<Anchor>> anchors;
+    const bool read = inlined ? readInlineAnchors(is, columns * rows, anchors)
+                              : readNestedAnchors(is, columns * rows, anchors);
+    if (!read)
         return false;
     node.setAnchors(columns, rows, anchors);
     return true;
@@ -83,11 +163,18 @@ bool readAnchors(osgDB::InputStream& is, Attachment& node)
 
 bool writeAnchors(osgDB::OutputStream& os, const Attachment& node)
 {
+    if (os.isBinary())
+        os << InlineAnchors;
+    else
+        os << std::string(InlineWord);
     os << node.getNumColumns() << node.getNumRows();
-    os << os.BEGIN_BRACKET << std::endl;
+    if (!os.isBinary())
+        os << os.BEGIN_BRACKET;
+    os << std::endl;
     for (const osg::ref_ptr<Anchor>& a : node.getAnchors())
-        os.writeObject(a.get());
-    os << os.END_BRACKET << std::endl;
+        ser::writeAnchorValues(os, *a);
+    if (!os.isBinary())
+        os << os.END_BRACKET << std::endl;
     return true;
 }
 
