@@ -11,20 +11,37 @@
 // osgDB writes for a node of our classes are rejected (-1), so that the fuzzer spends its time
 // on the osgTrilinear properties. Everything from the first osgTrilinear property on is free.
 //
+// Attachments and anchors: an Attachment holds an osg::Geometry (its Host, an OSG object) before
+// its own properties, so its template is a fixed attachment whose prefix runs through the host and
+// the inline marker of its anchor array: the anchors (plain numbers since the inline form),
+// thickness, offset, width and the host-transform flag are free, and the read attachment is
+// updated once on that host (anchor frames, the grid rebuilt). An Anchor alone is read as an
+// object (osgDB readObject) with its own three properties free, and its frame is computed on a
+// fixed triangle. The nested osgTrilinear::Anchor objects of older attachment files are not
+// admitted: they are read by OSG's readObject (class names, block sizes, osg::Object fields).
+// These templates' own files are the seeds for them: with OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS=dir
+// set, the fuzzer writes them into dir at start (scripts/fuzz.sh passes dir as a corpus).
+//
 //   osgTrilinearSerializerFuzzer -max_total_time=60 corpus/ <build>/fuzz-seeds
 
+#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
 
+#include <osg/FrameStamp>
+#include <osg/Geometry>
 #include <osg/NodeVisitor>
 #include <osg/Notify>
+#include <osgDB/FileUtils>
 #include <osgDB/Registry>
+#include <osgUtil/UpdateVisitor>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -38,6 +55,11 @@ public:
     void notify(osg::NotifySeverity, const char*) override {}
 };
 
+bool finite(const osg::Vec3d& p)
+{
+    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+}
+
 // Touches every deformation node of a scene that was read.
 class Exercise : public osg::NodeVisitor
 {
@@ -48,8 +70,7 @@ public:
         if (auto* d = dynamic_cast<osgTrilinear::DeformationNode*>(&t))
         {
             const osg::BoundingBoxd domain = d->getDomain();
-            const osg::Vec3d p = d->deform(domain.center());
-            if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+            if (!finite(d->deform(domain.center())))
                 std::abort(); // the reader let a non-finite deformation through
             d->computeDeformedBound(domain);
         }
@@ -63,16 +84,27 @@ struct Template
     std::string prefix;           // binary: with the block size masked out
     std::size_t sizeAt = 0;       // binary: where the object's block size (int64) lies
     std::size_t propertiesAt = 0; // where the osgTrilinear properties begin
+    bool object = false;          // read with readObject (an Anchor), not readNode
+    // ASCII: the words that may follow the prefix (empty: any, the prefix ends inside one of
+    // our properties).
+    std::vector<std::string> next;
 };
+
+const std::vector<std::string> NodeWords = {
+    "EvaluationMode", "Domain", "Resolution", "ControlPoints", "Corners", "}", ""};
+const std::vector<std::string> AnchorWords = {"Vertices", "Position", "TangentPoint", "}", ""};
 
 osgDB::ReaderWriter* reader = nullptr;
 osg::ref_ptr<osgDB::Options> asciiOptions, binaryOptions;
 std::vector<Template> binaryTemplates, asciiTemplates;
 
-std::string write(const osg::Node& node, const osgDB::Options* options)
+std::string write(const osg::Object& object, const osgDB::Options* options)
 {
     std::ostringstream out(std::ios::out | std::ios::binary);
-    reader->writeNode(node, out, options);
+    if (const osg::Node* node = dynamic_cast<const osg::Node*>(&object))
+        reader->writeNode(*node, out, options);
+    else
+        reader->writeObject(object, out, options);
     return out.str();
 }
 
@@ -102,7 +134,129 @@ void addTemplates(osgTrilinear::DeformationNode* plain, osgTrilinear::Deformatio
     Template ta;
     ta.propertiesAt = eol + 1;
     ta.prefix = at.substr(0, ta.propertiesAt);
+    ta.next = NodeWords;
     asciiTemplates.push_back(ta);
+}
+
+// The binary block size of the root object lies right after its class name; checked against
+// what it must hold (the bytes to the end of the file, the root being the file's last object).
+std::size_t blockSizeAt(const std::string& bytes, const std::string& className)
+{
+    const std::size_t at = bytes.find(className) + className.size();
+    std::int64_t size = 0;
+    if (at >= bytes.size() || at + 8 > bytes.size() ||
+        (std::memcpy(&size, bytes.data() + at, 8), size != std::int64_t(bytes.size() - at)))
+    {
+        std::fprintf(stderr, "no block size after %s in its binary file\n", className.c_str());
+        std::abort();
+    }
+    return at;
+}
+
+osg::ref_ptr<osg::Geometry> makeHost()
+{
+    // A 3 x 2 quad plane, z = 0 (12 vertices), two triangles per quad.
+    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    for (int j = 0; j <= 2; ++j)
+        for (int i = 0; i <= 3; ++i)
+            v->push_back(osg::Vec3(float(i), float(j), 0.0f));
+    osg::ref_ptr<osg::DrawElementsUShort> t = new osg::DrawElementsUShort(GL_TRIANGLES);
+    for (unsigned short j = 0; j < 2; ++j)
+        for (unsigned short i = 0; i < 3; ++i)
+        {
+            const unsigned short a = j * 4 + i, b = a + 1, c = a + 4, d = c + 1;
+            for (unsigned short e : {a, b, d, a, d, c})
+                t->push_back(e);
+        }
+    g->setVertexArray(v.get());
+    g->addPrimitiveSet(t.get());
+    return g;
+}
+
+// A 2 x 2 anchor array on the host (anchor n on the quad n's first triangle); first vertex
+// `v0` of anchor 0 (so that two of them differ first there).
+osg::ref_ptr<osgTrilinear::Attachment> makeAttachment(osg::Geometry* host, unsigned int v0)
+{
+    osg::ref_ptr<osgTrilinear::Attachment> a = new osgTrilinear::Attachment;
+    a->setHost(host);
+    std::vector<osg::ref_ptr<osgTrilinear::Anchor>> anchors;
+    for (unsigned int n = 0; n < 4; ++n)
+    {
+        const unsigned int first = (n / 2) * 4 + (n % 2) * 2;
+        anchors.push_back(new osgTrilinear::Anchor(n == 0 ? v0 : first, first + 1, first + 5,
+                                                   osg::Vec3d(0.25, 0.25, 0.5),
+                                                   osg::Vec3d(0.1, 0.8, 0.1)));
+    }
+    a->setAnchors(2, 2, anchors);
+    return a;
+}
+
+std::vector<std::pair<std::string, std::string>> templateSeeds; // file name, bytes
+
+void addAttachmentTemplates()
+{
+    osg::ref_ptr<osg::Geometry> host = makeHost();
+    osg::ref_ptr<osgTrilinear::Attachment> a = makeAttachment(host.get(), 0),
+                                           b = makeAttachment(host.get(), 1);
+    const std::string ab = write(*a, binaryOptions.get()), bb = write(*b, binaryOptions.get());
+    Template t;
+    t.sizeAt = blockSizeAt(ab, "osgTrilinear::Attachment");
+    // The first difference is anchor 0's first vertex, after the column and row counts.
+    t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8) - 8;
+    t.prefix = ab.substr(0, t.propertiesAt);
+    binaryTemplates.push_back(t);
+    const std::string at = write(*a, asciiOptions.get());
+    const std::string marker = "Anchors INLINE ";
+    Template ta;
+    ta.propertiesAt = at.find(marker) + marker.size();
+    ta.prefix = at.substr(0, ta.propertiesAt);
+    asciiTemplates.push_back(ta);
+    // Seeds: the template itself and one with every optional property written.
+    templateSeeds.emplace_back("attachment.osgb", ab);
+    templateSeeds.emplace_back("attachment.osgt", at);
+    a->setThickness(-0.5);
+    a->setOffset(0.25);
+    a->setWidth(2.0);
+    a->setFollowHostTransforms(false);
+    templateSeeds.emplace_back("attachment-properties.osgb", write(*a, binaryOptions.get()));
+    templateSeeds.emplace_back("attachment-properties.osgt", write(*a, asciiOptions.get()));
+}
+
+void addAnchorTemplates()
+{
+    osg::ref_ptr<osgTrilinear::Anchor> a = new osgTrilinear::Anchor(0, 1, 5,
+                                                                    osg::Vec3d(0.25, 0.25, 0.5),
+                                                                    osg::Vec3d(0.1, 0.8, 0.1)),
+                                       b = new osgTrilinear::Anchor(*a);
+    b->setVertices(7, 1, 5);
+    const std::string ab = write(*a, binaryOptions.get()), bb = write(*b, binaryOptions.get());
+    Template t;
+    t.object = true;
+    t.sizeAt = blockSizeAt(ab, "osgTrilinear::Anchor");
+    // The first difference is the first vertex; the property's presence flag (bool) before it.
+    t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8) - 1;
+    t.prefix = ab.substr(0, t.propertiesAt);
+    binaryTemplates.push_back(t);
+    const std::string at = write(*a, asciiOptions.get());
+    Template ta;
+    ta.object = true;
+    ta.propertiesAt = at.find('\n', at.find("UniqueID")) + 1;
+    ta.prefix = at.substr(0, ta.propertiesAt);
+    ta.next = AnchorWords;
+    asciiTemplates.push_back(ta);
+    templateSeeds.emplace_back("anchor.osgb", ab);
+    templateSeeds.emplace_back("anchor.osgt", at);
+}
+
+// With OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS set: the templates' files into that folder.
+void writeTemplateSeeds()
+{
+    const char* dir = std::getenv("OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS");
+    if (!dir || !osgDB::makeDirectory(dir))
+        return;
+    for (const auto& seed : templateSeeds)
+        std::ofstream(std::string(dir) + "/" + seed.first, std::ios::binary) << seed.second;
 }
 
 bool startsWith(const std::string& s, const std::string& prefix, std::size_t from = 0,
@@ -112,8 +266,8 @@ bool startsWith(const std::string& s, const std::string& prefix, std::size_t fro
     return s.size() >= to && std::memcmp(s.data() + from, prefix.data() + from, to - from) == 0;
 }
 
-// The accepted form of an input (binary block size patched), or false.
-bool admit(std::string& bytes, bool& ascii)
+// The accepted form of an input (binary block size patched) and its template, or null.
+const Template* admit(std::string& bytes, bool& ascii)
 {
     for (const Template& t : binaryTemplates)
         if (startsWith(bytes, t.prefix, 0, t.sizeAt) && startsWith(bytes, t.prefix, t.sizeAt + 8))
@@ -121,27 +275,34 @@ bool admit(std::string& bytes, bool& ascii)
             const std::int64_t size = std::int64_t(bytes.size() - t.sizeAt);
             std::memcpy(&bytes[t.sizeAt], &size, 8);
             ascii = false;
-            return true;
+            return &t;
         }
     for (const Template& t : asciiTemplates)
         if (startsWith(bytes, t.prefix))
         {
+            ascii = true;
+            if (t.next.empty())
+                return &t;
             // The next token must be ours (or the end): an OSG property here would be read by
             // OSG's serializers of the base classes.
             std::istringstream rest(bytes.substr(t.propertiesAt));
             std::string token;
             rest >> token;
-            static const char* const ours[] = {
-                "EvaluationMode", "Domain", "Resolution", "ControlPoints", "Corners", "}", ""};
-            for (const char* o : ours)
-                if (token == o)
-                {
-                    ascii = true;
-                    return true;
-                }
-            return false;
+            for (const std::string& word : t.next)
+                if (token == word)
+                    return &t;
+            return nullptr;
         }
-    return false;
+    return nullptr;
+}
+
+// An anchor read on its own: its frame on a fixed triangle.
+void exercise(const osgTrilinear::Anchor& a)
+{
+    const osgTrilinear::AnchorFrame f = a.computeFrame(
+        osg::Vec3d(0.0, 0.0, 0.0), osg::Vec3d(1.0, 0.0, 0.0), osg::Vec3d(0.0, 1.0, 0.0));
+    if (!finite(f.origin) || !finite(f.tangent) || !finite(f.normal))
+        std::abort(); // the reader let weights through that the frame cannot take
 }
 
 } // namespace
@@ -164,6 +325,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
                                                    t2 = new osgTrilinear::TrilinearTransform;
     addTemplates(g1.get(), g2.get());
     addTemplates(t1.get(), t2.get());
+    addAttachmentTemplates();
+    addAnchorTemplates();
+    writeTemplateSeeds();
     return 0;
 }
 
@@ -171,13 +335,28 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 {
     std::string bytes(reinterpret_cast<const char*>(data), size);
     bool ascii = false;
-    if (!admit(bytes, ascii))
+    const Template* t = admit(bytes, ascii);
+    if (!t)
         return -1; // not added to the corpus
     std::istringstream in(bytes, std::ios::in | std::ios::binary);
-    osgDB::ReaderWriter::ReadResult rr =
-        reader->readNode(in, ascii ? asciiOptions.get() : binaryOptions.get());
+    const osgDB::Options* options = ascii ? asciiOptions.get() : binaryOptions.get();
+    if (t->object)
+    {
+        osgDB::ReaderWriter::ReadResult rr = reader->readObject(in, options);
+        if (auto* a = dynamic_cast<osgTrilinear::Anchor*>(rr.getObject()))
+            exercise(*a);
+        return 0;
+    }
+    osgDB::ReaderWriter::ReadResult rr = reader->readNode(in, options);
     if (osg::Node* node = rr.getNode())
     {
+        // An update traversal first: an attachment builds its grid from its anchors there.
+        osg::ref_ptr<osgUtil::UpdateVisitor> update = new osgUtil::UpdateVisitor;
+        osg::ref_ptr<osg::FrameStamp> stamp = new osg::FrameStamp;
+        stamp->setFrameNumber(1);
+        update->setFrameStamp(stamp.get());
+        update->setTraversalNumber(1);
+        node->accept(*update);
         node->getBound();
         Exercise exercise;
         node->accept(exercise);

@@ -81,7 +81,27 @@ INSTANTIATE_TEST_SUITE_P(
         // An interpolation that does not exist, a resolution word that is not a number.
         BadFile{"interpolation-unknown.osgt", "unknown interpolation 'QUINTIC'"},
         BadFile{"interpolation-unknown.osgb", "unknown interpolation 9"},
-        BadFile{"resolution-word.osgt", "'two' is not a resolution"}),
+        BadFile{"resolution-word.osgt", "'two' is not a resolution"},
+        // Attachments, anchors inline (plain numbers): counts, words, weights, truncation.
+        BadFile{"anchors-count-huge.osgt",
+                "3 x 4000000000 anchors: each side must be in [1, 1025]"},
+        BadFile{"anchors-count-huge.osgb", "100000 x 100000 anchors: each side must be in"},
+        BadFile{"anchors-marker-unknown.osgt", "'INLINED' is neither INLINE nor a column count"},
+        BadFile{"anchors-short-list.osgt", "anchor 4: '}' is not a vertex index"},
+        BadFile{"anchors-truncated.osgb", "Failed to read from stream"},
+        BadFile{"anchor-vertex-word.osgt", "anchor 0: 'one' is not a vertex index"},
+        BadFile{"anchor-position-zero-sum.osgt",
+                "anchor 0 (position): barycentric coordinates sum to zero"},
+        BadFile{"anchor-position-relative-zero-sum.osgb",
+                "sum to zero (relative to the largest weight)"},
+        BadFile{"anchor-tangent-nan.osgb", "anchor 0 (tangent point): a value is not finite"},
+        BadFile{"anchor-position-huge.osgb", "anchor 0 (position): a value is beyond +-1e30"},
+        // Attachments of older files, anchors as nested osgTrilinear::Anchor objects.
+        BadFile{"anchors-nested-count-huge.osgb", "3 x 100000 anchors: each side must be in"},
+        BadFile{"anchor-nested-vertex-word.osgt", "Anchor::Vertices: 'x' is not a vertex index"},
+        BadFile{"anchor-nested-position-zero-sum.osgt",
+                "Anchor::Position: barycentric coordinates sum to zero"},
+        BadFile{"anchor-nested-tangent-inf.osgb", "Anchor::TangentPoint: a value is not finite"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;

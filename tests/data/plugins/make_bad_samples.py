@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Makes the bad-file samples of tests/data/plugins/bad/ from valid files that the plugin tests
-write (osgTrilinearPluginsTest, in <build>/tests/plugins/roundtrip_*). Run once when the format
-changes:  python3 tests/data/plugins/make_bad_samples.py <build>/tests/plugins"""
+write (osgTrilinearPluginsTest, in <build>/tests/plugins/roundtrip_*) and, for attachments and
+anchors, from the committed samples tests/data/plugins/v0/attachment-{inline,nested}.*. Run once
+when the format changes:  python3 tests/data/plugins/make_bad_samples.py <build>/tests/plugins"""
 import os
 import struct
 import sys
@@ -99,4 +100,66 @@ write("points-huge.osgt", b"\n".join(huge_lines))
 write("points-huge.osgb", grid_b[:p_nan] + struct.pack("<d", -3.1e231) + grid_b[p_nan + 8 :])
 write("domain-huge.osgt", replace_once(domain_t, dom, b"Domain -1.7e308 -2.25 0.125 1.7e308 0.33333333333333331 7"))
 write("corners-huge.osgb", tt_domain_b[:p] + struct.pack("<d", 1e31) + tt_domain_b[p + 8 :])
+
+# Attachments: the inline anchor array (plain numbers) and the nested Anchor objects of older
+# files, from the committed valid samples (anchor 0 on vertices 0 1 6 at (0, 1/3, 1/2), its
+# tangent point at (0, 2/7, 5/7); 3 x 2 anchors).
+v0 = os.path.join(os.path.dirname(os.path.abspath(__file__)), "v0")
+
+
+def sample(name):
+    with open(os.path.join(v0, name), "rb") as f:
+        return f.read()
+
+
+def replace_unique(data, old, new):
+    assert data.count(old) == 1, (old, data.count(old))
+    return data.replace(old, new)
+
+
+inline_t = sample("attachment-inline.osgt")
+first_t = b"0 1 6 0 0.33333333333333331 0.5 0 0.2857142857142857 0.7142857142857143"
+write("anchor-position-zero-sum.osgt",
+      replace_unique(inline_t, first_t, b"0 1 6 0 0 0 0 0.2857142857142857 0.7142857142857143"))
+write("anchor-vertex-word.osgt", replace_unique(inline_t, first_t, b"0 one" + first_t[3:]))
+write("anchors-count-huge.osgt",
+      replace_unique(inline_t, b"Anchors INLINE 3 2 {", b"Anchors INLINE 3 4000000000 {"))
+write("anchors-marker-unknown.osgt",
+      replace_unique(inline_t, b"Anchors INLINE 3 2 {", b"Anchors INLINED 3 2 {"))
+il = inline_t.split(b"\n")
+a0 = next(i for i, l in enumerate(il) if b"Anchors INLINE" in l) + 1
+write("anchors-short-list.osgt", b"\n".join(il[: a0 + 4] + il[a0 + 6 :]))
+
+inline_b = sample("attachment-inline.osgb")
+head = struct.pack("<3I", 0xFFFFFFFF, 3, 2)
+write("anchors-count-huge.osgb",
+      replace_unique(inline_b, head, struct.pack("<3I", 0xFFFFFFFF, 100000, 100000)))
+anchor0 = head + struct.pack("<3I", 0, 1, 6)
+position = struct.pack("<3d", 0.0, 1.0 / 3.0, 0.5)
+tangent_x = struct.pack("<d", 0.0)
+write("anchor-tangent-nan.osgb",
+      replace_unique(inline_b, anchor0 + position + tangent_x,
+                     anchor0 + position + struct.pack("<d", float("nan"))))
+write("anchor-position-huge.osgb",
+      replace_unique(inline_b, anchor0 + position,
+                     anchor0 + struct.pack("<3d", 0.0, 1e31, 0.5)))
+write("anchor-position-relative-zero-sum.osgb",
+      replace_unique(inline_b, anchor0 + position,
+                     anchor0 + struct.pack("<3d", 1e20, -1e20, 1.0)))
+p = inline_b.index(head) + len(head) + 3 * (12 + 48) + 20
+write("anchors-truncated.osgb", inline_b[:p])
+
+nested_t = sample("attachment-nested.osgt")
+write("anchor-nested-position-zero-sum.osgt",
+      replace_once(nested_t, b"Position 0 0.33333333333333331 0.5", b"Position 0 0 0"))
+write("anchor-nested-vertex-word.osgt",
+      replace_once(nested_t, b"Vertices 0 1 6", b"Vertices 0 x 6"))
+nested_b = sample("attachment-nested.osgb")
+nested_anchor0 = struct.pack("<3I", 0, 1, 6) + b"\x01" + position + b"\x01"
+write("anchor-nested-tangent-inf.osgb",
+      replace_unique(nested_b, nested_anchor0 + tangent_x,
+                     nested_anchor0 + struct.pack("<d", float("inf"))))
+write("anchors-nested-count-huge.osgb",
+      replace_unique(nested_b, b"\x01" + struct.pack("<II", 3, 2),
+                     b"\x01" + struct.pack("<II", 3, 100000)))
 print("wrote", len(os.listdir(out)), "samples into", out)
