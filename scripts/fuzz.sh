@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer target of the serializers in build-fuzz/ (clang, libFuzzer + ASan +
 # UBSan) and runs it for a bounded time (default 60 s) from the seeds the plugin tests wrote
-# (<test build>/fuzz-seeds, OSGTRILINEAR_BUILD_DIR or build/) and the committed samples.
+# (<test build>/fuzz-seeds, OSGTRILINEAR_BUILD_DIR or build/), the committed samples and the
+# files of the fuzzer's own attachment and anchor templates (build-fuzz/template-seeds, which it
+# writes at start).
 # Fails when the fuzzer finds a crash, a leak, a timeout or an out-of-memory; the reproducer is
 # left in build-fuzz/artifacts/.
 set -euo pipefail
@@ -16,8 +18,9 @@ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DOSGTRILINEAR_BUILD_FUZZERS=ON -DOSGTRILINEAR_BUILD_TESTS=OFF \
     -DOSGTRILINEAR_BUILD_EXAMPLES=OFF -DOSGTRILINEAR_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz --target osgTrilinearSerializerFuzzer
-mkdir -p build-fuzz/corpus build-fuzz/artifacts
-inputs=(build-fuzz/corpus tests/data/plugins/v0 tests/data/plugins/bad)
+mkdir -p build-fuzz/corpus build-fuzz/artifacts build-fuzz/template-seeds
+export OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS=build-fuzz/template-seeds
+inputs=(build-fuzz/corpus build-fuzz/template-seeds tests/data/plugins/v0 tests/data/plugins/bad)
 if [ -d "$seeds" ]; then
     inputs+=("$seeds")
 else
