@@ -204,10 +204,17 @@ void addAttachmentTemplates()
     t.sizeAt = blockSizeAt(ab, "osgTrilinear::Attachment");
     // The first difference is anchor 0's first vertex, after the column and row counts.
     t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8) - 8;
-    t.prefix = ab.substr(0, t.propertiesAt);
-    binaryTemplates.push_back(t);
+    const std::string inlineMarker(4, '\xff');
     const std::string at = write(*a, asciiOptions.get());
     const std::string marker = "Anchors INLINE ";
+    if (t.propertiesAt < 4 || ab.compare(t.propertiesAt - 4, 4, inlineMarker) != 0 ||
+        at.find(marker) == std::string::npos)
+    {
+        std::fprintf(stderr, "the attachment template has no inline anchor array\n");
+        std::abort();
+    }
+    t.prefix = ab.substr(0, t.propertiesAt);
+    binaryTemplates.push_back(t);
     Template ta;
     ta.propertiesAt = at.find(marker) + marker.size();
     ta.prefix = at.substr(0, ta.propertiesAt);
@@ -317,7 +324,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
         std::fprintf(stderr, "no osgDB reader for .osgt (osgdb_osg plugin)\n");
         std::abort();
     }
-    asciiOptions = new osgDB::Options("Ascii");
+    // The osgdb_osg plugin writes text to a stream only when told by the plugin string data
+    // "fileType" (its option string "Ascii" is not read there: with it alone, every template
+    // was binary and no text input was ever admitted). Reading detects the format itself.
+    asciiOptions = new osgDB::Options;
+    asciiOptions->setPluginStringData("fileType", "Ascii");
     binaryOptions = new osgDB::Options;
     osg::ref_ptr<osgTrilinear::DeformationGrid> g1 = new osgTrilinear::DeformationGrid,
                                                 g2 = new osgTrilinear::DeformationGrid;

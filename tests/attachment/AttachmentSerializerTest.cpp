@@ -204,10 +204,9 @@ TEST(AttachmentSerializerTest, CommittedSamplesOfBothAnchorFormsRead)
             const std::string text = readWhole(path);
             ASSERT_FALSE(text.empty()) << path;
             // The sample is of the form its name says (.osgx spells "::" as "--").
-            const std::string anchorClass = std::string("osgTrilinear") +
-                                            (std::string(ext) == "osgx" ? "--" : "::") + "Anchor";
-            EXPECT_EQ(text.find(anchorClass) != std::string::npos,
-                      std::string(form) == "nested")
+            const std::string anchorClass =
+                std::string("osgTrilinear") + (std::string(ext) == "osgx" ? "--" : "::") + "Anchor";
+            EXPECT_EQ(text.find(anchorClass) != std::string::npos, std::string(form) == "nested")
                 << path;
             osg::ref_ptr<osg::Node> read = osgDB::readRefNodeFile(path);
             ASSERT_TRUE(read.valid()) << path;
@@ -277,6 +276,10 @@ TEST(AttachmentSerializerTest, BadAttachmentAndAnchorFilesFailWithAMessage)
          "each side must be in"},
         {"anchors-more-than-written", withLine(valid, "Anchors ", "Anchors INLINE 3 3 {"),
          "anchor 6: '}' is not a vertex index"},
+        {"anchors-row-word", withLine(valid, "Anchors ", "Anchors INLINE 3 two {"),
+         "'two' is not a row count"},
+        {"anchors-negative-columns", withLine(valid, "Anchors ", "Anchors INLINE -3 2 {"),
+         "'-3' is not a column count"},
         {"anchors-marker-unknown", withLine(valid, "Anchors ", "Anchors INLIN 3 2 {"),
          "'INLIN' is neither INLINE nor a column count"},
         {"anchor-vertex-word", withLine(valid, "10 11 20 ", "10 eleven 20 0.2 0.3 0.5 0 0.5 0.5"),

@@ -12,9 +12,6 @@
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
 
-#include <cctype>
-#include <cstdlib>
-
 namespace osgTrilinear
 {
 namespace serializers
@@ -22,26 +19,7 @@ namespace serializers
 
 bool readIndex(osgDB::InputStream& is, const std::string& where, unsigned int& index)
 {
-    if (failedBefore(is))
-        return false;
-    if (is.isBinary())
-    {
-        is >> index;
-        return !failedBefore(is);
-    }
-    std::string token;
-    is >> token;
-    if (failedBefore(is))
-        return false;
-    // Decimal digits only, at most 10 of them, within an unsigned int.
-    bool digits = !token.empty() && token.size() <= 10;
-    for (char c : token)
-        digits = digits && std::isdigit(static_cast<unsigned char>(c));
-    const unsigned long long value = digits ? std::strtoull(token.c_str(), nullptr, 10) : 0;
-    if (!digits || value > 0xffffffffull)
-        return fail(is, where, "'" + token.substr(0, 40) + "' is not a vertex index");
-    index = static_cast<unsigned int>(value);
-    return true;
+    return readUnsigned(is, where, "a vertex index", index);
 }
 
 bool readBarycentric(osgDB::InputStream& is, const std::string& where, osg::Vec3d& b)

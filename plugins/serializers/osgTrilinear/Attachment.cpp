@@ -12,7 +12,6 @@
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
 
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -58,8 +57,8 @@ bool checkAnchors(const Attachment& node)
 // indices and the weights of its position and of its tangent point (text: in braces). Files
 // written before hold nested osgTrilinear::Anchor objects instead: columns and rows, then that
 // many objects in braces, read by osgDB's readObject (whose class names, block sizes and
-// osg::Object fields are OpenSceneGraph's to check). An older reader refuses an inline array
-// with a message (its column count is past the cap).
+// osg::Object fields are OpenSceneGraph's to check). An older reader fails on an inline array
+// (binary: its column count is past the cap; text: INLINE is no count).
 const unsigned int InlineAnchors = 0xffffffffu;
 const char* const InlineWord = "INLINE";
 
@@ -91,14 +90,9 @@ bool readAnchorsHead(osgDB::InputStream& is, bool& inlined, unsigned int& column
     inlined = word == InlineWord;
     if (inlined)
         return true;
-    bool digits = !word.empty() && word.size() <= 10;
-    for (char c : word)
-        digits = digits && c >= '0' && c <= '9';
-    if (!digits)
+    if (!ser::parseUnsigned(word, columns))
         return ser::fail(is, "Attachment::Anchors",
                          "'" + word.substr(0, 40) + "' is neither INLINE nor a column count");
-    const unsigned long long value = std::strtoull(word.c_str(), nullptr, 10);
-    columns = value > 0xffffffffull ? 0xffffffffu : static_cast<unsigned int>(value);
     return true;
 }
 
@@ -147,10 +141,9 @@ bool readAnchors(osgDB::InputStream& is, Attachment& node)
     unsigned int columns = 0, rows = 0;
     if (!readAnchorsHead(is, inlined, columns))
         return false;
-    if (inlined)
-        is >> columns;
-    is >> rows;
-    if (ser::failedBefore(is) || !checkAnchorCounts(is, columns, rows))
+    const char* where = "Attachment::Anchors";
+    if ((inlined && !ser::readUnsigned(is, where, "a column count", columns)) ||
+        !ser::readUnsigned(is, where, "a row count", rows) || !checkAnchorCounts(is, columns, rows))
         return false;
     std::vector<osg::ref_ptr<Anchor>> anchors;
     const bool read = inlined ? readInlineAnchors(is, columns * rows, anchors)

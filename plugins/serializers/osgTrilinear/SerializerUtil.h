@@ -94,6 +94,46 @@ inline bool readDouble(osgDB::InputStream& is, const std::string& where, double&
     return fail(is, where, "'" + token.substr(0, 40) + "' is not a number");
 }
 
+/** A word of text as an unsigned int: decimal digits only, at most 10 of them, within range
+ *  (where the stream's own parsing would read a bad word as 0 or wrap a negative one). */
+inline bool parseUnsigned(const std::string& word, unsigned int& value)
+{
+    if (word.empty() || word.size() > 10)
+        return false;
+    unsigned long long v = 0;
+    for (char c : word)
+    {
+        if (c < '0' || c > '9')
+            return false;
+        v = v * 10 + static_cast<unsigned long long>(c - '0');
+    }
+    if (v > 0xffffffffull)
+        return false;
+    value = static_cast<unsigned int>(v);
+    return true;
+}
+
+/** Reads an unsigned int: binary, the 4 bytes; text, a word that parseUnsigned() takes (else
+ *  the read fails: "'word' is not <what>"). */
+inline bool readUnsigned(osgDB::InputStream& is, const std::string& where, const char* what,
+                         unsigned int& value)
+{
+    if (failedBefore(is))
+        return false;
+    if (is.isBinary())
+    {
+        is >> value;
+        return !failedBefore(is);
+    }
+    std::string word;
+    is >> word;
+    if (failedBefore(is))
+        return false;
+    if (!parseUnsigned(word, value))
+        return fail(is, where, "'" + word.substr(0, 40) + "' is not " + what);
+    return true;
+}
+
 /** Reads a point; false (stream exception raised) on a read error or a non-finite value. */
 inline bool readFinite(osgDB::InputStream& is, const std::string& where, osg::Vec3d& v)
 {
