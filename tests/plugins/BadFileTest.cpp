@@ -8,6 +8,7 @@
 
 #include <osgDB/FileUtils>
 
+
 using namespace plugintest;
 
 namespace
@@ -110,3 +111,37 @@ INSTANTIATE_TEST_SUITE_P(
                 c = '_';
         return name;
     });
+
+namespace
+{
+
+// Reads a file and returns the read result's message (the last exception's: osgDB keeps the last
+// one thrown).
+std::string failureOf(const std::string& path, bool& valid)
+{
+    NotifyCapture notes;
+    osgDB::ReaderWriter::ReadResult rr =
+        osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
+    valid = rr.validNode();
+    return rr.message();
+}
+
+} // namespace
+
+// A list that fails half-read must be closed for osgDB's binary reader, which seeks to the end of
+// the innermost open block when an object is done: left open, the enclosing object ended at the
+// list's end and osgDB read the next sibling's class name from inside the list (a garbage string
+// size: gigabytes allocated, 7-13 s spent, and its own "Failed to read" message last). (The
+// lists of grids and transforms are their objects' last properties: their end is the object's.)
+TEST(BadFileSiblings, AFailedListInBinaryLeavesTheRestOfTheFileAligned)
+{
+    usePluginsOfThisBuild();
+    // An attachment of an older file whose nested anchor fails: its anchor list is followed by
+    // the attachment's thickness, offset, width and flag, and the attachment by a Geode.
+    bool valid = true;
+    const std::string anchorMessage =
+        failureOf(dataDir() + "/bad/anchor-nested-tangent-inf.osgb", valid);
+    EXPECT_FALSE(valid);
+    EXPECT_NE(anchorMessage.find("Anchor::TangentPoint: a value is not finite"), std::string::npos)
+        << anchorMessage;
+}

@@ -118,7 +118,7 @@ bool readInlineAnchors(osgDB::InputStream& is, unsigned int count,
 bool readNestedAnchors(osgDB::InputStream& is, unsigned int count,
                        std::vector<osg::ref_ptr<Anchor>>& anchors)
 {
-    is >> is.BEGIN_BRACKET;
+    ser::BracketedList list(is);
     for (unsigned int n = 0; n < count; ++n)
     {
         osg::ref_ptr<Anchor> a = is.readObjectOfType<Anchor>();
@@ -129,8 +129,7 @@ bool readNestedAnchors(osgDB::InputStream& is, unsigned int count,
                              "anchor " + std::to_string(n) + " is missing");
         anchors.push_back(a);
     }
-    is >> is.END_BRACKET;
-    return !ser::failedBefore(is);
+    return list.close();
 }
 
 bool readAnchors(osgDB::InputStream& is, Attachment& node)

@@ -164,13 +164,12 @@ bool readControlPoints(osgDB::InputStream& is, DeformationGrid& node)
         return ser::fail(is, where,
                          std::to_string(count) + " points in the file, resolution " +
                              resolutionText(res) + " needs " + std::to_string(expected));
-    is >> is.BEGIN_BRACKET;
+    ser::BracketedList list(is);
     std::vector<osg::Vec3d> points(expected);
     for (osg::Vec3d& p : points)
         if (!ser::readFinite(is, where, p))
             return false;
-    is >> is.END_BRACKET;
-    if (ser::failedBefore(is))
+    if (!list.close())
         return false;
     node.setControlPoints(points);
     return true;

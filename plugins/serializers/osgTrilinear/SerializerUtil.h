@@ -47,6 +47,36 @@ inline bool failedBefore(const osgDB::InputStream& is)
     return is.getException() != nullptr;
 }
 
+/** A bracketed list being read. osgDB's binary reader keeps a stack of the open blocks and their
+ *  sizes, and when an object is done it seeks to the end of the innermost one: a list left open
+ *  by a failed read would end the enclosing object at the list's end, and osgDB would read its
+ *  next object (a sibling's class name, whose size it trusts: gigabytes) from inside the list.
+ *  The destructor closes a list that close() did not (binary; text keeps no sizes). */
+class BracketedList
+{
+public:
+    explicit BracketedList(osgDB::InputStream& is) : _is(is) { _is >> _is.BEGIN_BRACKET; }
+    ~BracketedList()
+    {
+        if (_open && _is.isBinary())
+            _is >> _is.END_BRACKET;
+    }
+    BracketedList(const BracketedList&) = delete;
+    BracketedList& operator=(const BracketedList&) = delete;
+
+    /** Reads the end of the list; false when this or an earlier read failed. */
+    bool close()
+    {
+        _open = false;
+        _is >> _is.END_BRACKET;
+        return !failedBefore(_is);
+    }
+
+private:
+    osgDB::InputStream& _is;
+    bool _open = true;
+};
+
 /** Writes a double. ASCII and XML get 17 significant digits (the stream's default precision
  *  of 6 would lose data); binary gets the 8 bytes. */
 inline void writeDouble(osgDB::OutputStream& os, double d)

@@ -52,13 +52,12 @@ bool readCorners(osgDB::InputStream& is, TrilinearTransform& node)
         return false;
     if (count != 8)
         return ser::fail(is, where, std::to_string(count) + " corners in the file, a cuboid has 8");
-    is >> is.BEGIN_BRACKET;
+    ser::BracketedList list(is);
     osg::Vec3d corners[8];
     for (osg::Vec3d& c : corners)
         if (!ser::readFinite(is, where, c))
             return false;
-    is >> is.END_BRACKET;
-    if (ser::failedBefore(is))
+    if (!list.close())
         return false;
     node.setCorners(corners);
     return true;

@@ -39,7 +39,7 @@ bool readPoses(osgDB::InputStream& is, UpdateLattice& cb)
     if (count > 4096)
         return ser::fail(is, where, std::to_string(count) + " poses (at most 4096)");
     std::vector<UpdateLattice::Pose> poses(count);
-    is >> is.BEGIN_BRACKET;
+    ser::BracketedList list(is);
     for (UpdateLattice::Pose& pose : poses)
     {
         is.readWrappedString(pose.name);
@@ -49,14 +49,14 @@ bool readPoses(osgDB::InputStream& is, UpdateLattice& cb)
         if (points > osgTrilinear::math::Grid::MaxControlPoints)
             return ser::fail(is, where, std::to_string(points) + " points in a pose");
         pose.points.resize(points);
-        is >> is.BEGIN_BRACKET;
+        ser::BracketedList poseList(is);
         for (osg::Vec3d& p : pose.points)
             if (!ser::readFinite(is, where, p))
                 return false;
-        is >> is.END_BRACKET;
+        if (!poseList.close())
+            return false;
     }
-    is >> is.END_BRACKET;
-    if (ser::failedBefore(is))
+    if (!list.close())
         return false;
     cb.setPoses(poses);
     return true;
