@@ -8,7 +8,6 @@
 
 #include <osgDB/FileUtils>
 
-
 using namespace plugintest;
 
 namespace
