@@ -81,7 +81,27 @@ INSTANTIATE_TEST_SUITE_P(
         // An interpolation that does not exist, a resolution word that is not a number.
         BadFile{"interpolation-unknown.osgt", "unknown interpolation 'QUINTIC'"},
         BadFile{"interpolation-unknown.osgb", "unknown interpolation 9"},
-        BadFile{"resolution-word.osgt", "'two' is not a resolution"}),
+        BadFile{"resolution-word.osgt", "'two' is not a resolution"},
+        // Attachments, anchors inline (plain numbers): counts, words, weights, truncation.
+        BadFile{"anchors-count-huge.osgt",
+                "3 x 4000000000 anchors: each side must be in [1, 1025]"},
+        BadFile{"anchors-count-huge.osgb", "100000 x 100000 anchors: each side must be in"},
+        BadFile{"anchors-marker-unknown.osgt", "'INLINED' is neither INLINE nor a column count"},
+        BadFile{"anchors-short-list.osgt", "anchor 4: '}' is not a vertex index"},
+        BadFile{"anchors-truncated.osgb", "Failed to read from stream"},
+        BadFile{"anchor-vertex-word.osgt", "anchor 0: 'one' is not a vertex index"},
+        BadFile{"anchor-position-zero-sum.osgt",
+                "anchor 0 (position): barycentric coordinates sum to zero"},
+        BadFile{"anchor-position-relative-zero-sum.osgb",
+                "sum to zero (relative to the largest weight)"},
+        BadFile{"anchor-tangent-nan.osgb", "anchor 0 (tangent point): a value is not finite"},
+        BadFile{"anchor-position-huge.osgb", "anchor 0 (position): a value is beyond +-1e30"},
+        // Attachments of older files, anchors as nested osgTrilinear::Anchor objects.
+        BadFile{"anchors-nested-count-huge.osgb", "3 x 100000 anchors: each side must be in"},
+        BadFile{"anchor-nested-vertex-word.osgt", "Anchor::Vertices: 'x' is not a vertex index"},
+        BadFile{"anchor-nested-position-zero-sum.osgt",
+                "Anchor::Position: barycentric coordinates sum to zero"},
+        BadFile{"anchor-nested-tangent-inf.osgb", "Anchor::TangentPoint: a value is not finite"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;
@@ -90,3 +110,37 @@ INSTANTIATE_TEST_SUITE_P(
                 c = '_';
         return name;
     });
+
+namespace
+{
+
+// Reads a file and returns the read result's message (the last exception's: osgDB keeps the last
+// one thrown).
+std::string failureOf(const std::string& path, bool& valid)
+{
+    NotifyCapture notes;
+    osgDB::ReaderWriter::ReadResult rr =
+        osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
+    valid = rr.validNode();
+    return rr.message();
+}
+
+} // namespace
+
+// A list that fails half-read must be closed for osgDB's binary reader, which seeks to the end of
+// the innermost open block when an object is done: left open, the enclosing object ended at the
+// list's end and osgDB read the next sibling's class name from inside the list (a garbage string
+// size: gigabytes allocated, 7-13 s spent, and its own "Failed to read" message last). (The
+// lists of grids and transforms are their objects' last properties: their end is the object's.)
+TEST(BadFileSiblings, AFailedListInBinaryLeavesTheRestOfTheFileAligned)
+{
+    usePluginsOfThisBuild();
+    // An attachment of an older file whose nested anchor fails: its anchor list is followed by
+    // the attachment's thickness, offset, width and flag, and the attachment by a Geode.
+    bool valid = true;
+    const std::string anchorMessage =
+        failureOf(dataDir() + "/bad/anchor-nested-tangent-inf.osgb", valid);
+    EXPECT_FALSE(valid);
+    EXPECT_NE(anchorMessage.find("Anchor::TangentPoint: a value is not finite"), std::string::npos)
+        << anchorMessage;
+}

@@ -47,6 +47,36 @@ inline bool failedBefore(const osgDB::InputStream& is)
     return is.getException() != nullptr;
 }
 
+/** A bracketed list being read. osgDB's binary reader keeps a stack of the open blocks and their
+ *  sizes, and when an object is done it seeks to the end of the innermost one: a list left open
+ *  by a failed read would end the enclosing object at the list's end, and osgDB would read its
+ *  next object (a sibling's class name, whose size it trusts: gigabytes) from inside the list.
+ *  The destructor closes a list that close() did not (binary; text keeps no sizes). */
+class BracketedList
+{
+public:
+    explicit BracketedList(osgDB::InputStream& is) : _is(is) { _is >> _is.BEGIN_BRACKET; }
+    ~BracketedList()
+    {
+        if (_open && _is.isBinary())
+            _is >> _is.END_BRACKET;
+    }
+    BracketedList(const BracketedList&) = delete;
+    BracketedList& operator=(const BracketedList&) = delete;
+
+    /** Reads the end of the list; false when this or an earlier read failed. */
+    bool close()
+    {
+        _open = false;
+        _is >> _is.END_BRACKET;
+        return !failedBefore(_is);
+    }
+
+private:
+    osgDB::InputStream& _is;
+    bool _open = true;
+};
+
 /** Writes a double. ASCII and XML get 17 significant digits (the stream's default precision
  *  of 6 would lose data); binary gets the 8 bytes. */
 inline void writeDouble(osgDB::OutputStream& os, double d)
@@ -92,6 +122,46 @@ inline bool readDouble(osgDB::InputStream& is, const std::string& where, double&
     if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
         return fail(is, where, "a value is not finite (NaN or infinity): '" + token + "'");
     return fail(is, where, "'" + token.substr(0, 40) + "' is not a number");
+}
+
+/** A word of text as an unsigned int: decimal digits only, at most 10 of them, within range
+ *  (where the stream's own parsing would read a bad word as 0 or wrap a negative one). */
+inline bool parseUnsigned(const std::string& word, unsigned int& value)
+{
+    if (word.empty() || word.size() > 10)
+        return false;
+    unsigned long long v = 0;
+    for (char c : word)
+    {
+        if (c < '0' || c > '9')
+            return false;
+        v = v * 10 + static_cast<unsigned long long>(c - '0');
+    }
+    if (v > 0xffffffffull)
+        return false;
+    value = static_cast<unsigned int>(v);
+    return true;
+}
+
+/** Reads an unsigned int: binary, the 4 bytes; text, a word that parseUnsigned() takes (else
+ *  the read fails: "'word' is not <what>"). */
+inline bool readUnsigned(osgDB::InputStream& is, const std::string& where, const char* what,
+                         unsigned int& value)
+{
+    if (failedBefore(is))
+        return false;
+    if (is.isBinary())
+    {
+        is >> value;
+        return !failedBefore(is);
+    }
+    std::string word;
+    is >> word;
+    if (failedBefore(is))
+        return false;
+    if (!parseUnsigned(word, value))
+        return fail(is, where, "'" + word.substr(0, 40) + "' is not " + what);
+    return true;
 }
 
 /** Reads a point; false (stream exception raised) on a read error or a non-finite value. */
