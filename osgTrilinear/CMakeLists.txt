@@ -78,6 +78,8 @@ set(OSGTRILINEAR_MATH_SOURCES
     src/math/Types.cpp
     src/math/Cuboid.cpp
     src/math/Grid.cpp
+    src/math/GridBatch.cpp
+    src/math/GridBatch.h
     src/math/Cubic.cpp
     src/math/Compose.cpp
     src/math/Inverse.cpp
