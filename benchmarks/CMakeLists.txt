@@ -1,11 +1,39 @@
 # Benchmarks (Google Benchmark); not part of the tests. Build them in Release.
+
+# What the benchmark programs share (common/): the command line, the malloc settings, frame
+# timing over the variants of a scene, meshes, and the bare minimal trilinear shader, whose GLSL
+# files (shaders/) are embedded as the nodekit embeds its own.
+set(OSGTRILINEAR_BENCH_SHADER_FILES
+    ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bench_minimal.vert
+    ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bench_minimal_filtered.vert
+)
+set(OSGTRILINEAR_BENCH_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/BenchEmbeddedShaders.cpp)
+add_custom_command(OUTPUT ${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS}
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS}
+            "-DSHADERS=${OSGTRILINEAR_BENCH_SHADER_FILES}"
+            -DHEADER=BenchShaders.h -DNAMESPACE=benchsupport::embedded
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+    DEPENDS ${OSGTRILINEAR_BENCH_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+    COMMENT "Embedding the benchmarks' GLSL shaders"
+    VERBATIM)
+add_library(osgtrilinear_bench_support STATIC
+    common/BenchSupport.cpp
+    common/CommandLine.cpp
+    common/FrameTiming.cpp
+    common/MinimalDeformGroup.cpp
+    ${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS})
+target_include_directories(osgtrilinear_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(osgtrilinear_bench_support PUBLIC osgTrilinear::Headless)
+
 add_executable(osgtrilinear_bench_math osgtrilinear_bench_math.cpp)
 target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear benchmark::benchmark)
 
 # Frame and cull times of the nodekit on the headless renderer (plain C++ timing loop); run it in
 # Release and read the markdown table it prints.
-add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp)
-target_link_libraries(osgtrilinear_bench_render PRIVATE
+add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp
+    render/FrameExperiment.cpp render/CullExperiment.cpp)
+target_include_directories(osgtrilinear_bench_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
+target_link_libraries(osgtrilinear_bench_render PRIVATE osgtrilinear_bench_support
     osgTrilinear::Headless osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     # Only that it runs: a few frames of small scenes, exit status 0.
@@ -18,7 +46,8 @@ endif()
 add_executable(osgtrilinear_bench_attach osgtrilinear_bench_attach.cpp)
 target_include_directories(osgtrilinear_bench_attach PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
-target_link_libraries(osgtrilinear_bench_attach PRIVATE osgTrilinear::Attachment)
+target_link_libraries(osgtrilinear_bench_attach PRIVATE osgtrilinear_bench_support
+    osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     add_test(NAME AttachBenchmarkSmoke COMMAND osgtrilinear_bench_attach --quick)
     set_tests_properties(AttachBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark)
@@ -26,11 +55,13 @@ endif()
 
 # The paper's experiment table and depth sweep in one run (markdown table and PNG chart into
 # --out); the scenes are those of the helix example.
-add_executable(osgtrilinear_bench_paper osgtrilinear_bench_paper.cpp)
+add_executable(osgtrilinear_bench_paper osgtrilinear_bench_paper.cpp
+    paper/TableExperiment.cpp paper/DepthSweep.cpp paper/PaperReport.cpp)
 target_include_directories(osgtrilinear_bench_paper PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/paper
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_helix
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
-target_link_libraries(osgtrilinear_bench_paper PRIVATE
+target_link_libraries(osgtrilinear_bench_paper PRIVATE osgtrilinear_bench_support
     osgTrilinear::Headless osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     # Only that it runs: a tiny configuration, exit status 0.
@@ -43,7 +74,7 @@ endif()
 # Application programs below a deformation: per-frame and first-frame cost of derived programs
 # against a program that calls the nodekit's functions, the default program and plain OSG.
 add_executable(osgtrilinear_bench_programs osgtrilinear_bench_programs.cpp)
-target_link_libraries(osgtrilinear_bench_programs PRIVATE
+target_link_libraries(osgtrilinear_bench_programs PRIVATE osgtrilinear_bench_support
     osgTrilinear::Headless osgTrilinear::Attachment)
 if(OSGTRILINEAR_BUILD_TESTS)
     add_test(NAME ProgramsBenchmarkSmoke COMMAND osgtrilinear_bench_programs --quick)

@@ -16,8 +16,6 @@
 #include <osg/Geometry>
 #include <osg/Program>
 
-#include <malloc.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +23,9 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+#include "BenchSupport.h"
+#include "CommandLine.h"
 
 namespace
 {
@@ -137,47 +138,37 @@ struct Result
     std::vector<double> first;
 };
 
-double median(std::vector<double> v)
-{
-    if (v.empty())
-        return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-
 } // namespace
 
 int main(int argc, char** argv)
 {
-    // docs/PLATFORM.md: keep llvmpipe's large per-frame buffers mapped, before the first frame.
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_TOP_PAD, 64 << 20);
+    // Before the first frame and before any viewer.
+    benchsupport::applyMallocSettings();
 
     int side = 320, rounds = 3, frames = 20, width = 640, height = 480;
-    for (int i = 1; i < argc; ++i)
-    {
-        const std::string a = argv[i];
-        if (a == "--quick")
-            side = 32, rounds = 1, frames = 2;
-        else if (a == "--side" && i + 1 < argc)
-            side = std::max(2, std::atoi(argv[++i]));
-        else if (a == "--rounds" && i + 1 < argc)
-            rounds = std::max(1, std::atoi(argv[++i]));
-        else if (a == "--size" && i + 2 < argc)
+    benchsupport::CommandLine line(argc, argv,
+                                   "usage: osgtrilinear_bench_programs [--quick] [--side N] "
+                                   "[--rounds N] [--frames N] [--size W H]");
+    const int status = line.parse(
+        [&](const std::string& a)
         {
-            width = std::max(16, std::atoi(argv[++i]));
-            height = std::max(16, std::atoi(argv[++i]));
-        }
-        else if (a == "--frames" && i + 1 < argc)
-            frames = std::max(1, std::atoi(argv[++i]));
-        else
-        {
-            std::fprintf(stderr, "usage: osgtrilinear_bench_programs [--quick] [--side N] "
-                                 "[--rounds N] [--frames N] [--size W H]\n");
-            return 2;
-        }
-    }
+            if (a == "--quick")
+            {
+                side = 32, rounds = 1, frames = 2;
+                return true;
+            }
+            if (a == "--side")
+                return line.integer(side, 2);
+            if (a == "--rounds")
+                return line.integer(rounds);
+            if (a == "--size")
+                return line.integer(width, 16) && line.integer(height, 16);
+            if (a == "--frames")
+                return line.integer(frames);
+            return false;
+        });
+    if (status >= 0)
+        return status;
 
     const char variants[] = {'a', 'b', 'c', 'd'};
     const char* const what[] = {"plain program, undeformed (OpenSceneGraph alone)",
@@ -236,6 +227,7 @@ int main(int argc, char** argv)
         "| variant | what | median frame ms | median first frame ms |\n|---|---|---:|---:|\n");
     for (int v = 0; v < 4; ++v)
         std::printf("| (%c) | %s | %.2f | %.1f |\n", variants[v], what[v],
-                    median(results[v].frames), median(results[v].first));
+                    benchsupport::median(results[v].frames),
+                    benchsupport::median(results[v].first));
     return 0;
 }

@@ -1,76 +1,33 @@
-// The bare minimal trilinear shader of the benchmarks: eight texelFetch and the polynomial,
-// position only, set up outside the nodekit. It is the limit any implementation can reach on the
-// same mesh (issues 6 and 7), so the frame benchmarks measure the nodekit against it.
-#pragma once
+#include "MinimalDeformGroup.h"
 
-#include <osgTrilinear/math/Grid>
+#include "BenchShaders.h"
 
-#include <osg/Group>
 #include <osg/Image>
 #include <osg/Program>
 #include <osg/Texture3D>
 #include <osg/Uniform>
 #include <osgUtil/CullVisitor>
 
+#include <cstdio>
+#include <cstring>
+
 namespace benchsupport
 {
 
-inline const char* const MinimalVertexShader = R"(#version 130
-// Eight texelFetch and the trilinear polynomial, position only: nothing else.
-uniform sampler3D bench_grid;
-uniform ivec3 bench_resolution;
-uniform vec3 bench_domainMin;
-uniform vec3 bench_domainScale;
-uniform mat4 bench_outerModelViewProjection;
-
-void main()
+const char* embedded::findShader(const char* name)
 {
-    vec3 q = (gl_ModelViewMatrix * gl_Vertex).xyz;
-    vec3 s = (q - bench_domainMin) * bench_domainScale;
-    vec3 f = clamp(floor(s), vec3(0.0), vec3(bench_resolution - 1));
-    ivec3 c = ivec3(f);
-    vec3 t = s - f;
-    vec3 p0 = texelFetch(bench_grid, c, 0).xyz;
-    vec3 p1 = texelFetch(bench_grid, c + ivec3(1, 0, 0), 0).xyz;
-    vec3 p2 = texelFetch(bench_grid, c + ivec3(0, 1, 0), 0).xyz;
-    vec3 p3 = texelFetch(bench_grid, c + ivec3(1, 1, 0), 0).xyz;
-    vec3 p4 = texelFetch(bench_grid, c + ivec3(0, 0, 1), 0).xyz;
-    vec3 p5 = texelFetch(bench_grid, c + ivec3(1, 0, 1), 0).xyz;
-    vec3 p6 = texelFetch(bench_grid, c + ivec3(0, 1, 1), 0).xyz;
-    vec3 p7 = texelFetch(bench_grid, c + ivec3(1, 1, 1), 0).xyz;
-    vec3 cx = p1 - p0;
-    vec3 cy = p2 - p0;
-    vec3 cz = p4 - p0;
-    vec3 cxy = p3 - p2 - cx;
-    vec3 cxz = p5 - p4 - cx;
-    vec3 cyz = p6 - p4 - cy;
-    vec3 cxyz = p7 - p6 - p5 + p4 - cxy;
-    vec3 p = p0 + cx * t.x + cy * t.y + cz * t.z + cxy * (t.x * t.y) + cxz * (t.x * t.z) +
-             cyz * (t.y * t.z) + cxyz * (t.x * t.y * t.z);
-    gl_Position = bench_outerModelViewProjection * vec4(p, 1.0);
+    for (unsigned int i = 0; i < shaderFileCount; ++i)
+        if (!std::strcmp(shaderFiles[i].name, name))
+            return shaderFiles[i].source;
+    std::fprintf(stderr, "error: no embedded shader %s\n", name);
+    return nullptr;
 }
-)";
-
-// The same limit with one filtered fetch (the paper's way, the HARDWARE mode's): the texture
-// unit's trilinear filter does the interpolation, inside the domain only.
-inline const char* const MinimalFilteredVertexShader = R"(#version 130
-uniform sampler3D bench_grid;
-uniform ivec3 bench_resolution;
-uniform vec3 bench_domainMin;
-uniform vec3 bench_domainScale;
-uniform mat4 bench_outerModelViewProjection;
-
-void main()
-{
-    vec3 q = (gl_ModelViewMatrix * gl_Vertex).xyz;
-    vec3 s = (q - bench_domainMin) * bench_domainScale;
-    vec3 p = texture(bench_grid, (s + 0.5) / vec3(bench_resolution + 1)).xyz;
-    gl_Position = bench_outerModelViewProjection * vec4(p, 1.0);
-}
-)";
 
 // Below this group the model-view matrix is the linear part only (as below the nodekit's
 // deformations) and culling is off, since the shader deforms later.
+namespace
+{
+
 class MinimalDeformCullCallback : public osg::NodeCallback
 {
 public:
@@ -96,12 +53,10 @@ public:
     }
 };
 
-// A group that draws its children through the minimal shader with grid g, the grid's space
-// mapped to clip space by outerMVP (OSG's row-vector convention: view * projection); filtered:
-// the one-fetch shader instead of the eight texelFetch.
-inline osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& g,
-                                                       const osg::Matrixd& outerMVP,
-                                                       bool filtered = false)
+} // namespace
+
+osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& g,
+                                                const osg::Matrixd& outerMVP, bool filtered)
 {
     const osgTrilinear::math::IVec3 n = g.resolution();
     osg::ref_ptr<osg::Image> image = new osg::Image;
@@ -130,8 +85,9 @@ inline osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math:
 
     osg::ref_ptr<osg::Program> program = new osg::Program;
     program->setName(filtered ? "bench_minimal_filtered" : "bench_minimal_trilinear");
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, filtered ? MinimalFilteredVertexShader
-                                                                     : MinimalVertexShader));
+    const char* source =
+        embedded::findShader(filtered ? "bench_minimal_filtered.vert" : "bench_minimal.vert");
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, source ? source : ""));
 
     const unsigned int unit = 7;
     osg::ref_ptr<osg::Group> group = new osg::Group;

@@ -1,0 +1,281 @@
+// Part 2 of osgtrilinear_bench_render: the cull time of a helix of small spheres, each under its
+// own transform (MatrixTransform, linear TrilinearTransform, non-linear TrilinearTransform)
+// below one global non-linear DeformationGrid, against plain MatrixTransforms, with the
+// composition time per object.
+#include "RenderBenchmark.h"
+
+#include "BenchSupport.h"
+#include "FrameTiming.h"
+
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/Statistics>
+#include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/math/Deformations>
+
+#include <osg/MatrixTransform>
+#include <osg/Switch>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace renderbench
+{
+
+namespace
+{
+
+using namespace benchsupport;
+namespace m = osgTrilinear::math;
+
+const double HelixRadius = 15.0, HelixHeight = 30.0, Turns = 10.0, SphereRadius = 0.5;
+
+// The four variants: child i of the switch is variant i.
+std::vector<Variant> cullVariants()
+{
+    const char* const table[4][2] = {
+        {"M", "MatrixTransform per sphere, no deformation (plain OSG)"},
+        {"GM", "MatrixTransform per sphere below the global grid"},
+        {"GL", "linear TrilinearTransform per sphere below the global grid"},
+        {"GN", "non-linear TrilinearTransform per sphere below the global grid"}};
+    std::vector<Variant> variants(4);
+    for (std::size_t i = 0; i < 4; ++i)
+    {
+        variants[i].key = table[i][0];
+        variants[i].description = table[i][1];
+    }
+    return variants;
+}
+
+struct HelixScene
+{
+    osg::ref_ptr<osg::Geometry> sphere;
+    std::vector<osg::Vec3d> centres;
+    osg::ref_ptr<osg::Group> plain; ///< variant M, also the scene the view homes on
+    osg::ref_ptr<osg::Switch> sw;
+    std::vector<osg::ref_ptr<osgTrilinear::TrilinearTransform>> nonLinearNodes; ///< of GN
+
+    void addMatrixHelix(osg::Group* g) const
+    {
+        const double r = SphereRadius;
+        for (const osg::Vec3d& c : centres)
+        {
+            osg::ref_ptr<osg::MatrixTransform> mt =
+                new osg::MatrixTransform(osg::Matrixd::scale(r, r, r) * osg::Matrixd::translate(c));
+            mt->addChild(sphere.get());
+            g->addChild(mt.get());
+        }
+    }
+
+    // Each sphere under a TrilinearTransform on its bounding cube; non-linear: corner 7 moved
+    // by 0.1 of the sphere radius.
+    void addTrilinearHelix(osg::Group* g, bool nonLinear)
+    {
+        const osg::BoundingBoxd unitBox(-1, -1, -1, 1, 1, 1);
+        const double r = SphereRadius;
+        for (const osg::Vec3d& c : centres)
+        {
+            osg::ref_ptr<osgTrilinear::TrilinearTransform> tt =
+                new osgTrilinear::TrilinearTransform;
+            tt->setDomain(unitBox);
+            for (unsigned int k = 0; k < 8; ++k)
+            {
+                osg::Vec3d corner = c + unitBox.corner(k) * r;
+                if (nonLinear && k == 7)
+                    corner += osg::Vec3d(0.1, 0.1, 0.1) * r; // a little non-linear
+                tt->setCorner(k, corner);
+            }
+            tt->addChild(sphere.get());
+            g->addChild(tt.get());
+            if (nonLinear)
+                nonLinearNodes.push_back(tt);
+        }
+    }
+};
+
+HelixScene buildHelix(const Config& cfg)
+{
+    HelixScene scene;
+    const int count = cfg.helixCount;
+    scene.sphere = makeSphere(cfg.helixRings, cfg.helixSegments);
+    for (int i = 0; i < count; ++i)
+    {
+        const double t = count > 1 ? double(i) / double(count - 1) : 0.0;
+        const double a = 2.0 * osg::PI * Turns * t;
+        scene.centres.push_back(osg::Vec3d(HelixRadius * std::cos(a), HelixRadius * std::sin(a),
+                                           HelixHeight * (t - 0.5)));
+    }
+    // The global non-linear grid over the helix: a twist of 90 degrees about z, 8x8x8 cells.
+    const double r = SphereRadius;
+    const m::Box helixBox(
+        m::Vec3(-HelixRadius - 2 * r, -HelixRadius - 2 * r, -0.5 * HelixHeight - 2 * r),
+        m::Vec3(HelixRadius + 2 * r, HelixRadius + 2 * r, 0.5 * HelixHeight + 2 * r));
+    m::Grid global;
+    m::Grid::sample(m::IVec3(8), helixBox, m::twist(helixBox, m::Axis::Z, 0.5 * osg::PI), global);
+    auto globalGrid = [&]()
+    {
+        osg::ref_ptr<osgTrilinear::DeformationGrid> d = new osgTrilinear::DeformationGrid;
+        d->setGrid(global);
+        return d;
+    };
+
+    scene.plain = new osg::Group;
+    scene.addMatrixHelix(scene.plain.get());
+    osg::ref_ptr<osgTrilinear::DeformationGrid> gridMatrix = globalGrid();
+    scene.addMatrixHelix(gridMatrix.get());
+    osg::ref_ptr<osgTrilinear::DeformationGrid> gridLinear = globalGrid();
+    scene.addTrilinearHelix(gridLinear.get(), false);
+    osg::ref_ptr<osgTrilinear::DeformationGrid> gridNonLinear = globalGrid();
+    scene.addTrilinearHelix(gridNonLinear.get(), true);
+    if (gridLinear->getNumChildren() > 0 &&
+        !static_cast<osgTrilinear::DeformationNode*>(gridLinear->getChild(0))->isLinear())
+        std::fprintf(stderr, "warning: the 'linear' TrilinearTransforms are not linear\n");
+    if (!scene.nonLinearNodes.empty() && scene.nonLinearNodes[0]->isLinear())
+        std::fprintf(stderr, "warning: the 'non-linear' TrilinearTransforms are linear\n");
+
+    scene.sw = new osg::Switch;
+    scene.sw->getOrCreateStateSet()->setAttributeAndModes(makeMaterial().get());
+    scene.sw->addChild(scene.plain.get());
+    scene.sw->addChild(gridMatrix.get());
+    scene.sw->addChild(gridLinear.get());
+    scene.sw->addChild(gridNonLinear.get());
+    return scene;
+}
+
+// What the measurement found besides the variants' samples.
+struct CullRun
+{
+    osgTrilinear::DeformationStatistics steady; ///< over the interleaved rounds
+    std::vector<double> recomposeCull;          ///< cull ms of the recomposition frames
+    unsigned int recompositions = 0;            ///< compositions in the last of them
+    bool ok = true;
+};
+
+CullRun measureCull(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, HelixScene& scene,
+                    std::vector<Variant>& variants)
+{
+    CullRun run;
+    // The first frame of each variant: everything composes then (one warm-up frame each).
+    for (std::size_t v = 0; v < variants.size(); ++v)
+        run.ok = runVariant(viewer, scene.sw.get(), unsigned(v), variants[v], 1, 0) && run.ok;
+    osgTrilinear::resetDeformationStatistics();
+    run.ok =
+        runRounds(viewer, scene.sw.get(), variants, cfg.cullRounds, 1, cfg.cullFramesPerRound) &&
+        run.ok;
+    run.steady = osgTrilinear::getDeformationStatistics();
+
+    // Recomposition in steady state: every non-linear TrilinearTransform changed (the same
+    // corner set again bumps its revision), then one frame.
+    const int recomposeFrames = std::max(1, cfg.cullRounds);
+    scene.sw->setSingleChildOn(3);
+    renderTimed(viewer);
+    for (int i = 0; i < recomposeFrames; ++i)
+    {
+        for (const auto& tt : scene.nonLinearNodes)
+            tt->setCorner(7, tt->getCorner(7));
+        const FrameSample s = renderTimed(viewer);
+        run.recompositions = s.compositions;
+        run.recomposeCull.push_back(s.cullMs);
+    }
+    return run;
+}
+
+void printCullTable(const Config& cfg, const HelixScene& scene,
+                    const std::vector<Variant>& variants)
+{
+    std::printf("## 2. Cull time of a helix of %d small spheres\n\n", cfg.helixCount);
+    std::printf("Scene: %d spheres (radius %.1f, %d rings x %d segments, %u triangles, one shared "
+                "geometry) on a helix (radius %.0f, height %.0f, %.0f turns), each under its own "
+                "transform; the global grid is a twist of 90 degrees about z on 8x8x8 cells; the "
+                "non-linear TrilinearTransforms have corner 7 moved by 0.1 of the sphere radius. "
+                "Viewport %dx%d, SingleThreaded, near/far computed. Cull = osgViewer camera stats "
+                "\"Cull traversal time taken\". %d rounds x %d frames per variant, interleaved, "
+                "after a first frame per variant.\n\n",
+                cfg.helixCount, SphereRadius, cfg.helixRings, cfg.helixSegments,
+                triangleCount(*scene.sphere), HelixRadius, HelixHeight, Turns, cfg.cullWidth,
+                cfg.cullHeight, cfg.cullRounds, cfg.cullFramesPerRound);
+    const double base = median(variants[0].cull);
+    std::printf("| row | what | median cull ms | p10-p90 ms | cull / (M) | first-frame cull ms | "
+                "compositions in first frame | median draw ms | median frame ms | drawables |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (const Variant& v : variants)
+    {
+        const double med = median(v.cull);
+        std::printf("| %s | %s | %.3f | %.3f-%.3f | %.2f | %.2f | %u | %.2f | %.2f | %.0f%s |\n",
+                    v.key.c_str(), v.description.c_str(), med, percentile(v.cull, 0.1),
+                    percentile(v.cull, 0.9), base > 0.0 ? med / base : 0.0, v.first.cullMs,
+                    v.first.compositions, median(v.draw), median(v.wall), v.drawables,
+                    v.countsDiffer ? " (varied!)" : "");
+    }
+}
+
+void printCullFigures(const Config& cfg, const HelixScene& scene,
+                      const std::vector<Variant>& variants, const CullRun& run)
+{
+    const int count = cfg.helixCount;
+    const double base = median(variants[0].cull);
+    const double gn = median(variants[3].cull);
+    const double perObjectFirst = (variants[3].first.cullMs - gn) / double(count) * 1000.0;
+    const double perObjectRecompose = (median(run.recomposeCull) - gn) / double(count) * 1000.0;
+    std::printf("\n| cull figure | value | note |\n|---|---:|---|\n");
+    std::printf(
+        "| (GN)/(M) non-linear TrilinearTransforms / MatrixTransforms | %.2f | goal <= 1.5: "
+        "%s |\n",
+        base > 0.0 ? gn / base : 0.0, base > 0.0 && gn / base <= 1.5 ? "met" : "NOT met");
+    std::printf("| (GN)/(GM) | %.2f | same global grid above both |\n",
+                median(variants[1].cull) > 0.0 ? gn / median(variants[1].cull) : 0.0);
+    std::printf("| (GL)/(M) linear TrilinearTransforms / MatrixTransforms | %.2f | |\n",
+                base > 0.0 ? median(variants[2].cull) / base : 0.0);
+    std::printf("| steady cull per object, (GN) | %.2f us | (M): %.2f us |\n",
+                gn / double(count) * 1000.0, base / double(count) * 1000.0);
+    std::printf("| composition per object, first frame ((GN) first - steady) / %d | %.2f us | %u "
+                "compositions |\n",
+                count, perObjectFirst, variants[3].first.compositions);
+    std::printf("| recomposition per object, all %zu changed ((GN) frame - steady) / %d | %.2f us "
+                "| median of %zu frames, %.2f ms cull, %u compositions per frame |\n",
+                scene.nonLinearNodes.size(), count, perObjectRecompose, run.recomposeCull.size(),
+                median(run.recomposeCull), run.recompositions);
+    std::printf("| compositions during the %d steady frames of all rows | %u | 0 expected |\n\n",
+                cfg.cullRounds * (cfg.cullFramesPerRound + 1) * int(variants.size()),
+                run.steady.compositions);
+    for (const Variant& v : variants)
+        if (v.countsDiffer)
+            std::printf("WARNING: the drawable count of %s varied between frames\n", v.key.c_str());
+    for (std::size_t i = 1; i < variants.size(); ++i)
+        if (variants[i].drawables != variants[0].drawables)
+            std::printf("WARNING: %s drew %.0f drawables, M drew %.0f\n", variants[i].key.c_str(),
+                        variants[i].drawables, variants[0].drawables);
+}
+
+} // namespace
+
+bool runCullBenchmark(const Config& cfg)
+{
+    HelixScene scene = buildHelix(cfg);
+    osgTrilinear::RenderOptions options;
+    options.width = cfg.cullWidth;
+    options.height = cfg.cullHeight;
+    options.captureColor = false;
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
+    if (!viewer->valid())
+    {
+        std::fprintf(stderr, "error: no headless context\n");
+        return false;
+    }
+    enableStats(*viewer);
+    // Home on the undeformed helix (the twist keeps it in the same cylinder).
+    viewer->setSceneData(scene.plain.get());
+    viewer->setViewMatrix(viewer->getCamera()->getViewMatrix());
+    viewer->setSceneData(scene.sw.get());
+
+    std::vector<Variant> variants = cullVariants();
+    const CullRun run = measureCull(cfg, *viewer, scene, variants);
+    releaseDefaultPrograms(*viewer);
+    printCullTable(cfg, scene, variants);
+    printCullFigures(cfg, scene, variants, run);
+    return run.ok;
+}
+
+} // namespace renderbench

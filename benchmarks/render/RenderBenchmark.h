@@ -1,0 +1,31 @@
+// The two experiments of osgtrilinear_bench_render (see its main file): the frame time of a lit
+// scene (FrameExperiment.cpp) and the cull time of a helix of small spheres (CullExperiment.cpp).
+#pragma once
+
+namespace renderbench
+{
+
+struct Config
+{
+    bool quick = false;
+    bool runFrame = true;
+    bool runCull = true;
+    // Part 1: a grid of gridX x gridZ spheres of rings x segments.
+    int gridX = 4, gridZ = 4;
+    int rings = 96, segments = 100;
+    int frameWidth = 640, frameHeight = 480;
+    int frameRounds = 5, framesPerRound = 10, warmupFrames = 2;
+    // Part 2: a helix of helixCount spheres.
+    int helixCount = 2500;
+    int helixRings = 6, helixSegments = 8;
+    int cullWidth = 320, cullHeight = 240;
+    int cullRounds = 5, cullFramesPerRound = 10;
+};
+
+/** Part 1: prints its tables; false when a frame was not drawn or the setup failed. */
+bool runFrameBenchmark(const Config& cfg);
+
+/** Part 2: prints its tables; false when a frame was not drawn or the setup failed. */
+bool runCullBenchmark(const Config& cfg);
+
+} // namespace renderbench
