@@ -40,19 +40,14 @@ bool writeMarkdown(const std::string& path)
     return true;
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+// Reads the command line into cfg: -1 to go on, else the exit status.
+int parseArguments(int argc, char** argv, paperbench::Config& cfg)
 {
-    // Before the first frame and before any viewer.
-    benchsupport::applyMallocSettings();
-
-    paperbench::Config cfg;
     benchsupport::CommandLine line(
         argc, argv,
         "usage: osgtrilinear_bench_paper [--quick] [--scale S] [--out DIR] [--rounds N]\n"
         "  [--frames N] [--size W H] [--sweep-mesh RINGS SEGMENTS]");
-    const int status = line.parse(
+    return line.parse(
         [&](const std::string& a)
         {
             if (a == "--quick")
@@ -83,6 +78,17 @@ int main(int argc, char** argv)
                 return line.integer(cfg.sweepRings) && line.integer(cfg.sweepSegments);
             return false;
         });
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    // Before the first frame and before any viewer.
+    benchsupport::applyMallocSettings();
+
+    paperbench::Config cfg;
+    const int status = parseArguments(argc, argv, cfg);
     if (status >= 0)
         return status;
     if (!osgDB::makeDirectory(cfg.out))

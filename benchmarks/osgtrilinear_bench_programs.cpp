@@ -138,6 +138,34 @@ struct Result
     std::vector<double> first;
 };
 
+// One round of a variant on a fresh viewer (so that its first frame compiles its program): the
+// first frame, a warm-up and frames timed frames; false when one was not drawn.
+bool measure(const osgTrilinear::RenderOptions& o, char variant, int side, int frames,
+             Result& result)
+{
+    osg::ref_ptr<osg::Node> sheet = makeSheet(side, side);
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(o);
+    if (!viewer->valid())
+    {
+        std::fprintf(stderr, "error: no headless context\n");
+        return false;
+    }
+    viewer->setSceneData(makeScene(variant, sheet.get()).get());
+    double t = nowMs();
+    if (!viewer->renderFrame().drawn)
+        return false;
+    result.first.push_back(nowMs() - t);
+    viewer->renderFrame(); // warm-up
+    for (int f = 0; f < frames; ++f)
+    {
+        t = nowMs();
+        if (!viewer->renderFrame().drawn)
+            return false;
+        result.frames.push_back(nowMs() - t);
+    }
+    return true;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -188,28 +216,9 @@ int main(int argc, char** argv)
         for (int k = 0; k < 4; ++k)
         {
             const int v = (k + round) % 4;
-            osg::ref_ptr<osg::Node> sheet = makeSheet(side, side);
-            osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(o);
-            if (!viewer->valid())
-            {
-                std::fprintf(stderr, "error: no headless context\n");
+            if (!measure(o, variants[v], side, frames, results[v]))
                 return 1;
-            }
-            viewer->setSceneData(makeScene(variants[v], sheet.get()).get());
-            double t = nowMs();
-            if (!viewer->renderFrame().drawn)
-                return 1;
-            results[v].first.push_back(nowMs() - t);
-            viewer->renderFrame(); // warm-up
-            for (int f = 0; f < frames; ++f)
-            {
-                t = nowMs();
-                if (!viewer->renderFrame().drawn)
-                    return 1;
-                results[v].frames.push_back(nowMs() - t);
-            }
         }
-
     // The derivation itself (source rewrite and program copy) and a cached look-up, on the CPU.
     osg::ref_ptr<osg::Program> plain = program(PlainVertex, false);
     double t0 = nowMs();
