@@ -77,10 +77,15 @@ add_executable(osgTrilinearNodesGLTest
     nodes/NormalMethodGLTest.cpp
     nodes/PickingGLTest.cpp
     nodes/FixedFunctionScene.h
+    nodes/FixedFunctionFidelityCases.cpp
     nodes/FixedFunctionFidelityGLTest.cpp
     nodes/FixedFunctionFidelityMoreGLTest.cpp
     nodes/UserShaderGLTest.cpp
     nodes/StagedEvaluationGLTest.cpp
+    nodes/DropInCorpus.h
+    nodes/DropInCorpusScenes.cpp
+    nodes/DropInCorpusTextureCases.cpp
+    nodes/DropInCorpusStateCases.cpp
     nodes/DropInCorpusGLTest.cpp
     nodes/LatticeEditorGLTest.cpp
     nodes/PlacedNodesGLTest.cpp

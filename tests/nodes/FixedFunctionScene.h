@@ -152,6 +152,9 @@ inline void PrintTo(const FeatureCase& c, std::ostream* os)
     *os << c.name;
 }
 
+// The parameterised cases of FixedFunctionFidelityGLTest (FixedFunctionFidelityCases.cpp).
+std::vector<FeatureCase> fidelityCases();
+
 // The identity on the content's box, not linear: a 4x4x4 grid whose middle 2x2x2 cells hold the
 // content, with one corner of the domain moved (that changes the polynomial of the corner cell
 // only, which holds no geometry).
