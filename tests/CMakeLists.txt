@@ -26,7 +26,8 @@ add_executable(osgTrilinearNodesTest
     nodes/LatticeCageTest.cpp
     nodes/CubicNodeTest.cpp
 )
-target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear
+    osgTrilinearSceneSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
 
 # Attachments (anchors on deforming hosts) without a GL context; the figure of the example.
@@ -48,12 +49,16 @@ target_include_directories(osgTrilinearTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE
 target_include_directories(osgTrilinearTestSupport SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(osgTrilinearTestSupport PUBLIC ${OPENSCENEGRAPH_LIBRARIES} GTest::gtest)
 
-# The identity oracle of issue 10 and the scenes of the fidelity tests (need the nodekit).
+# Meshes, textures and deformation nodes the tests share (the nodekit, no GL context).
+add_library(osgTrilinearSceneSupport STATIC support/TestScenes.cpp support/TestScenes.h)
+target_include_directories(osgTrilinearSceneSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osgTrilinearSceneSupport PUBLIC osgTrilinear::osgTrilinear)
+
+# The identity oracle of issue 10 (needs the headless renderer).
 add_library(osgTrilinearOracleSupport STATIC
-    support/DropInOracle.cpp support/DropInOracle.h
-    support/TestScenes.cpp support/TestScenes.h)
+    support/DropInOracle.cpp support/DropInOracle.h)
 target_link_libraries(osgTrilinearOracleSupport PUBLIC
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport)
+    osgTrilinear::Headless osgTrilinearSceneSupport osgTrilinearTestSupport)
 
 # GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa or EGL, llvmpipe here).
 add_executable(osgTrilinearHeadlessGLTest
@@ -188,7 +193,8 @@ add_executable(osgTrilinearChurnGLTest
     churn/ChurnGLTest.cpp
 )
 target_link_libraries(osgTrilinearChurnGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearSceneSupport
+    osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearChurnGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 if(OSGTRILINEAR_BUILD_PLUGINS)

@@ -10,6 +10,8 @@
 
 #include "ChurnTestUtil.h"
 
+#include <support/TestScenes.h>
+
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/MatrixTransform>
@@ -29,21 +31,7 @@ using namespace churntest;
 namespace
 {
 
-// A non-linear cuboid over box, its top corners pulled by amount (never linear for amount > 0).
-osg::ref_ptr<TrilinearTransform> bentCuboid(const osg::BoundingBoxd& box, double amount)
-{
-    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
-    t->setDomain(box);
-    for (unsigned int i = 0; i < 8; ++i)
-    {
-        osg::Vec3d c((i & 1) ? box.xMax() : box.xMin(), (i & 2) ? box.yMax() : box.yMin(),
-                     (i & 4) ? box.zMax() : box.zMin());
-        if (i == 7)
-            c += osg::Vec3d(0.2, -0.1, 0.15) * amount;
-        t->setCorner(i, c);
-    }
-    return t;
-}
+using testsupport::bentCuboid;
 
 osg::ref_ptr<DeformationGrid> bentGrid(const osg::BoundingBoxd& box, int n)
 {

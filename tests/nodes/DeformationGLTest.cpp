@@ -10,6 +10,7 @@
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>
+#include <support/TestScenes.h>
 
 #include <osg/AutoTransform>
 #include <osg/Geode>
@@ -34,40 +35,14 @@ namespace
 const osg::Vec4 Background(0.2f, 0.2f, 0.4f, 1.0f);
 const osg::Vec4ub BackgroundUB(51, 51, 102, 255);
 
-// A lat-long sphere (or, with flat = true, a tessellated plane) with normals.
+// A lat-long sphere with normals and one white colour.
 osg::ref_ptr<osg::Geometry> makeSphere(const osg::Vec3& centre, float radius, int slices,
                                        int stacks)
 {
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-    osg::ref_ptr<osg::Vec3Array> n = new osg::Vec3Array;
-    for (int j = 0; j <= stacks; ++j)
-        for (int i = 0; i <= slices; ++i)
-        {
-            const double phi = osg::PI * j / stacks, theta = 2.0 * osg::PI * i / slices;
-            const osg::Vec3 d(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta),
-                              std::cos(phi));
-            v->push_back(centre + d * radius);
-            n->push_back(d);
-        }
-    osg::ref_ptr<osg::DrawElementsUInt> e = new osg::DrawElementsUInt(GL_TRIANGLES);
-    for (int j = 0; j < stacks; ++j)
-        for (int i = 0; i < slices; ++i)
-        {
-            const unsigned a = j * (slices + 1) + i, b = a + 1, c = a + slices + 1, d = c + 1;
-            e->push_back(a);
-            e->push_back(c);
-            e->push_back(b);
-            e->push_back(b);
-            e->push_back(c);
-            e->push_back(d);
-        }
-    g->setVertexArray(v.get());
-    g->setNormalArray(n.get(), osg::Array::BIND_PER_VERTEX);
+    osg::ref_ptr<osg::Geometry> g = testsupport::makeSphere(centre, radius, slices, stacks);
     osg::ref_ptr<osg::Vec4Array> colours = new osg::Vec4Array;
     colours->push_back(osg::Vec4(1, 1, 1, 1));
     g->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
-    g->addPrimitiveSet(e.get());
     return g;
 }
 

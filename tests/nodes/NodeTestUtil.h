@@ -8,6 +8,8 @@
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
 
+#include <support/TestScenes.h>
+
 #include <osg/BoundingBox>
 #include <osg/BoundingSphere>
 #include <osg/Geode>
@@ -272,41 +274,9 @@ inline double maxAbs(const osg::Matrixd& a)
     return m;
 }
 
-/** A closed lat-long sphere of triangles (one DrawElements, so primitive indices vary). */
-inline osg::ref_ptr<osg::Geometry> makeSphere(const osg::Vec3& center, float radius,
-                                              unsigned int slices = 16, unsigned int stacks = 10)
-{
-    osg::ref_ptr<osg::Geometry> geom = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-    for (unsigned int s = 0; s <= stacks; ++s)
-    {
-        const double phi = Pi * double(s) / double(stacks);
-        for (unsigned int a = 0; a <= slices; ++a)
-        {
-            const double theta = 2.0 * Pi * double(a) / double(slices);
-            v->push_back(center + osg::Vec3(float(std::sin(phi) * std::cos(theta)),
-                                            float(std::sin(phi) * std::sin(theta)),
-                                            float(std::cos(phi))) *
-                                      radius);
-        }
-    }
-    osg::ref_ptr<osg::DrawElementsUInt> tris = new osg::DrawElementsUInt(GL_TRIANGLES);
-    for (unsigned int s = 0; s < stacks; ++s)
-        for (unsigned int a = 0; a < slices; ++a)
-        {
-            const unsigned int i0 = s * (slices + 1) + a, i1 = i0 + 1, i2 = i0 + slices + 1,
-                               i3 = i2 + 1;
-            tris->push_back(i0);
-            tris->push_back(i2);
-            tris->push_back(i1);
-            tris->push_back(i1);
-            tris->push_back(i2);
-            tris->push_back(i3);
-        }
-    geom->setVertexArray(v.get());
-    geom->addPrimitiveSet(tris.get());
-    return geom;
-}
+/** A closed lat-long sphere of triangles (one DrawElements, so primitive indices vary), with
+ *  unit normals (tests/support/TestScenes.h). */
+using testsupport::makeSphere;
 
 /** A dense block of points (as GL_POINTS) filling a box: the content of a deformed domain. */
 inline osg::ref_ptr<osg::Geometry> makeBlock(const osg::BoundingBoxd& b, unsigned int n = 12)

@@ -8,6 +8,7 @@
 #include <osgTrilinear/math/Inverse>
 
 #include <support/ImageCompare.h>
+#include <support/TestScenes.h>
 
 #include <osg/Geode>
 #include <osg/Geometry>
@@ -25,36 +26,10 @@ namespace
 
 const osg::Vec4ub Background(51, 51, 102, 255);
 
-osg::ref_ptr<osg::Geometry> sphere(const osg::Vec3& centre, float radius, int slices, int stacks)
-{
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array, n = new osg::Vec3Array;
-    for (int j = 0; j <= stacks; ++j)
-        for (int i = 0; i <= slices; ++i)
-        {
-            const double phi = osg::PI * j / stacks, theta = 2.0 * osg::PI * i / slices;
-            const osg::Vec3 d(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta),
-                              std::cos(phi));
-            v->push_back(centre + d * radius);
-            n->push_back(d);
-        }
-    osg::ref_ptr<osg::DrawElementsUInt> e = new osg::DrawElementsUInt(GL_TRIANGLES);
-    for (int j = 0; j < stacks; ++j)
-        for (int i = 0; i < slices; ++i)
-        {
-            const unsigned a = j * (slices + 1) + i, b = a + 1, c = a + slices + 1, d = c + 1;
-            for (unsigned idx : {a, c, b, b, c, d})
-                e->push_back(idx);
-        }
-    g->setVertexArray(v.get());
-    g->setNormalArray(n.get(), osg::Array::BIND_PER_VERTEX);
-    g->addPrimitiveSet(e.get());
-    return g;
-}
-
 struct PickScene
 {
-    osg::ref_ptr<osg::Geometry> geometry = sphere(osg::Vec3(0, 0, 0), 1.0f, 48, 24);
+    osg::ref_ptr<osg::Geometry> geometry =
+        testsupport::makeSphere(osg::Vec3(0, 0, 0), 1.0f, 48, 24);
     osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
     osg::ref_ptr<HeadlessViewer> viewer;
     osg::ref_ptr<osg::Image> image;

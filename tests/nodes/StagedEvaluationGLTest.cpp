@@ -12,6 +12,7 @@
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>
+#include <support/TestScenes.h>
 #include <support/VertexReadback.h>
 
 #include "NodeTestUtil.h"
@@ -51,18 +52,7 @@ osg::ref_ptr<DeformationGrid> sampled(const m::Box& box, const m::IVec3& res, co
 // A non-linear cuboid over box: its corners pushed about (a taper and a shear of one corner).
 osg::ref_ptr<TrilinearTransform> bentCuboid(const osg::BoundingBoxd& box, double amount)
 {
-    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
-    t->setDomain(box);
-    for (unsigned int i = 0; i < 8; ++i)
-    {
-        osg::Vec3d c((i & 1) ? box.xMax() : box.xMin(), (i & 2) ? box.yMax() : box.yMin(),
-                     (i & 4) ? box.zMax() : box.zMin());
-        if (i & 4)
-            c = osg::Vec3d(c.x() * (1.0 - 0.3 * amount), c.y() * (1.0 - 0.3 * amount), c.z());
-        if (i == 7)
-            c += osg::Vec3d(0.2, -0.1, 0.15) * amount;
-        t->setCorner(i, c);
-    }
+    osg::ref_ptr<TrilinearTransform> t = testsupport::bentCuboid(box, amount, 0.3);
     EXPECT_FALSE(t->isLinear());
     return t;
 }

@@ -44,6 +44,36 @@ osg::ref_ptr<osg::Geometry> makeLatLongSphere(float radius, int slices, int stac
     return g;
 }
 
+osg::ref_ptr<osg::Geometry> makeSphere(const osg::Vec3& centre, float radius, unsigned int slices,
+                                       unsigned int stacks)
+{
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    osg::ref_ptr<osg::Vec3Array> n = new osg::Vec3Array;
+    for (unsigned int j = 0; j <= stacks; ++j)
+        for (unsigned int i = 0; i <= slices; ++i)
+        {
+            const double phi = osg::PI * double(j) / double(stacks);
+            const double theta = 2.0 * osg::PI * double(i) / double(slices);
+            const osg::Vec3 d(float(std::sin(phi) * std::cos(theta)),
+                              float(std::sin(phi) * std::sin(theta)), float(std::cos(phi)));
+            v->push_back(centre + d * radius);
+            n->push_back(d);
+        }
+    osg::ref_ptr<osg::DrawElementsUInt> e = new osg::DrawElementsUInt(GL_TRIANGLES);
+    for (unsigned int j = 0; j < stacks; ++j)
+        for (unsigned int i = 0; i < slices; ++i)
+        {
+            const unsigned a = j * (slices + 1) + i, b = a + 1, c = a + slices + 1, d = c + 1;
+            for (unsigned idx : {a, c, b, b, c, d})
+                e->push_back(idx);
+        }
+    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+    g->setVertexArray(v.get());
+    g->setNormalArray(n.get(), osg::Array::BIND_PER_VERTEX);
+    g->addPrimitiveSet(e.get());
+    return g;
+}
+
 osg::ref_ptr<osg::Geometry> makeFloor(float half, float z, int cells)
 {
     osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
@@ -95,6 +125,24 @@ osg::ref_ptr<osg::Texture2D> makeCheckerTexture()
     t->setFilter(osg::Texture::MAG_FILTER, osg::Texture::LINEAR);
     t->setWrap(osg::Texture::WRAP_S, osg::Texture::REPEAT);
     t->setWrap(osg::Texture::WRAP_T, osg::Texture::REPEAT);
+    return t;
+}
+
+osg::ref_ptr<osgTrilinear::TrilinearTransform> bentCuboid(const osg::BoundingBoxd& box,
+                                                          double amount, double taper)
+{
+    osg::ref_ptr<osgTrilinear::TrilinearTransform> t = new osgTrilinear::TrilinearTransform;
+    t->setDomain(box);
+    for (unsigned int i = 0; i < 8; ++i)
+    {
+        osg::Vec3d c((i & 1) ? box.xMax() : box.xMin(), (i & 2) ? box.yMax() : box.yMin(),
+                     (i & 4) ? box.zMax() : box.zMin());
+        if (taper > 0.0 && (i & 4))
+            c = osg::Vec3d(c.x() * (1.0 - taper * amount), c.y() * (1.0 - taper * amount), c.z());
+        if (i == 7)
+            c += osg::Vec3d(0.2, -0.1, 0.15) * amount;
+        t->setCorner(i, c);
+    }
     return t;
 }
 
