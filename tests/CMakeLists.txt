@@ -86,7 +86,9 @@ add_executable(osgTrilinearNodesGLTest
     nodes/FixedFunctionFidelityGLTest.cpp
     nodes/FixedFunctionFidelityMoreGLTest.cpp
     nodes/UserShaderGLTest.cpp
+    nodes/StagedTestUtil.h
     nodes/StagedEvaluationGLTest.cpp
+    nodes/LargeCoordinatesGLTest.cpp
     nodes/DropInCorpus.h
     nodes/DropInCorpusScenes.cpp
     nodes/DropInCorpusTextureCases.cpp
