@@ -6,7 +6,9 @@ add_executable(osgTrilinearMathTest
     math/MathTestUtil.h
     math/TypesTest.cpp
     math/CuboidTest.cpp
+    math/GridTestUtil.h
     math/GridTest.cpp
+    math/GridInputTest.cpp
     math/ComposeTest.cpp
     math/InverseTest.cpp
     math/CubicTest.cpp

@@ -11,14 +11,13 @@
 #include <limits>
 
 using namespace osgTrilinear::math;
+using testutil::Inf;
+using testutil::NaN;
 using testutil::Pi;
 using testutil::Rng;
 
 namespace
 {
-
-const double NaN = std::numeric_limits<double>::quiet_NaN();
-const double Inf = std::numeric_limits<double>::infinity();
 
 // max |C(q) - G(L(q))| at random points of L's domain: our own measurement, independent of
 // compositionError() (which looks at cell centres only).

@@ -8,13 +8,12 @@
 #include <limits>
 
 using namespace osgTrilinear::math;
+using testutil::Inf;
+using testutil::NaN;
 using testutil::Rng;
 
 namespace
 {
-
-const double NaN = std::numeric_limits<double>::quiet_NaN();
-const double Inf = std::numeric_limits<double>::infinity();
 
 Cuboid randomCuboid(Rng& rng)
 {

@@ -9,14 +9,13 @@
 #include <limits>
 
 using namespace osgTrilinear::math;
+using testutil::Inf;
+using testutil::NaN;
 using testutil::Pi;
 using testutil::Rng;
 
 namespace
 {
-
-const double NaN = std::numeric_limits<double>::quiet_NaN();
-const double Inf = std::numeric_limits<double>::infinity();
 
 struct Case
 {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -18,6 +19,8 @@ namespace testutil
 using namespace osgTrilinear::math;
 
 constexpr double Pi = 3.14159265358979323846;
+constexpr double NaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double Inf = std::numeric_limits<double>::infinity();
 
 /** Deterministic random numbers: every test seeds its own generator. */
 class Rng
