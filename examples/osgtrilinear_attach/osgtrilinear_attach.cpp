@@ -7,19 +7,17 @@
 //   osgtrilinear_attach [--headless <folder>] [--size WxH] [model.osgt]
 #include "FigureScene.h"
 
-#include <osgTrilinear/Headless>
+#include "../common/ExampleSupport.h"
 
 #include <osg/ComputeBoundsVisitor>
 #include <osgAnimation/AnimationManagerBase>
 #include <osgAnimation/BasicAnimationManager>
 #include <osgDB/ReadFile>
-#include <osgGA/TrackballManipulator>
-#include <osgViewer/ViewerEventHandlers>
 
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -101,53 +99,35 @@ osg::ref_ptr<osg::Group> sceneFromFile(const std::string& file)
 
 int renderHeadless(osg::Node* scene, const std::string& folder, int width, int height)
 {
+    examples::View view{osg::Vec3d(9.0, -5.0, 3.0), osg::Vec3d(0, 0, 2.0), osg::Vec3d(0, 0, 1)};
     osgTrilinear::RenderOptions options;
     options.width = width;
     options.height = height;
-    options.viewMatrix = osg::Matrixd::lookAt(osg::Vec3d(9.0, -5.0, 3.0), osg::Vec3d(0, 0, 2.0),
-                                              osg::Vec3d(0, 0, 1));
-    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
-    if (!viewer->valid())
-        return 1;
-    viewer->setSceneData(scene);
-    if (!options.viewMatrix)
-        viewer->home();
+    options.viewMatrix = view.matrix();
+    std::vector<examples::Variant> frames;
     for (int i = 0; i < 5; ++i)
-    {
-        headlessTime = 0.6 * i; // 0.6 s of animation between frames
-        const osgTrilinear::FrameCapture frame = viewer->renderFrame();
-        const std::string path = folder + "/attach_" + std::to_string(i) + ".png";
-        if (!frame.drawn || !frame.color || !osgTrilinear::writePNG(frame.color.get(), path))
-        {
-            std::fprintf(stderr, "could not write %s\n", path.c_str());
-            return 1;
-        }
-        std::printf("wrote %s\n", path.c_str());
-    }
-    return 0;
+        frames.push_back({"attach_" + std::to_string(i) + ".png", scene,
+                          [i]() { headlessTime = 0.6 * i; }}); // 0.6 s of animation between frames
+    return examples::renderVariants("osgtrilinear_attach", options, folder, frames);
 }
 
 } // namespace
 
 int main(int argc, char** argv)
 {
-    std::string folder, file;
-    int width = 640, height = 480;
-    for (int a = 1; a < argc; ++a)
+    examples::Arguments args;
+    args.width = 640;
+    args.height = 480;
+    std::string file;
+    const examples::ExtraOption model = [&file](int, char** argv, int& a)
     {
-        if (!std::strcmp(argv[a], "--headless") && a + 1 < argc)
-            folder = argv[++a];
-        else if (!std::strcmp(argv[a], "--size") && a + 1 < argc &&
-                 std::sscanf(argv[++a], "%dx%d", &width, &height) == 2 && width > 0 && height > 0)
-            continue;
-        else if (argv[a][0] != '-')
-            file = argv[a];
-        else
-        {
-            std::fprintf(stderr, "usage: %s [--headless <folder>] [--size WxH] [model]\n", argv[0]);
-            return 2;
-        }
-    }
+        if (argv[a][0] == '-')
+            return false;
+        file = argv[a];
+        return true;
+    };
+    if (!examples::parseArguments(argc, argv, args, model, "[model]"))
+        return 2;
 
     osg::ref_ptr<osg::Group> scene;
     if (!file.empty())
@@ -161,13 +141,17 @@ int main(int argc, char** argv)
     if (!scene)
         return 1;
 
-    if (folder.empty() && !std::getenv("DISPLAY"))
-        folder = ".";
-    if (!folder.empty())
-        return renderHeadless(scene.get(), folder, width, height);
-
+    // Without a display the frames go to the working folder.
+    if (!args.headless && !std::getenv("DISPLAY"))
+    {
+        args.headless = true;
+        args.folder = ".";
+    }
+    if (args.headless)
+        return renderHeadless(scene.get(), args.folder, args.width, args.height);
+    // The trackball's own home on the animated figure.
     osgViewer::Viewer viewer;
-    viewer.setUpViewInWindow(50, 50, width, height);
+    viewer.setUpViewInWindow(50, 50, args.width, args.height);
     viewer.setCameraManipulator(new osgGA::TrackballManipulator);
     viewer.addEventHandler(new osgViewer::StatsHandler);
     viewer.setSceneData(scene.get());

@@ -9,21 +9,7 @@
 
 #include "../common/ExampleSupport.h"
 
-#include <osgTrilinear/Headless>
-
-#include <osg/Switch>
-#include <osgDB/FileUtils>
-#include <osgGA/GUIEventHandler>
-#include <osgGA/TrackballManipulator>
-#include <osgViewer/Viewer>
-#include <osgViewer/ViewerEventHandlers>
-
-#include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <string>
-#include <utility>
 
 namespace
 {
@@ -34,26 +20,16 @@ int runInteractive(const figure1::Scene& scene, int width, int height)
     variants->addChild(scene.linear.get(), false);
     variants->addChild(scene.trilinear.get(), true);
 
-    osgViewer::Viewer viewer;
-    viewer.setUpViewInWindow(50, 50, width, height);
-    viewer.getCamera()->setClearColor(figure1::Background);
-    viewer.getCamera()->setProjectionMatrixAsPerspective(figure1::Fovy, double(width) / height, 1.0,
-                                                         1000.0);
-    osg::Vec3d eye, centre, up;
-    figure1::computeView(figure1::Layout(), figure1::Fovy, double(width) / height, eye, centre, up);
-    osg::ref_ptr<osgGA::TrackballManipulator> manipulator = new osgGA::TrackballManipulator;
-    manipulator->setHomePosition(eye, centre, up);
-    viewer.setCameraManipulator(manipulator.get());
-    viewer.addEventHandler(new osgViewer::StatsHandler);
-    viewer.addEventHandler(new osgViewer::HelpHandler);
-    viewer.addEventHandler(
+    examples::Window window{width, height, figure1::Fovy, 1.0, 1000.0, figure1::Background, {}};
+    figure1::computeView(figure1::Layout(), figure1::Fovy, double(width) / height, window.home.eye,
+                         window.home.centre, window.home.up);
+    return examples::runViewer(
+        variants.get(), window,
         new examples::SwitchHandler(variants.get(), 't',
                                     {"linear: one MatrixTransform per tube",
                                      "trilinear: one DeformationGrid over the flat grid"},
-                                    "Switch linear transforms / deformation grid"));
-    viewer.setSceneData(variants.get());
-    std::printf("trilinear: one DeformationGrid over the flat grid ('t' switches, 's' stats)\n");
-    return viewer.run();
+                                    "Switch linear transforms / deformation grid"),
+        "trilinear: one DeformationGrid over the flat grid ('t' switches, 's' stats)");
 }
 
 } // namespace
@@ -70,10 +46,7 @@ int main(int argc, char** argv)
             figure1::renderOptions(figure1::Layout(), args.width, args.height), args.folder,
             {{"figure1_linear.png", scene.linear.get()},
              {"figure1_trilinear.png", scene.trilinear.get()}});
-    if (!std::getenv("DISPLAY"))
-    {
-        std::fprintf(stderr, "osgtrilinear_figure1: no display; use --headless <folder>\n");
+    if (!examples::hasDisplay("osgtrilinear_figure1"))
         return 1;
-    }
     return runInteractive(scene, args.width, args.height);
 }

@@ -11,20 +11,12 @@
 //   --size WxH                                image or window size (default 800x600)
 #include "NormalsScene.h"
 
-#include <osgTrilinear/Headless>
+#include "../common/ExampleSupport.h"
 
-#include <osgDB/FileUtils>
-#include <osgGA/GUIEventHandler>
-#include <osgGA/TrackballManipulator>
-#include <osgViewer/Viewer>
-#include <osgViewer/ViewerEventHandlers>
-
-#include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
-#include <utility>
+#include <vector>
 
 namespace
 {
@@ -60,52 +52,34 @@ osg::ref_ptr<osg::Image> sideBySide(const osg::Image& a, const osg::Image& b)
 
 int renderHeadless(const normals::Scene& scene, const std::string& folder, int width, int height)
 {
-    if (!osgDB::makeDirectory(folder))
-    {
-        std::fprintf(stderr, "osgtrilinear_normals: cannot create %s\n", folder.c_str());
-        return 1;
-    }
-    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
-        new osgTrilinear::HeadlessViewer(normals::renderOptions(normals::Layout(), width, height));
-    if (!viewer->valid())
-        return 1;
-    viewer->setSceneData(scene.root.get());
-    const std::pair<const char*, Method> variants[] = {
-        {"normals_direct.png", osgTrilinear::DeformationNode::DIRECT},
-        {"normals_tangent.png", osgTrilinear::DeformationNode::TANGENT_SPACE},
-        {"normals_cubic.png", osgTrilinear::DeformationNode::TANGENT_SPACE}};
     const osgTrilinear::math::Grid trilinear = scene.grid->getGrid();
-    osg::ref_ptr<osg::Image> images[3];
-    for (int v = 0; v < 3; ++v)
+    osgTrilinear::DeformationGrid* grid = scene.grid;
+    auto method = [grid](Method m) { return [grid, m]() { grid->setNormalMethod(m); }; };
+    // The third panel: TANGENT_SPACE on the same bend as a cubic B-spline grid.
+    auto cubic = [grid, trilinear]()
     {
-        const auto start = std::chrono::steady_clock::now();
-        scene.grid->setNormalMethod(variants[v].second);
-        if (v == 2)
-        {
-            const normals::Layout layout;
-            osgTrilinear::math::Grid smooth;
-            osgTrilinear::math::Grid::sample(
-                trilinear.resolution(), trilinear.domain(), normals::bendOf(layout),
-                osgTrilinear::math::Interpolation::CubicBSpline, smooth);
-            scene.grid->setGrid(smooth);
-        }
-        const osgTrilinear::FrameCapture frame = viewer->renderFrame();
-        const std::string path = folder + "/" + variants[v].first;
-        if (!frame.drawn || !frame.color.valid() ||
-            !osgTrilinear::writePNG(frame.color.get(), path))
-        {
-            std::fprintf(stderr, "osgtrilinear_normals: could not render %s\n", path.c_str());
-            return 1;
-        }
-        images[v] = frame.color;
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
-        std::printf("wrote %s (%dx%d, %.0f ms): %s\n", path.c_str(), width, height, ms,
-                    v == 2 ? "TANGENT_SPACE on the bend as a cubic B-spline grid: no seams"
-                           : describe(variants[v].second));
-    }
+        osgTrilinear::math::Grid smooth;
+        osgTrilinear::math::Grid::sample(trilinear.resolution(), trilinear.domain(),
+                                         normals::bendOf(normals::Layout()),
+                                         osgTrilinear::math::Interpolation::CubicBSpline, smooth);
+        grid->setNormalMethod(osgTrilinear::DeformationNode::TANGENT_SPACE);
+        grid->setGrid(smooth);
+    };
+    const std::vector<examples::Variant> variants = {
+        {"normals_direct.png", scene.root.get(), method(osgTrilinear::DeformationNode::DIRECT),
+         describe(osgTrilinear::DeformationNode::DIRECT)},
+        {"normals_tangent.png", scene.root.get(),
+         method(osgTrilinear::DeformationNode::TANGENT_SPACE),
+         describe(osgTrilinear::DeformationNode::TANGENT_SPACE)},
+        {"normals_cubic.png", scene.root.get(), cubic,
+         "TANGENT_SPACE on the bend as a cubic B-spline grid: no seams"}};
+    std::vector<osg::ref_ptr<osg::Image>> images;
+    const int status = examples::renderVariants(
+        "osgtrilinear_normals", normals::renderOptions(normals::Layout(), width, height), folder,
+        variants, &images);
     scene.grid->setGrid(trilinear);
+    if (status != 0)
+        return status;
     const std::string path = folder + "/normals_side_by_side.png";
     if (!osgTrilinear::writePNG(sideBySide(*sideBySide(*images[0], *images[1]), *images[2]).get(),
                                 path))
@@ -147,56 +121,26 @@ private:
 
 int runInteractive(const normals::Scene& scene, int width, int height)
 {
-    osgViewer::Viewer viewer;
-    viewer.setUpViewInWindow(50, 50, width, height);
-    viewer.getCamera()->setClearColor(normals::Background);
-    viewer.getCamera()->setProjectionMatrixAsPerspective(normals::Fovy, double(width) / height, 1.0,
-                                                         1000.0);
-    osg::Vec3d eye, centre, up;
-    normals::computeView(normals::Layout(), normals::Fovy, double(width) / height, eye, centre, up);
-    osg::ref_ptr<osgGA::TrackballManipulator> manipulator = new osgGA::TrackballManipulator;
-    manipulator->setHomePosition(eye, centre, up);
-    viewer.setCameraManipulator(manipulator.get());
-    viewer.addEventHandler(new osgViewer::StatsHandler);
-    viewer.addEventHandler(new osgViewer::HelpHandler);
-    viewer.addEventHandler(new NormalMethodHandler(scene.grid));
-    viewer.setSceneData(scene.root.get());
-    std::printf("%s ('n' cycles, 's' stats)\n", describe(scene.grid->getNormalMethod()));
-    return viewer.run();
+    examples::Window window{width, height, normals::Fovy, 1.0, 1000.0, normals::Background, {}};
+    normals::computeView(normals::Layout(), normals::Fovy, double(width) / height, window.home.eye,
+                         window.home.centre, window.home.up);
+    const std::string message =
+        std::string(describe(scene.grid->getNormalMethod())) + " ('n' cycles, 's' stats)";
+    return examples::runViewer(scene.root.get(), window, new NormalMethodHandler(scene.grid),
+                               message.c_str());
 }
 
 } // namespace
 
 int main(int argc, char** argv)
 {
-    std::string folder;
-    bool headless = false;
-    int width = 800, height = 600;
-    for (int a = 1; a < argc; ++a)
-    {
-        if (!std::strcmp(argv[a], "--headless") && a + 1 < argc)
-        {
-            headless = true;
-            folder = argv[++a];
-        }
-        else if (!std::strcmp(argv[a], "--size") && a + 1 < argc &&
-                 std::sscanf(argv[++a], "%dx%d", &width, &height) == 2 && width > 0 && height > 0)
-        {
-        }
-        else
-        {
-            std::fprintf(stderr, "usage: %s [--headless <folder>] [--size WxH]\n", argv[0]);
-            return 2;
-        }
-    }
-
+    examples::Arguments args;
+    if (!examples::parseArguments(argc, argv, args))
+        return 2;
     const normals::Scene scene = normals::createScene();
-    if (headless)
-        return renderHeadless(scene, folder, width, height);
-    if (!std::getenv("DISPLAY"))
-    {
-        std::fprintf(stderr, "osgtrilinear_normals: no display; use --headless <folder>\n");
+    if (args.headless)
+        return renderHeadless(scene, args.folder, args.width, args.height);
+    if (!examples::hasDisplay("osgtrilinear_normals"))
         return 1;
-    }
-    return runInteractive(scene, width, height);
+    return runInteractive(scene, args.width, args.height);
 }

@@ -11,21 +11,7 @@
 
 #include "../common/ExampleSupport.h"
 
-#include <osgTrilinear/Headless>
-
-#include <osg/Switch>
-#include <osgDB/FileUtils>
-#include <osgGA/GUIEventHandler>
-#include <osgGA/TrackballManipulator>
-#include <osgViewer/Viewer>
-#include <osgViewer/ViewerEventHandlers>
-
-#include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <string>
-#include <utility>
 
 namespace
 {
@@ -36,25 +22,16 @@ int runInteractive(const tiles::Scene& scene, int width, int height)
     variants->addChild(scene.linear.get(), false);
     variants->addChild(scene.trilinear.get(), true);
 
-    osgViewer::Viewer viewer;
-    viewer.setUpViewInWindow(50, 50, width, height);
-    viewer.getCamera()->setClearColor(tiles::Background);
-    viewer.getCamera()->setProjectionMatrixAsPerspective(tiles::Fovy, double(width) / height, 1.0,
-                                                         1000.0);
-    osg::Vec3d eye, centre, up;
-    tiles::computeView(tiles::Layout(), tiles::Fovy, double(width) / height, eye, centre, up);
-    osg::ref_ptr<osgGA::TrackballManipulator> manipulator = new osgGA::TrackballManipulator;
-    manipulator->setHomePosition(eye, centre, up);
-    viewer.setCameraManipulator(manipulator.get());
-    viewer.addEventHandler(new osgViewer::StatsHandler);
-    viewer.addEventHandler(new osgViewer::HelpHandler);
-    viewer.addEventHandler(new examples::SwitchHandler(
-        variants.get(), 't',
-        {"linear: one MatrixTransform per tile", "trilinear: one DeformationGrid per tile"},
-        "Switch linear transforms / deformation grid"));
-    viewer.setSceneData(variants.get());
-    std::printf("trilinear: one DeformationGrid per tile ('t' switches, 's' stats)\n");
-    return viewer.run();
+    examples::Window window{width, height, tiles::Fovy, 1.0, 1000.0, tiles::Background, {}};
+    tiles::computeView(tiles::Layout(), tiles::Fovy, double(width) / height, window.home.eye,
+                       window.home.centre, window.home.up);
+    return examples::runViewer(
+        variants.get(), window,
+        new examples::SwitchHandler(
+            variants.get(), 't',
+            {"linear: one MatrixTransform per tile", "trilinear: one DeformationGrid per tile"},
+            "Switch linear transforms / deformation grid"),
+        "trilinear: one DeformationGrid per tile ('t' switches, 's' stats)");
 }
 
 } // namespace
@@ -71,10 +48,7 @@ int main(int argc, char** argv)
             args.folder,
             {{"figure9_tiles.png", scene.trilinear.get()},
              {"figure9_tiles_linear.png", scene.linear.get()}});
-    if (!std::getenv("DISPLAY"))
-    {
-        std::fprintf(stderr, "osgtrilinear_tiles: no display; use --headless <folder>\n");
+    if (!examples::hasDisplay("osgtrilinear_tiles"))
         return 1;
-    }
     return runInteractive(scene, args.width, args.height);
 }
