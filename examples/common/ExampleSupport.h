@@ -3,7 +3,7 @@
 // osg::Switch.
 #pragma once
 
-#include "ExampleView.h"
+#include "ExampleScenes.h"
 
 #include <osgTrilinear/Headless>
 

@@ -4,6 +4,8 @@
 // and its test.
 #pragma once
 
+#include "../common/ExampleScenes.h"
+
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/TrilinearTransform>
 
@@ -147,26 +149,13 @@ inline Figure createFigure(const osg::Vec3d corners[8])
         figure.corners[i] = corners[i];
 
     // A key light from the upper left beside the viewer's headlight.
-    osg::ref_ptr<osg::Light> key = new osg::Light(1);
-    key->setPosition(osg::Vec4(-0.4f, -0.8f, 0.9f, 0.0f));
-    key->setDiffuse(osg::Vec4(0.4f, 0.4f, 0.37f, 1.0f));
-    key->setSpecular(osg::Vec4(0.5f, 0.5f, 0.5f, 1.0f));
-    key->setAmbient(osg::Vec4(0.05f, 0.05f, 0.05f, 1.0f));
-    osg::ref_ptr<osg::LightSource> light = new osg::LightSource;
-    light->setLight(key.get());
+    osg::ref_ptr<osg::LightSource> light = examples::makeKeyLight(
+        osg::Vec4(-0.4f, -0.8f, 0.9f, 0.0f), osg::Vec4(0.4f, 0.4f, 0.37f, 1.0f), 0.5f, 0.05f);
     figure.root = light.get();
     figure.root->addChild(transform.get());
     figure.root->addChild(createCornerFrame(corners, osg::Vec4(1.0f, 1.0f, 0.85f, 1.0f)).get());
 
-    osg::StateSet* state = figure.root->getOrCreateStateSet();
-    light->setStateSetModes(*state, osg::StateAttribute::ON);
-    osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
-    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.25f, 0.25f, 0.25f, 1.0f));
-    material->setShininess(osg::Material::FRONT_AND_BACK, 32.0f);
-    state->setAttributeAndModes(material.get());
-    state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
-    state->setMode(GL_CULL_FACE, osg::StateAttribute::ON);
+    examples::setVertexColourMaterial(*figure.root->getOrCreateStateSet(), 0.25f, 32.0f);
     return figure;
 }
 
@@ -189,18 +178,12 @@ inline void computeView(const osg::Vec3d corners[8], double fovy, double aspect,
     up = osg::Vec3d(0.0, 0.0, 1.0);
 }
 
-/** How the headless renderer shows a figure: width x height, the view of computeView(). */
+/** How the headless renderer shows the scene: width x height, the view of computeView(). */
 inline osgTrilinear::RenderOptions renderOptions(const osg::Vec3d corners[8], int width, int height)
 {
-    osgTrilinear::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.fovy = Fovy;
-    options.clearColor = Background;
-    osg::Vec3d eye, centre, up;
-    computeView(corners, Fovy, double(width) / height, eye, centre, up);
-    options.viewMatrix = osg::Matrixd::lookAt(eye, centre, up);
-    return options;
+    examples::View view;
+    computeView(corners, Fovy, double(width) / height, view.eye, view.centre, view.up);
+    return examples::renderOptions(width, height, Fovy, Background, view);
 }
 
 } // namespace cuboid

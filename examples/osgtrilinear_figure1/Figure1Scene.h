@@ -3,6 +3,8 @@
 // with one deformation grid over the whole flat layout. Shared by the example and its test.
 #pragma once
 
+#include "../common/ExampleScenes.h"
+
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/math/Deformations>
@@ -177,33 +179,10 @@ inline osg::Vec4 tubeColor(const Layout& layout, int i, int j)
 /** Lit, coloured by vertex colours, specular highlights; normals renormalized after scaling. */
 inline void setSceneState(osg::Node* root)
 {
-    osg::StateSet* state = root->getOrCreateStateSet();
-    osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
-    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.35f, 0.35f, 0.35f, 1.0f));
-    material->setShininess(osg::Material::FRONT_AND_BACK, 48.0f);
-    state->setAttributeAndModes(material.get());
-    state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
-    state->setMode(GL_CULL_FACE, osg::StateAttribute::ON);
+    examples::setVertexColourMaterial(*root->getOrCreateStateSet(), 0.35f, 48.0f);
 }
 
-/** The affine map closest to f at p (its first-order Taylor expansion), as an OSG matrix. */
-inline osg::Matrixd linearize(const osgTrilinear::math::Function& f, const osg::Vec3d& p)
-{
-    using osgTrilinear::math::Vec3;
-    const Vec3 q(p.x(), p.y(), p.z()), fq = f(q);
-    const double e = 1e-5;
-    Vec3 col[3];
-    for (int a = 0; a < 3; ++a)
-    {
-        Vec3 d(0.0);
-        d[a] = e;
-        col[a] = (f(q + d) - f(q - d)) / (2.0 * e);
-    }
-    const Vec3 t = fq - (col[0] * q.x + col[1] * q.y + col[2] * q.z);
-    return osg::Matrixd(col[0].x, col[0].y, col[0].z, 0.0, col[1].x, col[1].y, col[1].z, 0.0,
-                        col[2].x, col[2].y, col[2].z, 0.0, t.x, t.y, t.z, 1.0);
-}
+using examples::linearize;
 
 /**
  * Builds both variants. LINEAR: each tube and its square of the plate under its own
@@ -300,13 +279,9 @@ inline osg::Matrixd viewMatrix(const Layout& layout, double fovy, double aspect)
 /** How the headless renderer shows the scene: width x height, the view of computeView(). */
 inline osgTrilinear::RenderOptions renderOptions(const Layout& layout, int width, int height)
 {
-    osgTrilinear::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.fovy = Fovy;
-    options.clearColor = Background;
-    options.viewMatrix = viewMatrix(layout, Fovy, double(width) / height);
-    return options;
+    examples::View view;
+    computeView(layout, Fovy, double(width) / height, view.eye, view.centre, view.up);
+    return examples::renderOptions(width, height, Fovy, Background, view);
 }
 
 } // namespace figure1

@@ -3,6 +3,8 @@
 // DeformationGrid that bends the whole helix. Shared by the example and its test.
 #pragma once
 
+#include "../common/ExampleScenes.h"
+
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/TrilinearTransform>
@@ -133,22 +135,9 @@ inline void sphereCorners(const Layout& layout, int i, osg::Vec3d corners[8])
 /** The key light (from the upper left, beside the viewer's headlight) and the material. */
 inline osg::ref_ptr<osg::Group> createLitRoot()
 {
-    osg::ref_ptr<osg::Light> key = new osg::Light(1);
-    key->setPosition(osg::Vec4(-0.5f, -0.6f, 0.7f, 0.0f));
-    key->setDiffuse(osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f));
-    key->setSpecular(osg::Vec4(0.4f, 0.4f, 0.4f, 1.0f));
-    key->setAmbient(osg::Vec4(0.05f, 0.05f, 0.05f, 1.0f));
-    osg::ref_ptr<osg::LightSource> light = new osg::LightSource;
-    light->setLight(key.get());
-    osg::StateSet* state = light->getOrCreateStateSet();
-    light->setStateSetModes(*state, osg::StateAttribute::ON);
-    osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
-    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.35f, 0.35f, 0.35f, 1.0f));
-    material->setShininess(osg::Material::FRONT_AND_BACK, 40.0f);
-    state->setAttributeAndModes(material.get());
-    state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
-    state->setMode(GL_CULL_FACE, osg::StateAttribute::ON);
+    osg::ref_ptr<osg::LightSource> light = examples::makeKeyLight(
+        osg::Vec4(-0.5f, -0.6f, 0.7f, 0.0f), osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.4f, 0.05f);
+    examples::setVertexColourMaterial(*light->getOrCreateStateSet(), 0.35f, 40.0f);
     return light;
 }
 
@@ -222,15 +211,9 @@ inline void computeView(const Layout& layout, double fovy, double aspect, osg::V
 /** How the headless renderer shows the scene: width x height, the view of computeView(). */
 inline osgTrilinear::RenderOptions renderOptions(const Layout& layout, int width, int height)
 {
-    osgTrilinear::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.fovy = Fovy;
-    options.clearColor = Background;
-    osg::Vec3d eye, centre, up;
-    computeView(layout, Fovy, double(width) / height, eye, centre, up);
-    options.viewMatrix = osg::Matrixd::lookAt(eye, centre, up);
-    return options;
+    examples::View view;
+    computeView(layout, Fovy, double(width) / height, view.eye, view.centre, view.up);
+    return examples::renderOptions(width, height, Fovy, Background, view);
 }
 
 } // namespace helix

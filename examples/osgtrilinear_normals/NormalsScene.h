@@ -3,6 +3,8 @@
 // the example and its test.
 #pragma once
 
+#include "../common/ExampleScenes.h"
+
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/math/Deformations>
@@ -125,24 +127,13 @@ inline Scene createScene(
     grid->addChild(createSheet(layout).get());
     scene.grid = grid.get();
 
-    osg::ref_ptr<osg::Light> key = new osg::Light(1);
-    key->setPosition(osg::Vec4(-0.6f, 0.5f, 0.6f, 0.0f)); // directional, from the upper left
-    key->setDiffuse(osg::Vec4(0.5f, 0.5f, 0.47f, 1.0f));
-    key->setSpecular(osg::Vec4(0.6f, 0.6f, 0.6f, 1.0f));
-    key->setAmbient(osg::Vec4(0.0f, 0.0f, 0.0f, 1.0f));
-    osg::ref_ptr<osg::LightSource> light = new osg::LightSource;
-    light->setLight(key.get());
+    // Directional, from the upper left.
+    osg::ref_ptr<osg::LightSource> light = examples::makeKeyLight(
+        osg::Vec4(-0.6f, 0.5f, 0.6f, 0.0f), osg::Vec4(0.5f, 0.5f, 0.47f, 1.0f), 0.6f, 0.0f);
     light->addChild(grid.get());
     scene.root = light.get();
 
-    osg::StateSet* state = scene.root->getOrCreateStateSet();
-    light->setStateSetModes(*state, osg::StateAttribute::ON);
-    osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
-    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.5f, 0.5f, 0.5f, 1.0f));
-    material->setShininess(osg::Material::FRONT_AND_BACK, 40.0f);
-    state->setAttributeAndModes(material.get());
-    state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+    examples::setVertexColourMaterial(*scene.root->getOrCreateStateSet(), 0.5f, 40.0f, false);
     return scene;
 }
 
@@ -161,15 +152,9 @@ inline void computeView(const Layout& layout, double fovy, double aspect, osg::V
 /** How the headless renderer shows the scene: width x height, the view of computeView(). */
 inline osgTrilinear::RenderOptions renderOptions(const Layout& layout, int width, int height)
 {
-    osgTrilinear::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.fovy = Fovy;
-    options.clearColor = Background;
-    osg::Vec3d eye, centre, up;
-    computeView(layout, Fovy, double(width) / height, eye, centre, up);
-    options.viewMatrix = osg::Matrixd::lookAt(eye, centre, up);
-    return options;
+    examples::View view;
+    computeView(layout, Fovy, double(width) / height, view.eye, view.centre, view.up);
+    return examples::renderOptions(width, height, Fovy, Background, view);
 }
 
 } // namespace normals

@@ -5,6 +5,8 @@
 // each (the wrap linearized at the tile's centre) leave gaps. Shared by the example and its test.
 #pragma once
 
+#include "../common/ExampleScenes.h"
+
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/math/Deformations>
@@ -225,43 +227,14 @@ inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
     return geode;
 }
 
-/** The affine map closest to f at p (its first-order Taylor expansion), as an OSG matrix. */
-inline osg::Matrixd linearize(const osgTrilinear::math::Function& f, const osg::Vec3d& p)
-{
-    using osgTrilinear::math::Vec3;
-    const Vec3 q(p.x(), p.y(), p.z()), fq = f(q);
-    const double e = 1e-5;
-    Vec3 col[3];
-    for (int a = 0; a < 3; ++a)
-    {
-        Vec3 d(0.0);
-        d[a] = e;
-        col[a] = (f(q + d) - f(q - d)) / (2.0 * e);
-    }
-    const Vec3 t = fq - (col[0] * q.x + col[1] * q.y + col[2] * q.z);
-    return osg::Matrixd(col[0].x, col[0].y, col[0].z, 0.0, col[1].x, col[1].y, col[1].z, 0.0,
-                        col[2].x, col[2].y, col[2].z, 0.0, t.x, t.y, t.z, 1.0);
-}
+using examples::linearize;
 
 /** The key light (from the upper left, beside the viewer's headlight) and the material. */
 inline osg::ref_ptr<osg::Group> createLitRoot()
 {
-    osg::ref_ptr<osg::Light> key = new osg::Light(1);
-    key->setPosition(osg::Vec4(-0.5f, -0.4f, 0.8f, 0.0f));
-    key->setDiffuse(osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f));
-    key->setSpecular(osg::Vec4(0.3f, 0.3f, 0.3f, 1.0f));
-    key->setAmbient(osg::Vec4(0.05f, 0.05f, 0.05f, 1.0f));
-    osg::ref_ptr<osg::LightSource> root = new osg::LightSource;
-    root->setLight(key.get());
-    osg::StateSet* state = root->getOrCreateStateSet();
-    root->setStateSetModes(*state, osg::StateAttribute::ON);
-    osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
-    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.2f, 0.2f, 0.2f, 1.0f));
-    material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
-    state->setAttributeAndModes(material.get());
-    state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
-    state->setMode(GL_CULL_FACE, osg::StateAttribute::ON);
+    osg::ref_ptr<osg::LightSource> root = examples::makeKeyLight(
+        osg::Vec4(-0.5f, -0.4f, 0.8f, 0.0f), osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.3f, 0.05f);
+    examples::setVertexColourMaterial(*root->getOrCreateStateSet(), 0.2f, 24.0f);
     return root;
 }
 
@@ -326,15 +299,9 @@ inline void computeView(const Layout& layout, double fovy, double aspect, osg::V
 /** How the headless renderer shows the scene: width x height, the view of computeView(). */
 inline osgTrilinear::RenderOptions renderOptions(const Layout& layout, int width, int height)
 {
-    osgTrilinear::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.fovy = Fovy;
-    options.clearColor = Background;
-    osg::Vec3d eye, centre, up;
-    computeView(layout, Fovy, double(width) / height, eye, centre, up);
-    options.viewMatrix = osg::Matrixd::lookAt(eye, centre, up);
-    return options;
+    examples::View view;
+    computeView(layout, Fovy, double(width) / height, view.eye, view.centre, view.up);
+    return examples::renderOptions(width, height, Fovy, Background, view);
 }
 
 } // namespace tiles
