@@ -13,6 +13,9 @@
 #include <osg/Vec3d>
 #include <osg/Vec4>
 
+#include <algorithm>
+#include <cmath>
+
 namespace examples
 {
 
@@ -37,6 +40,35 @@ inline osgTrilinear::RenderOptions renderOptions(int width, int height, double f
     options.viewMatrix = view.matrix();
     return options;
 }
+
+/** An oblique view of a torus about z around the origin (z up), from elevation and azimuth
+ *  (degrees), that frames it for the vertical field of view fovy (degrees) and aspect: outer is
+ *  the torus's outer radius, tube how far its surface reaches above and below the z = 0 plane. */
+inline View torusView(double outer, double tube, double elevationDegrees, double azimuthDegrees,
+                      double fovy, double aspect)
+{
+    const double elevation = osg::DegreesToRadians(elevationDegrees),
+                 azimuth = osg::DegreesToRadians(azimuthDegrees);
+    const double halfV = std::tan(osg::DegreesToRadians(fovy) / 2.0), halfH = halfV * aspect;
+    // The torus seen from this elevation: a disc of radius outer, its height foreshortened.
+    const double extentH = outer,
+                 extentV = outer * std::sin(elevation) + tube * std::cos(elevation);
+    const double distance = 1.02 * std::max(extentH / halfH, extentV / halfV) + outer * 0.3;
+    View view;
+    view.centre = osg::Vec3d(0.0, 0.0, 0.0);
+    view.eye = osg::Vec3d(std::cos(elevation) * std::cos(azimuth),
+                          std::cos(elevation) * std::sin(azimuth), std::sin(elevation)) *
+               distance;
+    view.up = osg::Vec3d(0.0, 0.0, 1.0);
+    return view;
+}
+
+/** The lit root of a scene: a key light (makeKeyLight()) whose StateSet has the vertex-colour
+ *  material of setVertexColourMaterial(). */
+inline osg::ref_ptr<osg::LightSource> makeLitRoot(const osg::Vec4& direction,
+                                                  const osg::Vec4& diffuse, float specular,
+                                                  float ambient, float materialSpecular,
+                                                  float shininess);
 
 /** A LightSource for light 1, a directional key light from direction (w = 0) with the given
  *  diffuse colour and grey specular and ambient levels, its modes on in its own StateSet. */
@@ -69,6 +101,16 @@ inline void setVertexColourMaterial(osg::StateSet& state, float specular, float 
     state.setMode(GL_NORMALIZE, osg::StateAttribute::ON);
     if (cullBackFaces)
         state.setMode(GL_CULL_FACE, osg::StateAttribute::ON);
+}
+
+inline osg::ref_ptr<osg::LightSource> makeLitRoot(const osg::Vec4& direction,
+                                                  const osg::Vec4& diffuse, float specular,
+                                                  float ambient, float materialSpecular,
+                                                  float shininess)
+{
+    osg::ref_ptr<osg::LightSource> light = makeKeyLight(direction, diffuse, specular, ambient);
+    setVertexColourMaterial(*light->getOrCreateStateSet(), materialSpecular, shininess);
+    return light;
 }
 
 /** The affine map closest to f at p (its first-order Taylor expansion), as an OSG matrix. */

@@ -253,19 +253,12 @@ inline Scene createScene(const Layout& layout = Layout())
 inline void computeView(const Layout& layout, double fovy, double aspect, osg::Vec3d& eye,
                         osg::Vec3d& centre, osg::Vec3d& up)
 {
-    const double outer = layout.majorRadius + layout.minorRadius + layout.height();
-    const double elevation = osg::DegreesToRadians(38.0), azimuth = osg::DegreesToRadians(-70.0);
-    const double halfV = std::tan(osg::DegreesToRadians(fovy) / 2.0), halfH = halfV * aspect;
-    // The torus seen from this elevation: a disc of radius outer, its height foreshortened.
-    const double extentH = outer,
-                 extentV = outer * std::sin(elevation) +
-                           (layout.minorRadius + layout.height()) * std::cos(elevation);
-    const double distance = 1.02 * std::max(extentH / halfH, extentV / halfV) + outer * 0.3;
-    centre = osg::Vec3d(0.0, 0.0, 0.0);
-    eye = osg::Vec3d(std::cos(elevation) * std::cos(azimuth),
-                     std::cos(elevation) * std::sin(azimuth), std::sin(elevation)) *
-          distance;
-    up = osg::Vec3d(0.0, 0.0, 1.0);
+    const examples::View view =
+        examples::torusView(layout.majorRadius + layout.minorRadius + layout.height(),
+                            layout.minorRadius + layout.height(), 38.0, -70.0, fovy, aspect);
+    eye = view.eye;
+    centre = view.centre;
+    up = view.up;
 }
 
 /** The view matrix of computeView(). */

@@ -135,10 +135,8 @@ inline void sphereCorners(const Layout& layout, int i, osg::Vec3d corners[8])
 /** The key light (from the upper left, beside the viewer's headlight) and the material. */
 inline osg::ref_ptr<osg::Group> createLitRoot()
 {
-    osg::ref_ptr<osg::LightSource> light = examples::makeKeyLight(
-        osg::Vec4(-0.5f, -0.6f, 0.7f, 0.0f), osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.4f, 0.05f);
-    examples::setVertexColourMaterial(*light->getOrCreateStateSet(), 0.35f, 40.0f);
-    return light;
+    return examples::makeLitRoot(osg::Vec4(-0.5f, -0.6f, 0.7f, 0.0f),
+                                 osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.4f, 0.05f, 0.35f, 40.0f);
 }
 
 /** The helix of layout.count spheres under one global DeformationGrid sampled from the bend. */

@@ -232,10 +232,8 @@ using examples::linearize;
 /** The key light (from the upper left, beside the viewer's headlight) and the material. */
 inline osg::ref_ptr<osg::Group> createLitRoot()
 {
-    osg::ref_ptr<osg::LightSource> root = examples::makeKeyLight(
-        osg::Vec4(-0.5f, -0.4f, 0.8f, 0.0f), osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.3f, 0.05f);
-    examples::setVertexColourMaterial(*root->getOrCreateStateSet(), 0.2f, 24.0f);
-    return root;
+    return examples::makeLitRoot(osg::Vec4(-0.5f, -0.4f, 0.8f, 0.0f),
+                                 osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.3f, 0.05f, 0.2f, 24.0f);
 }
 
 /**
@@ -282,18 +280,12 @@ inline Scene createScene(const Layout& layout = Layout())
 inline void computeView(const Layout& layout, double fovy, double aspect, osg::Vec3d& eye,
                         osg::Vec3d& centre, osg::Vec3d& up)
 {
-    const double outer = layout.majorRadius + layout.minorRadius + layout.height;
-    const double elevation = osg::DegreesToRadians(40.0), azimuth = osg::DegreesToRadians(-65.0);
-    const double halfV = std::tan(osg::DegreesToRadians(fovy) / 2.0), halfH = halfV * aspect;
-    const double extentH = outer,
-                 extentV = outer * std::sin(elevation) +
-                           (layout.minorRadius + layout.height) * std::cos(elevation);
-    const double distance = 1.02 * std::max(extentH / halfH, extentV / halfV) + outer * 0.3;
-    centre = osg::Vec3d(0.0, 0.0, 0.0);
-    eye = osg::Vec3d(std::cos(elevation) * std::cos(azimuth),
-                     std::cos(elevation) * std::sin(azimuth), std::sin(elevation)) *
-          distance;
-    up = osg::Vec3d(0.0, 0.0, 1.0);
+    const examples::View view =
+        examples::torusView(layout.majorRadius + layout.minorRadius + layout.height,
+                            layout.minorRadius + layout.height, 40.0, -65.0, fovy, aspect);
+    eye = view.eye;
+    centre = view.centre;
+    up = view.up;
 }
 
 /** How the headless renderer shows the scene: width x height, the view of computeView(). */

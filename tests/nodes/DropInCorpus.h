@@ -85,5 +85,9 @@ osg::Geometry* firstGeometry(OracleScene& s);
 /** Texture coordinates on another unit, different from unit 0's. */
 void copyTexCoords(osg::Geometry& g, unsigned int unit, float scale, float offset);
 osg::ref_ptr<osg::TexGen> texGen(osg::TexGen::Mode mode);
+/** The sphere with texture on unit 0 and, when on, a TexGen of that mode on the unit. */
+OracleScene texGenSphere(osg::Texture* texture, osg::TexGen::Mode mode, bool on);
+/** The sphere with its geode below a MatrixTransform of matrix inside the model. */
+OracleScene scaledSphere(const osg::Matrixd& matrix);
 
 } // namespace dropincorpus

@@ -4,6 +4,7 @@
 #include <support/TestScenes.h>
 
 #include <osg/Geode>
+#include <osg/MatrixTransform>
 
 #include <cmath>
 
@@ -146,6 +147,24 @@ osg::ref_ptr<osg::TexGen> texGen(osg::TexGen::Mode mode)
         t->setPlane(osg::TexGen::R, osg::Plane(0.3, 1.1, 0.2, 0.0));
     }
     return t;
+}
+
+OracleScene texGenSphere(osg::Texture* texture, osg::TexGen::Mode mode, bool on)
+{
+    OracleScene s = sphereScene();
+    modelState(s)->setTextureAttributeAndModes(0, texture);
+    if (on)
+        modelState(s)->setTextureAttributeAndModes(0, texGen(mode).get());
+    return s;
+}
+
+OracleScene scaledSphere(const osg::Matrixd& matrix)
+{
+    OracleScene s = sphereScene();
+    osg::ref_ptr<osg::MatrixTransform> scale = new osg::MatrixTransform(matrix);
+    scale->addChild(s.model->asGroup()->getChild(0));
+    s.model->asGroup()->replaceChild(s.model->asGroup()->getChild(0), scale.get());
+    return s;
 }
 
 } // namespace dropincorpus

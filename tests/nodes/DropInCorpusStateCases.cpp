@@ -26,16 +26,11 @@ using namespace testsupport;
 // Normals as the fixed pipeline has them.
 void addNormalCases(Corpus& c)
 {
-    // Normals as the fixed pipeline has them.
     add(
         c, "ScaledWithoutNormalize",
         [](bool on)
         {
-            OracleScene s = sphereScene();
-            osg::ref_ptr<osg::MatrixTransform> scale =
-                new osg::MatrixTransform(osg::Matrixd::scale(1.4, 1.4, 1.4));
-            scale->addChild(s.model->asGroup()->getChild(0));
-            s.model->asGroup()->replaceChild(s.model->asGroup()->getChild(0), scale.get());
+            OracleScene s = scaledSphere(osg::Matrixd::scale(1.4, 1.4, 1.4));
             modelState(s)->setMode(GL_NORMALIZE,
                                    on ? osg::StateAttribute::OFF : osg::StateAttribute::ON);
             return s;
@@ -45,11 +40,7 @@ void addNormalCases(Corpus& c)
         c, "RescaleNormal",
         [](bool on)
         {
-            OracleScene s = sphereScene();
-            osg::ref_ptr<osg::MatrixTransform> scale =
-                new osg::MatrixTransform(osg::Matrixd::scale(0.6, 0.6, 0.6));
-            scale->addChild(s.model->asGroup()->getChild(0));
-            s.model->asGroup()->replaceChild(s.model->asGroup()->getChild(0), scale.get());
+            OracleScene s = scaledSphere(osg::Matrixd::scale(0.6, 0.6, 0.6));
             modelState(s)->setMode(GL_RESCALE_NORMAL,
                                    on ? osg::StateAttribute::ON : osg::StateAttribute::OFF);
             return s;
@@ -82,11 +73,8 @@ void addNormalCases(Corpus& c)
         c, "NonUniformScaleNormalized",
         [](bool on)
         {
-            OracleScene s = sphereScene();
-            osg::ref_ptr<osg::MatrixTransform> scale = new osg::MatrixTransform(
-                on ? osg::Matrixd::scale(1.6, 0.5, 0.9) : osg::Matrixd::scale(0.5, 1.6, 0.9));
-            scale->addChild(s.model->asGroup()->getChild(0));
-            s.model->asGroup()->replaceChild(s.model->asGroup()->getChild(0), scale.get());
+            OracleScene s = scaledSphere(on ? osg::Matrixd::scale(1.6, 0.5, 0.9)
+                                            : osg::Matrixd::scale(0.5, 1.6, 0.9));
             modelState(s)->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
             return s;
         },
@@ -96,7 +84,6 @@ void addNormalCases(Corpus& c)
 // Secondary colour and fog coordinate arrays.
 void addArrayCases(Corpus& c)
 {
-    // Secondary colour and fog coordinate arrays.
     add(c, "SecondaryColorArrayUnlit",
         [](bool on)
         {

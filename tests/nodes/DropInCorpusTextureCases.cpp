@@ -25,60 +25,22 @@ using namespace testsupport;
 // TexGen, each of the five modes (osgDB's .osg environment maps, osgFX, ive files).
 void addTexGenCases(Corpus& c)
 {
-    // TexGen, each of the five modes (osgDB's .osg environment maps, osgFX, ive files).
     add(c, "TexGenSphereMap",
         [](bool on)
-        {
-            OracleScene s = sphereScene();
-            modelState(s)->setTextureAttributeAndModes(0, makeCheckerTexture().get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(0,
-                                                           texGen(osg::TexGen::SPHERE_MAP).get());
-            return s;
-        });
+        { return texGenSphere(makeCheckerTexture().get(), osg::TexGen::SPHERE_MAP, on); });
     add(c, "TexGenReflectionMapCube",
-        [](bool on)
-        {
-            OracleScene s = sphereScene();
-            modelState(s)->setTextureAttributeAndModes(0, cubeMap().get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(
-                    0, texGen(osg::TexGen::REFLECTION_MAP).get());
-            return s;
-        });
+        [](bool on) { return texGenSphere(cubeMap().get(), osg::TexGen::REFLECTION_MAP, on); });
     add(c, "TexGenNormalMapCube",
-        [](bool on)
-        {
-            OracleScene s = sphereScene();
-            modelState(s)->setTextureAttributeAndModes(0, cubeMap().get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(0,
-                                                           texGen(osg::TexGen::NORMAL_MAP).get());
-            return s;
-        });
+        [](bool on) { return texGenSphere(cubeMap().get(), osg::TexGen::NORMAL_MAP, on); });
     add(
         c, "TexGenObjectLinear",
         [](bool on)
-        {
-            OracleScene s = sphereScene();
-            modelState(s)->setTextureAttributeAndModes(0, makeCheckerTexture().get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(
-                    0, texGen(osg::TexGen::OBJECT_LINEAR).get());
-            return s;
-        },
+        { return texGenSphere(makeCheckerTexture().get(), osg::TexGen::OBJECT_LINEAR, on); },
         false); // the bake generates from the deformed vertices, the GPU from the undeformed
     add(
         c, "TexGenEyeLinear",
         [](bool on)
-        {
-            OracleScene s = sphereScene();
-            modelState(s)->setTextureAttributeAndModes(0, makeCheckerTexture().get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(0,
-                                                           texGen(osg::TexGen::EYE_LINEAR).get());
-            return s;
-        },
+        { return texGenSphere(makeCheckerTexture().get(), osg::TexGen::EYE_LINEAR, on); },
         false);
     add(c, "TexGenNodeEyeLinearAbove",
         [](bool on)
@@ -157,7 +119,6 @@ void addTexGenNodeCases(Corpus& c)
 // Texture units other than 0: coordinates, matrices, TexGen, combiners.
 void addTextureUnitCases(Corpus& c)
 {
-    // Texture units other than 0: coordinates, matrices, TexGen, combiners.
     add(c, "TextureUnit1OwnCoordinates",
         [](bool on)
         {
@@ -221,28 +182,18 @@ void addTextureTargetCases(Corpus& c)
         c, "Texture1DContours",
         [](bool on)
         {
-            OracleScene s = sphereScene();
             osg::ref_ptr<osg::Texture1D> t = filtered(
                 new osg::Texture1D(gradientImage(16, 1, 1, osg::Vec3(1.0f, 0.9f, 0.3f)).get()));
-            modelState(s)->setTextureAttributeAndModes(0, t.get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(
-                    0, texGen(osg::TexGen::OBJECT_LINEAR).get());
-            return s;
+            return texGenSphere(t.get(), osg::TexGen::OBJECT_LINEAR, on);
         },
         false);
     add(
         c, "Texture3DObjectLinear",
         [](bool on)
         {
-            OracleScene s = sphereScene();
             osg::ref_ptr<osg::Texture3D> t =
                 filtered(new osg::Texture3D(gradientImage(8, 8, 8, osg::Vec3(1, 1, 1)).get()));
-            modelState(s)->setTextureAttributeAndModes(0, t.get());
-            if (on)
-                modelState(s)->setTextureAttributeAndModes(
-                    0, texGen(osg::TexGen::OBJECT_LINEAR).get());
-            return s;
+            return texGenSphere(t.get(), osg::TexGen::OBJECT_LINEAR, on);
         },
         false);
     add(c, "TextureRectangle",
