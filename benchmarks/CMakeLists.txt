@@ -8,14 +8,9 @@ set(OSGTRILINEAR_BENCH_SHADER_FILES
     ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bench_minimal_filtered.vert
 )
 set(OSGTRILINEAR_BENCH_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/BenchEmbeddedShaders.cpp)
-add_custom_command(OUTPUT ${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS}
-    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS}
-            "-DSHADERS=${OSGTRILINEAR_BENCH_SHADER_FILES}"
-            -DHEADER=BenchShaders.h -DNAMESPACE=benchsupport::embedded
-            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
-    DEPENDS ${OSGTRILINEAR_BENCH_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
-    COMMENT "Embedding the benchmarks' GLSL shaders"
-    VERBATIM)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)
+osgtrilinear_embed_shaders(${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS} HEADER BenchShaders.h
+    NAMESPACE benchsupport::embedded FILES ${OSGTRILINEAR_BENCH_SHADER_FILES})
 add_library(osgtrilinear_bench_support STATIC
     common/BenchSupport.cpp
     common/CommandLine.cpp

@@ -1,10 +1,27 @@
-# Writes a C++ source that holds the GLSL files given in SHADERS (a ;-list) as raw string
-# literals, so that a program carries its shaders and they stay reviewable as real files.
-# Usage: cmake -DOUTPUT=<file.cpp> -DSHADERS=<a;b> [-DHEADER=<h>] [-DNAMESPACE=<a::b>]
-#        -P EmbedShaders.cmake
-# HEADER (default EmbeddedShaders.h, the library's) declares, in NAMESPACE (default
-# osgTrilinear::embedded), struct ShaderFile { const char* name; const char* source; } and
-# the two definitions written here: shaderFiles[] and shaderFileCount.
+# Embeds GLSL files into a C++ source as raw string literals, so that a program carries its
+# shaders and they stay reviewable as real files.
+#
+# As a module (include(EmbedShaders)): osgtrilinear_embed_shaders(<output.cpp> HEADER <h>
+# NAMESPACE <a::b> FILES <glsl...>) adds the custom command that writes <output.cpp>.
+# As a script (cmake -DOUTPUT=<file.cpp> -DSHADERS=<a;b> [-DHEADER=<h>] [-DNAMESPACE=<a::b>]
+# -P EmbedShaders.cmake): writes it. HEADER (default EmbeddedShaders.h, the library's)
+# declares, in NAMESPACE (default osgTrilinear::embedded), struct ShaderFile { const char* name;
+# const char* source; } and the two definitions written here: shaderFiles[] and shaderFileCount.
+if(NOT CMAKE_SCRIPT_MODE_FILE)
+    set(OSGTRILINEAR_EMBED_SHADERS_SCRIPT ${CMAKE_CURRENT_LIST_FILE})
+    function(osgtrilinear_embed_shaders output)
+        cmake_parse_arguments(EMBED "" "HEADER;NAMESPACE" "FILES" ${ARGN})
+        add_custom_command(OUTPUT ${output}
+            COMMAND ${CMAKE_COMMAND} -DOUTPUT=${output} "-DSHADERS=${EMBED_FILES}"
+                    -DHEADER=${EMBED_HEADER} -DNAMESPACE=${EMBED_NAMESPACE}
+                    -P ${OSGTRILINEAR_EMBED_SHADERS_SCRIPT}
+            DEPENDS ${EMBED_FILES} ${OSGTRILINEAR_EMBED_SHADERS_SCRIPT}
+            COMMENT "Embedding the GLSL shaders of ${EMBED_NAMESPACE}"
+            VERBATIM)
+    endfunction()
+    return()
+endif()
+
 if(NOT HEADER)
     set(HEADER EmbeddedShaders.h)
 endif()

@@ -131,13 +131,9 @@ set(OSGTRILINEAR_SHADER_FILES
     ${PROJECT_SOURCE_DIR}/shaders/osgTrilinear_adapter.glsl
 )
 set(OSGTRILINEAR_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedShaders.cpp)
-add_custom_command(OUTPUT ${OSGTRILINEAR_EMBEDDED_SHADERS}
-    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${OSGTRILINEAR_EMBEDDED_SHADERS}
-            "-DSHADERS=${OSGTRILINEAR_SHADER_FILES}"
-            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
-    DEPENDS ${OSGTRILINEAR_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
-    COMMENT "Embedding the GLSL shaders"
-    VERBATIM)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)
+osgtrilinear_embed_shaders(${OSGTRILINEAR_EMBEDDED_SHADERS} HEADER EmbeddedShaders.h
+    NAMESPACE osgTrilinear::embedded FILES ${OSGTRILINEAR_SHADER_FILES})
 
 add_library(osgTrilinear SHARED ${OSGTRILINEAR_SOURCES} ${OSGTRILINEAR_EMBEDDED_SHADERS}
     ${OSGTRILINEAR_HEADERS})
