@@ -30,6 +30,46 @@ osg::Vec3d at(const osg::Geometry& g, unsigned int i)
     return osg::Vec3d((*static_cast<const osg::Vec3Array*>(g.getVertexArray()))[i]);
 }
 
+// Size * Size random points in (and a little beyond) the attachment's domain below parent,
+// drawn by the read-back program.
+osg::ref_ptr<osg::Vec3Array> addReadbackPoints(osg::Group* parent)
+{
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ux(-0.1, 3.1), uy(-0.25, 0.25), uz(-0.05, 0.35);
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    for (int i = 0; i < Size * Size; ++i)
+        v->push_back(osg::Vec3(ux(rng), uy(rng), uz(rng)));
+    osg::ref_ptr<osg::Geometry> points = new osg::Geometry;
+    points->setVertexArray(v.get());
+    points->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
+    points->setCullingActive(false);
+    points->getOrCreateStateSet()->setAttributeAndModes(
+        testsupport::makeReadbackProgram(DeformationNode::PRECISE,
+                                         testsupport::ReadbackValue::Position, Size)
+            .get());
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(points.get());
+    parent->addChild(geode.get());
+    return v;
+}
+
+// The largest distance between the read-back positions (into got) and the exact grid's.
+double readbackError(const osgTrilinear::math::Grid& grid, const osg::Vec3Array& v,
+                     const osg::Image& image, std::vector<osg::Vec3d>& got)
+{
+    namespace m = osgTrilinear::math;
+    const float* data = reinterpret_cast<const float*>(image.data());
+    double worst = 0.0;
+    for (int i = 0; i < Size * Size; ++i)
+    {
+        const osg::Vec3d q(v[i]);
+        const m::Vec3 e = grid.evaluate(m::Vec3(q.x(), q.y(), q.z()));
+        got.emplace_back(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
+        worst = std::max(worst, (got.back() - osg::Vec3d(e.x, e.y, e.z)).length());
+    }
+    return worst;
+}
+
 } // namespace
 
 TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
@@ -59,22 +99,7 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
     attachment->setDomain(domain);
 
     // Points in (and a little beyond) the domain.
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> ux(-0.1, 3.1), uy(-0.25, 0.25), uz(-0.05, 0.35);
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-    for (int i = 0; i < Size * Size; ++i)
-        v->push_back(osg::Vec3(ux(rng), uy(rng), uz(rng)));
-    osg::ref_ptr<osg::Geometry> points = new osg::Geometry;
-    points->setVertexArray(v.get());
-    points->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
-    points->setCullingActive(false);
-    points->getOrCreateStateSet()->setAttributeAndModes(
-        testsupport::makeReadbackProgram(DeformationNode::PRECISE,
-                                         testsupport::ReadbackValue::Position, Size)
-            .get());
-    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-    geode->addDrawable(points.get());
-    attachment->addChild(geode.get());
+    const osg::ref_ptr<osg::Vec3Array> v = addReadbackPoints(attachment.get());
     // The host outside the read-back camera (drawn by the main camera only).
 
     osg::ref_ptr<osg::Image> image;
@@ -117,15 +142,8 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
                     ASSERT_TRUE(grid.setPoint(q, j, k, m::Vec3(p.x(), p.y(), p.z())).ok());
                 }
         }
-        const float* data = reinterpret_cast<const float*>(image->data());
         std::vector<osg::Vec3d> got;
-        for (int i = 0; i < Size * Size; ++i)
-        {
-            const osg::Vec3d q((*v)[i]);
-            const m::Vec3 e = grid.evaluate(m::Vec3(q.x(), q.y(), q.z()));
-            got.emplace_back(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
-            worst = std::max(worst, (got.back() - osg::Vec3d(e.x, e.y, e.z)).length());
-        }
+        worst = std::max(worst, readbackError(grid, *v, *image, got));
         if (frame == 0)
             first = got;
         else

@@ -247,6 +247,42 @@ std::string makeTempDir()
     return dir ? dir : "";
 }
 
+// The tiles above whose children went since the last call (loaded: which had children then).
+unsigned int countExpiries(const PagedScene& scene, std::vector<bool>& loaded)
+{
+    unsigned int expiries = 0;
+    for (std::size_t k = 0; k < scene.above.size(); ++k)
+    {
+        const bool now = scene.above[k].lod->getNumChildren() > 0;
+        expiries += loaded[k] && !now;
+        loaded[k] = now;
+    }
+    return expiries;
+}
+
+// Whether a tile above still has its children, or a deformation ever drawn (but the grid) lives.
+bool tileLeft(const PagedScene& scene,
+              const std::vector<osg::observer_ptr<DeformationNode>>& everDrawn)
+{
+    for (const PagedTile& t : scene.above)
+        if (t.lod->getNumChildren() > 0)
+            return true;
+    for (const osg::observer_ptr<DeformationNode>& o : everDrawn)
+        if (o.valid() && o.get() != scene.grid.get())
+            return true;
+    return false;
+}
+
+void removeTileFiles(const std::string& dir)
+{
+    for (int k = 0; k < Tiles; ++k)
+    {
+        std::remove((dir + "/above_" + std::to_string(k) + ".osgb").c_str());
+        std::remove((dir + "/below_" + std::to_string(k) + ".osgb").c_str());
+    }
+    rmdir(dir.c_str());
+}
+
 } // namespace
 
 class PagedGLTest : public ::testing::TestWithParam<osgViewer::ViewerBase::ThreadingModel>
@@ -292,12 +328,7 @@ TEST_P(PagedGLTest, TilesDrawLikeTheirBakeAndLeaveNoStateWhenExpired)
                 if (std::find(everDrawn.begin(), everDrawn.end(), o) == everDrawn.end())
                     everDrawn.push_back(o);
             previous = drawn;
-            for (std::size_t k = 0; k < scene.above.size(); ++k)
-            {
-                const bool now = scene.above[k].lod->getNumChildren() > 0;
-                expiries += loaded[k] && !now;
-                loaded[k] = now;
-            }
+            expiries += countExpiries(scene, loaded);
             if (i % SampleEvery != SampleEvery - 1)
                 continue;
             ++samples;
@@ -317,31 +348,17 @@ TEST_P(PagedGLTest, TilesDrawLikeTheirBakeAndLeaveNoStateWhenExpired)
         // Away from every tile above: they expire, and their nodes (deleted by the pager's
         // thread) and paths go.
         viewer->setViewMatrix(flightView(200.0));
-        const auto tileLeft = [&]
-        {
-            for (const PagedTile& t : scene.above)
-                if (t.lod->getNumChildren() > 0)
-                    return true;
-            for (const osg::observer_ptr<DeformationNode>& o : everDrawn)
-                if (o.valid() && o.get() != scene.grid.get())
-                    return true;
-            return false;
-        };
-        for (int i = 0; i < 1000 && tileLeft(); ++i)
+        for (int i = 0; i < 1000 && tileLeft(scene, everDrawn); ++i)
         {
             viewer->renderFrame();
             std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
-        EXPECT_FALSE(tileLeft()) << "expired tiles or their deformations are still alive";
+        EXPECT_FALSE(tileLeft(scene, everDrawn))
+            << "expired tiles or their deformations are still alive";
         EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u); // the grid's
     }
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 0u);
-    for (int k = 0; k < Tiles; ++k)
-    {
-        std::remove((dir + "/above_" + std::to_string(k) + ".osgb").c_str());
-        std::remove((dir + "/below_" + std::to_string(k) + ".osgb").c_str());
-    }
-    rmdir(dir.c_str());
+    removeTileFiles(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThreadingModels, PagedGLTest,
