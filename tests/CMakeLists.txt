@@ -118,7 +118,8 @@ target_include_directories(osgTrilinearProgramsGLTest SYSTEM PRIVATE
 target_include_directories(osgTrilinearProgramsGLTest PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 target_link_libraries(osgTrilinearProgramsGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
+    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearSceneSupport
+    osgTrilinearTestSupport ${OSGTEXT_LIBRARY}
     ${OSGPARTICLE_LIBRARY}
     GTest::gtest_main)
 gtest_discover_tests(osgTrilinearProgramsGLTest DISCOVERY_TIMEOUT 60

@@ -108,11 +108,10 @@ inline osg::ref_ptr<osg::Geode> makeChain(int spheres, double length)
     return geode;
 }
 
-inline Figure makeFigure(const Options& o)
+/** The skeleton of the figure: o.bones bones stacked along z, each with a rotation about x. */
+inline void makeSkeleton(Figure& f, const Options& o)
 {
     namespace oa = osgAnimation;
-    Figure f;
-    f.root = new osg::Group;
     f.skeleton = new oa::Skeleton;
     f.skeleton->setDefaultUpdateCallback();
     const double h = o.height / o.bones;
@@ -132,8 +131,13 @@ inline Figure makeFigure(const Options& o)
         parent->addChild(bone.get());
         parent = bone.get();
     }
+}
 
-    // Each vertex blends the two bones nearest to its height.
+/** The skinned body: each vertex blends the two bones nearest to its height. */
+inline void makeRig(Figure& f, const Options& o)
+{
+    namespace oa = osgAnimation;
+    const double h = o.height / o.bones;
     f.source = makeBody(o);
     const auto* v = static_cast<const osg::Vec3Array*>(f.source->getVertexArray());
     osg::ref_ptr<oa::VertexInfluenceMap> map = new oa::VertexInfluenceMap;
@@ -176,6 +180,14 @@ void main()
 )"));
         f.rig->setRigTransformImplementation(hw.get());
     }
+}
+
+inline Figure makeFigure(const Options& o)
+{
+    Figure f;
+    f.root = new osg::Group;
+    makeSkeleton(f, o);
+    makeRig(f, o);
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(f.rig.get());
     f.skeleton->addChild(geode.get());

@@ -54,8 +54,9 @@ if(OSGTRILINEAR_BUILD_APPS)
     add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolGLTest.cpp)
     target_compile_definitions(osgTrilinearEditToolGLTest PRIVATE ${plugin_test_definitions}
         OSGTRILINEAR_EDIT_TOOL="$<TARGET_FILE:osgtrilinear_edit>")
-    target_link_libraries(osgTrilinearEditToolGLTest PRIVATE
-        osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    target_link_libraries(osgTrilinearEditToolGLTest PRIVATE osgTrilinear::Headless
+        osgTrilinear::osgTrilinear osgTrilinearSceneSupport osgTrilinearTestSupport
+        GTest::gtest_main)
     add_dependencies(osgTrilinearEditToolGLTest osgtrilinear_edit osgdb_serializers_osgtrilinear
         osgdb_deform)
     gtest_discover_tests(osgTrilinearEditToolGLTest DISCOVERY_TIMEOUT 60
