@@ -131,26 +131,29 @@ inline double intrados(const Layout& layout, double s)
                        : layout.spring + std::sqrt(std::max(0.0, radius * radius - d * d));
 }
 
-/**
- * The tile: a floor slab in a 2 x 2 checkerboard, a column with a capital at the centre and four
- * half arches running from it to the middle of the four edges, where they meet the half arches
- * of the neighbouring tiles. Everything is tessellated finely enough to bend, and the vertices on
- * opposite edges of the tile match.
- */
-inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
+// The tile's colours.
+const osg::Vec4 Stone(0.88f, 0.85f, 0.78f, 1.0f), LightFloor(0.85f, 0.74f, 0.58f, 1.0f),
+    DarkFloor(0.62f, 0.33f, 0.24f, 1.0f);
+
+/** The floor slab, in four squares of a 2 x 2 checkerboard. */
+inline void addFloor(MeshBuilder& mesh, const Layout& layout)
 {
-    MeshBuilder mesh;
-    const osg::Vec4 stone(0.88f, 0.85f, 0.78f, 1.0f), light(0.85f, 0.74f, 0.58f, 1.0f),
-        dark(0.62f, 0.33f, 0.24f, 1.0f);
-    const float top = layout.floor, h = layout.height;
+    const float top = layout.floor;
     for (int q = 0; q < 4; ++q) // the floor, in four squares
     {
         const float x0 = 0.5f * (q & 1), y0 = 0.5f * (q >> 1);
         mesh.patch(
             6, 6, [&](double u, double v) { return osg::Vec3(x0 + 0.5f * u, y0 + 0.5f * v, top); },
-            [](double, double) { return osg::Vec3(0, 0, 1); }, (q == 0 || q == 3) ? light : dark);
+            [](double, double) { return osg::Vec3(0, 0, 1); },
+            (q == 0 || q == 3) ? LightFloor : DarkFloor);
     }
-    // The column and its capital: tubes about the tile's centre.
+}
+
+/** The column and its capital: tubes about the tile's centre. */
+inline void addColumn(MeshBuilder& mesh, const Layout& layout)
+{
+    const osg::Vec4 stone = Stone;
+    const float top = layout.floor;
     auto tube = [&](double r, double z0, double z1, int rings)
     {
         mesh.patch(
@@ -170,8 +173,14 @@ inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
     tube(layout.column * 1.4, top, top + 0.04, 1); // base
     tube(layout.column, top + 0.04, layout.spring - 0.04, 8);
     tube(layout.capital, layout.spring - 0.04, layout.spring, 1);
-    // The arches: along x (axis 0) and along y (axis 1), each a wall from the intrados to the
-    // top, split at the column so each half runs from the centre to an edge.
+}
+
+/** The arches: along x (axis 0) and along y (axis 1), each a wall from the intrados to the top,
+ *  split at the column so each half runs from the centre to an edge. */
+inline void addArches(MeshBuilder& mesh, const Layout& layout)
+{
+    const osg::Vec4 stone = Stone;
+    const float h = layout.height;
     for (int axis = 0; axis < 2; ++axis)
     {
         // (s, t, z) -> tile point: s along the arch, t across it.
@@ -222,6 +231,20 @@ inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
                 [](double, double) { return osg::Vec3(0, 0, 1); }, stone);
         }
     }
+}
+
+/**
+ * The tile: a floor slab in a 2 x 2 checkerboard, a column with a capital at the centre and four
+ * half arches running from it to the middle of the four edges, where they meet the half arches
+ * of the neighbouring tiles. Everything is tessellated finely enough to bend, and the vertices on
+ * opposite edges of the tile match.
+ */
+inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
+{
+    MeshBuilder mesh;
+    addFloor(mesh, layout);
+    addColumn(mesh, layout);
+    addArches(mesh, layout);
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(mesh.build().get());
     return geode;
