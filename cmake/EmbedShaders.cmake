@@ -1,8 +1,9 @@
 # Embeds GLSL files into a C++ source as raw string literals, so that a program carries its
 # shaders and they stay reviewable as real files.
 #
-# As a module (include(EmbedShaders)): osgtrilinear_embed_shaders(<output.cpp> HEADER <h>
-# NAMESPACE <a::b> FILES <glsl...>) adds the custom command that writes <output.cpp>.
+# As a module (include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)):
+# osgtrilinear_embed_shaders(<output.cpp> HEADER <h> NAMESPACE <a::b> FILES <glsl...>) adds the
+# custom command that writes <output.cpp>.
 # As a script (cmake -DOUTPUT=<file.cpp> -DSHADERS=<a;b> [-DHEADER=<h>] [-DNAMESPACE=<a::b>]
 # -P EmbedShaders.cmake): writes it. HEADER (default EmbeddedShaders.h, the library's)
 # declares, in NAMESPACE (default osgTrilinear::embedded), struct ShaderFile { const char* name;
