@@ -54,6 +54,20 @@ void report(const char* what, const std::string& name, const OracleOutcome& o)
                                     std::to_string(o.difference.meanColour));
 }
 
+// Reports the outcome and expects it within the thresholds (its images written where not) and,
+// with gpuPath, drawn by the GPU path.
+void expectWithinThresholds(const char* what, const std::string& name, const OracleOutcome& o,
+                            bool gpuPath)
+{
+    report(what, name, o);
+    if (gpuPath)
+        EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
+    EXPECT_TRUE(o.difference.within(Thresholds))
+        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
+    if (!o.difference.within(Thresholds))
+        writeOracleImages(o, what);
+}
+
 std::function<OracleScene()> with(const CorpusCase& c, bool feature)
 {
     return [c, feature]() { return c.build(feature); };
@@ -106,11 +120,7 @@ void checkStateSetsAttachedLater(const CorpusCase& c)
                     attach();
             };
         });
-    report("later", c.name, o);
-    EXPECT_TRUE(o.difference.within(Thresholds))
-        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
-    if (!o.difference.within(Thresholds))
-        writeOracleImages(o, "later");
+    expectWithinThresholds("later", c.name, o, false);
 }
 
 TEST_P(DropInCorpusGLTest, IdentityOracle)
@@ -125,12 +135,7 @@ TEST_P(DropInCorpusGLTest, IdentityOracle)
         << "switching the feature off stays within the thresholds: the case could not fail";
 
     const OracleOutcome o = runIdentityOracle(with(c, true));
-    report("identity", c.name, o);
-    EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
-    EXPECT_TRUE(o.difference.within(Thresholds))
-        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
-    if (!o.difference.within(Thresholds))
-        writeOracleImages(o, "identity");
+    expectWithinThresholds("identity", c.name, o, true);
 
     checkStateSetsAttachedLater(c);
 }
@@ -143,12 +148,7 @@ TEST_P(DropInCorpusBakeGLTest, RealDeformationMatchesBake)
 {
     const CorpusCase& c = GetParam();
     const OracleOutcome o = runBakeOracle(with(c, true));
-    report("bake", c.name, o);
-    EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
-    EXPECT_TRUE(o.difference.within(Thresholds))
-        << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
-    if (!o.difference.within(Thresholds))
-        writeOracleImages(o, "bake");
+    expectWithinThresholds("bake", c.name, o, true);
 
     // The deformation must show, or matching the bake proves nothing.
     OracleOutcome visible;
