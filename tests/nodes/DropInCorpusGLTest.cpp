@@ -61,7 +61,9 @@ void expectWithinThresholds(const char* what, const std::string& name, const Ora
 {
     report(what, name, o);
     if (gpuPath)
+    {
         EXPECT_TRUE(o.gpuPathTaken) << "the GPU path was not taken";
+    }
     EXPECT_TRUE(o.difference.within(Thresholds))
         << "silhouette " << o.difference.silhouette << ", mean colour " << o.difference.meanColour;
     if (!o.difference.within(Thresholds))
