@@ -5,6 +5,8 @@
 // each (the wrap linearized at the tile's centre) leave gaps. Shared by the example and its test.
 #pragma once
 
+#include "../common/ExampleScenes.h"
+
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/math/Deformations>
@@ -129,26 +131,29 @@ inline double intrados(const Layout& layout, double s)
                        : layout.spring + std::sqrt(std::max(0.0, radius * radius - d * d));
 }
 
-/**
- * The tile: a floor slab in a 2 x 2 checkerboard, a column with a capital at the centre and four
- * half arches running from it to the middle of the four edges, where they meet the half arches
- * of the neighbouring tiles. Everything is tessellated finely enough to bend, and the vertices on
- * opposite edges of the tile match.
- */
-inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
+// The tile's colours.
+const osg::Vec4 Stone(0.88f, 0.85f, 0.78f, 1.0f), LightFloor(0.85f, 0.74f, 0.58f, 1.0f),
+    DarkFloor(0.62f, 0.33f, 0.24f, 1.0f);
+
+/** The floor slab, in four squares of a 2 x 2 checkerboard. */
+inline void addFloor(MeshBuilder& mesh, const Layout& layout)
 {
-    MeshBuilder mesh;
-    const osg::Vec4 stone(0.88f, 0.85f, 0.78f, 1.0f), light(0.85f, 0.74f, 0.58f, 1.0f),
-        dark(0.62f, 0.33f, 0.24f, 1.0f);
-    const float top = layout.floor, h = layout.height;
+    const float top = layout.floor;
     for (int q = 0; q < 4; ++q) // the floor, in four squares
     {
         const float x0 = 0.5f * (q & 1), y0 = 0.5f * (q >> 1);
         mesh.patch(
             6, 6, [&](double u, double v) { return osg::Vec3(x0 + 0.5f * u, y0 + 0.5f * v, top); },
-            [](double, double) { return osg::Vec3(0, 0, 1); }, (q == 0 || q == 3) ? light : dark);
+            [](double, double) { return osg::Vec3(0, 0, 1); },
+            (q == 0 || q == 3) ? LightFloor : DarkFloor);
     }
-    // The column and its capital: tubes about the tile's centre.
+}
+
+/** The column and its capital: tubes about the tile's centre. */
+inline void addColumn(MeshBuilder& mesh, const Layout& layout)
+{
+    const osg::Vec4 stone = Stone;
+    const float top = layout.floor;
     auto tube = [&](double r, double z0, double z1, int rings)
     {
         mesh.patch(
@@ -168,8 +173,14 @@ inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
     tube(layout.column * 1.4, top, top + 0.04, 1); // base
     tube(layout.column, top + 0.04, layout.spring - 0.04, 8);
     tube(layout.capital, layout.spring - 0.04, layout.spring, 1);
-    // The arches: along x (axis 0) and along y (axis 1), each a wall from the intrados to the
-    // top, split at the column so each half runs from the centre to an edge.
+}
+
+/** The arches: along x (axis 0) and along y (axis 1), each a wall from the intrados to the top,
+ *  split at the column so each half runs from the centre to an edge. */
+inline void addArches(MeshBuilder& mesh, const Layout& layout)
+{
+    const osg::Vec4 stone = Stone;
+    const float h = layout.height;
     for (int axis = 0; axis < 2; ++axis)
     {
         // (s, t, z) -> tile point: s along the arch, t across it.
@@ -220,49 +231,32 @@ inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
                 [](double, double) { return osg::Vec3(0, 0, 1); }, stone);
         }
     }
+}
+
+/**
+ * The tile: a floor slab in a 2 x 2 checkerboard, a column with a capital at the centre and four
+ * half arches running from it to the middle of the four edges, where they meet the half arches
+ * of the neighbouring tiles. Everything is tessellated finely enough to bend, and the vertices on
+ * opposite edges of the tile match.
+ */
+inline osg::ref_ptr<osg::Geode> createTile(const Layout& layout)
+{
+    MeshBuilder mesh;
+    addFloor(mesh, layout);
+    addColumn(mesh, layout);
+    addArches(mesh, layout);
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(mesh.build().get());
     return geode;
 }
 
-/** The affine map closest to f at p (its first-order Taylor expansion), as an OSG matrix. */
-inline osg::Matrixd linearize(const osgTrilinear::math::Function& f, const osg::Vec3d& p)
-{
-    using osgTrilinear::math::Vec3;
-    const Vec3 q(p.x(), p.y(), p.z()), fq = f(q);
-    const double e = 1e-5;
-    Vec3 col[3];
-    for (int a = 0; a < 3; ++a)
-    {
-        Vec3 d(0.0);
-        d[a] = e;
-        col[a] = (f(q + d) - f(q - d)) / (2.0 * e);
-    }
-    const Vec3 t = fq - (col[0] * q.x + col[1] * q.y + col[2] * q.z);
-    return osg::Matrixd(col[0].x, col[0].y, col[0].z, 0.0, col[1].x, col[1].y, col[1].z, 0.0,
-                        col[2].x, col[2].y, col[2].z, 0.0, t.x, t.y, t.z, 1.0);
-}
+using examples::linearize;
 
 /** The key light (from the upper left, beside the viewer's headlight) and the material. */
 inline osg::ref_ptr<osg::Group> createLitRoot()
 {
-    osg::ref_ptr<osg::Light> key = new osg::Light(1);
-    key->setPosition(osg::Vec4(-0.5f, -0.4f, 0.8f, 0.0f));
-    key->setDiffuse(osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f));
-    key->setSpecular(osg::Vec4(0.3f, 0.3f, 0.3f, 1.0f));
-    key->setAmbient(osg::Vec4(0.05f, 0.05f, 0.05f, 1.0f));
-    osg::ref_ptr<osg::LightSource> root = new osg::LightSource;
-    root->setLight(key.get());
-    osg::StateSet* state = root->getOrCreateStateSet();
-    root->setStateSetModes(*state, osg::StateAttribute::ON);
-    osg::ref_ptr<osg::Material> material = new osg::Material;
-    material->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
-    material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.2f, 0.2f, 0.2f, 1.0f));
-    material->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
-    state->setAttributeAndModes(material.get());
-    state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
-    state->setMode(GL_CULL_FACE, osg::StateAttribute::ON);
-    return root;
+    return examples::makeLitRoot(osg::Vec4(-0.5f, -0.4f, 0.8f, 0.0f),
+                                 osg::Vec4(0.45f, 0.45f, 0.42f, 1.0f), 0.3f, 0.05f, 0.2f, 24.0f);
 }
 
 /**
@@ -309,32 +303,20 @@ inline Scene createScene(const Layout& layout = Layout())
 inline void computeView(const Layout& layout, double fovy, double aspect, osg::Vec3d& eye,
                         osg::Vec3d& centre, osg::Vec3d& up)
 {
-    const double outer = layout.majorRadius + layout.minorRadius + layout.height;
-    const double elevation = osg::DegreesToRadians(40.0), azimuth = osg::DegreesToRadians(-65.0);
-    const double halfV = std::tan(osg::DegreesToRadians(fovy) / 2.0), halfH = halfV * aspect;
-    const double extentH = outer,
-                 extentV = outer * std::sin(elevation) +
-                           (layout.minorRadius + layout.height) * std::cos(elevation);
-    const double distance = 1.02 * std::max(extentH / halfH, extentV / halfV) + outer * 0.3;
-    centre = osg::Vec3d(0.0, 0.0, 0.0);
-    eye = osg::Vec3d(std::cos(elevation) * std::cos(azimuth),
-                     std::cos(elevation) * std::sin(azimuth), std::sin(elevation)) *
-          distance;
-    up = osg::Vec3d(0.0, 0.0, 1.0);
+    const examples::View view =
+        examples::torusView(layout.majorRadius + layout.minorRadius + layout.height,
+                            layout.minorRadius + layout.height, 40.0, -65.0, fovy, aspect);
+    eye = view.eye;
+    centre = view.centre;
+    up = view.up;
 }
 
 /** How the headless renderer shows the scene: width x height, the view of computeView(). */
 inline osgTrilinear::RenderOptions renderOptions(const Layout& layout, int width, int height)
 {
-    osgTrilinear::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.fovy = Fovy;
-    options.clearColor = Background;
-    osg::Vec3d eye, centre, up;
-    computeView(layout, Fovy, double(width) / height, eye, centre, up);
-    options.viewMatrix = osg::Matrixd::lookAt(eye, centre, up);
-    return options;
+    examples::View view;
+    computeView(layout, Fovy, double(width) / height, view.eye, view.centre, view.up);
+    return examples::renderOptions(width, height, Fovy, Background, view);
 }
 
 } // namespace tiles
