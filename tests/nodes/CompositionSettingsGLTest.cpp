@@ -8,6 +8,7 @@
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/math/Deformations>
 
+#include "StagedTestUtil.h"
 #include "support/TestScenes.h"
 
 #include <osg/Geode>
@@ -21,14 +22,7 @@ using osgTrilinear::DeformationStatistics;
 namespace
 {
 
-osg::ref_ptr<DeformationGrid> sampled(const m::Box& box, const m::IVec3& res, const m::Function& f)
-{
-    m::Grid g;
-    EXPECT_TRUE(m::Grid::sample(res, box, f, g).ok());
-    osg::ref_ptr<DeformationGrid> node = new DeformationGrid;
-    node->setGrid(g);
-    return node;
-}
+using stagedtest::sampled;
 
 // Three non-linear levels: the outer grid is the outer stage, the middle one the inner stage of
 // its path; the innermost one is composed with the middle one on the CPU (its settings apply).

@@ -108,18 +108,19 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         entry = enterPath(node, cv);
         if (!entry)
             return; // no valid stage to draw with (warned)
-        stateSet = entry->parent ? nestedStateSet(*entry)
+        stateSet = entry->parent ? nestedStateSet(*entry, cv)
                                  : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv);
-        // Read under the lock: another camera's cull thread may be updating the watch.
+        // Under the lock: another camera's cull thread may be updating the watch, or marking
+        // the same nested StateSet.
         placedBelow = _subgraphState.hasPlacedNodes();
+        if (entry->parent)
+            markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
     }
     const DeformedCulling culling(node, cv, !entry->parent);
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->parent ? activeEntry(&cv) : nullptr;
     const bool placed = parent ? parent->placed : placedBelow;
     const Active active{&cv, entry, spaceBelow(node, *entry, cv, placed), placed};
-    if (parent)
-        markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
     // placement below does not handle), the eye point the domain origin.
@@ -178,7 +179,7 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
             // Nested paths below compose again (their inner stages are relative to the origin).
             entry->parent.reset();
             entry->kind = DeformationPath::NO_INNER;
-            entry->nestedStateSet = nullptr;
+            entry->nested[0] = entry->nested[1] = DeformationPath::Nested();
             entry->composedOnce = true;
             ++entry->innerVersion;
         }
@@ -204,10 +205,7 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
         entry->between = between;
         entry->composedOnce = true;
         if (composeInnerStage(node, *entry))
-        {
-            ++entry->innerVersion;
-            bindInnerStage(*entry);
-        }
+            ++entry->innerVersion; // bound into the StateSets as they are pushed
     }
     return entry->kind == DeformationPath::NO_INNER ? nullptr : entry;
 }
@@ -274,10 +272,13 @@ void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
         {
             if (p.innerTexture && p.innerTexture->valid())
                 p.innerTexture->getTexture()->resizeGLObjectBuffers(maxSize);
-            if (p.nestedStateSet)
-                p.nestedStateSet->resizeGLObjectBuffers(maxSize);
+            for (const DeformationPath::Nested& n : p.nested)
+                if (n.stateSet)
+                    n.stateSet->resizeGLObjectBuffers(maxSize);
             for (auto& v : p.views)
-                v.second.stateSet->resizeGLObjectBuffers(maxSize);
+                for (const DeformationPath::View::Slot& s : v.second.slots)
+                    if (s.stateSet)
+                        s.stateSet->resizeGLObjectBuffers(maxSize);
             if (p.baked)
                 p.baked->resizeGLObjectBuffers(maxSize);
         });
@@ -298,10 +299,13 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
         {
             if (p.innerTexture && p.innerTexture->valid())
                 p.innerTexture->getTexture()->releaseGLObjects(state);
-            if (p.nestedStateSet)
-                p.nestedStateSet->releaseGLObjects(state);
+            for (const DeformationPath::Nested& n : p.nested)
+                if (n.stateSet)
+                    n.stateSet->releaseGLObjects(state);
             for (const auto& v : p.views)
-                v.second.stateSet->releaseGLObjects(state);
+                for (const DeformationPath::View::Slot& s : v.second.slots)
+                    if (s.stateSet)
+                        s.stateSet->releaseGLObjects(state);
             if (p.baked)
                 p.baked->releaseGLObjects(state);
         });

@@ -99,22 +99,38 @@ struct DeformationPath
     /** INNER_GRID: the grid's texture and uniforms. */
     std::unique_ptr<GridTexture> innerTexture;
 
+    // The StateSets a cull pushes come in pairs used in alternate frames (framePair()): with a
+    // draw thread per context the draw of one frame can still pop a StateSet (read its define
+    // and attribute lists) after its last DYNAMIC leaf, while the next frame's cull changes
+    // what it sets; that cull changes the other StateSet of the pair.
+
     /** A nested path's StateSet (shared by every view: what it holds belongs to the path). */
-    osg::ref_ptr<osg::StateSet> nestedStateSet;
+    struct Nested
+    {
+        osg::ref_ptr<osg::StateSet> stateSet;
+        int ownInnerDefine = 0; ///< the defines it sets (0: none, it inherits them)
+        int ownNormalDefine = 0;
+        unsigned int boundInnerVersion = ~0u; ///< the inner stage it carries (innerVersion)
+    };
+    Nested nested[2];
 
     /** An outermost path's StateSet per view (camera, eye: viewKey()): it holds the model-view
      *  matrix at the deformation, the outer stage and the lighting state reaching it. */
     struct View
     {
-        osg::ref_ptr<osg::StateSet> stateSet;
-        osg::ref_ptr<osg::Uniform> outerModelView;
-        unsigned int outerGeneration = 0;     ///< the outer texture object that is set
-        bool hasNested = false;               ///< the define of nested paths below is set
-        unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is set for
-        LightingState lighting;               ///< the lighting defines that are set
-        bool lightingSet = false;
-        ProgramSlot program; ///< the program it carries
-        FrameMark lastSeen;  ///< the frame it was last pushed in (dropped when unseen)
+        struct Slot
+        {
+            osg::ref_ptr<osg::StateSet> stateSet;
+            osg::ref_ptr<osg::Uniform> outerModelView;
+            unsigned int outerGeneration = 0;     ///< the outer texture object that is set
+            bool hasNested = false;               ///< the define of nested paths below is set
+            unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is for
+            LightingState lighting;               ///< the lighting defines that are set
+            bool lightingSet = false;
+            ProgramSlot program; ///< the program it carries
+        };
+        Slot slots[2];
+        FrameMark lastSeen; ///< the frame it was last pushed in (dropped when unseen)
         /** Counts the view in DeformationStatistics::cachedViews while it lives. */
         struct Counted
         {
@@ -131,9 +147,6 @@ struct DeformationPath
     unsigned int normalMethodStamp = ~0u;
     /** Outermost paths: the inner-stage define (1) is set on the StateSets (nested paths below). */
     bool innerDefineOnOuter = false;
-    /** Nested paths: the defines their own StateSet sets (0: none, it inherits them). */
-    int ownInnerDefine = 0;
-    int ownNormalDefine = 0;
 
     /** The frame in which a nested path below this one was last culled (outermost paths). */
     unsigned int nestedFrame = ~0u;

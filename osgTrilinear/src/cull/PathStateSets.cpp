@@ -77,11 +77,17 @@ void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet, unsigne
 
 } // namespace
 
+unsigned int framePair(const osgUtil::CullVisitor& cv)
+{
+    return cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() & 1u : 0u;
+}
+
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv)
 {
-    DeformationPath::View& v = entry.views[viewKey(cv)];
-    v.lastSeen = frameMarkOf(cv);
+    DeformationPath::View& view = entry.views[viewKey(cv)];
+    view.lastSeen = frameMarkOf(cv);
+    DeformationPath::View::Slot& v = view.slots[framePair(cv)];
     if (!v.stateSet)
     {
         v.stateSet = newDynamicStateSet();
@@ -161,38 +167,12 @@ void setOwnDefine(osg::StateSet& ss, const char* name, int value, int& current)
 
 } // namespace
 
-osg::StateSet* nestedStateSet(DeformationPath& entry)
+namespace
 {
-    if (!entry.nestedStateSet)
-    {
-        entry.nestedStateSet = newDynamicStateSet();
-        entry.ownInnerDefine = entry.ownNormalDefine = 0;
-    }
-    osg::StateSet& ss = *entry.nestedStateSet;
-    // A nested StateSet holds only what differs from the StateSets above it: the per-object
-    // state stays one uniform, and the draw meets no define change between objects.
-    const unsigned int epoch = normalMethodEpoch();
-    if (entry.normalMethodStamp != epoch)
-    {
-        entry.normalMethodStamp = epoch;
-        entry.normalMethod = int(resolveNormalMethod(entry.path));
-    }
-    const int normal = inheritedDefine(
-        entry, [](const DeformationPath& p) { return p.ownNormalDefine; },
-        [](const DeformationPath& p) { return p.normalMethod; });
-    setOwnDefine(ss, "OSGTRILINEAR_NORMAL_METHOD",
-                 entry.normalMethod == normal ? 0 : entry.normalMethod, entry.ownNormalDefine);
-    const int wanted = entry.kind == DeformationPath::INNER_GRID ? 2 : 1;
-    const int inner = inheritedDefine(
-        entry, [](const DeformationPath& p) { return p.ownInnerDefine; },
-        [](const DeformationPath& p) { return p.innerDefineOnOuter ? 1 : 0; });
-    setOwnDefine(ss, InnerDefine, wanted == inner ? 0 : wanted, entry.ownInnerDefine);
-    return &ss;
-}
 
-void bindInnerStage(DeformationPath& entry)
+// The inner stage into a nested StateSet: the cuboid's uniform, or the grid's texture.
+void bindInnerStage(DeformationPath& entry, osg::StateSet& ss)
 {
-    osg::StateSet& ss = *nestedStateSet(entry);
     if (entry.kind == DeformationPath::INNER_CUBOID)
     {
         ss.removeTextureAttribute(getInnerGridTextureUnit(), osg::StateAttribute::TEXTURE);
@@ -205,6 +185,46 @@ void bindInnerStage(DeformationPath& entry)
         entry.innerTexture->addTo(ss, getInnerGridTextureUnit());
         ss.addUniform(new osg::Uniform("osgTrilinear_innerGrid", int(getInnerGridTextureUnit())));
     }
+}
+
+} // namespace
+
+osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv)
+{
+    const unsigned int pair = framePair(cv);
+    DeformationPath::Nested& slot = entry.nested[pair];
+    if (!slot.stateSet)
+    {
+        slot.stateSet = newDynamicStateSet();
+        slot.ownInnerDefine = slot.ownNormalDefine = 0;
+        slot.boundInnerVersion = ~0u;
+    }
+    osg::StateSet& ss = *slot.stateSet;
+    if (slot.boundInnerVersion != entry.innerVersion)
+    {
+        bindInnerStage(entry, ss);
+        slot.boundInnerVersion = entry.innerVersion;
+    }
+    // A nested StateSet holds only what differs from the StateSets above it: the per-object
+    // state stays one uniform, and the draw meets no define change between objects.
+    const unsigned int epoch = normalMethodEpoch();
+    if (entry.normalMethodStamp != epoch)
+    {
+        entry.normalMethodStamp = epoch;
+        entry.normalMethod = int(resolveNormalMethod(entry.path));
+    }
+    // The parents' StateSets of the same frame pair are the ones pushed above this one.
+    const int normal = inheritedDefine(
+        entry, [pair](const DeformationPath& p) { return p.nested[pair].ownNormalDefine; },
+        [](const DeformationPath& p) { return p.normalMethod; });
+    setOwnDefine(ss, "OSGTRILINEAR_NORMAL_METHOD",
+                 entry.normalMethod == normal ? 0 : entry.normalMethod, slot.ownNormalDefine);
+    const int wanted = entry.kind == DeformationPath::INNER_GRID ? 2 : 1;
+    const int inner = inheritedDefine(
+        entry, [pair](const DeformationPath& p) { return p.nested[pair].ownInnerDefine; },
+        [](const DeformationPath& p) { return p.innerDefineOnOuter ? 1 : 0; });
+    setOwnDefine(ss, InnerDefine, wanted == inner ? 0 : wanted, slot.ownInnerDefine);
+    return &ss;
 }
 
 } // namespace osgTrilinear

@@ -17,9 +17,13 @@ namespace osgTrilinear
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv);
 
-/** The StateSet of a nested path: its inner stage (everything else is inherited from the
+/** The StateSet of a nested path for this frame (of its pair, framePair()): its inner stage
+ *  (bound again when the path's innerVersion moved on; everything else is inherited from the
  *  outermost path's StateSet). */
-osg::StateSet* nestedStateSet(DeformationPath& entry);
+osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv);
+
+/** Which of a pair of StateSets a cull in this frame changes and pushes (0 or 1). */
+unsigned int framePair(const osgUtil::CullVisitor& cv);
 
 } // namespace osgTrilinear
 
@@ -37,8 +41,5 @@ void bumpNormalMethodEpoch();
 
 namespace osgTrilinear
 {
-
-/** Puts a nested path's (newly composed) inner stage into its StateSet. */
-void bindInnerStage(DeformationPath& entry);
 
 } // namespace osgTrilinear
