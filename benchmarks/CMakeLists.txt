@@ -80,7 +80,7 @@ endif()
 # The per-frame cost of following the fixed-function state below a deformation (the internal
 # FixedFunctionState.cpp compiled in).
 add_executable(osgtrilinear_bench_state osgtrilinear_bench_state.cpp
-    ${PROJECT_SOURCE_DIR}/osgTrilinear/src/FixedFunctionState.cpp)
+    ${PROJECT_SOURCE_DIR}/osgTrilinear/src/state/FixedFunctionState.cpp)
 target_include_directories(osgtrilinear_bench_state PRIVATE ${PROJECT_SOURCE_DIR}/osgTrilinear/src)
 target_include_directories(osgtrilinear_bench_state SYSTEM PRIVATE ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(osgtrilinear_bench_state PRIVATE ${OPENSCENEGRAPH_LIBRARIES}

@@ -3,7 +3,7 @@
 // deformation (FixedFunctionState.cpp, compiled in), against mirroring the defines again, for
 // subgraphs of N nodes each with a StateSet (GL_LIGHTING, a Material, a texture and a TexGen on
 // unit 0, GL_NORMALIZE) and a Geometry without a colour array.
-#include "FixedFunctionState.h"
+#include "state/FixedFunctionState.h"
 
 #include <osg/Geode>
 #include <osg/Geometry>

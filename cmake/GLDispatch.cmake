@@ -1,4 +1,4 @@
-# Generates the GL entry points of osgTrilinearGL (see osgTrilinear/src/headless/GLDispatch.cpp):
+# Generates the GL entry points of osgTrilinearGL (see osgTrilinear/headless/src/GLDispatch.cpp):
 # one exported function per GL entry point that libOSMesa defines, each a single indirect jump
 # through a slot that the headless backend fills (OSMesa's function or GLVND's). Reads the names
 # from libOSMesa's dynamic symbol table with nm, so it follows the installed Mesa.

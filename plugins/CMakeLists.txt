@@ -26,11 +26,13 @@ add_library(osgTrilinearSerializers OBJECT
     serializers/osgTrilinear/LibraryWrapper.cpp
 )
 set_target_properties(osgTrilinearSerializers PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(osgTrilinearSerializers PUBLIC osgTrilinear::osgTrilinear osgTrilinear::Attachment)
+target_link_libraries(osgTrilinearSerializers PUBLIC osgTrilinear::osgTrilinear osgTrilinear::Attachment
+    osgTrilinear::Lattice)
 
 function(osgtrilinear_add_plugin target)
     add_library(${target} MODULE ${ARGN})
-    target_link_libraries(${target} PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Attachment)
+    target_link_libraries(${target} PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Attachment
+        osgTrilinear::Lattice)
     set_target_properties(${target} PROPERTIES
         PREFIX ""
         LIBRARY_OUTPUT_DIRECTORY ${OSGTRILINEAR_PLUGIN_OUTPUT_DIR}

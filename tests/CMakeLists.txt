@@ -29,7 +29,7 @@ add_executable(osgTrilinearNodesTest
     nodes/CubicNodeTest.cpp
     nodes/NodeApiTest.cpp
 )
-target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::osgTrilinear
+target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice
     osgTrilinearSceneSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
 
@@ -103,7 +103,7 @@ add_executable(osgTrilinearNodesGLTest
     nodes/GridUnitsGLTest.cpp
 )
 target_link_libraries(osgTrilinearNodesGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinearTestSupport
+    osgTrilinear::Headless osgTrilinear::Attachment osgTrilinear::Lattice osgTrilinearTestSupport
     osgTrilinearOracleSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

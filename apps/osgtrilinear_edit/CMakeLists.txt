@@ -10,7 +10,7 @@ add_executable(osgtrilinear_edit
 target_include_directories(osgtrilinear_edit PRIVATE ${PROJECT_SOURCE_DIR}/plugins/deform)
 target_compile_definitions(osgtrilinear_edit PRIVATE
     OSGTRILINEAR_EDIT_LIBDIRS="../lib:../${CMAKE_INSTALL_LIBDIR}")
-target_link_libraries(osgtrilinear_edit PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Headless)
+target_link_libraries(osgtrilinear_edit PRIVATE osgTrilinear::Lattice osgTrilinear::Headless)
 set_target_properties(osgtrilinear_edit PROPERTIES
     INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 # The program (the headless renderer it needs for --headless is installed with the nodekit).

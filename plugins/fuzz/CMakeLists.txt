@@ -5,6 +5,7 @@ endif()
 # coverage; osgDB's own .osgt/.osgb reader (osgdb_osg) is loaded as a plugin.
 add_executable(osgTrilinearSerializerFuzzer SerializerFuzzer.cpp
     $<TARGET_OBJECTS:osgTrilinearSerializers>)
-target_link_libraries(osgTrilinearSerializerFuzzer PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Attachment)
+target_link_libraries(osgTrilinearSerializerFuzzer PRIVATE osgTrilinear::osgTrilinear osgTrilinear::Attachment
+    osgTrilinear::Lattice)
 target_compile_options(osgTrilinearSerializerFuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(osgTrilinearSerializerFuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -32,7 +32,7 @@ add_executable(osgTrilinearPluginsTest
     KeyframedLatticeTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
-target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
+target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice GTest::gtest_main)
 add_dependencies(osgTrilinearPluginsTest osgdb_serializers_osgtrilinear osgdb_deform)
 gtest_discover_tests(osgTrilinearPluginsTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${plugin_test_env}")
@@ -44,7 +44,7 @@ add_executable(osgTrilinearPluginsGLTest
 )
 target_compile_definitions(osgTrilinearPluginsGLTest PRIVATE ${plugin_test_definitions})
 target_link_libraries(osgTrilinearPluginsGLTest PRIVATE
-    osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
+    osgTrilinear::Headless osgTrilinear::Lattice osgTrilinearTestSupport GTest::gtest_main)
 add_dependencies(osgTrilinearPluginsGLTest osgdb_serializers_osgtrilinear osgdb_deform)
 gtest_discover_tests(osgTrilinearPluginsGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}" TIMEOUT 240)

@@ -1,16 +1,17 @@
 #include "cull/DeformationCache.h"
 
-#include "Convert.h"
-#include "LightingState.h"
-#include "PositionalState.h"
-#include "ProgramAdapter.h"
-#include "SubgraphSignature.h"
+#include <osgTrilinear/Convert>
+
+#include "cpu/SubgraphSignature.h"
 #include "cull/Counters.h"
 #include "cull/DeformedCulling.h"
 #include "cull/DeformedDepth.h"
 #include "cull/DeformedPlacement.h"
 #include "cull/InnerStage.h"
 #include "cull/PathStateSets.h"
+#include "cull/PositionalState.h"
+#include "state/LightingState.h"
+#include "state/ProgramAdapter.h"
 
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>

@@ -4,11 +4,11 @@
 
 #include <osgTrilinear/DeformationNode>
 
-#include "FixedFunctionState.h"
-#include "ProgramBinding.h"
-#include "cull/CpuDeformation.h"
+#include "cpu/CpuDeformation.h"
 #include "cull/GridTexture.h"
 #include "cull/PathCache.h"
+#include "state/FixedFunctionState.h"
+#include "state/ProgramBinding.h"
 
 #include <vector>
 

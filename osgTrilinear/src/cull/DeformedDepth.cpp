@@ -1,6 +1,7 @@
 #include "cull/DeformedDepth.h"
 
-#include "Convert.h"
+#include <osgTrilinear/Convert>
+
 #include "cull/PathCache.h"
 
 #include <osgUtil/CullVisitor>

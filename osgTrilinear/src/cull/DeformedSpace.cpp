@@ -1,6 +1,6 @@
 #include "cull/DeformedSpace.h"
 
-#include "Convert.h"
+#include <osgTrilinear/Convert>
 
 namespace osgTrilinear
 {

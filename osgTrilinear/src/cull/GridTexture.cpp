@@ -1,6 +1,7 @@
 #include "cull/GridTexture.h"
 
-#include "Convert.h"
+#include <osgTrilinear/Convert>
+
 #include "cull/Counters.h"
 
 namespace osgTrilinear

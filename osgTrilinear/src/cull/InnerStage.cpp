@@ -1,8 +1,8 @@
 #include "cull/InnerStage.h"
 
+#include <osgTrilinear/Convert>
 #include <osgTrilinear/math/Compose>
 
-#include "Convert.h"
 #include "cull/Counters.h"
 
 #include <osg/Notify>

@@ -5,10 +5,10 @@
 #include <osgTrilinear/DeformationNode>
 #include <osgTrilinear/math/Grid>
 
-#include "LightingState.h"
-#include "ProgramBinding.h"
 #include "cull/Counters.h"
 #include "cull/GridTexture.h"
+#include "state/LightingState.h"
+#include "state/ProgramBinding.h"
 
 #include <osg/Node>
 #include <osg/StateSet>

@@ -2,8 +2,8 @@
 
 #include <osgTrilinear/Shaders>
 
-#include "LightingState.h"
 #include "cull/InnerStage.h"
+#include "state/LightingState.h"
 
 #include <osgUtil/CullVisitor>
 

@@ -1,4 +1,4 @@
-#include "SubgraphSignature.h"
+#include "cpu/SubgraphSignature.h"
 
 #include <osgTrilinear/DeformationNode>
 

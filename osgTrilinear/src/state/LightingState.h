@@ -2,7 +2,7 @@
 // default program (internal).
 #pragma once
 
-#include "FixedFunctionState.h"
+#include "state/FixedFunctionState.h"
 
 #include <osg/Node>
 #include <osg/StateSet>

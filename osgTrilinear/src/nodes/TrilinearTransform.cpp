@@ -1,6 +1,6 @@
 #include <osgTrilinear/TrilinearTransform>
 
-#include "Convert.h"
+#include <osgTrilinear/Convert>
 
 namespace osgTrilinear
 {

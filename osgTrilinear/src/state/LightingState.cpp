@@ -1,4 +1,4 @@
-#include "LightingState.h"
+#include "state/LightingState.h"
 
 #include <algorithm>
 #include <string>

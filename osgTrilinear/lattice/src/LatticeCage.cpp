@@ -3,7 +3,7 @@
 #include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/math/Inverse>
 
-#include "Convert.h"
+#include <osgTrilinear/Convert>
 
 #include <osg/Camera>
 #include <osg/Depth>

@@ -1,8 +1,8 @@
-#include "cull/CpuDeformation.h"
+#include "cpu/CpuDeformation.h"
 
 #include <osgTrilinear/Capabilities>
 
-#include "SubgraphSignature.h"
+#include "cpu/SubgraphSignature.h"
 
 #include <osg/GLExtensions>
 #include <osg/MatrixTransform>

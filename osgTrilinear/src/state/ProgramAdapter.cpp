@@ -1,4 +1,4 @@
-#include "ProgramAdapter.h"
+#include "state/ProgramAdapter.h"
 
 #include <osgTrilinear/Shaders>
 

@@ -1,8 +1,9 @@
-#include "PositionalState.h"
+#include "cull/PositionalState.h"
 
-#include "Convert.h"
-#include "FixedFunctionState.h"
+#include <osgTrilinear/Convert>
+
 #include "cull/DeformedSpace.h"
+#include "state/FixedFunctionState.h"
 
 #include <osg/Light>
 #include <osg/TexGen>

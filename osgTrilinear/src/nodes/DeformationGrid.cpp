@@ -1,6 +1,6 @@
 #include <osgTrilinear/DeformationGrid>
 
-#include "Convert.h"
+#include <osgTrilinear/Convert>
 
 namespace osgTrilinear
 {

@@ -1,7 +1,7 @@
 #include <osgTrilinear/Shaders>
 
 #include "EmbeddedShaders.h"
-#include "ProgramAdapter.h"
+#include "state/ProgramAdapter.h"
 
 #include <osg/Notify>
 #include <osg/Shader>

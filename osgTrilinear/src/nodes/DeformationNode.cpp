@@ -1,8 +1,8 @@
 #include <osgTrilinear/DeformationNode>
 
+#include <osgTrilinear/Convert>
 #include <osgTrilinear/math/Bounds>
 
-#include "Convert.h"
 #include "cull/DeformationCache.h"
 #include "cull/PathStateSets.h"
 #include <glm/gtc/matrix_transform.hpp>

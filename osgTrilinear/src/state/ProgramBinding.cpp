@@ -1,7 +1,6 @@
-#include "ProgramBinding.h"
+#include "state/ProgramBinding.h"
 
-#include "ProgramAdapter.h"
-#include "cull/PathStateSets.h"
+#include "state/ProgramAdapter.h"
 
 #include <osgTrilinear/Shaders>
 

@@ -1,4 +1,4 @@
-#include "FixedFunctionState.h"
+#include "state/FixedFunctionState.h"
 
 #include <osg/Billboard>
 #include <osg/Fog>

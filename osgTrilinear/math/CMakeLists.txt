@@ -1,0 +1,55 @@
+# The math core (osgTrilinear::math): cuboids, grids, composition, bounds, inverse and the
+# analytic deformations, in double precision, on GLM and the standard library only.
+
+set(OSGTRILINEAR_MATH_HEADERS
+    include/osgTrilinear/math/Export
+    include/osgTrilinear/math/Types
+    include/osgTrilinear/math/Cuboid
+    include/osgTrilinear/math/Grid
+    include/osgTrilinear/math/Cubic
+    include/osgTrilinear/math/Compose
+    include/osgTrilinear/math/Inverse
+    include/osgTrilinear/math/Deformations
+    include/osgTrilinear/math/Bounds
+)
+set(OSGTRILINEAR_MATH_SOURCES
+    src/Types.cpp
+    src/Cuboid.cpp
+    src/Grid.cpp
+    src/GridBatch.cpp
+    src/GridBatch.h
+    src/Cubic.cpp
+    src/Compose.cpp
+    src/Inverse.cpp
+    src/Deformations.cpp
+    src/Bounds.cpp
+)
+# The math core: GLM and the standard library only. Its library is linked with --no-undefined
+# (a call into OpenSceneGraph fails the link), and an OpenSceneGraph include fails the configure.
+foreach(file ${OSGTRILINEAR_MATH_HEADERS} ${OSGTRILINEAR_MATH_SOURCES})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${file} osg_includes
+        REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](osg|OpenThreads)[A-Za-z]*/")
+    list(FILTER osg_includes EXCLUDE REGEX "osgTrilinear/math/")
+    if(osg_includes)
+        message(FATAL_ERROR "${file}: the math core must not include OpenSceneGraph or the nodes: "
+            "${osg_includes}")
+    endif()
+endforeach()
+add_library(osgTrilinearMath SHARED ${OSGTRILINEAR_MATH_SOURCES} ${OSGTRILINEAR_MATH_HEADERS})
+add_library(osgTrilinear::math ALIAS osgTrilinearMath)
+set_target_properties(osgTrilinearMath PROPERTIES EXPORT_NAME math)
+target_compile_definitions(osgTrilinearMath PRIVATE OSGTRILINEAR_MATH_LIBRARY)
+osgtrilinear_library_properties(osgTrilinearMath)
+target_include_directories(osgTrilinearMath PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(osgTrilinearMath PUBLIC glm::glm)
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_link_options(osgTrilinearMath PRIVATE "LINKER:--no-undefined")
+endif()
+
+install(TARGETS osgTrilinearMath EXPORT osgTrilinearTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
