@@ -18,7 +18,7 @@ add_library(osgtrilinear_bench_support STATIC
     common/MinimalDeformGroup.cpp
     ${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS})
 target_include_directories(osgtrilinear_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(osgtrilinear_bench_support PUBLIC osgTrilinear::Headless)
+target_link_libraries(osgtrilinear_bench_support PUBLIC osgTrilinear::Headless osgTrilinear::osgTrilinear)
 
 add_executable(osgtrilinear_bench_math osgtrilinear_bench_math.cpp)
 target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear benchmark::benchmark)
