@@ -19,6 +19,8 @@
 #include "BenchSupport.h"
 #include "CommandLine.h"
 
+#include <osgTrilinear/Statistics>
+
 #include <cstdio>
 #include <string>
 
@@ -32,7 +34,7 @@ int main(int argc, char** argv)
         argc, argv,
         "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only] [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
-        "  [--frame-size W H] [--helix N] [--cull-size W H]");
+        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]");
     const int status = line.parse(
         [&](const std::string& a)
         {
@@ -51,8 +53,8 @@ int main(int argc, char** argv)
             }
             if (a == "--frame-only" || a == "--cull-only")
             {
-                cfg.runCull = a == "--frame-only";
-                cfg.runFrame = a == "--cull-only";
+                cfg.runFrame = a == "--frame-only";
+                cfg.runCull = a == "--cull-only";
                 return true;
             }
             if (a == "--rounds")
@@ -77,6 +79,15 @@ int main(int argc, char** argv)
                 return line.integer(cfg.cullWidth) && line.integer(cfg.cullHeight);
             if (a == "--helix")
                 return line.integer(cfg.helixCount);
+            if (a == "--grace")
+            {
+                // The frames a path unseen keeps its state (0: the behaviour before it existed).
+                int frames = 0;
+                if (!line.integer(frames, 0))
+                    return false;
+                osgTrilinear::setPathGraceFrames(unsigned(frames));
+                return true;
+            }
             return false;
         });
     if (status >= 0)

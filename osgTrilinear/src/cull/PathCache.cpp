@@ -10,6 +10,10 @@
 #include <OpenThreads/ReentrantMutex>
 #include <OpenThreads/ScopedLock>
 
+#include <osgTrilinear/Statistics>
+
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <unordered_set>
 
@@ -19,6 +23,21 @@ namespace osgTrilinear
 // A viewer that started no frame while this many frames of others began is gone (destroyed or
 // paused): what it reached last is dropped (it composes again if it comes back).
 const unsigned int IdleFrames = 8;
+
+namespace
+{
+std::atomic<unsigned int> g_graceFrames{DefaultPathGraceFrames};
+} // namespace
+
+void setPathGraceFrames(unsigned int frames)
+{
+    g_graceFrames.store(frames, std::memory_order_relaxed);
+}
+
+unsigned int getPathGraceFrames()
+{
+    return g_graceFrames.load(std::memory_order_relaxed);
+}
 
 // The caches that hold paths, and the frame each viewer (frame counter) culls. Never destroyed:
 // nodes may be released by static destructors after this unit's own.
@@ -52,14 +71,43 @@ struct KeepRule
     const PathRegistry& registry;
     FrameMark previous; ///< the starting viewer's frame before (none: nothing of it is kept)
     bool hasPrevious;
+    unsigned int graceFrames; ///< of the starting viewer, for paths (views get none)
 
-    bool drops(const FrameMark& seen) const
+    /** Whether state last seen in seen goes; path: the path's nodes, checked to be still in the
+     *  graph when it was not seen in the frame before (null: per-view state, no grace). */
+    bool drops(const FrameMark& seen, const osg::NodePath* path = nullptr) const
     {
         if (seen.counter == previous.counter)
-            return !hasPrevious || seen.frame != previous.frame;
+        {
+            if (!hasPrevious)
+                return true;
+            if (seen.frame == previous.frame)
+                return false;
+            if (!path)
+                return true;
+            // (unsigned: a frame count that went back reads as far in the past)
+            return previous.frame - seen.frame > graceFrames || !inGraph(*path);
+        }
         auto c = registry.counters.find(seen.counter);
         return c == registry.counters.end() ||
                registry.framesStarted - c->second.generation > IdleFrames;
+    }
+
+    /** Whether each node of the path is still a child of the one before it. Walked up from the
+     *  deformation node that owns the path (alive): a node is dereferenced only once it is
+     *  known to be a parent of a live node (a deleted group leaves its children's parent lists). */
+    static bool inGraph(const osg::NodePath& path)
+    {
+        for (std::size_t i = path.size(); i-- > 1;)
+        {
+            const osg::Node::ParentList& parents = path[i]->getParents();
+            const osg::Node* above = path[i - 1];
+            if (std::none_of(parents.begin(), parents.end(),
+                             [above](const osg::Group* g)
+                             { return static_cast<const osg::Node*>(g) == above; }))
+                return false;
+        }
+        return true;
     }
 };
 
@@ -151,7 +199,7 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     ++r.framesStarted;
     const bool hasPrevious = known != r.counters.end();
     const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
-                        hasPrevious};
+                        hasPrevious, getPathGraceFrames()};
     for (auto it = r.caches.begin(); it != r.caches.end();)
     {
         (*it)->sweep(keep, dropped);
@@ -170,7 +218,7 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
     for (auto it = _paths.begin(); it != _paths.end();)
     {
         DeformationPath& p = *it->second;
-        if (keep.drops(p.lastSeen))
+        if (keep.drops(p.lastSeen, &p.path))
         {
             dropped.push_back(std::move(it->second));
             it = _paths.erase(it);
