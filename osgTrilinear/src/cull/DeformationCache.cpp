@@ -103,14 +103,16 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     osg::StateSet* stateSet = nullptr;
     PathCache::Entries dropped; // released after the lock
     bool placedBelow = false;
+    const FrameMark frame = frameMarkOf(cv);
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        PathCache::beginFrame(frameMarkOf(cv), dropped);
-        entry = enterPath(node, cv);
+        PathCache::beginFrame(frame, dropped);
+        entry = enterPath(node, cv, frame);
         if (!entry)
             return; // no valid stage to draw with (warned)
-        stateSet = entry->parent ? nestedStateSet(*entry, cv)
-                                 : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv);
+        stateSet = entry->parent
+                       ? nestedStateSet(*entry, cv)
+                       : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv, frame);
         // Under the lock: another camera's cull thread may be updating the watch, or marking
         // the same nested StateSet.
         placedBelow = _subgraphState.hasPlacedNodes();
@@ -154,11 +156,11 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         cullOnCpu(node, cv); // a program below cannot be adapted: this frame's leaves were removed
 }
 
-std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& node,
-                                                             osgUtil::CullVisitor& cv)
+std::shared_ptr<DeformationPath>
+DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark)
 {
     const unsigned int frame = frameNumber(cv);
-    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameMarkOf(cv));
+    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), mark);
     std::shared_ptr<DeformationPath> parent = activeParent(&cv);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
@@ -231,9 +233,10 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
     osg::ref_ptr<osg::Node> baked;
     PathCache::Entries dropped; // released after the lock
     {
+        const FrameMark frame = frameMarkOf(cv);
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        PathCache::beginFrame(frameMarkOf(cv), dropped);
-        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameMarkOf(cv));
+        PathCache::beginFrame(frame, dropped);
+        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
         if (!entry->baked || entry->bakedSignature != signature)
         {
             entry->baked = bakeChildren(node, resolveNormalMethod(cv.getNodePath()));

@@ -40,7 +40,8 @@ public:
 private:
     /** The path being culled, its inner stage composed again if its inputs changed; null when
      *  no valid stage exists. Called with the cache lock held. */
-    std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv);
+    std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv,
+                                               const FrameMark& frame);
     void updateOuterStage(const DeformationNode& node);
     void prepareSubgraph(DeformationNode& node);
     void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);

@@ -85,8 +85,9 @@ DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv)
 
 void markNestedStateSet(osg::StateSet& stateSet, const std::shared_ptr<DeformationPath>& path)
 {
-    const NestedMark* m = dynamic_cast<const NestedMark*>(stateSet.getUserData());
-    if (!m || m->path.lock() != path)
+    // A nested StateSet belongs to one path for its whole life (DeformationPath::nested): once
+    // marked, it stays marked for that path.
+    if (!stateSet.getUserData())
         stateSet.setUserData(new NestedMark(path));
 }
 

@@ -99,10 +99,15 @@ struct DeformationPath
     /** INNER_GRID: the grid's texture and uniforms. */
     std::unique_ptr<GridTexture> innerTexture;
 
-    // The StateSets a cull pushes come in pairs used in alternate frames (framePair()): with a
-    // draw thread per context the draw of one frame can still pop a StateSet (read its define
-    // and attribute lists) after its last DYNAMIC leaf, while the next frame's cull changes
-    // what it sets; that cull changes the other StateSet of the pair.
+    // The StateSets a cull pushes come in pairs: with a draw thread per context the draw of
+    // one frame can still pop a StateSet (read its define and attribute lists) after its last
+    // DYNAMIC leaf, while the next frame's cull runs. The outermost paths' per-view StateSets
+    // and the nested paths' StateSets are pushed frame after frame while their lists (defines,
+    // attributes, uniforms) stay the same, so that the cull visitor's state graph keeps its
+    // nodes (a new StateSet above makes its whole subtree anew); a change of the lists is
+    // written into the StateSet of the pair that was not pushed in the frame before. Only the
+    // value of a DYNAMIC uniform (the outer model-view matrix) is set in place: OSG starts the
+    // next cull once the DYNAMIC leaves below it are drawn, and a pop reads no uniform value.
 
     /** A nested path's StateSet (shared by every view: what it holds belongs to the path). */
     struct Nested
@@ -111,8 +116,10 @@ struct DeformationPath
         int ownInnerDefine = 0; ///< the defines it sets (0: none, it inherits them)
         int ownNormalDefine = 0;
         unsigned int boundInnerVersion = ~0u; ///< the inner stage it carries (innerVersion)
+        unsigned int pushedFrame = ~0u;       ///< the frame it was last pushed in
     };
     Nested nested[2];
+    unsigned int nestedCurrent = 0; ///< the one of the pair pushed last
 
     /** An outermost path's StateSet per view (camera, eye: viewKey()): it holds the model-view
      *  matrix at the deformation, the outer stage and the lighting state reaching it. */
@@ -127,10 +134,12 @@ struct DeformationPath
             unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is for
             LightingState lighting;               ///< the lighting defines that are set
             bool lightingSet = false;
-            ProgramSlot program; ///< the program it carries
+            ProgramSlot program;            ///< the program it carries
+            unsigned int pushedFrame = ~0u; ///< the frame it was last pushed in
         };
         Slot slots[2];
-        FrameMark lastSeen; ///< the frame it was last pushed in (dropped when unseen)
+        unsigned int current = 0; ///< the one of the pair pushed last
+        FrameMark lastSeen;       ///< the frame it was last pushed in (dropped when unseen)
         /** Counts the view in DeformationStatistics::cachedViews while it lives. */
         struct Counted
         {

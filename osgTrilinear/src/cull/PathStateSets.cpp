@@ -77,65 +77,95 @@ void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet, unsigne
 
 } // namespace
 
-unsigned int framePair(const osgUtil::CullVisitor& cv)
+namespace
 {
-    return cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() & 1u : 0u;
+
+/** Whether a StateSet pushed in pushedFrame may be changed in frame: no draw reads it any more
+ *  (with a draw thread, the draw of the frame before may still be running). */
+bool writable(unsigned int pushedFrame, unsigned int frame)
+{
+    return pushedFrame == ~0u || (frame > pushedFrame && frame - pushedFrame >= 2);
 }
 
+unsigned int frameNumberOf(const osgUtil::CullVisitor& cv)
+{
+    return cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0u;
+}
+
+} // namespace
+
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
-                                 DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv)
+                                 DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv,
+                                 const FrameMark& frame)
 {
     DeformationPath::View& view = entry.views[viewKey(cv)];
-    view.lastSeen = frameMarkOf(cv);
-    DeformationPath::View::Slot& v = view.slots[framePair(cv)];
-    if (!v.stateSet)
-    {
-        v.stateSet = newDynamicStateSet();
-        v.stateSet->addUniform(new osg::Uniform("osgTrilinear_grid", int(getGridTextureUnit())));
-        v.outerModelView =
-            new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
-        v.outerModelView->setDataVariance(osg::Object::DYNAMIC);
-        v.stateSet->addUniform(v.outerModelView.get());
-        v.stateSet->addUniform(identityInnerCuboid());
-    }
-    osg::StateSet& ss = *v.stateSet;
-    if (v.outerGeneration != outer.getGeneration())
-    {
-        outer.addTo(ss, getGridTextureUnit());
-        v.outerGeneration = outer.getGeneration();
-    }
+    view.lastSeen = frame;
+    const unsigned int number = frameNumberOf(cv);
     // Drawables right below this node evaluate the identity inner stage when nested paths
     // exist below it too: the define then does not change between them and the nested ones,
     // so the draw does not select a program variant per object.
-    const bool nested = entry.nestedFrame != ~0u && cv.getFrameStamp() &&
-                        cv.getFrameStamp()->getFrameNumber() - entry.nestedFrame <= 1;
-    if (nested != v.hasNested)
-    {
-        if (nested)
-            ss.setDefine(InnerDefine, "1");
-        else
-            ss.removeDefine(InnerDefine);
-        v.hasNested = nested;
-    }
+    const bool nested =
+        entry.nestedFrame != ~0u && cv.getFrameStamp() && number - entry.nestedFrame <= 1;
     entry.innerDefineOnOuter = nested;
+    const unsigned int epoch = normalMethodEpoch();
+    const osgUtil::StateGraph* reaching = cv.getCurrentStateGraph();
+    const LightingState lighting = resolveLighting(reaching);
+
+    DeformationPath::View::Slot* v = &view.slots[view.current];
+    const bool upToDate = v->stateSet && v->outerGeneration == outer.getGeneration() &&
+                          nested == v->hasNested && v->normalMethodStamp == epoch &&
+                          v->lightingSet && lighting == v->lighting &&
+                          ProgramBinding::isBound(*v->stateSet, v->program, reaching, mode);
+    if (!upToDate)
+    {
+        if (v->stateSet && !writable(v->pushedFrame, number))
+        {
+            view.current ^= 1u;
+            v = &view.slots[view.current];
+        }
+        if (!v->stateSet)
+        {
+            v->stateSet = newDynamicStateSet();
+            v->stateSet->addUniform(
+                new osg::Uniform("osgTrilinear_grid", int(getGridTextureUnit())));
+            v->outerModelView =
+                new osg::Uniform(osg::Uniform::FLOAT_MAT4, "osgTrilinear_outerModelView");
+            v->outerModelView->setDataVariance(osg::Object::DYNAMIC);
+            v->stateSet->addUniform(v->outerModelView.get());
+            v->stateSet->addUniform(identityInnerCuboid());
+        }
+        osg::StateSet& ss = *v->stateSet;
+        if (v->outerGeneration != outer.getGeneration())
+        {
+            outer.addTo(ss, getGridTextureUnit());
+            v->outerGeneration = outer.getGeneration();
+        }
+        if (nested != v->hasNested)
+        {
+            if (nested)
+                ss.setDefine(InnerDefine, "1");
+            else
+                ss.removeDefine(InnerDefine);
+            v->hasNested = nested;
+        }
+        updateNormalMethod(entry, ss, v->normalMethodStamp);
+        if (!v->lightingSet || !(lighting == v->lighting))
+        {
+            applyLightingDefines(ss, lighting);
+            v->lighting = lighting;
+            v->lightingSet = true;
+        }
+        // The default program, the application's own or one derived from it.
+        ProgramBinding::bind(ss, v->program, reaching, mode);
+    }
     // The outer grid's points are relative to its point origin: the translation to it goes into
     // the model-view matrix in double, so that what reaches the GPU stays small.
     const osg::Vec3d origin(outer.getPointOrigin().x, outer.getPointOrigin().y,
                             outer.getPointOrigin().z);
-    setIfChanged(*v.outerModelView,
+    setIfChanged(*v->outerModelView,
                  osg::Matrixf(osg::Matrixd::translate(origin) * *cv.getModelViewMatrix()));
-    updateNormalMethod(entry, ss, v.normalMethodStamp);
-
-    const LightingState lighting = resolveLighting(cv.getCurrentStateGraph());
-    if (!v.lightingSet || !(lighting == v.lighting))
-    {
-        applyLightingDefines(ss, lighting);
-        v.lighting = lighting;
-        v.lightingSet = true;
-    }
-    // The default program, the application's own or one derived from it.
-    ProgramBinding::bind(ss, v.program, cv.getCurrentStateGraph(), mode);
-    return &ss;
+    v->pushedFrame = number;
+    return v->stateSet.get();
 }
 
 namespace
@@ -191,20 +221,7 @@ void bindInnerStage(DeformationPath& entry, osg::StateSet& ss)
 
 osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv)
 {
-    const unsigned int pair = framePair(cv);
-    DeformationPath::Nested& slot = entry.nested[pair];
-    if (!slot.stateSet)
-    {
-        slot.stateSet = newDynamicStateSet();
-        slot.ownInnerDefine = slot.ownNormalDefine = 0;
-        slot.boundInnerVersion = ~0u;
-    }
-    osg::StateSet& ss = *slot.stateSet;
-    if (slot.boundInnerVersion != entry.innerVersion)
-    {
-        bindInnerStage(entry, ss);
-        slot.boundInnerVersion = entry.innerVersion;
-    }
+    const unsigned int frame = frameNumberOf(cv);
     // A nested StateSet holds only what differs from the StateSets above it: the per-object
     // state stays one uniform, and the draw meets no define change between objects.
     const unsigned int epoch = normalMethodEpoch();
@@ -213,18 +230,45 @@ osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor
         entry.normalMethodStamp = epoch;
         entry.normalMethod = int(resolveNormalMethod(entry.path));
     }
-    // The parents' StateSets of the same frame pair are the ones pushed above this one.
+    // The parents' StateSets pushed above this one are their current ones of this frame.
     const int normal = inheritedDefine(
-        entry, [pair](const DeformationPath& p) { return p.nested[pair].ownNormalDefine; },
+        entry, [](const DeformationPath& p) { return p.nested[p.nestedCurrent].ownNormalDefine; },
         [](const DeformationPath& p) { return p.normalMethod; });
-    setOwnDefine(ss, "OSGTRILINEAR_NORMAL_METHOD",
-                 entry.normalMethod == normal ? 0 : entry.normalMethod, slot.ownNormalDefine);
+    const int ownNormal = entry.normalMethod == normal ? 0 : entry.normalMethod;
     const int wanted = entry.kind == DeformationPath::INNER_GRID ? 2 : 1;
     const int inner = inheritedDefine(
-        entry, [pair](const DeformationPath& p) { return p.nested[pair].ownInnerDefine; },
+        entry, [](const DeformationPath& p) { return p.nested[p.nestedCurrent].ownInnerDefine; },
         [](const DeformationPath& p) { return p.innerDefineOnOuter ? 1 : 0; });
-    setOwnDefine(ss, InnerDefine, wanted == inner ? 0 : wanted, slot.ownInnerDefine);
-    return &ss;
+    const int ownInner = wanted == inner ? 0 : wanted;
+
+    DeformationPath::Nested* slot = &entry.nested[entry.nestedCurrent];
+    if (!slot->stateSet || slot->boundInnerVersion != entry.innerVersion ||
+        slot->ownNormalDefine != ownNormal || slot->ownInnerDefine != ownInner)
+    {
+        // A change: written into the current StateSet only when no draw may still read it (it
+        // was not pushed in this frame or the one before), else into the other of the pair.
+        if (slot->stateSet && !writable(slot->pushedFrame, frame))
+        {
+            entry.nestedCurrent ^= 1u;
+            slot = &entry.nested[entry.nestedCurrent];
+        }
+        if (!slot->stateSet)
+        {
+            slot->stateSet = newDynamicStateSet();
+            slot->ownInnerDefine = slot->ownNormalDefine = 0;
+            slot->boundInnerVersion = ~0u;
+        }
+        osg::StateSet& ss = *slot->stateSet;
+        if (slot->boundInnerVersion != entry.innerVersion)
+        {
+            bindInnerStage(entry, ss);
+            slot->boundInnerVersion = entry.innerVersion;
+        }
+        setOwnDefine(ss, "OSGTRILINEAR_NORMAL_METHOD", ownNormal, slot->ownNormalDefine);
+        setOwnDefine(ss, InnerDefine, ownInner, slot->ownInnerDefine);
+    }
+    slot->pushedFrame = frame;
+    return slot->stateSet.get();
 }
 
 } // namespace osgTrilinear

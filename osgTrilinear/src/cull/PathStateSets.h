@@ -15,15 +15,13 @@ namespace osgTrilinear
  *  (the node's grid texture), the model-view matrix at the node, the program and the lighting
  *  defines of the state that reaches the node (resolved from the cull visitor's state graph). */
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
-                                 DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv);
+                                 DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv,
+                                 const FrameMark& frame);
 
-/** The StateSet of a nested path for this frame (of its pair, framePair()): its inner stage
- *  (bound again when the path's innerVersion moved on; everything else is inherited from the
- *  outermost path's StateSet). */
+/** The StateSet of a nested path for this frame (of its pair, see DeformationPath::nested): its
+ *  inner stage (bound again when the path's innerVersion moved on; everything else is inherited
+ *  from the outermost path's StateSet). */
 osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv);
-
-/** Which of a pair of StateSets a cull in this frame changes and pushes (0 or 1). */
-unsigned int framePair(const osgUtil::CullVisitor& cv);
 
 } // namespace osgTrilinear
 

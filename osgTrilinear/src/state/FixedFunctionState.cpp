@@ -225,9 +225,14 @@ void writeFixedFunctionDefines(osg::StateSet& ss, const FixedFunctionDefines& d)
     }
     for (int i = 0; i < FIXED_FUNCTION_DEFINE_COUNT; ++i)
     {
-        const char* name = fixedFunctionDefineName(i);
+        // (the names are kept as strings: StateSet's define calls take std::string)
+        const std::string& name = defineNames().names[i];
         if (!d[i].set)
-            ss.removeDefine(name);
+        {
+            const osg::StateSet::DefineList& defines = ss.getDefineList();
+            if (!defines.empty() && defines.find(name) != defines.end())
+                ss.removeDefine(name);
+        }
         else if (d[i].value)
             ss.setDefine(name, std::to_string(d[i].value), osg::StateAttribute::ON | d[i].flags);
         else
@@ -273,7 +278,8 @@ class SignatureVisitor : public osg::NodeVisitor
 public:
     SignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
 
-    std::size_t hash = 1469598103934665603ull;
+    static constexpr std::size_t Seed = 1469598103934665603ull;
+    std::size_t hash = Seed;
 
     void mix(std::size_t v) { hash = (hash ^ v) * 1099511628211ull; }
     void mix(float f)
@@ -428,21 +434,38 @@ std::size_t fixedFunctionStateSignature(osg::Node& subgraph)
     return fixedFunctionStateSignature(subgraph, placed);
 }
 
+namespace
+{
+
+// The signature of a group's children, each hashed on its own, by one visitor (this runs at
+// every cull of an outermost deformation: no visitor made, no node path grown per child).
+std::size_t childrenSignature(osg::Group& node, bool& placed)
+{
+    SignatureVisitor visitor;
+    std::size_t signature = node.getNumChildren();
+    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
+    {
+        visitor.hash = SignatureVisitor::Seed;
+        node.getChild(i)->accept(visitor);
+        signature = signature * 31 + visitor.hash;
+    }
+    placed = visitor.placed;
+    return signature;
+}
+
+} // namespace
+
 bool SubgraphStateWatch::update(osg::Group& node)
 {
-    std::size_t signature = node.getNumChildren();
-    _placed = false;
-    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        signature = signature * 31 + fixedFunctionStateSignature(*node.getChild(i), _placed);
+    std::size_t signature = childrenSignature(node, _placed);
     if (_valid && signature == _signature)
         return false;
     MirrorVisitor mirror;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         node.getChild(i)->accept(mirror);
     // Again after mirroring: the modes it may set are part of the signature.
-    signature = node.getNumChildren();
-    for (unsigned int i = 0; i < node.getNumChildren(); ++i)
-        signature = signature * 31 + fixedFunctionStateSignature(*node.getChild(i));
+    bool placed = false;
+    signature = childrenSignature(node, placed);
     _signature = signature;
     _valid = true;
     return true;

@@ -194,6 +194,32 @@ bool ProgramBinding::needsCpu(osgUtil::CullVisitor& cv)
     return true;
 }
 
+namespace
+{
+
+bool upToDate(const osg::StateSet& stateSet, const ProgramSlot& slot,
+              const osg::StateSet::RefAttributePair* reaching, DeformationNode::EvaluationMode mode)
+{
+    const osg::Program* program = asProgram(reaching);
+    const unsigned int value = reaching ? reaching->second : 0u;
+    if (!slot.bound || slot.reaching.get() != program || slot.reachingValue != value ||
+        slot.mode != mode)
+        return false;
+    // The same program; a derived one is rebuilt (a new object) when its shaders change.
+    return !program || isDeformationAware(*program) ||
+           stateSet.getAttribute(osg::StateAttribute::PROGRAM) ==
+               deformingProgram(*program, mode, nullptr);
+}
+
+} // namespace
+
+bool ProgramBinding::isBound(const osg::StateSet& stateSet, const ProgramSlot& slot,
+                             const osgUtil::StateGraph* reachingGraph,
+                             DeformationNode::EvaluationMode mode)
+{
+    return upToDate(stateSet, slot, reachingProgram(reachingGraph), mode);
+}
+
 void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
                           const osgUtil::StateGraph* reachingGraph,
                           DeformationNode::EvaluationMode mode)
@@ -201,15 +227,8 @@ void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
     const osg::StateSet::RefAttributePair* reaching = reachingProgram(reachingGraph);
     const osg::Program* program = asProgram(reaching);
     const unsigned int value = reaching ? reaching->second : 0u;
-    if (slot.bound && slot.reaching.get() == program && slot.reachingValue == value &&
-        slot.mode == mode)
-    {
-        // The same program; a derived one is rebuilt (a new object) when its shaders change.
-        if (!program || isDeformationAware(*program) ||
-            stateSet.getAttribute(osg::StateAttribute::PROGRAM) ==
-                deformingProgram(*program, mode, nullptr))
-            return;
-    }
+    if (upToDate(stateSet, slot, reaching, mode))
+        return;
     if (!slot.bound)
         stateSet.setDefine("OSGTRILINEAR_DEFORM");
     slot.bound = true;

@@ -51,6 +51,10 @@ public:
     static void bind(osg::StateSet& stateSet, ProgramSlot& slot,
                      const osgUtil::StateGraph* reaching, DeformationNode::EvaluationMode mode);
 
+    /** Whether bind() would leave stateSet as it is. */
+    static bool isBound(const osg::StateSet& stateSet, const ProgramSlot& slot,
+                        const osgUtil::StateGraph* reaching, DeformationNode::EvaluationMode mode);
+
     /** Before the subgraph is culled below root (the deformation's state graph node). */
     void beginSubgraph(osgUtil::StateGraph& root);
 
