@@ -29,7 +29,7 @@ add_executable(osgTrilinearNodesTest
     nodes/CubicNodeTest.cpp
     nodes/NodeApiTest.cpp
 )
-target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice
+target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
     osgTrilinearSceneSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
 

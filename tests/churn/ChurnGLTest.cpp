@@ -15,6 +15,7 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/MatrixTransform>
+#include <osg/Switch>
 
 #include <gtest/gtest.h>
 
@@ -381,4 +382,55 @@ TEST(ChurnGLTest, ViewersThatCountFramesOnTheirOwnKeepTheirPaths)
     // And gets them back when it draws again.
     b->renderFrame();
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
+}
+
+// Issue 21, point 2: a subgraph hidden for a while (a Switch here; an LOD or the frustum act
+// alike) keeps its composed state for the grace period and comes back with no composition;
+// beyond it, or once its nodes leave the graph, its paths go.
+TEST(ChurnGLTest, HiddenPathsComeBackWithinTheGracePeriodWithoutComposing)
+{
+    RenderOptions options;
+    options.width = options.height = 16;
+    options.captureColor = false;
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options);
+    ASSERT_TRUE(viewer->valid());
+    ASSERT_EQ(getPathGraceFrames(), DefaultPathGraceFrames);
+    osg::ref_ptr<osg::Switch> sw = new osg::Switch;
+    osg::ref_ptr<osg::Group> nested = nestedScene(); // 2 paths, 1 of them composed
+    sw->addChild(nested.get());
+    sw->addChild(bentCuboid(LeafBox, 0.5).get()); // always on: its viewer keeps counting
+    viewer->setSceneData(sw.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, 3u);
+
+    // Hidden for 10 frames, then shown: the paths stayed, nothing composes again.
+    resetDeformationStatistics();
+    sw->setValue(0, false);
+    for (int i = 0; i < 10; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    sw->setValue(0, true);
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().compositions, 0u);
+
+    // A grace period of 3 frames: hidden for 5, the two paths go; shown again, the nested one
+    // composes again.
+    setPathGraceFrames(3);
+    sw->setValue(0, false);
+    for (int i = 0; i < 5; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+    resetDeformationStatistics();
+    sw->setValue(0, true);
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().compositions, 1u);
+    setPathGraceFrames(DefaultPathGraceFrames);
+
+    // Removed from the graph (the test still holds its nodes): gone at the next frame, grace
+    // period or not, so that what is kept stays bounded by what the graph holds.
+    sw->removeChild(nested.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
 }

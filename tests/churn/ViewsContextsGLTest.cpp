@@ -363,11 +363,14 @@ TEST_P(ViewsContextsThreadingGLTest, FourViewsOnTwoContextsComeAndGoAndAContextI
     EXPECT_EQ(cachedViews(), 4 * perView);
 
     // Context b closes. The PRECISE model is hidden in the frames before (an application
-    // switching it off): its paths and per-view state are gone when the window closes (the
-    // HARDWARE one drawn), and b's GL objects must go all the same.
+    // switching it off): its per-view state is gone when the window closes (the HARDWARE one
+    // drawn), its paths are kept for the grace period (getPathGraceFrames()), and b's GL
+    // objects must go all the same: the model drawn again on the next context of that ID below
+    // must not meet b's names.
     scene.root->setValue(0, false);
     renderFrames(*viewer, 2);
-    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    EXPECT_EQ(cachedViews(), 4u);
     const unsigned int idB = contextID(b.get());
     viewer->stopThreading(); // (b's draw thread goes with it)
     for (int i = 3; i >= 2; --i)

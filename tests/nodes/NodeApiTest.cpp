@@ -137,6 +137,26 @@ TEST(NodeApiTest, CompositionSettingsAreValidatedCopiedAndCountAsChanges)
     EXPECT_EQ(copy->getMaxCompositionResolution(), 16);
 }
 
+// Issue 23, point 6: the grid's texture follows the grid revision, which settings leave alone.
+TEST(NodeApiTest, SettingsChangeTheRevisionButNotTheGridRevision)
+{
+    osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+    g->setResolution(2, 2, 2);
+    const unsigned int r0 = g->getRevision(), grid0 = g->getGridRevision();
+    g->setNormalMethod(DeformationNode::TANGENT_SPACE);
+    g->setCompositionTolerance(1e-4);
+    g->setMaxCompositionResolution(16);
+    EXPECT_EQ(g->getRevision(), r0 + 3);
+    EXPECT_EQ(g->getGridRevision(), grid0);
+    g->setEvaluationMode(DeformationNode::HARDWARE); // the texture's filtering changes
+    EXPECT_EQ(g->getGridRevision(), grid0 + 1);
+    g->setControlPoint(1, 1, 1, osg::Vec3d(0.5, 0.5, 0.7));
+    EXPECT_EQ(g->getGridRevision(), grid0 + 2);
+    EXPECT_EQ(g->getRevision(), r0 + 5);
+    osg::ref_ptr<DeformationGrid> copy = new DeformationGrid(*g);
+    EXPECT_EQ(copy->getGridRevision(), g->getGridRevision());
+}
+
 TEST(NodeApiTest, FitDomainToChildrenWidensFlatAxesAndRefusesEmptySubgraphs)
 {
     osg::ref_ptr<DeformationGrid> g = new DeformationGrid;

@@ -2,6 +2,8 @@
 
 #include <osgTrilinear/DeformationNode>
 
+#include "Fnv1a.h"
+
 #include <osg/Geometry>
 #include <osg/Switch>
 
@@ -15,20 +17,15 @@ namespace
 
 // What a subgraph's CPU-deformed copy depends on: its structure, matrices, deformation
 // revisions, switch values and vertex arrays.
-class SignatureVisitor : public osg::NodeVisitor
+class SubgraphSignatureVisitor : public osg::NodeVisitor
 {
 public:
-    SignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    SubgraphSignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
 
-    std::size_t hash = 1469598103934665603ull;
+    Fnv1a hash;
 
-    void mix(std::size_t v) { hash = (hash ^ v) * 1099511628211ull; }
-    void mix(double d)
-    {
-        std::size_t v = 0;
-        std::memcpy(&v, &d, sizeof(v) < sizeof(d) ? sizeof(v) : sizeof(d));
-        mix(v);
-    }
+    void mix(std::size_t v) { hash.mix(v); }
+    void mix(double d) { hash.mixBits(d); }
 
     void apply(osg::Node& node) override
     {
@@ -81,11 +78,11 @@ public:
 
 std::size_t subgraphSignature(const DeformationNode& node)
 {
-    SignatureVisitor signature;
+    SubgraphSignatureVisitor signature;
     signature.mix(std::size_t(node.getRevision()));
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         const_cast<osg::Node*>(node.getChild(i))->accept(signature);
-    return signature.hash;
+    return std::size_t(signature.hash.value);
 }
 
 } // namespace osgTrilinear

@@ -30,8 +30,10 @@ struct Active
 {
     const osgUtil::CullVisitor* cv;
     std::shared_ptr<DeformationPath> path;
-    DeformedSpace space; ///< where the frames below land in eye space
-    bool placed;         ///< the subgraph holds LODs, billboards or AutoTransforms
+    DeformedSpace space;               ///< where the frames below land in eye space
+    bool placed;                       ///< the subgraph holds LODs, billboards or AutoTransforms
+    FrameMark frame;                   ///< frameMarkOf(cv) when it was entered
+    const osgUtil::RenderStage* stage; ///< the render stage it was entered in
 };
 thread_local std::vector<Active> t_active;
 
@@ -94,7 +96,8 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
     // (Programs are checked by the outermost deformation, for its whole subgraph.)
-    if ((!gpu && !usesGpuPath(cv)) || (!activeParent(&cv) && _programs.needsCpu(cv)))
+    const Active* above = activeEntry(&cv);
+    if ((!gpu && !usesGpuPath(cv)) || (!above && _programs.needsCpu(cv)))
     {
         cullOnCpu(node, cv);
         return;
@@ -103,7 +106,9 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     osg::StateSet* stateSet = nullptr;
     PathCache::Entries dropped; // released after the lock
     bool placedBelow = false;
-    const FrameMark frame = frameMarkOf(cv);
+    // Below an active deformation of the same render stage the frame is the one it found.
+    const FrameMark frame =
+        above && above->stage == cv.getRenderStage() ? above->frame : frameMarkOf(cv);
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
         PathCache::beginFrame(frame, dropped);
@@ -123,7 +128,8 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->parent ? activeEntry(&cv) : nullptr;
     const bool placed = parent ? parent->placed : placedBelow;
-    const Active active{&cv, entry, spaceBelow(node, *entry, cv, placed), placed};
+    const Active active{&cv,    entry, spaceBelow(node, *entry, cv, placed),
+                        placed, frame, cv.getRenderStage()};
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
     // placement below does not handle), the eye point the domain origin.
@@ -215,14 +221,14 @@ DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, con
 
 void DeformationCache::updateOuterStage(const DeformationNode& node)
 {
-    if (_outer && _outerRevision == node.getRevision())
+    if (_outer && _outerRevision == node.getGridRevision())
         return;
     if (!_outer)
         _outer.reset(new GridTexture("osgTrilinear_"));
     const math::Grid& grid = node.getGrid();
     _outer->update(grid, node.getEvaluationMode() == DeformationNode::HARDWARE,
                    grid.domain().center(), grid.bounds().center());
-    _outerRevision = node.getRevision();
+    _outerRevision = node.getGridRevision();
 }
 
 void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv)

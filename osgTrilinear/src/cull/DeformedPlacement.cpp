@@ -290,12 +290,6 @@ void PlacedCull::billboard(osg::Billboard& billboard)
 
 } // namespace
 
-bool isPlacedNode(const osg::Node& node)
-{
-    const Kind kind = kindOf(node);
-    return kind == AUTO_TRANSFORM || kind == LOD || kind == PAGED_LOD || kind == BILLBOARD;
-}
-
 void cullChildrenPlaced(osg::Group& node, osgUtil::CullVisitor& cv, const DeformedSpace& space)
 {
     PlacedCull(cv, space).children(node);

@@ -18,10 +18,6 @@ class CullVisitor;
 namespace osgTrilinear
 {
 
-/** Whether OpenSceneGraph places node during cull from the model-view matrix in a way that
- *  cullChildrenPlaced() corrects (osg::LOD, osg::PagedLOD, osg::Billboard, osg::AutoTransform). */
-bool isPlacedNode(const osg::Node& node);
-
 /**
  * Culls node's children as node.osg::Group::traverse(cv) does, with the nodes that OpenSceneGraph
  * places from the model-view matrix placed by the deformation (space) instead:

@@ -1,5 +1,6 @@
 #include "cull/PathCache.h"
 
+#include "Fnv1a.h"
 #include "cull/Counters.h"
 
 #include <osg/FrameStamp>
@@ -159,10 +160,10 @@ DeformationPath::~DeformationPath()
 
 std::size_t PathCache::PathHash::operator()(const osg::NodePath& path) const
 {
-    std::uint64_t h = 1469598103934665603ull;
+    Fnv1a h;
     for (const osg::Node* n : path)
-        h = (h ^ std::uint64_t(reinterpret_cast<std::uintptr_t>(n))) * 1099511628211ull;
-    return std::size_t(h ^ (h >> 29));
+        h.mix(n);
+    return std::size_t(h.value ^ (h.value >> 29));
 }
 
 PathCache::~PathCache()
@@ -172,12 +173,18 @@ PathCache::~PathCache()
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
         registry().caches.erase(this);
         paths.swap(_paths);
+        _last.reset();
     }
     // (The paths are released here, without the lock.)
 }
 
 std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame)
 {
+    if (_last && _last->path == path)
+    {
+        _last->lastSeen = frame;
+        return _last;
+    }
     std::shared_ptr<DeformationPath>& p = _paths[path];
     if (!p)
     {
@@ -187,6 +194,7 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
         p->path = path;
     }
     p->lastSeen = frame;
+    _last = p;
     return p;
 }
 
@@ -220,6 +228,8 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
         DeformationPath& p = *it->second;
         if (keep.drops(p.lastSeen, &p.path))
         {
+            if (_last == it->second)
+                _last.reset();
             dropped.push_back(std::move(it->second));
             it = _paths.erase(it);
             continue;

@@ -231,6 +231,8 @@ private:
     void sweep(const KeepRule& keep, Entries& dropped);
 
     std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
+    /** The path found last: most nodes are reached by one path, found again without a hash. */
+    std::shared_ptr<DeformationPath> _last;
 };
 
 } // namespace osgTrilinear

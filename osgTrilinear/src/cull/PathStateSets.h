@@ -36,8 +36,3 @@ unsigned int normalMethodEpoch();
 void bumpNormalMethodEpoch();
 
 } // namespace osgTrilinear
-
-namespace osgTrilinear
-{
-
-} // namespace osgTrilinear

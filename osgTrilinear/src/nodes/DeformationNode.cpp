@@ -30,7 +30,7 @@ DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp&
     : osg::Transform(node, copyop), _grid(node._grid), _evaluationMode(node._evaluationMode),
       _normalMethod(node._normalMethod), _compositionTolerance(node._compositionTolerance),
       _maxCompositionResolution(node._maxCompositionResolution), _revision(node._revision),
-      _cache(std::make_shared<DeformationCache>())
+      _gridRevision(node._gridRevision), _cache(std::make_shared<DeformationCache>())
 {
 }
 
@@ -53,6 +53,7 @@ void DeformationNode::setEvaluationMode(EvaluationMode mode)
         return;
     _evaluationMode = mode;
     ++_revision;
+    ++_gridRevision;
 }
 
 void DeformationNode::setNormalMethod(NormalMethod method)
@@ -80,6 +81,7 @@ void DeformationNode::gridChanged()
 {
     _derivedValid.store(false, std::memory_order_release);
     ++_revision;
+    ++_gridRevision;
     dirtyBound();
 }
 

@@ -1,5 +1,7 @@
 #include "state/FixedFunctionState.h"
 
+#include "Fnv1a.h"
+
 #include <osg/Billboard>
 #include <osg/Fog>
 #include <osg/Geometry>
@@ -273,21 +275,15 @@ bool hasConstantColor(const osg::Geometry& g)
 
 const char* const ConstantColorDefine = "OSGTRILINEAR_CONSTANT_COLOR";
 
-class SignatureVisitor : public osg::NodeVisitor
+class FixedFunctionSignatureVisitor : public osg::NodeVisitor
 {
 public:
-    SignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    FixedFunctionSignatureVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
 
-    static constexpr std::size_t Seed = 1469598103934665603ull;
-    std::size_t hash = Seed;
+    Fnv1a hash;
 
-    void mix(std::size_t v) { hash = (hash ^ v) * 1099511628211ull; }
-    void mix(float f)
-    {
-        std::uint32_t v = 0;
-        std::memcpy(&v, &f, sizeof(v));
-        mix(std::size_t(v));
-    }
+    void mix(std::size_t v) { hash.mix(v); }
+    void mix(float f) { hash.mixBits(f); }
 
     void apply(osg::Node& node) override
     {
@@ -422,10 +418,10 @@ int texGenModeIndex(const osg::TexGen& texGen)
 
 std::size_t fixedFunctionStateSignature(osg::Node& subgraph, bool& placed)
 {
-    SignatureVisitor visitor;
+    FixedFunctionSignatureVisitor visitor;
     subgraph.accept(visitor);
     placed = placed || visitor.placed;
-    return visitor.hash;
+    return std::size_t(visitor.hash.value);
 }
 
 std::size_t fixedFunctionStateSignature(osg::Node& subgraph)
@@ -441,13 +437,13 @@ namespace
 // every cull of an outermost deformation: no visitor made, no node path grown per child).
 std::size_t childrenSignature(osg::Group& node, bool& placed)
 {
-    SignatureVisitor visitor;
+    FixedFunctionSignatureVisitor visitor;
     std::size_t signature = node.getNumChildren();
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
     {
-        visitor.hash = SignatureVisitor::Seed;
+        visitor.hash = Fnv1a();
         node.getChild(i)->accept(visitor);
-        signature = signature * 31 + visitor.hash;
+        signature = signature * 31 + std::size_t(visitor.hash.value);
     }
     placed = visitor.placed;
     return signature;

@@ -1,5 +1,6 @@
 #include "state/ProgramBinding.h"
 
+#include "Fnv1a.h"
 #include "state/ProgramAdapter.h"
 
 #include <osgTrilinear/Shaders>
@@ -47,8 +48,8 @@ const osg::Program* asProgram(const osg::StateSet::RefAttributePair* p)
 // What a copy of a StateSet must agree on with its original to draw the same.
 std::size_t fingerprint(const osg::StateSet& ss)
 {
-    std::size_t h = 1469598103934665603ull;
-    auto mix = [&h](std::size_t v) { h = (h ^ v) * 1099511628211ull; };
+    Fnv1a h;
+    auto mix = [&h](std::size_t v) { h.mix(v); };
     auto mixPtr = [&mix](const void* p) { mix(reinterpret_cast<std::size_t>(p)); };
     const std::hash<std::string> text;
     for (const auto& m : ss.getModeList())
@@ -74,7 +75,7 @@ std::size_t fingerprint(const osg::StateSet& ss)
     mix(std::size_t(ss.getRenderingHint())), mix(std::size_t(ss.getRenderBinMode()));
     mix(std::size_t(ss.getBinNumber())), mix(text(ss.getBinName()));
     mix(std::size_t(ss.getNestRenderBins()));
-    return h;
+    return std::size_t(h.value);
 }
 
 // Copies of application StateSets with the derived program, per StateSet and mode. A copy is
