@@ -30,6 +30,9 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 set(OSGTRILINEAR_OSG_PLUGIN_DIR "osgPlugins-${OPENSCENEGRAPH_VERSION}")
+# Read by plugins/ (the install rule) and by the nodekit, which finds its plugins from it.
+set(OSGTRILINEAR_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/${OSGTRILINEAR_OSG_PLUGIN_DIR}"
+    CACHE STRING "Where cmake --install puts the osgDB plugins (relative to the prefix)")
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     add_compile_options(-Wall -Wextra)

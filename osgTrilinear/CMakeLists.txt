@@ -47,6 +47,9 @@ set(OSGTRILINEAR_SOURCES
     src/DeformationNode.cpp
     src/TrilinearTransform.cpp
     src/DeformationGrid.cpp
+    # Saving the nodes: the serializer plugin found beside the library, no write that drops them.
+    src/nodes/PluginFolder.cpp
+    src/nodes/SaveCheck.cpp
     # The cull step of non-linear deformations, one responsibility per file.
     src/cull/DeformationCache.cpp
     src/cull/PathCache.cpp
@@ -142,6 +145,13 @@ add_library(osgTrilinear::osgTrilinear ALIAS osgTrilinear)
 target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_LIBRARY
     OSGTRILINEAR_VERSION_STRING="${PROJECT_VERSION}")
 osgtrilinear_library_properties(osgTrilinear)
+# Where the installed plugins lie, relative to the installed library (src/nodes/PluginFolder.cpp).
+cmake_path(ABSOLUTE_PATH OSGTRILINEAR_PLUGIN_INSTALL_DIR BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}"
+    OUTPUT_VARIABLE plugin_install_dir)
+file(RELATIVE_PATH plugin_dir_from_libdir "${CMAKE_INSTALL_FULL_LIBDIR}" "${plugin_install_dir}")
+target_compile_definitions(osgTrilinear PRIVATE
+    OSGTRILINEAR_PLUGIN_DIR_FROM_LIBDIR="${plugin_dir_from_libdir}")
+target_link_libraries(osgTrilinear PRIVATE ${CMAKE_DL_LIBS})
 target_include_directories(osgTrilinear PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

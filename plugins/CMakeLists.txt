@@ -7,9 +7,6 @@
 # <libdir>/osgPlugins-<OSG version> of the prefix: OpenSceneGraph's own plugin folder when the
 # prefix is OpenSceneGraph's (/usr on Debian), otherwise a folder for OSG_LIBRARY_PATH=<prefix>/<libdir>.
 
-set(OSGTRILINEAR_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/${OSGTRILINEAR_OSG_PLUGIN_DIR}"
-    CACHE STRING "Where cmake --install puts the osgDB plugins (relative to the prefix)")
-
 set(OSGTRILINEAR_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/${OSGTRILINEAR_OSG_PLUGIN_DIR})
 
 # The serializers, as an object library: the plugin and the fuzzer link the same objects.

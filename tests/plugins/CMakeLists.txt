@@ -37,6 +37,16 @@ add_dependencies(osgTrilinearPluginsTest osgdb_serializers_osgtrilinear osgdb_de
 gtest_discover_tests(osgTrilinearPluginsTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${plugin_test_env}")
 
+# An application linking the nodekit saves its nodes with no OSG_LIBRARY_PATH (nor
+# LD_LIBRARY_PATH): the nodekit finds its plugins; a write that would drop them fails.
+add_executable(osgTrilinearSaveWithoutPathTest PluginTestUtil.h SaveWithoutPathTest.cpp)
+target_compile_definitions(osgTrilinearSaveWithoutPathTest PRIVATE ${plugin_test_definitions})
+target_link_libraries(osgTrilinearSaveWithoutPathTest PRIVATE osgTrilinear::osgTrilinear
+    GTest::gtest_main)
+add_dependencies(osgTrilinearSaveWithoutPathTest osgdb_serializers_osgtrilinear)
+gtest_discover_tests(osgTrilinearSaveWithoutPathTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT_MODIFICATION "OSG_LIBRARY_PATH=unset:;LD_LIBRARY_PATH=unset:")
+
 # osgviewer under Xvfb against the nodekit's own headless render of the same file.
 add_executable(osgTrilinearPluginsGLTest
     PluginTestUtil.h
