@@ -66,6 +66,7 @@ target_link_libraries(osgTrilinearOracleSupport PUBLIC
 # GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa or EGL, llvmpipe here).
 add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
+    headless/RepeatedRenderGLTest.cpp
 )
 target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)

@@ -2,13 +2,39 @@
 #include <osgTrilinear/Headless>
 
 #include <osg/GL>
+#include <osg/NodeVisitor>
 #include <osg/Notify>
+#include <osg/Texture>
+#include <osgDB/DatabasePager>
 #include <osgDB/Registry>
 
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
+
+namespace
+{
+
+/** Keeps the images of every texture of a scene after their upload. OSG's loaders let a texture
+ *  drop its image once applied: a later viewer (a new context) would draw it empty. */
+class KeepTextureImages : public osg::NodeVisitor
+{
+public:
+    KeepTextureImages() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+
+    void apply(osg::Node& node) override
+    {
+        if (osg::StateSet* state = node.getStateSet())
+            for (osg::StateSet::AttributeList& unit : state->getTextureAttributeList())
+                for (auto& entry : unit)
+                    if (osg::Texture* texture = entry.second.first->asTexture())
+                        texture->setUnRefImageDataAfterApply(false);
+        traverse(node);
+    }
+};
+
+} // namespace
 
 namespace osgTrilinear
 {
@@ -153,7 +179,15 @@ void HeadlessViewer::setSceneData(osg::Node* node)
 {
     if (!_viewer.valid())
         return;
+    if (node)
+    {
+        KeepTextureImages keep;
+        node->accept(keep);
+    }
     _viewer->setSceneData(node);
+    // Subgraphs the pager loads keep theirs too.
+    if (osgDB::DatabasePager* pager = _viewer->getDatabasePager())
+        pager->setUnrefImageDataAfterApplyPolicy(true, false);
     if (!_options.viewMatrix)
         home();
 }
