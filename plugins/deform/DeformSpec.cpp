@@ -18,22 +18,6 @@ namespace
 constexpr double DegToRad = 3.14159265358979323846 / 180.0;
 constexpr int DefaultCells = 16;
 
-const char* const Usage =
-    "<model file>.<kind>(<arguments>).deform, angles in degrees, axis x, y or z:\n"
-    "  twist(angle[,axis])        rotation about the axis through the box centre, 0 at the\n"
-    "                             box minimum to angle at its maximum (axis z by default)\n"
-    "  bend(angle[,axis])         the extent along axis bent into an arc of angle, curving\n"
-    "                             towards the next axis (x->y, y->z, z->x; axis x by default)\n"
-    "  taper(scale[,axis])        the two other axes scaled about the centre, 1 at the box\n"
-    "                             minimum to scale at its maximum (axis z by default)\n"
-    "  cylinder(angle[,radius])   x wrapped around the y axis over angle, z added to the\n"
-    "                             radius (default radius: x extent / angle, lengths kept)\n"
-    "  torus(major,minor[,R,r])   x wrapped over the major angle, y over the minor angle,\n"
-    "                             z added to the minor radius (default R: x extent / major,\n"
-    "                             r: y extent / minor)\n"
-    "  e.g. cow.osgt.twist(90).deform, model.osgb.bend(45,y).deform, "
-    "tubes.osgt.torus(360,360).deform";
-
 bool parseNumber(const std::string& text, double& value)
 {
     if (text.empty())
@@ -98,26 +82,41 @@ struct KindInfo
     std::size_t minNumbers, maxNumbers; // numeric arguments
     bool takesAxis;                     // one optional axis after the numbers
     const char* signature;
+    const char* description;
 };
 
 const KindInfo Kinds[] = {
-    {"twist", 1, 1, true, "twist(angle[,axis])"},
-    {"bend", 1, 1, true, "bend(angle[,axis])"},
-    {"taper", 1, 1, true, "taper(scale[,axis])"},
-    {"cylinder", 1, 2, false, "cylinder(angle[,radius])"},
-    {"torus", 2, 4, false, "torus(majorAngle,minorAngle[,majorRadius,minorRadius])"},
+    {"twist", 1, 1, true, "twist(angle[,axis])",
+     "rotation about the axis through the box centre, 0 at the box minimum to angle at its "
+     "maximum (axis z by default)"},
+    {"bend", 1, 1, true, "bend(angle[,axis])",
+     "the extent along axis bent into an arc of angle, curving towards the next axis (x->y, "
+     "y->z, z->x; axis x by default)"},
+    {"taper", 1, 1, true, "taper(scale[,axis])",
+     "the two other axes scaled about the centre, 1 at the box minimum to scale at its maximum "
+     "(axis z by default)"},
+    {"cylinder", 1, 2, false, "cylinder(angle[,radius])",
+     "x wrapped around the y axis over angle, z added to the radius (default radius: x extent / "
+     "angle, lengths kept)"},
+    {"torus", 2, 4, false, "torus(majorAngle,minorAngle[,majorRadius,minorRadius])",
+     "x wrapped over the major angle, y over the minor angle, z added to the minor radius "
+     "(default radii: x extent / major, y extent / minor)"},
 };
 
+// One line that names the mistake; the full usage is on request (osgconv --format deform).
 math::Status error(const std::string& what)
 {
-    return math::Status::error(what + "; expected " + Usage);
+    return math::Status::error(what);
 }
 
 } // namespace
 
-const char* usage()
+std::vector<KindHelp> kinds()
 {
-    return Usage;
+    std::vector<KindHelp> help;
+    for (const KindInfo& k : Kinds)
+        help.push_back({k.signature, k.description});
+    return help;
 }
 
 math::Status parse(const std::string& fileName, Spec& spec)
@@ -149,7 +148,12 @@ math::Status parse(const std::string& fileName, Spec& spec)
         if (spec.kind == k.name)
             kind = &k;
     if (!kind)
-        return error("unknown deformation '" + spec.kind + "'");
+    {
+        std::string known;
+        for (const KindInfo& k : Kinds)
+            known += std::string(known.empty() ? "" : ", ") + k.signature;
+        return error("unknown deformation '" + spec.kind + "' (known: " + known + ")");
+    }
 
     std::vector<std::string> parts =
         trim(args).empty() ? std::vector<std::string>() : splitCommas(args);

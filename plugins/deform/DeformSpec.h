@@ -22,8 +22,15 @@ struct Spec
     bool axisGiven = false;
 };
 
-/** The usage text of every kind (for messages and the plugin's option list). */
-const char* usage();
+/** A kind of deformation as the plugin lists it (osgconv --format deform). */
+struct KindHelp
+{
+    const char* signature;   ///< e.g. "twist(angle[,axis])"
+    const char* description; ///< what it does, angles in degrees
+};
+
+/** Every kind, in the order of the documentation. */
+std::vector<KindHelp> kinds();
 
 /** Parses the file name (with or without the trailing ".deform"); error messages say what
  *  was expected. */

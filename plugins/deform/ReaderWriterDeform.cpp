@@ -1,7 +1,7 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The .deform pseudo-loader: "model.osgt.twist(180).deform" loads model.osgt and wraps it in an
 // osgTrilinear::DeformationGrid fitted to the model's bounding box. The kinds, their arguments
-// and axes are listed in DeformSpec.cpp (usage()) and plugins/README.md. "model.osgt.bake.deform"
+// and axes are listed in DeformSpec.cpp (kinds()) and plugins/README.md. "model.osgt.bake.deform"
 // (or any kind with the option DeformBake) reads the scene baked into plain geometry
 // (osgTrilinear::bakeDeformations), e.g. for osgconv.
 
@@ -28,7 +28,14 @@ class ReaderWriterDeform : public osgDB::ReaderWriter
 public:
     ReaderWriterDeform()
     {
-        supportsExtension("deform", "osgTrilinear deformation pseudo-loader");
+        supportsExtension("deform",
+                          "osgTrilinear deformation pseudo-loader: "
+                          "<model file>.<kind>(<arguments>).deform, angles in degrees, "
+                          "axis x, y or z (the kinds are listed with the options), e.g. "
+                          "'cow.osgt.twist(90).deform'; '<model file>.bake.deform' bakes");
+        // Listed as options so that osgconv --format deform shows the whole usage.
+        for (const deform::KindHelp& kind : deform::kinds())
+            supportsOption(kind.signature, kind.description);
         supportsOption("DeformResolution=<n>|<nx,ny,nz>",
                        "cells of the grid (default: per kind, fine along the bent axes)");
         supportsOption("DeformMode=PRECISE|HARDWARE", "evaluation mode of the grid");
@@ -54,9 +61,10 @@ public:
         std::string baked;
         if (isBakeName(fileName, baked))
         {
-            osg::ref_ptr<osg::Node> model = osgDB::readRefNodeFile(baked, options);
+            std::string why;
+            osg::ref_ptr<osg::Node> model = readModel(baked, options, why);
             if (!model)
-                return failure(fileName, "could not load the model '" + baked + "'");
+                return failure(fileName, why);
             return osgTrilinear::bakeDeformations(*model).release();
         }
 
@@ -98,9 +106,10 @@ public:
             }
         }
 
-        osg::ref_ptr<osg::Node> model = osgDB::readRefNodeFile(spec.modelFile, options);
+        std::string why;
+        osg::ref_ptr<osg::Node> model = readModel(spec.modelFile, options, why);
         if (!model)
-            return failure(fileName, "could not load the model '" + spec.modelFile + "'");
+            return failure(fileName, why);
 
         const osg::BoundingBoxd b = osgTrilinear::computeDomain(*model);
         if (!b.valid())
@@ -136,11 +145,29 @@ private:
         return true;
     }
 
+    // The model through the Registry, which does not print: its reason goes into the one line
+    // the caller prints.
+    static osg::ref_ptr<osg::Node> readModel(const std::string& file, const Options* options,
+                                             std::string& why)
+    {
+        ReadResult result = osgDB::Registry::instance()->readNode(file, options);
+        if (result.validNode())
+            return result.getNode();
+        why = "could not load the model '" + file + "'";
+        if (!result.message().empty())
+            why += " (" + result.message() + ")";
+        else if (result.status() == ReadResult::FILE_NOT_FOUND)
+            why += " (file not found)";
+        else if (result.status() == ReadResult::FILE_NOT_HANDLED)
+            why += " (no plugin reads it)";
+        return nullptr;
+    }
+
+    // osgDB::readNodeFile() prints the message of a failed read, once: warning here as well
+    // would print it twice.
     static ReadResult failure(const std::string& fileName, const std::string& message)
     {
-        const std::string text = "osgdb_deform: cannot read '" + fileName + "': " + message;
-        OSG_WARN << text << std::endl;
-        return ReadResult(text);
+        return ReadResult("osgdb_deform: cannot read '" + fileName + "': " + message);
     }
 };
 

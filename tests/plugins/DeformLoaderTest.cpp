@@ -5,6 +5,8 @@
 
 #include "PluginTestUtil.h"
 
+#include <algorithm>
+
 #include <osg/ComputeBoundsVisitor>
 #include <osg/MatrixTransform>
 
@@ -251,6 +253,8 @@ TEST_P(DeformLoaderBadSpec, FailsWithAMessage)
     EXPECT_FALSE(node.valid()) << bad.spec;
     EXPECT_TRUE(notes.contains(bad.expected)) << bad.spec << ": " << notes.text();
     EXPECT_TRUE(notes.contains("osgdb_deform: cannot read")) << notes.text();
+    // One line that names the mistake: no usage block, no second copy.
+    EXPECT_EQ(std::count(notes.text().begin(), notes.text().end(), '\n'), 1) << notes.text();
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -170,3 +170,17 @@ TEST_F(Osgconv, BakesAKindWithTheDeformBakeOption)
     EXPECT_EQ(got.transforms, 0u);
     expectSamePoints(got.points, expected.points);
 }
+
+// The pseudo-loader's usage is on request: osgconv --format deform lists its kinds and options
+// (a bad name gets one line that names the mistake, DeformLoaderBadSpec).
+TEST(OsgconvFormat, ListsTheKindsAndOptionsOfThePseudoLoader)
+{
+    ASSERT_TRUE(onPath("osgconv")) << "osgconv (package openscenegraph) is not installed";
+    std::string output;
+    ASSERT_EQ(run(toolEnvironment() + "osgconv --format deform", output), 0) << output;
+    for (const char* entry :
+         {"twist(angle[,axis])", "bend(angle[,axis])", "taper(scale[,axis])",
+          "cylinder(angle[,radius])", "torus(majorAngle,minorAngle",
+          "DeformResolution=", "DeformMode=", "DeformBake", "DeformSmooth", "angles in degrees"})
+        EXPECT_NE(output.find(entry), std::string::npos) << entry << " in:\n" << output;
+}
