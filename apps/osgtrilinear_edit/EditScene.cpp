@@ -38,10 +38,18 @@ void findPluginsBesideProgram()
 
 osg::ref_ptr<osg::Node> loadModel(const std::string& file, std::string& error)
 {
-    osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(file);
-    if (!node)
-        error = "could not read '" + file + "'";
-    return node;
+    // Through the Registry, which does not print: the reason goes into the editor's one line.
+    osgDB::ReaderWriter::ReadResult result = osgDB::Registry::instance()->readNode(file, nullptr);
+    if (result.validNode())
+        return result.getNode();
+    error = "could not read '" + file + "'";
+    if (!result.message().empty())
+        error += ": " + result.message();
+    else if (result.status() == osgDB::ReaderWriter::ReadResult::FILE_NOT_FOUND)
+        error += ": file not found";
+    else if (result.status() == osgDB::ReaderWriter::ReadResult::FILE_NOT_HANDLED)
+        error += ": no plugin reads it";
+    return nullptr;
 }
 
 osg::ref_ptr<osgTrilinear::DeformationGrid> wrapModel(osg::Node* model, const std::string& kind,

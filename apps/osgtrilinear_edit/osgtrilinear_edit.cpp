@@ -181,10 +181,10 @@ int main(int argc, char** argv)
 {
     osg::ArgumentParser args(&argc, argv);
     usage(args);
-    if (args.read("-h") || args.read("--help") || argc < 2)
+    if (args.read("-h") || args.read("--help"))
     {
         args.getApplicationUsage()->write(std::cout);
-        return argc < 2 ? 1 : 0;
+        return 0;
     }
     edit::findPluginsBesideProgram();
 
@@ -208,11 +208,18 @@ int main(int argc, char** argv)
         args.reportError("--grid needs at least one cell per axis");
     if (width <= 0 || height <= 0)
         args.reportError("--size needs a positive width and height");
-    if (args.errors() || argc != 2)
+    // One line that names the mistake; the usage only on --help.
+    std::string mistake;
+    if (args.errors())
+        mistake = args.getErrorMessageMap().begin()->first;
+    else if (argc < 2)
+        mistake = "no model given";
+    else if (argc > 2)
+        mistake = "one model expected, not " + std::to_string(argc - 1) + " ('" + argv[1] + "', '" +
+                  argv[2] + "'...)";
+    if (!mistake.empty())
     {
-        args.writeErrorMessages(std::cerr);
-        std::cerr << "usage: " << args.getApplicationName() << " [options] model (--help)"
-                  << std::endl;
+        std::cerr << "osgtrilinear_edit: " << mistake << " (--help lists the options)" << std::endl;
         return 1;
     }
     const std::string input = argv[1];
