@@ -1,11 +1,15 @@
 # shellcheck shell=bash
 # Sourced by demo.sh and test.sh: installs the Debian 12 packages the build needs, when any is
 # missing (apt-get, with sudo when not root). Set OSGTRILINEAR_SKIP_DEPS=1 to skip the check.
+#   osgtrilinear_install_deps        the nodekit, its plugins and examples (demo.sh)
+#   osgtrilinear_install_deps test   also the tests, benchmarks and tools they run (test.sh)
 
 OSGTRILINEAR_PACKAGES=(
-    g++ pkg-config cmake ninja-build clang
+    g++ pkg-config cmake ninja-build
     libopenscenegraph-dev openscenegraph libosmesa6-dev libegl-dev libegl-mesa0 libglm-dev
-    libgtest-dev libbenchmark-dev
+)
+OSGTRILINEAR_TEST_PACKAGES=(
+    clang libgtest-dev libbenchmark-dev
     xvfb xauth
 )
 
@@ -14,8 +18,12 @@ osgtrilinear_install_deps()
     if [ "${OSGTRILINEAR_SKIP_DEPS:-0}" = 1 ]; then
         return 0
     fi
+    local wanted=("${OSGTRILINEAR_PACKAGES[@]}")
+    if [ "${1:-}" = test ]; then
+        wanted+=("${OSGTRILINEAR_TEST_PACKAGES[@]}")
+    fi
     local missing=() pkg
-    for pkg in "${OSGTRILINEAR_PACKAGES[@]}"; do
+    for pkg in "${wanted[@]}"; do
         dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
     done
     if [ ${#missing[@]} -eq 0 ]; then
