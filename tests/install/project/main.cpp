@@ -1,12 +1,15 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Built against an installed osgTrilinear: the math core, a node and the version must all be
-// usable through find_package(osgTrilinear) alone. Exits non-zero on any mismatch.
+// usable through find_package(osgTrilinear) alone; a node saved and read back through osgDB with
+// no OSG_LIBRARY_PATH (the nodekit finds its installed plugin). Exits non-zero on any mismatch.
 #include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/Version>
 #include <osgTrilinear/math/Deformations>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/ref_ptr>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
 
 #include <cstdio>
 #include <cstring>
@@ -54,6 +57,15 @@ int main()
     osg::ref_ptr<osgTrilinear::TrilinearTransform> node = new osgTrilinear::TrilinearTransform;
     check(node->isLinear(), "identity TrilinearTransform is linear");
     check(node->getCorner(7) == osg::Vec3d(1.0, 1.0, 1.0), "corner 7 of the unit cube");
+
+    // Saved and read back: the corner must come back (a missing wrapper writes an empty node).
+    node->setCorner(7, osg::Vec3d(1.5, 1.25, 2.0));
+    check(osgDB::writeNodeFile(*node, "install_check.osgt"), "writeNodeFile");
+    osg::ref_ptr<osgTrilinear::TrilinearTransform> back =
+        dynamic_cast<osgTrilinear::TrilinearTransform*>(
+            osgDB::readRefNodeFile("install_check.osgt").get());
+    check(back.valid() && back->getCorner(7) == osg::Vec3d(1.5, 1.25, 2.0),
+          "corner 7 read back from .osgt");
 
     return failures == 0 ? 0 : 1;
 }
