@@ -307,6 +307,7 @@ TEST(DeformationGridTest, RefusesInvalidControlPoints)
         ScopedNotifyCapture capture;
         g->setControlPoint(1, 1, 1, p);
         EXPECT_TRUE(capture->mentions("setControlPoint"));
+        EXPECT_TRUE(capture->mentions("control point (1, 1, 1)")) << "names the point";
         expectSameState(before, NodeState::of(*g));
     }
 
@@ -319,12 +320,15 @@ TEST(DeformationGridTest, RefusesInvalidControlPoints)
         EXPECT_TRUE(capture->mentions("setControlPoints")) << c;
         expectSameState(before, NodeState::of(*g));
     }
+    // Point (1, 2, 1) of the 3 x 4 x 2 lattice, x fastest: 1 + 3 * (2 + 4 * 1).
     std::vector<osg::Vec3d> pts(count, osg::Vec3d(1, 1, 1));
-    pts[count / 2] = osg::Vec3d(0, NaN, 0);
+    pts[19] = osg::Vec3d(0, NaN, 0);
     {
         ScopedNotifyCapture capture;
         g->setControlPoints(pts);
         EXPECT_TRUE(capture->mentions("setControlPoints"));
+        EXPECT_TRUE(capture->mentions("control point (1, 2, 1) is not finite"))
+            << "names the point";
         expectSameState(before, NodeState::of(*g));
     }
 }

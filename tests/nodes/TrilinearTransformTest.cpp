@@ -175,6 +175,10 @@ TEST(TrilinearTransformTest, RefusesInvalidCorners)
             ScopedNotifyCapture capture;
             t->setCorner(i, p);
             EXPECT_TRUE(capture->mentions("setCorner")) << "corner " << i;
+            // The corner by its index, as the caller named it (not the lattice's (i, j, k)).
+            EXPECT_TRUE(capture->mentions("corner " + std::to_string(i) + " is not finite"))
+                << "corner " << i;
+            EXPECT_FALSE(capture->mentions("control point")) << "corner " << i;
             expectSameState(before, NodeState::of(*t));
         }
     for (unsigned int i : {8u, 9u, 100u, ~0u})
@@ -195,6 +199,7 @@ TEST(TrilinearTransformTest, RefusesInvalidCorners)
         ScopedNotifyCapture capture;
         t->setCorners(corners);
         EXPECT_TRUE(capture->mentions("setCorners"));
+        EXPECT_TRUE(capture->mentions("corner 5 is not finite"));
         expectSameState(before, NodeState::of(*t));
     }
 }

@@ -191,6 +191,20 @@ Vec3 Grid::latticePoint(int i, int j, int k) const
     return _domain.fromUnit(Vec3(double(i) / _res.x, double(j) / _res.y, double(k) / _res.z));
 }
 
+namespace
+{
+
+// Names the point, so that a caller setting many finds the bad one.
+Status badPoint(const IVec3& at, const Vec3& p)
+{
+    std::ostringstream msg;
+    msg << "control point (" << at.x << ", " << at.y << ", " << at.z << ") "
+        << (isFinite(p) ? "is beyond +-1e30 (math::MaxCoordinate)" : "is not finite");
+    return Status::error(msg.str());
+}
+
+} // namespace
+
 Status Grid::setPoint(int i, int j, int k, const Vec3& p)
 {
     if (!isValidIndex(i, j, k))
@@ -200,10 +214,8 @@ Status Grid::setPoint(int i, int j, int k, const Vec3& p)
             << "x" << _res.y + 1 << "x" << _res.z + 1 << " lattice";
         return Status::error(msg.str());
     }
-    if (!isFinite(p))
-        return Status::error("control point is not finite");
     if (!isInRange(p))
-        return Status::error("control point is beyond +-1e30 (math::MaxCoordinate)");
+        return badPoint(IVec3(i, j, k), p);
     _points[index(i, j, k)] = p;
     return Status();
 }
@@ -217,11 +229,13 @@ Status Grid::setPoints(const std::vector<Vec3>& points)
             << _points.size();
         return Status::error(msg.str());
     }
-    for (const Vec3& p : points)
-        if (!isFinite(p))
-            return Status::error("a control point is not finite");
-        else if (!isInRange(p))
-            return Status::error("a control point is beyond +-1e30 (math::MaxCoordinate)");
+    for (std::size_t n = 0; n < points.size(); ++n)
+        if (!isInRange(points[n]))
+        {
+            // x fastest, as index() lays them out.
+            const int nx = _res.x + 1, ny = _res.y + 1, at = int(n);
+            return badPoint(IVec3(at % nx, (at / nx) % ny, at / (nx * ny)), points[n]);
+        }
     _points = points;
     return Status();
 }

@@ -7,6 +7,23 @@ namespace osgTrilinear
 
 using namespace convert;
 
+namespace
+{
+
+// The grid would name a bad point by its lattice index (i, j, k); a cuboid's user thinks in
+// corners 0..7.
+math::Status cornerStatus(unsigned int i, const osg::Vec3d& corner)
+{
+    const math::Vec3 p = toMath(corner);
+    if (math::isInRange(p))
+        return math::Status();
+    return math::Status::error(
+        "corner " + std::to_string(i) +
+        (math::isFinite(p) ? " is beyond +-1e30 (math::MaxCoordinate)" : " is not finite"));
+}
+
+} // namespace
+
 TrilinearTransform::TrilinearTransform() = default;
 
 TrilinearTransform::TrilinearTransform(const TrilinearTransform& node, const osg::CopyOp& copyop)
@@ -22,6 +39,12 @@ void TrilinearTransform::setCorner(unsigned int i, const osg::Vec3d& corner)
                math::Status::error("corner index " + std::to_string(i) + " is outside 0..7"));
         return;
     }
+    const math::Status s = cornerStatus(i, corner);
+    if (!s)
+    {
+        report("setCorner", s);
+        return;
+    }
     editPoint("setCorner", int(i & 1), int((i >> 1) & 1), int((i >> 2) & 1), corner);
 }
 
@@ -35,8 +58,16 @@ osg::Vec3d TrilinearTransform::getCorner(unsigned int i) const
 void TrilinearTransform::setCorners(const osg::Vec3d corners[8])
 {
     std::vector<math::Vec3> pts(8);
-    for (int i = 0; i < 8; ++i)
+    for (unsigned int i = 0; i < 8; ++i)
+    {
+        const math::Status s = cornerStatus(i, corners[i]);
+        if (!s)
+        {
+            report("setCorners", s);
+            return;
+        }
         pts[i] = toMath(corners[i]);
+    }
     editPoints("setCorners", pts);
 }
 
