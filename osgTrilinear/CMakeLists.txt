@@ -45,6 +45,7 @@ set(OSGTRILINEAR_SOURCES
     src/cull/PathStateSets.cpp
     src/cull/DeformedCulling.cpp
     src/cull/Counters.cpp
+    src/cull/FoldCheck.cpp
     src/cull/DeformedSpace.cpp
     src/cull/DeformedPlacement.cpp
     src/cull/DeformedDepth.cpp

@@ -29,7 +29,7 @@ add_executable(osgTrilinearNodesTest
     nodes/CubicNodeTest.cpp
     nodes/NodeApiTest.cpp
 )
-target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice
+target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
     osgTrilinearSceneSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearNodesTest DISCOVERY_TIMEOUT 60)
 
@@ -79,6 +79,13 @@ gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=osmesa")
 gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX .egl
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=egl")
+
+# A folded lattice reported once when culled (its own small program: one GL test).
+add_executable(osgTrilinearFoldReportGLTest nodes/NodeTestUtil.h nodes/FoldReportGLTest.cpp)
+target_link_libraries(osgTrilinearFoldReportGLTest PRIVATE osgTrilinear::Headless osgTrilinearSceneSupport
+    osgTrilinear::osgTrilinear GTest::gtest_main)
+gtest_discover_tests(osgTrilinearFoldReportGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp

@@ -17,6 +17,7 @@ std::atomic<int> g_paths{0};
 std::atomic<unsigned int> g_capped{0};
 std::atomic<double> g_largestError{0.0};
 std::atomic<int> g_views{0};
+std::atomic<unsigned int> g_folds{0};
 
 } // namespace
 
@@ -44,6 +45,11 @@ void countUpload()
     ++g_uploads;
 }
 
+void countFold()
+{
+    ++g_folds;
+}
+
 void countPaths(int delta)
 {
     g_paths += delta;
@@ -65,6 +71,7 @@ DeformationStatistics getDeformationStatistics()
     s.largestCompositionError = g_largestError.load();
     s.cachedPaths = static_cast<unsigned int>(std::max(0, g_paths.load()));
     s.cachedViews = static_cast<unsigned int>(std::max(0, g_views.load()));
+    s.foldedLattices = g_folds.load();
     return s;
 }
 
@@ -74,6 +81,7 @@ void resetDeformationStatistics()
     g_uploads = 0;
     g_capped = 0;
     g_largestError = 0.0;
+    g_folds = 0;
 }
 
 } // namespace osgTrilinear

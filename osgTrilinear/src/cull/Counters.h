@@ -10,6 +10,8 @@ void countComposition();
 /** A composition of the inner stage: its error (parent units) and whether the cap stopped it. */
 void countComposition(double error, bool capped);
 void countUpload();
+/** A revision of a node's grid found folded at cull. */
+void countFold();
 /** Paths kept by every deformation's cache: +1 when one is made, -1 when one is dropped. */
 void countPaths(int delta);
 /** Per-view states kept on outermost paths: +1 made, -1 dropped. */

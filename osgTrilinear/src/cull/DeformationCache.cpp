@@ -7,6 +7,7 @@
 #include "cull/DeformedCulling.h"
 #include "cull/DeformedDepth.h"
 #include "cull/DeformedPlacement.h"
+#include "cull/FoldCheck.h"
 #include "cull/InnerStage.h"
 #include "cull/PathStateSets.h"
 #include "cull/PositionalState.h"
@@ -158,6 +159,7 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
                                                              osgUtil::CullVisitor& cv)
 {
     const unsigned int frame = frameNumber(cv);
+    checkFold(node);
     std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frameMarkOf(cv));
     std::shared_ptr<DeformationPath> parent = activeParent(&cv);
     // Drawables below see their linear transforms followed by the translation to the domain's
@@ -209,6 +211,25 @@ std::shared_ptr<DeformationPath> DeformationCache::enterPath(DeformationNode& no
             ++entry->innerVersion; // bound into the StateSets as they are pushed
     }
     return entry->kind == DeformationPath::NO_INNER ? nullptr : entry;
+}
+
+void DeformationCache::checkFold(const DeformationNode& node)
+{
+    if (_foldRevision == node.getRevision())
+        return;
+    _foldRevision = node.getRevision();
+    math::IVec3 cell;
+    if (!findFold(node.getGrid(), cell))
+        return;
+    counters::countFold();
+    if (_foldReported)
+        return;
+    _foldReported = true;
+    OSG_WARN << "osgTrilinear::" << node.className() << " \"" << node.getName()
+             << "\": the lattice folds over at control cell (" << cell.x << ", " << cell.y << ", "
+             << cell.z << ") (its Jacobian determinant changes sign); the model renders inside "
+             << "out there (said once per node; DeformationStatistics::foldedLattices counts)"
+             << std::endl;
 }
 
 void DeformationCache::updateOuterStage(const DeformationNode& node)

@@ -42,6 +42,8 @@ private:
      *  no valid stage exists. Called with the cache lock held. */
     std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv);
     void updateOuterStage(const DeformationNode& node);
+    /** Looks for a fold once per revision of the node's grid (lock held). */
+    void checkFold(const DeformationNode& node);
     void prepareSubgraph(DeformationNode& node);
     void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);
 
@@ -51,6 +53,8 @@ private:
      *  the node is first outermost on a path). */
     std::unique_ptr<GridTexture> _outer;
     unsigned int _outerRevision = ~0u;
+    unsigned int _foldRevision = ~0u;
+    bool _foldReported = false;        ///< a fold of this node was reported (once per node)
     SubgraphStateWatch _subgraphState; ///< the defines mirrored from the StateSets below
     PickingCopy _picking;
 };
