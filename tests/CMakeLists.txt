@@ -66,6 +66,7 @@ target_link_libraries(osgTrilinearOracleSupport PUBLIC
 # GL tests (*GLTest): headless, through osgTrilinear::Headless (OSMesa or EGL, llvmpipe here).
 add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
+    headless/RepeatedRenderGLTest.cpp
 )
 target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
@@ -78,6 +79,13 @@ gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=osmesa")
 gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX .egl
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=egl")
+
+# A folded lattice reported once when culled (its own small program: one GL test).
+add_executable(osgTrilinearFoldReportGLTest nodes/NodeTestUtil.h nodes/FoldReportGLTest.cpp)
+target_link_libraries(osgTrilinearFoldReportGLTest PRIVATE osgTrilinear::Headless osgTrilinearSceneSupport
+    osgTrilinear::osgTrilinear GTest::gtest_main)
+gtest_discover_tests(osgTrilinearFoldReportGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp

@@ -32,10 +32,21 @@ add_executable(osgTrilinearPluginsTest
     KeyframedLatticeTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
-target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice GTest::gtest_main)
+target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
+    GTest::gtest_main)
 add_dependencies(osgTrilinearPluginsTest osgdb_serializers_osgtrilinear osgdb_deform)
 gtest_discover_tests(osgTrilinearPluginsTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${plugin_test_env}")
+
+# An application linking the nodekit saves its nodes with no OSG_LIBRARY_PATH (nor
+# LD_LIBRARY_PATH): the nodekit finds its plugins; a write that would drop them fails.
+add_executable(osgTrilinearSaveWithoutPathTest PluginTestUtil.h SaveWithoutPathTest.cpp)
+target_compile_definitions(osgTrilinearSaveWithoutPathTest PRIVATE ${plugin_test_definitions})
+target_link_libraries(osgTrilinearSaveWithoutPathTest PRIVATE osgTrilinear::osgTrilinear
+    GTest::gtest_main)
+add_dependencies(osgTrilinearSaveWithoutPathTest osgdb_serializers_osgtrilinear)
+gtest_discover_tests(osgTrilinearSaveWithoutPathTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT_MODIFICATION "OSG_LIBRARY_PATH=unset:;LD_LIBRARY_PATH=unset:")
 
 # osgviewer under Xvfb against the nodekit's own headless render of the same file.
 add_executable(osgTrilinearPluginsGLTest
@@ -51,7 +62,8 @@ gtest_discover_tests(osgTrilinearPluginsGLTest DISCOVERY_TIMEOUT 60
 
 # osgtrilinear_edit run as a program (apps/): bake, save, headless image.
 if(OSGTRILINEAR_BUILD_APPS)
-    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolGLTest.cpp)
+    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolGLTest.cpp
+        EditToolErrorsTest.cpp)
     target_compile_definitions(osgTrilinearEditToolGLTest PRIVATE ${plugin_test_definitions}
         OSGTRILINEAR_EDIT_TOOL="$<TARGET_FILE:osgtrilinear_edit>")
     target_link_libraries(osgTrilinearEditToolGLTest PRIVATE osgTrilinear::Headless
