@@ -5,6 +5,10 @@ add_executable(osgtrilinear_edit
     osgtrilinear_edit.cpp
     EditScene.cpp
     EditScene.h
+    EditBatch.cpp
+    EditBatch.h
+    EditView.cpp
+    EditView.h
     ${PROJECT_SOURCE_DIR}/plugins/deform/DeformSpec.cpp
     ${PROJECT_SOURCE_DIR}/plugins/deform/DeformSpec.h)
 target_include_directories(osgtrilinear_edit PRIVATE ${PROJECT_SOURCE_DIR}/plugins/deform)

@@ -1,7 +1,9 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // osgtrilinear_edit: opens a model (or a file with deformations), shows the cages of its lattices,
 // edits them with the mouse (osgTrilinear::LatticeEditor), saves, bakes, renders headless.
+#include "EditBatch.h"
 #include "EditScene.h"
+#include "EditView.h"
 
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/LatticeEditor>
@@ -33,6 +35,17 @@ void usage(osg::ArgumentParser& args)
                             "write the deformed scene as plain geometry, then exit");
     u->addCommandLineOption("--headless <png>", "render one image off-screen, then exit");
     u->addCommandLineOption("--size <w> <h>", "the headless image's size (default 640 480)");
+    u->addCommandLineOption("--view <side>", std::string("the headless image's view: ") +
+                                                 edit::viewNames() + " (default home)");
+    u->addCommandLineOption("--cage on|off|only",
+                            "the headless image: model and cages (default), model, cages");
+    u->addCommandLineOption("--move <i,j,k,dx,dy,dz>", "move control point (i,j,k) by (dx,dy,dz)");
+    u->addCommandLineOption("--set <i,j,k,x,y,z>", "put control point (i,j,k) at (x,y,z)");
+    u->addCommandLineOption("--pose <name,time>",
+                            "record the points as a pose keyed at time seconds (UpdateLattice)");
+    u->addCommandLineOption("--edits <file>",
+                            "lines 'move i,j,k,dx,dy,dz', 'set i,j,k,x,y,z', 'pose name,time'");
+    u->addCommandLineOption("--lattice <n>", "the lattice the edits apply to (default 0)");
     u->addCommandLineOption("--falloff <radius>", "proportional editing radius (world units)");
     u->addCommandLineOption("--batch", "no viewer: do --out, --bake, --headless and exit");
     u->addKeyboardMouseBinding("Left drag on a point", "move it (x/y/z held: along that axis)");
@@ -132,7 +145,8 @@ private:
 
 // --out, --bake and --headless without a viewer; the exit status.
 int runBatch(const osg::Node& scene, osg::Node* root, const std::string& out,
-             const std::string& bake, const std::string& headless, int width, int height)
+             const std::string& bake, const std::string& headless, int width, int height,
+             const std::string& view, const osg::BoundingSphere& framing)
 {
     int rc = 0;
     std::string error;
@@ -148,7 +162,14 @@ int runBatch(const osg::Node& scene, osg::Node* root, const std::string& out,
     osgTrilinear::RenderOptions options; // the camera of a viewer: fovy 30, the trackball's home
     options.width = width;
     options.height = height;
-    if (!headless.empty() && !osgTrilinear::renderToPNG(root, headless, options))
+    options.projectionMatrix =
+        osg::Matrixd::perspective(options.fovy, double(width) / height, 1.0, 10000.0);
+    osg::Matrixd viewMatrix;
+    if (!headless.empty() &&
+        !edit::viewMatrix(view, framing, *options.projectionMatrix, viewMatrix))
+        fail("--view " + view + ": expected " + edit::viewNames());
+    options.viewMatrix = viewMatrix;
+    if (!headless.empty() && rc == 0 && !osgTrilinear::renderToPNG(root, headless, options))
         fail("could not render '" + headless + "'");
     return rc;
 }
@@ -179,6 +200,9 @@ int runViewer(osgViewer::Viewer& viewer, osg::Node* root, osg::Node* scene, osg:
 
 int main(int argc, char** argv)
 {
+    std::vector<edit::Edit> edits; // in the order given, so taken before osg::ArgumentParser
+    std::string editError;
+    const bool editsRead = edit::takeEdits(argc, argv, edits, editError);
     osg::ArgumentParser args(&argc, argv);
     usage(args);
     if (args.read("-h") || args.read("--help") || argc < 2)
@@ -202,12 +226,27 @@ int main(int argc, char** argv)
     args.read("--size", width, height);
     double falloff = 0.0;
     args.read("--falloff", falloff);
+    std::string view = "home", cage = "on";
+    args.read("--view", view);
+    args.read("--cage", cage);
+    edit::CageMode cageMode = edit::CageMode::ON;
+    int lattice = 0;
+    args.read("--lattice", lattice);
     const bool batch = args.read("--batch") || !bake.empty() || !headless.empty();
     args.reportRemainingOptionsAsUnrecognized();
     if (grid && (res.x() < 1 || res.y() < 1 || res.z() < 1))
         args.reportError("--grid needs at least one cell per axis");
     if (width <= 0 || height <= 0)
         args.reportError("--size needs a positive width and height");
+    if (!editsRead)
+        args.reportError(editError);
+    if (!edit::parseCageMode(cage, cageMode))
+        args.reportError("--cage " + cage + ": expected on, off or only");
+    osg::Matrixd unusedView;
+    if (!edit::viewMatrix(view, osg::BoundingSphere(), osg::Matrixd(), unusedView))
+        args.reportError("--view " + view + ": expected " + edit::viewNames());
+    if (lattice < 0)
+        args.reportError("--lattice needs an index from 0");
     if (args.errors() || argc != 2)
     {
         args.writeErrorMessages(std::cerr);
@@ -229,6 +268,19 @@ int main(int argc, char** argv)
         return 1;
     }
     const std::vector<osgTrilinear::DeformationNode*> nodes = edit::findDeformations(scene.get());
+    if (!edits.empty())
+    {
+        if (std::size_t(lattice) >= nodes.size())
+            error = "--lattice " + std::to_string(lattice) + ": the scene has " +
+                    std::to_string(nodes.size()) + " deformation node(s)";
+        else
+            scene = edit::applyEdits(scene.get(), *nodes[lattice], edits, error);
+        if (!error.empty())
+        {
+            std::cerr << "osgtrilinear_edit: " << error << std::endl;
+            return 1;
+        }
+    }
     std::cout << edit::describe(nodes);
 
     std::vector<osgTrilinear::LatticeCage*> cages;
@@ -236,9 +288,15 @@ int main(int argc, char** argv)
     osg::ref_ptr<osg::Group> root = new osg::Group;
     root->addChild(scene.get());
     root->addChild(cageGroup.get());
-
     if (batch)
-        return runBatch(*scene, root.get(), out, bake, headless, width, height);
+    {
+        // Every cage mode frames model and cages alike, so its pictures share the camera.
+        const osg::BoundingSphere framing = root->getBound();
+        root->removeChildren(0, root->getNumChildren());
+        osg::ref_ptr<osg::Group> picture =
+            edit::pictureScene(scene.get(), cageGroup.get(), cages, cageMode);
+        return runBatch(*scene, picture.get(), out, bake, headless, width, height, view, framing);
+    }
 
     osgViewer::Viewer viewer(args);
     return runViewer(viewer, root.get(), scene.get(), cageGroup.get(), cages, falloff, out);

@@ -51,7 +51,8 @@ gtest_discover_tests(osgTrilinearPluginsGLTest DISCOVERY_TIMEOUT 60
 
 # osgtrilinear_edit run as a program (apps/): bake, save, headless image.
 if(OSGTRILINEAR_BUILD_APPS)
-    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolGLTest.cpp)
+    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolTestUtil.h
+        EditToolGLTest.cpp EditBatchTest.cpp EditViewGLTest.cpp)
     target_compile_definitions(osgTrilinearEditToolGLTest PRIVATE ${plugin_test_definitions}
         OSGTRILINEAR_EDIT_TOOL="$<TARGET_FILE:osgtrilinear_edit>")
     target_link_libraries(osgTrilinearEditToolGLTest PRIVATE osgTrilinear::Headless

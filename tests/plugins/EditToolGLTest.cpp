@@ -4,32 +4,27 @@
 // --out writes lattices that reload with the control points the options ask for (the twist's
 // formula and the fitted domain, written here), --headless draws the cage where the camera of a
 // display (osgviewer's home) projects the control points.
-#include "PluginTestUtil.h"
+#include "EditToolTestUtil.h"
 
 #include <nodes/NodeTestUtil.h>
 
 #include <osgTrilinear/Headless>
 
-#include <osg/ComputeBoundsVisitor>
 #include <osg/MatrixTransform>
 
 #include <cmath>
 
 using namespace plugintest;
 using namespace osgTrilinear;
+using edittest::boundOf;
 
 namespace
 {
 
-std::string editTool()
-{
-    return toolEnvironment() + "'" + OSGTRILINEAR_EDIT_TOOL + "' ";
-}
-
 void runTool(const std::string& arguments)
 {
     std::string output;
-    const int rc = run(editTool() + arguments, output);
+    const int rc = edittest::runTool(arguments, output);
     ASSERT_EQ(rc, 0) << output;
 }
 
@@ -71,14 +66,6 @@ public:
     std::vector<osg::Vec3d> points;
     unsigned int transforms = 0;
 };
-
-osg::BoundingBoxd boundOf(osg::Node* node)
-{
-    osg::ComputeBoundsVisitor b;
-    node->accept(b);
-    const osg::BoundingBox& bb = b.getBoundingBox();
-    return osg::BoundingBoxd(bb._min, bb._max);
-}
 
 } // namespace
 
@@ -195,7 +182,7 @@ TEST(EditTool, HeadlessDrawsTheCageWithTheDisplaysCamera)
     osg::ref_ptr<osg::Geode> box = makeBoxGeode(osg::Vec3(2.0f, 2.0f, 1.0f), 2);
     ASSERT_TRUE(osgDB::writeNodeFile(*box, perTest("box.osgt")));
     const int w = 128, h = 96;
-    runTool("'" + perTest("box.osgt") + "' --grid 1 1 1 --size 128 96 --headless '" +
+    runTool("'" + perTest("box.osgt") + "' --grid 1 1 1 --cage only --size 128 96 --headless '" +
             perTest("cage.png") + "'");
     osg::ref_ptr<osg::Image> image = osgDB::readRefImageFile(perTest("cage.png"));
     ASSERT_TRUE(image);
@@ -210,24 +197,12 @@ TEST(EditTool, HeadlessDrawsTheCageWithTheDisplaysCamera)
     const osg::BoundingBoxd b = boundOf(box.get());
     for (unsigned int c = 0; c < 8; ++c)
     {
-        const osg::Vec3d ndc = nodetest::domainCorner(b, c) * view * projection;
-        const osg::Vec2d at((ndc.x() + 1.0) * 0.5 * w, (ndc.y() + 1.0) * 0.5 * h);
-        osg::Vec2d sum;
+        const osg::Vec2d at =
+            edittest::project(nodetest::domainCorner(b, c), view, projection, w, h);
         int count = 0;
-        for (int py = int(at.y()) - 3; py <= int(at.y()) + 3; ++py)
-            for (int px = int(at.x()) - 3; px <= int(at.x()) + 3; ++px)
-            {
-                if (px < 0 || py < 0 || px >= w || py >= h)
-                    continue;
-                const unsigned char* p = image->data(px, py);
-                if (p[0] > 200 && p[1] > 90 && p[1] < 170 && p[2] < 80)
-                {
-                    sum += osg::Vec2d(px + 0.5, py + 0.5);
-                    ++count;
-                }
-            }
+        const osg::Vec2d centre = edittest::cagePointNear(*image, at, count);
         ASSERT_GT(count, 4) << "no cage point near " << at.x() << "," << at.y() << " (corner " << c
                             << ")";
-        EXPECT_LT((sum / count - at).length(), 0.75) << "corner " << c;
+        EXPECT_LT((centre - at).length(), 0.75) << "corner " << c;
     }
 }
