@@ -34,6 +34,7 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/LatticeCage
     include/osgTrilinear/LatticeEditor
     include/osgTrilinear/UpdateLattice
+    include/osgTrilinear/Units
 )
 set(OSGTRILINEAR_ATTACHMENT_HEADERS
     include/osgTrilinear/AttachmentExport

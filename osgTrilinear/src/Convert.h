@@ -1,6 +1,7 @@
 // Conversions between OpenSceneGraph's types and the math core's (internal).
 #pragma once
 
+#include <osgTrilinear/Units>
 #include <osgTrilinear/math/Types>
 
 #include <osg/BoundingBox>
@@ -24,14 +25,15 @@ inline osg::Vec3d toOsg(const math::Vec3& v)
     return osg::Vec3d(v.x, v.y, v.z);
 }
 
+// The boxes as the public <osgTrilinear/Units> converts them.
 inline math::Box toMath(const osg::BoundingBoxd& b)
 {
-    return math::Box(toMath(b._min), toMath(b._max));
+    return toMathBox(b);
 }
 
 inline osg::BoundingBoxd toOsg(const math::Box& b)
 {
-    return osg::BoundingBoxd(toOsg(b.min), toOsg(b.max));
+    return toBoundingBox(b);
 }
 
 // OSG's row-vector matrices (p' = p * M) have the memory layout of GLM's column-vector

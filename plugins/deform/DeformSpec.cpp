@@ -1,6 +1,8 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #include "DeformSpec.h"
 
+#include <osgTrilinear/Units>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -15,7 +17,6 @@ namespace deform
 namespace
 {
 
-constexpr double DegToRad = 3.14159265358979323846 / 180.0;
 constexpr int DefaultCells = 16;
 
 const char* const Usage =
@@ -53,19 +54,6 @@ bool parseInt(const std::string& text, int& value)
         if (!std::isdigit(static_cast<unsigned char>(c)))
             return false;
     value = std::atoi(text.c_str());
-    return true;
-}
-
-bool parseAxis(const std::string& text, math::Axis& axis)
-{
-    if (text == "x" || text == "X")
-        axis = math::Axis::X;
-    else if (text == "y" || text == "Y")
-        axis = math::Axis::Y;
-    else if (text == "z" || text == "Z")
-        axis = math::Axis::Z;
-    else
-        return false;
     return true;
 }
 
@@ -254,20 +242,20 @@ math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3&
     const math::Vec3 size = box.size();
     math::Function f;
     if (spec.kind == "twist")
-        f = math::twist(box, spec.axis, n[0] * DegToRad);
+        f = math::twist(box, spec.axis, degreesToRadians(n[0]));
     else if (spec.kind == "taper")
         f = math::taper(box, spec.axis, n[0]);
     else if (spec.kind == "bend")
-        f = math::bend(box, spec.axis, n[0] * DegToRad);
+        f = math::bend(box, spec.axis, degreesToRadians(n[0]));
     else if (spec.kind == "cylinder")
     {
-        const double angle = n[0] * DegToRad;
+        const double angle = degreesToRadians(n[0]);
         const double radius = n.size() > 1 ? n[1] : size.x / std::abs(angle);
         f = math::cylinder(box, radius, angle);
     }
     else if (spec.kind == "torus")
     {
-        const double major = n[0] * DegToRad, minor = n[1] * DegToRad;
+        const double major = degreesToRadians(n[0]), minor = degreesToRadians(n[1]);
         const double bigR = n.size() > 2 ? n[2] : size.x / std::abs(major);
         const double smallR = n.size() > 3 ? n[3] : size.y / std::abs(minor);
         f = math::torus(box, bigR, smallR, major, minor);
