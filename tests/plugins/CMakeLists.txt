@@ -30,6 +30,7 @@ add_executable(osgTrilinearPluginsTest
     DeformLoaderTest.cpp
     ToolsTest.cpp
     KeyframedLatticeTest.cpp
+    UnitsTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
 target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::osgTrilinear GTest::gtest_main)
@@ -62,4 +63,17 @@ if(OSGTRILINEAR_BUILD_APPS)
         osgdb_deform)
     gtest_discover_tests(osgTrilinearEditToolGLTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};${plugin_test_env}")
+endif()
+
+# Every ```bash command line of README.md and docs/*.md, run against this build
+# (tests/docs/run-doc-commands.sh; osgviewer under Xvfb). It needs the editor and the plugins.
+if(OSGTRILINEAR_BUILD_APPS)
+    set(doc_env "${OSGTRILINEAR_GLTEST_ENV}")
+    if(tool_preload)
+        list(APPEND doc_env "LD_PRELOAD=${tool_preload}" "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+    add_test(NAME DocCommandLines
+        COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/run-doc-commands.sh
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+    set_tests_properties(DocCommandLines PROPERTIES ENVIRONMENT "${doc_env}" TIMEOUT 300)
 endif()
