@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Runs every command line of the docs (README.md, docs/*.md) against a build tree, as a user
-# pastes them: the test "DocCommandLines" (tests/plugins/CMakeLists.txt).
+# Runs every command line of the docs (README.md, docs/*.md, plugins/README.md) against a build
+# tree, as a user pastes them, and compiles their C++ programs: the test "DocCommandLines"
+# (tests/plugins/CMakeLists.txt).
 #
 # The convention (docs/GUIDE.md, "The docs' command lines"): a fenced block opened with ```bash
 # is run; the blocks of one file run in order, in one bash process with `set -e`, so later
 # blocks use the files and variables of earlier ones. A block opened with ```sh is shown but
 # not run (it installs packages, builds everything or needs a GPU); it is still parsed with
-# `bash -n`, so an unquoted parenthesis fails there too. No heredocs in ```bash blocks.
+# `bash -n`, so an unquoted parenthesis fails there too. No heredocs in ```bash blocks. A
+# ```cpp block with a main() is a whole program: it must compile (syntax only, with the
+# compiler in $DOC_CXX, default c++, and the nodekit's public headers).
 #
 # They run in <build>/doc-commands/, where `build` links to the build tree and `scripts` to the
 # source's scripts/, so the docs' paths are those of a checkout's root after
@@ -43,15 +46,18 @@ parse() {
     exit 1
 }
 
-docs=("$src/README.md" "$src"/docs/*.md)
+docs=("$src/README.md" "$src"/docs/*.md "$src/plugins/README.md")
 ran=0
+programs=0
 for doc in "${docs[@]}"; do
     rel="${doc#"$src"/}"
     name="$(echo "$rel" | tr '/.' '__')"
     script="$work/$name.sh"
     # bash blocks into one script with a marker before each line (not after a line continued
-    # with a backslash); sh blocks into a script only parsed.
-    awk -v rel="$rel" -v script="$script" -v checked="$work/$name.sh-only.sh" '
+    # with a backslash); sh blocks into a script only parsed; each cpp block with a main() into
+    # a file of its own.
+    awk -v rel="$rel" -v script="$script" -v checked="$work/$name.sh-only.sh" \
+        -v programs="$work/$name.program" '
         BEGIN {
             print "set -eE" > script
             print "trap '\''echo \"docs test: $__doc_at failed (exit $?): $BASH_COMMAND\" >&2'\'' ERR" > script
@@ -61,7 +67,13 @@ for doc in "${docs[@]}"; do
             if (block == "") {
                 block = substr($0, 4); sub(/[ \t].*/, "", block); if (block == "") block = "other"
                 if (block == "bash") { blocks++; print "# " rel ":" NR > script }
-            } else block = ""
+                if (block == "cpp") { code = "#line " (NR + 1) " \"" rel "\"\n" }
+            } else {
+                if (block == "cpp" && code ~ /int main\(/) {
+                    file = programs (++nprograms) ".cpp"; printf "%s", code > file; close(file)
+                }
+                block = ""
+            }
             continued = 0
             next
         }
@@ -71,8 +83,18 @@ for doc in "${docs[@]}"; do
             continued = /\\$/
         }
         block == "sh" { print > checked }
+        block == "cpp" { code = code $0 "\n" }
         END { print blocks + 0 > (script ".count") }' "$doc"
     parse "$work/$name.sh-only.sh" "$doc" "$rel" sh
+    for program in "$work/$name".program*.cpp; do
+        [ -e "$program" ] || continue
+        echo "== $rel: compiling the program at line $(sed -n '1s/#line \([0-9]*\).*/\1/p' "$program")"
+        if ! "${DOC_CXX:-c++}" -std=c++17 -fsyntax-only -I"$src/osgTrilinear/include" "$program"; then
+            echo "docs test: a C++ program of $rel does not compile" >&2
+            exit 1
+        fi
+        programs=$((programs + 1))
+    done
     count="$(cat "$script.count")"
     [ "$count" -gt 0 ] || continue
     echo "== $rel: $count block(s)"
@@ -84,4 +106,8 @@ if [ "$ran" -eq 0 ]; then
     echo "docs test: no \`\`\`bash block found" >&2
     exit 1
 fi
-echo "docs test: $ran block(s) ran"
+if [ "$programs" -eq 0 ]; then
+    echo "docs test: no C++ program (a \`\`\`cpp block with main()) found" >&2
+    exit 1
+fi
+echo "docs test: $ran block(s) ran, $programs program(s) compiled"

@@ -65,15 +65,15 @@ if(OSGTRILINEAR_BUILD_APPS)
         PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};${plugin_test_env}")
 endif()
 
-# Every ```bash command line of README.md and docs/*.md, run against this build
-# (tests/docs/run-doc-commands.sh; osgviewer under Xvfb). It needs the editor and the plugins.
-if(OSGTRILINEAR_BUILD_APPS)
-    set(doc_env "${OSGTRILINEAR_GLTEST_ENV}")
-    if(tool_preload)
-        list(APPEND doc_env "LD_PRELOAD=${tool_preload}" "ASAN_OPTIONS=detect_leaks=0")
-    endif()
+# Every ```bash command line of README.md, docs/*.md and plugins/README.md run against this
+# build, and the docs' C++ programs compiled (tests/docs/run-doc-commands.sh; osgviewer under
+# Xvfb). It needs the editor and the plugins. Not in an instrumented build: the docs' lines run
+# OSG's uninstrumented tools, Xvfb and bash, which the sanitizer runtimes would have to be
+# preloaded into; the Release pass of CI runs it.
+if(OSGTRILINEAR_BUILD_APPS AND NOT tool_preload)
     add_test(NAME DocCommandLines
         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/run-doc-commands.sh
             ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-    set_tests_properties(DocCommandLines PROPERTIES ENVIRONMENT "${doc_env}" TIMEOUT 300)
+    set_tests_properties(DocCommandLines PROPERTIES
+        ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};DOC_CXX=${CMAKE_CXX_COMPILER}" TIMEOUT 300)
 endif()
