@@ -48,7 +48,7 @@ parse() {
 
 docs=("$src/README.md" "$src"/docs/*.md "$src/plugins/README.md")
 ran=0
-programs=0
+compiles=()
 for doc in "${docs[@]}"; do
     rel="${doc#"$src"/}"
     name="$(echo "$rel" | tr '/.' '__')"
@@ -88,12 +88,16 @@ for doc in "${docs[@]}"; do
     parse "$work/$name.sh-only.sh" "$doc" "$rel" sh
     for program in "$work/$name".program*.cpp; do
         [ -e "$program" ] || continue
-        echo "== $rel: compiling the program at line $(sed -n '1s/#line \([0-9]*\).*/\1/p' "$program")"
-        if ! "${DOC_CXX:-c++}" -std=c++17 -fsyntax-only -I"$src/osgTrilinear/include" "$program"; then
-            echo "docs test: a C++ program of $rel does not compile" >&2
-            exit 1
-        fi
-        programs=$((programs + 1))
+        # Compiled while the command lines run (it takes longer than they do).
+        (
+            if ! "${DOC_CXX:-c++}" -std=c++17 -fsyntax-only -I"$src/osgTrilinear/include" \
+                "$program"; then
+                echo "docs test: the C++ program at line $(sed -n '1s/#line \([0-9]*\).*/\1/p' \
+                    "$program") of $rel does not compile" >&2
+                exit 1
+            fi
+        ) &
+        compiles+=($!)
     done
     count="$(cat "$script.count")"
     [ "$count" -gt 0 ] || continue
@@ -106,6 +110,11 @@ if [ "$ran" -eq 0 ]; then
     echo "docs test: no \`\`\`bash block found" >&2
     exit 1
 fi
+programs=0
+for pid in "${compiles[@]}"; do
+    wait "$pid" || exit 1
+    programs=$((programs + 1))
+done
 if [ "$programs" -eq 0 ]; then
     echo "docs test: no C++ program (a \`\`\`cpp block with main()) found" >&2
     exit 1
