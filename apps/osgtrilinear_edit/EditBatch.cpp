@@ -49,6 +49,21 @@ bool toIndex(const std::string& s, int& value)
 
 } // namespace
 
+osgTrilinear::UpdateLattice* poseCallback(osgTrilinear::DeformationNode& node, std::string& error)
+{
+    if (auto* cb = dynamic_cast<osgTrilinear::UpdateLattice*>(node.getUpdateCallback()))
+        return cb;
+    if (node.getUpdateCallback())
+    {
+        error = "the lattice has another update callback than osgTrilinear::UpdateLattice";
+        return nullptr;
+    }
+    osgTrilinear::UpdateLattice* cb =
+        new osgTrilinear::UpdateLattice(node.getName().empty() ? "lattice" : node.getName());
+    node.setUpdateCallback(cb);
+    return cb;
+}
+
 bool parseEdit(const std::string& kind, const std::string& arguments, Edit& edit,
                std::string& error)
 {
@@ -188,17 +203,8 @@ osg::ref_ptr<osg::Node> applyEdits(osg::Node* scene, osgTrilinear::DeformationNo
                     error = "pose '" + e.name + "' recorded twice";
                     return nullptr;
                 }
-            if (!cb && node.getUpdateCallback())
-            {
-                error = "the lattice has another update callback than osgTrilinear::UpdateLattice";
+            if (!cb && !(cb = poseCallback(node, error)))
                 return nullptr;
-            }
-            if (!cb)
-            {
-                cb = new osgTrilinear::UpdateLattice(node.getName().empty() ? "lattice"
-                                                                            : node.getName());
-                node.setUpdateCallback(cb.get());
-            }
             cb->recordPose(e.name, node);
             poses.push_back(e);
             continue;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <osgTrilinear/DeformationNode>
+#include <osgTrilinear/UpdateLattice>
 
 #include <osg/Node>
 
@@ -29,6 +30,10 @@ struct Edit
     std::string name;
     double time = 0.0;
 };
+
+/** The UpdateLattice of node that poses are recorded into: its own, or a new one named after the
+ *  node (set as its update callback); null with a message when node has another callback. */
+osgTrilinear::UpdateLattice* poseCallback(osgTrilinear::DeformationNode& node, std::string& error);
 
 /** Parses one edit: kind "move", "set" or "pose" and its comma-separated arguments
  *  ("1,0,2,0.5,0,0", "bent,1.5"); false with a message naming the mistake. */

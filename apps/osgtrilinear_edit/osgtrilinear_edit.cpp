@@ -28,7 +28,7 @@ void usage(osg::ArgumentParser& args)
     u->addCommandLineOption("--grid <nx> <ny> <nz>",
                             "put a new lattice of nx*ny*nz cells around the model");
     u->addCommandLineOption("--twist <angle>[,axis]",
-                            "put a twist around the model (also --bend, "
+                            "put a twist around the model, angles in degrees (also --bend, "
                             "--taper, --cylinder, --torus: the .deform kinds)");
     u->addCommandLineOption("--out <file>", "save here ('s' in the viewer; at once with --batch)");
     u->addCommandLineOption("--bake <file>",
@@ -106,18 +106,12 @@ private:
         if (_active >= _editors.size())
             return;
         osgTrilinear::DeformationNode* node = _editors[_active]->getCage()->getDeformation();
-        osgTrilinear::UpdateLattice* cb =
-            dynamic_cast<osgTrilinear::UpdateLattice*>(node->getUpdateCallback());
-        if (!cb && node->getUpdateCallback())
-        {
-            std::cerr << "osgtrilinear_edit: the lattice has another update callback" << std::endl;
-            return;
-        }
+        std::string error;
+        osgTrilinear::UpdateLattice* cb = edit::poseCallback(*node, error);
         if (!cb)
         {
-            cb = new osgTrilinear::UpdateLattice(node->getName().empty() ? "lattice"
-                                                                         : node->getName());
-            node->setUpdateCallback(cb);
+            std::cerr << "osgtrilinear_edit: " << error << std::endl;
+            return;
         }
         const std::string name = "pose" + std::to_string(cb->getPoses().size());
         cb->recordPose(name, *node);
