@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Renders the README's pictures into docs/images/ with the demo programs (headless, OSMesa).
+# Renders the pictures of README.md and docs/GUIDE.md into docs/images/ with the demo programs (headless, OSMesa).
 #   OSGTRILINEAR_BUILD_DIR   build folder (default: build), built beforehand (scripts/demo.sh)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

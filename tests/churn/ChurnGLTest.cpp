@@ -171,7 +171,7 @@ osg::ref_ptr<osg::Node> ChurnScene::makeSubgraph()
 
 // A holder, or (for a leaf without deformations) a deformation subgraph that is live. Below C
 // (holder 3) go leaves only: a deformation there would be the fourth on its path, whose
-// composition reaches the resolution cap (a 64^3 grid per path: README, known limits).
+// composition reaches the resolution cap (a 64^3 grid per path: docs/GUIDE.md, limits).
 osg::Group* ChurnScene::randomTarget(const osg::Node* sub)
 {
     const bool leaf =

@@ -136,8 +136,8 @@ public:
         for (int k = 0; k < Tiles; ++k)
             above.push_back(pagedTile(dir + "/above_" + std::to_string(k) + ".osgb", tileAbove(k),
                                       osg::Vec3(2.0f * k, 0, 0), TileRange, *root));
-        // Below the grid: LODs there see the deformation's inner model-view matrix (README,
-        // known limits), so their tiles are in range wherever the camera is.
+        // Below the grid: LODs there see the deformation's inner model-view matrix (docs/GUIDE.md,
+        // limits), so their tiles are in range wherever the camera is.
         grid = new DeformationGrid;
         grid->setDomain(osg::BoundingBoxd(-2, 1.5, -1, 16, 4.5, 1));
         grid->setResolution(6, 2, 2);
