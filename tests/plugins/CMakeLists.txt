@@ -30,6 +30,7 @@ add_executable(osgTrilinearPluginsTest
     DeformLoaderTest.cpp
     ToolsTest.cpp
     KeyframedLatticeTest.cpp
+    UnitsTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
 target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
@@ -62,8 +63,8 @@ gtest_discover_tests(osgTrilinearPluginsGLTest DISCOVERY_TIMEOUT 60
 
 # osgtrilinear_edit run as a program (apps/): bake, save, headless image.
 if(OSGTRILINEAR_BUILD_APPS)
-    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolGLTest.cpp
-        EditToolErrorsTest.cpp)
+    add_executable(osgTrilinearEditToolGLTest PluginTestUtil.h EditToolTestUtil.h
+        EditToolGLTest.cpp EditToolErrorsTest.cpp EditBatchTest.cpp EditViewGLTest.cpp)
     target_compile_definitions(osgTrilinearEditToolGLTest PRIVATE ${plugin_test_definitions}
         OSGTRILINEAR_EDIT_TOOL="$<TARGET_FILE:osgtrilinear_edit>")
     target_link_libraries(osgTrilinearEditToolGLTest PRIVATE osgTrilinear::Headless
@@ -73,4 +74,17 @@ if(OSGTRILINEAR_BUILD_APPS)
         osgdb_deform)
     gtest_discover_tests(osgTrilinearEditToolGLTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};${plugin_test_env}")
+endif()
+
+# Every ```bash command line of README.md, docs/*.md and plugins/README.md run against this
+# build, and the docs' C++ programs compiled (tests/docs/run-doc-commands.sh; osgviewer under
+# Xvfb). It needs the editor and the plugins. Not in an instrumented build: the docs' lines run
+# OSG's uninstrumented tools, Xvfb and bash, which the sanitizer runtimes would have to be
+# preloaded into; the Release pass of CI runs it.
+if(OSGTRILINEAR_BUILD_APPS AND NOT tool_preload)
+    add_test(NAME DocCommandLines
+        COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/run-doc-commands.sh
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+    set_tests_properties(DocCommandLines PROPERTIES
+        ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};DOC_CXX=${CMAKE_CXX_COMPILER}" TIMEOUT 300)
 endif()
