@@ -238,3 +238,22 @@ target_link_libraries(osgTrilinearViewsContextsGLTest PRIVATE
     osgTrilinearOracleSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearViewsContextsGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
+# The randomized differential test of whole graphs: random DAGs of transforms, deformations,
+# Switches and LODs edited frame after frame, against every path's exact evaluation drawn by
+# plain OSG (GPU and CPU paths). scripts/differential.sh runs it longer.
+add_executable(osgTrilinearRandomGLTest
+    random/RandomScenario.h
+    random/RandomScenario.cpp
+    random/GraphBuilder.h
+    random/GraphBuilder.cpp
+    random/PathOracle.h
+    random/PathOracle.cpp
+    random/DifferentialRun.h
+    random/DifferentialRun.cpp
+    random/DifferentialGLTest.cpp
+)
+target_link_libraries(osgTrilinearRandomGLTest PRIVATE
+    osgTrilinearOracleSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearRandomGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")

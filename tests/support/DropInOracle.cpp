@@ -17,7 +17,7 @@
 namespace testsupport
 {
 
-OracleRender renderOracleView(osg::Node* root, const OracleView& view)
+osgTrilinear::RenderOptions oracleRenderOptions(const OracleView& view)
 {
     osgTrilinear::RenderOptions o;
     o.width = view.width;
@@ -29,7 +29,13 @@ OracleRender renderOracleView(osg::Node* root, const OracleView& view)
     o.headlight = view.headlight;
     o.captureDepth = true;
     o.viewMatrix = osg::Matrixd::lookAt(view.eye, view.center, view.up);
-    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(o);
+    return o;
+}
+
+OracleRender renderOracleView(osg::Node* root, const OracleView& view)
+{
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
+        new osgTrilinear::HeadlessViewer(oracleRenderOptions(view));
     OracleRender r;
     if (!viewer->valid())
         return r;

@@ -84,6 +84,9 @@ struct OracleRender
     bool valid() const { return color.valid() && depth.valid(); }
 };
 
+/** The headless viewer's options of an oracle view (fixed near/far, depth captured). */
+osgTrilinear::RenderOptions oracleRenderOptions(const OracleView& view);
+
 /** Renders root with the view (a new headless viewer). */
 OracleRender renderOracleView(osg::Node* root, const OracleView& view);
 

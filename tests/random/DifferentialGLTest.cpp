@@ -1,0 +1,127 @@
+// The randomized differential test of whole graphs (issue 24, point 1): random DAGs of
+// transforms, deformations (cuboids, trilinear, Catmull-Rom and B-spline grids), Switches and
+// LODs with shared children and the drop-in corpus's state, edited frame after frame, against
+// the exact evaluation of every path drawn by plain OSG (DifferentialRun.h, PathOracle.h).
+//
+// CI runs a fixed list of seeds (RandomGraphs); scripts/differential.sh runs more for a given
+// time or count through OSGTRILINEAR_DIFFERENTIAL_{SEED,COUNT,SECONDS}. A failing seed is shrunk
+// and printed as a regression case to add below.
+
+#include "DifferentialRun.h"
+
+#include <support/ImageCompare.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+
+using namespace randomgraph;
+
+namespace
+{
+
+long envNumber(const char* name, long fallback)
+{
+    const char* v = std::getenv(name);
+    return v && *v ? std::strtol(v, nullptr, 10) : fallback;
+}
+
+std::string explain(const RunResult& r)
+{
+    std::ostringstream o;
+    o << r.failedPath << " picture of frame " << r.failedFrame << ": silhouette "
+      << r.difference.silhouette << ", mean colour " << r.difference.meanColour << " (covered "
+      << r.difference.coveredExpected << " expected, " << r.difference.coveredActual
+      << " drawn)";
+    return o.str();
+}
+
+// The CI budget: about 40 s on llvmpipe with the two cores of the CI machine.
+const long CiGraphs = 60;
+
+} // namespace
+
+TEST(DifferentialGLTest, RandomGraphs)
+{
+    const long first = envNumber("OSGTRILINEAR_DIFFERENTIAL_SEED", 1);
+    const long count = envNumber("OSGTRILINEAR_DIFFERENTIAL_COUNT", CiGraphs);
+    const long seconds = envNumber("OSGTRILINEAR_DIFFERENTIAL_SECONDS", 0);
+    const auto start = std::chrono::steady_clock::now();
+    unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
+    double worstSilhouette = 0.0, worstColour = 0.0;
+    for (long seed = first;; ++seed)
+    {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (seconds > 0 ? elapsed >= double(seconds) : seed >= first + count)
+            break;
+        const Scenario s = generateScenario(std::uint32_t(seed));
+        const RunResult r = runScenario(s);
+        ++graphs;
+        frames += r.frames;
+        paths += r.paths;
+        deformed += r.deformedPaths;
+        nested += r.nestedPaths;
+        worstSilhouette = std::max(worstSilhouette, r.worstSilhouette);
+        worstColour = std::max(worstColour, r.worstMeanColour);
+        if (!r.failed)
+            continue;
+        ++failures;
+        testsupport::writeOracleImages(r.outcome, "seed" + std::to_string(seed));
+        const Scenario shrunk = shrinkScenario(s);
+        const RunResult again = runScenario(shrunk);
+        ADD_FAILURE() << "seed " << seed << " fails: " << explain(r) << "\nshrunk to "
+                      << shrunk.ops.size() << " ops, " << shrunk.frames
+                      << " frames (fails: " << (again.failed ? explain(again) : "no") << "):\n"
+                      << describe(shrunk) << "regression case: seed " << seed << ", frames "
+                      << shrunk.frames << ", ops " << idList(shrunk);
+    }
+    std::printf("[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
+                "oracle), %u paths drawn (%u deformed, %u nested), %u failed; worst passing "
+                "silhouette %.4f, mean colour %.4f\n",
+                graphs, frames, paths, deformed, nested, failures, worstSilhouette, worstColour);
+    EXPECT_EQ(failures, 0u);
+    EXPECT_GT(deformed, 0u);
+    EXPECT_GT(nested, 0u);
+}
+
+// The comparison sees an ignored edit: the edit reaches the oracle's graph but not the rendered
+// ones. A grid below the root over one sphere, reshaped at frame 1.
+TEST(DifferentialGLTest, IgnoredEditFails)
+{
+    Scenario s;
+    s.frames = 2;
+    Op grid;
+    grid.id = 0;
+    grid.kind = NodeKind::Grid;
+    grid.seed = 7;
+    Op geode;
+    geode.id = 1;
+    geode.kind = NodeKind::Geode;
+    geode.seed = 11;
+    Op link1;
+    link1.id = 2;
+    link1.type = OpType::Link;
+    link1.a = -1;
+    link1.b = 0;
+    Op link2;
+    link2.id = 3;
+    link2.type = OpType::Link;
+    link2.a = 0;
+    link2.b = 1;
+    Op reshape;
+    reshape.id = 4;
+    reshape.type = OpType::Reshape;
+    reshape.frame = 1;
+    reshape.a = 0;
+    reshape.seed = 5;
+    s.ops = {grid, geode, link1, link2, reshape};
+    const RunResult honest = runScenario(s);
+    EXPECT_FALSE(honest.failed) << explain(honest);
+    EXPECT_EQ(honest.frames, 2u);
+    const RunResult ignored = runScenario(s, reshape.id);
+    EXPECT_TRUE(ignored.failed);
+    EXPECT_EQ(ignored.failedFrame, 1);
+}

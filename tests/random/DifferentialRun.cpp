@@ -1,0 +1,218 @@
+#include "DifferentialRun.h"
+
+#include "GraphBuilder.h"
+#include "PathOracle.h"
+
+#include <osgTrilinear/Capabilities>
+#include <osgTrilinear/Headless>
+
+#include <osg/LightSource>
+
+#include <sstream>
+
+namespace randomgraph
+{
+
+using namespace testsupport;
+
+testsupport::OracleThresholds differentialThresholds()
+{
+    // The drop-in corpus's limits (1 % of the covered pixels in one picture only, a mean
+    // channel difference of 0.02) hold here too; measured over 2,000 graphs (scripts/
+    // differential.sh), the worst passing frames are given in the test's output and in the
+    // closing note of issue 24. What stays below them: float rounding of the GPU against the
+    // double oracle (edge pixels flip), the error-bounded composition of nested non-linear grids
+    // (1e-3 of the composed grid's size: about a tenth of a pixel in this view) and the
+    // refinement of cubic grids, and llvmpipe's fp32 filtering in HARDWARE.
+    OracleThresholds t;
+    t.silhouette = 0.01;
+    t.meanColour = 0.02;
+    return t;
+}
+
+testsupport::OracleView differentialView()
+{
+    OracleView v;
+    v.width = 96;
+    v.height = 96;
+    // The content ball (radius 0.6) fills most of the 30 degree view from 2.9 units away.
+    v.eye = osg::Vec3d(0.9, -2.6, 0.9);
+    v.center = osg::Vec3d(0.0, 0.0, 0.0);
+    v.zNear = 0.5;
+    v.zFar = 20.0;
+    return v;
+}
+
+namespace
+{
+
+// What both pictures share above the graph: GL_NORMALIZE (the matrices scale, and plain OSG
+// would light scaled normals brighter) and a second directional light that StateSets enable.
+struct Frame
+{
+    osg::ref_ptr<osg::StateSet> state = new osg::StateSet;
+    osg::ref_ptr<osg::LightSource> light = new osg::LightSource;
+
+    Frame()
+    {
+        state->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+        light->getLight()->setLightNum(1);
+        light->getLight()->setPosition(osg::Vec4(-0.6f, -0.4f, 0.7f, 0.0f));
+        light->getLight()->setDiffuse(osg::Vec4(0.5f, 0.4f, 0.3f, 1.0f));
+        light->getLight()->setSpecular(osg::Vec4(0.5f, 0.5f, 0.5f, 1.0f));
+    }
+
+    osg::ref_ptr<osg::Group> around(osg::Node* scene) const
+    {
+        osg::ref_ptr<osg::Group> top = new osg::Group;
+        top->setStateSet(state.get());
+        top->addChild(light.get());
+        top->addChild(scene);
+        return top;
+    }
+};
+
+OracleRender capture(osgTrilinear::HeadlessViewer& viewer, bool cpu)
+{
+    osgTrilinear::setCpuDeformationForced(cpu);
+    const osgTrilinear::FrameCapture c = viewer.renderFrame();
+    osgTrilinear::setCpuDeformationForced(false);
+    OracleRender r;
+    if (c.drawn)
+    {
+        r.color = c.color;
+        r.depth = c.depth;
+    }
+    return r;
+}
+
+// Both pictures empty (everything switched off) is a match.
+bool matches(const OracleDifference& d, const OracleRender& a, const OracleRender& b,
+             const OracleThresholds& t)
+{
+    if (d.within(t))
+        return true;
+    return a.valid() && b.valid() && !d.comparable && d.coveredExpected == 0 &&
+           d.coveredActual == 0;
+}
+
+} // namespace
+
+RunResult runScenario(const Scenario& s, int oracleOnly)
+{
+    RunResult r;
+    const OracleView view = differentialView();
+    const OracleThresholds limits = differentialThresholds();
+    const Frame frame;
+    GraphBuilder gpuGraph, cpuGraph, oracleGraph;
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> gpu =
+        new osgTrilinear::HeadlessViewer(oracleRenderOptions(view));
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> cpu =
+        new osgTrilinear::HeadlessViewer(oracleRenderOptions(view));
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> plain =
+        new osgTrilinear::HeadlessViewer(oracleRenderOptions(view));
+    if (!gpu->valid() || !cpu->valid() || !plain->valid())
+    {
+        r.failed = true;
+        r.failedPath = "no headless context";
+        return r;
+    }
+    gpu->setSceneData(frame.around(gpuGraph.root()).get());
+    cpu->setSceneData(frame.around(cpuGraph.root()).get());
+    for (int f = 0; f < s.frames; ++f)
+    {
+        for (const Op& op : s.ops)
+            if (op.frame == f || (f == 0 && op.frame < 0))
+            {
+                const bool ran = oracleGraph.apply(op);
+                if (op.id != oracleOnly)
+                {
+                    gpuGraph.apply(op);
+                    cpuGraph.apply(op);
+                }
+                ++(ran ? r.opsRun : r.opsRefused);
+            }
+        const OracleGraph oracle = buildPathOracle(oracleGraph.root(), oracleGraph.normalMethod());
+        plain->setSceneData(frame.around(oracle.root.get()).get());
+        // The first frame of a context may cull before the GL version is known: frame 0 is
+        // drawn twice and the second one compared.
+        if (f == 0)
+        {
+            capture(*gpu, false);
+            capture(*cpu, true);
+        }
+        OracleOutcome o;
+        o.expected = capture(*plain, false);
+        r.paths += oracle.paths;
+        r.deformedPaths += oracle.deformedPaths;
+        r.nestedPaths += oracle.nestedPaths;
+        for (const char* which : {"gpu", "cpu"})
+        {
+            const bool onCpu = which[0] == 'c';
+            o.actual = capture(onCpu ? *cpu : *gpu, onCpu);
+            o.difference = compareOracleRenders(o.expected, o.actual);
+            if (!matches(o.difference, o.expected, o.actual, limits))
+            {
+                r.failed = true;
+                r.failedFrame = f;
+                r.failedPath = which;
+                r.difference = o.difference;
+                r.outcome = o;
+                return r;
+            }
+            if (o.difference.comparable)
+            {
+                r.worstSilhouette = std::max(r.worstSilhouette, o.difference.silhouette);
+                r.worstMeanColour = std::max(r.worstMeanColour, o.difference.meanColour);
+            }
+        }
+        ++r.frames;
+    }
+    return r;
+}
+
+Scenario shrinkScenario(const Scenario& failing, int maxRuns)
+{
+    Scenario best = failing;
+    const RunResult first = runScenario(best);
+    if (!first.failed)
+        return best;
+    // Frames after the failing one do not matter.
+    best.frames = first.failedFrame + 1;
+    std::vector<Op> ops;
+    for (const Op& op : best.ops)
+        if (op.frame <= first.failedFrame)
+            ops.push_back(op);
+    best.ops = ops;
+    int runs = 1;
+    bool changed = true;
+    while (changed && runs < maxRuns)
+    {
+        changed = false;
+        // Edits first (last to first), then links and nodes.
+        for (int i = int(best.ops.size()) - 1; i >= 0 && runs < maxRuns; --i)
+        {
+            Scenario trial = best;
+            trial.ops.erase(trial.ops.begin() + i);
+            ++runs;
+            if (runScenario(trial).failed)
+            {
+                best = trial;
+                changed = true;
+            }
+        }
+    }
+    return best;
+}
+
+std::string idList(const Scenario& s)
+{
+    std::ostringstream o;
+    o << "{";
+    for (std::size_t i = 0; i < s.ops.size(); ++i)
+        o << (i ? ", " : "") << s.ops[i].id;
+    o << "}";
+    return o.str();
+}
+
+} // namespace randomgraph

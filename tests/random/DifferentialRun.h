@@ -1,0 +1,48 @@
+// Runs a scenario frame by frame and compares every frame's pictures with the path oracle:
+// the GPU path (each deformation in its own evaluation mode, PRECISE or HARDWARE) and the CPU
+// path (setCpuDeformationForced), each in its own headless viewer that keeps the graph across
+// the frames (so that a stale composition or an ignored edit shows), against plain OSG drawing
+// the oracle of the same frame. A failing scenario is shrunk to a small one that still fails.
+#pragma once
+
+#include "RandomScenario.h"
+
+#include <support/DropInOracle.h>
+
+#include <string>
+#include <vector>
+
+namespace randomgraph
+{
+
+/** Where a scenario stopped matching, or what it checked. */
+struct RunResult
+{
+    bool failed = false;
+    int failedFrame = -1;
+    std::string failedPath; ///< "gpu" or "cpu"
+    testsupport::OracleDifference difference;
+    testsupport::OracleOutcome outcome; ///< of the failed comparison, for its images
+    unsigned int frames = 0;            ///< frames compared (each: GPU and CPU pictures)
+    unsigned int paths = 0, deformedPaths = 0, nestedPaths = 0; ///< summed over frames
+    unsigned int opsRun = 0, opsRefused = 0;
+    double worstSilhouette = 0.0, worstMeanColour = 0.0; ///< over the frames that passed
+};
+
+/** The measures that count a frame as failed (see DifferentialRun.cpp for their reasons). */
+testsupport::OracleThresholds differentialThresholds();
+
+/** The view: the content ball of the graph's root filling a small viewport. */
+testsupport::OracleView differentialView();
+
+/** Runs the scenario; oracleOnly, when given, is run on the oracle's copy of the graph but not
+ *  on the rendered one (to show that an ignored edit fails). */
+RunResult runScenario(const Scenario& s, int oracleOnly = -1);
+
+/** Removes operations from a failing scenario while it still fails (at most maxRuns reruns). */
+Scenario shrinkScenario(const Scenario& failing, int maxRuns = 400);
+
+/** The ids of a scenario's operations, as a regression case lists them. */
+std::string idList(const Scenario& s);
+
+} // namespace randomgraph

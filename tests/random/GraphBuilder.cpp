@@ -1,0 +1,427 @@
+#include "GraphBuilder.h"
+
+#include <support/TestScenes.h>
+
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/math/Grid>
+
+#include <osg/CullFace>
+#include <osg/Geode>
+#include <osg/LOD>
+#include <osg/LightModel>
+#include <osg/Material>
+#include <osg/MatrixTransform>
+#include <osg/ShadeModel>
+#include <osg/Switch>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace randomgraph
+{
+
+using namespace osgTrilinear;
+namespace m = osgTrilinear::math;
+
+namespace
+{
+
+// An LOD child is either in range at any distance the camera has, or never.
+const float Always = 1e9f, NeverFrom = 1e8f;
+
+double real(std::mt19937& rng, double lo, double hi)
+{
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+osg::Vec3d unitVector(std::mt19937& rng)
+{
+    osg::Vec3d v(real(rng, -1, 1), real(rng, -1, 1), real(rng, -1, 1));
+    return v.length() < 1e-3 ? osg::Vec3d(0, 0, 1) : v / v.length();
+}
+
+// A rotation with a uniform scale in [0.75, 1] and a translation that keeps the content ball
+// inside itself (OSG's row-vector convention).
+osg::Matrixd conformal(std::mt19937& rng)
+{
+    const double s = real(rng, 0.75, 1.0);
+    const osg::Vec3d t = unitVector(rng) * real(rng, 0.0, (1.0 - s) * ContentRadius);
+    return osg::Matrixd::scale(s, s, s) * osg::Matrixd::rotate(real(rng, -3.1, 3.1), unitVector(rng)) *
+           osg::Matrixd::translate(t);
+}
+
+// The smooth deformation of a shape seed (see GraphBuilder.h for its bound).
+m::Function shapeFunction(std::uint32_t seed)
+{
+    std::mt19937 rng(seed);
+    const osg::Matrixd r = osg::Matrixd::rotate(real(rng, -0.6, 0.6), unitVector(rng));
+    const osg::Vec3d t = unitVector(rng) * real(rng, 0.0, 0.05);
+    const double amp = real(rng, 0.02, 0.06), k = real(rng, 1.5, 3.0);
+    const double p0 = real(rng, 0, 6.3), p1 = real(rng, 0, 6.3), p2 = real(rng, 0, 6.3);
+    return [=](const m::Vec3& q)
+    {
+        const osg::Vec3d x = osg::Matrixd::transform3x3(osg::Vec3d(q.x, q.y, q.z), r) * 0.65 + t;
+        return m::Vec3(x.x() + amp * std::sin(k * q.y + p0), x.y() + amp * std::sin(k * q.z + p1),
+                       x.z() + amp * std::sin(k * q.x + p2));
+    };
+}
+
+osg::BoundingBoxd domainOf(const osg::Vec3d& half)
+{
+    return osg::BoundingBoxd(-half, half);
+}
+
+void cuboidCorners(const osg::BoundingBoxd& d, const std::function<osg::Vec3d(const osg::Vec3d&)>& f,
+                   osg::Vec3d corners[8])
+{
+    for (int i = 0; i < 8; ++i)
+        corners[i] = f(osg::Vec3d(i & 1 ? d.xMax() : d.xMin(), i & 2 ? d.yMax() : d.yMin(),
+                                  i & 4 ? d.zMax() : d.zMin()));
+}
+
+void shapeCuboid(TrilinearTransform& t, NodeKind kind, std::uint32_t seed)
+{
+    osg::Vec3d corners[8];
+    std::mt19937 rng(seed);
+    if (kind == NodeKind::LinearCuboid)
+    {
+        const osg::Matrixd mat = conformal(rng);
+        cuboidCorners(t.getDomain(), [&](const osg::Vec3d& p) { return p * mat; }, corners);
+    }
+    else
+    {
+        const m::Function f = shapeFunction(seed);
+        cuboidCorners(t.getDomain(),
+                      [&](const osg::Vec3d& p)
+                      {
+                          const m::Vec3 q = f(m::Vec3(p.x(), p.y(), p.z()));
+                          return osg::Vec3d(q.x, q.y, q.z);
+                      },
+                      corners);
+    }
+    t.setCorners(corners);
+}
+
+void shapeGrid(DeformationGrid& g, std::uint32_t seed)
+{
+    m::Grid grid;
+    const m::Grid& current = g.getGrid();
+    if (m::Grid::sample(current.resolution(), current.domain(), shapeFunction(seed),
+                        current.interpolation(), grid)
+            .ok())
+        g.setGrid(grid);
+}
+
+// The drop-in corpus's vocabulary of state: materials, colour material, a texture on unit 0,
+// lighting off, two-sided lighting, a second light (the root's LightSource 1), flat shading,
+// face culling. Half of the nodes carry none.
+osg::ref_ptr<osg::StateSet> randomStateSet(std::mt19937& rng)
+{
+    const int which = std::uniform_int_distribution<int>(0, 17)(rng);
+    if (which > 8)
+        return nullptr;
+    osg::ref_ptr<osg::StateSet> ss = new osg::StateSet;
+    const osg::Vec4 colour(float(real(rng, 0.2, 1.0)), float(real(rng, 0.2, 1.0)),
+                           float(real(rng, 0.2, 1.0)), 1.0f);
+    switch (which)
+    {
+    case 0:
+    case 1:
+    {
+        osg::ref_ptr<osg::Material> mat = new osg::Material;
+        mat->setDiffuse(osg::Material::FRONT_AND_BACK, colour);
+        mat->setAmbient(osg::Material::FRONT_AND_BACK, colour * 0.3f);
+        mat->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.6f, 0.6f, 0.6f, 1.0f));
+        mat->setShininess(osg::Material::FRONT_AND_BACK, 24.0f);
+        if (which == 1)
+            mat->setEmission(osg::Material::FRONT_AND_BACK, colour * 0.25f);
+        ss->setAttributeAndModes(mat.get());
+        break;
+    }
+    case 2:
+    {
+        osg::ref_ptr<osg::Material> mat = new osg::Material;
+        mat->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
+        ss->setAttributeAndModes(mat.get());
+        break;
+    }
+    case 3: ss->setTextureAttributeAndModes(0, testsupport::makeCheckerTexture().get()); break;
+    case 4: ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF); break;
+    case 5:
+    {
+        osg::ref_ptr<osg::LightModel> lm = new osg::LightModel;
+        lm->setTwoSided(true);
+        ss->setAttributeAndModes(lm.get());
+        break;
+    }
+    case 6: ss->setMode(GL_LIGHT1, osg::StateAttribute::ON); break;
+    case 7: ss->setAttributeAndModes(new osg::ShadeModel(osg::ShadeModel::FLAT)); break;
+    default: ss->setAttributeAndModes(new osg::CullFace(osg::CullFace::BACK)); break;
+    }
+    return ss;
+}
+
+// A sphere or a square inside the content ball, with colours and texture coordinates.
+osg::ref_ptr<osg::Geode> randomGeode(std::mt19937& rng)
+{
+    osg::ref_ptr<osg::Geometry> g;
+    if (std::uniform_int_distribution<int>(0, 3)(rng) == 0)
+        g = testsupport::makeFloor(float(real(rng, 0.2, 0.35)), float(real(rng, -0.2, 0.2)), 8);
+    else
+    {
+        const double r = real(rng, 0.15, 0.35);
+        const osg::Vec3d c = unitVector(rng) * real(rng, 0.0, 0.55 - r);
+        g = testsupport::makeLatLongSphere(float(r), 14, 9);
+        osg::Vec3Array* v = static_cast<osg::Vec3Array*>(g->getVertexArray());
+        for (osg::Vec3& p : *v)
+            p += osg::Vec3(c);
+    }
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(g.get());
+    return geode;
+}
+
+bool isDescendant(const osg::Node* of, const osg::Node* candidate)
+{
+    if (of == candidate)
+        return true;
+    const osg::Group* g = of->asGroup();
+    if (!g)
+        return false;
+    for (unsigned int i = 0; i < g->getNumChildren(); ++i)
+        if (isDescendant(g->getChild(i), candidate))
+            return true;
+    return false;
+}
+
+} // namespace
+
+GraphBuilder::GraphBuilder() : _root(new osg::Group) {}
+
+osg::Node* GraphBuilder::node(int id) const
+{
+    auto it = _nodes.find(id);
+    return it == _nodes.end() ? nullptr : it->second.get();
+}
+
+osg::Group* GraphBuilder::group(int id) const
+{
+    if (id == -1)
+        return _root.get();
+    osg::Node* n = node(id);
+    return n ? n->asGroup() : nullptr;
+}
+
+void GraphBuilder::applyNormalMethod(DeformationNode& d, std::uint32_t seed) const
+{
+    // Under DIRECT some nodes inherit it (DIRECT at the top): one method on every path, so that
+    // the oracle's per-node Jacobians compose to the method of the whole path.
+    d.setNormalMethod(_normalMethod == DeformationNode::DIRECT && (seed & 1)
+                          ? DeformationNode::INHERIT_NORMAL_METHOD
+                          : _normalMethod);
+}
+
+void GraphBuilder::makeNode(const Op& op)
+{
+    std::mt19937 rng(op.seed);
+    osg::ref_ptr<osg::Node> n;
+    Info info{op.kind, std::uint32_t(rng()), osg::Vec3d()};
+    const osg::Vec3d half(real(rng, 0.7, 1.0), real(rng, 0.7, 1.0), real(rng, 0.7, 1.0));
+    info.sampledHalf = half;
+    switch (op.kind)
+    {
+    case NodeKind::Group: n = new osg::Group; break;
+    case NodeKind::Matrix: n = new osg::MatrixTransform(conformal(rng)); break;
+    case NodeKind::LinearCuboid:
+    case NodeKind::BentCuboid:
+    {
+        osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+        // A linear cuboid's domain is a cube: its map stays conformal (see the header).
+        t->setDomain(domainOf(op.kind == NodeKind::LinearCuboid ? osg::Vec3d(1, 1, 1) * half.x()
+                                                                 : half));
+        info.sampledHalf = op.kind == NodeKind::LinearCuboid ? osg::Vec3d(1, 1, 1) * half.x() : half;
+        shapeCuboid(*t, op.kind, info.shape);
+        n = t;
+        break;
+    }
+    case NodeKind::Grid:
+    {
+        osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+        std::uniform_int_distribution<int> res(1, 4);
+        g->setResolution(res(rng), res(rng), res(rng));
+        g->setDomain(domainOf(half));
+        g->setInterpolation(DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
+        shapeGrid(*g, info.shape);
+        n = g;
+        break;
+    }
+    case NodeKind::Switch: n = new osg::Switch; break;
+    case NodeKind::Lod: n = new osg::LOD; break;
+    case NodeKind::Geode: n = randomGeode(rng); break;
+    }
+    if (DeformationNode* d = dynamic_cast<DeformationNode*>(n.get()))
+    {
+        d->setEvaluationMode(rng() % 3 == 0 ? DeformationNode::HARDWARE : DeformationNode::PRECISE);
+        applyNormalMethod(*d, std::uint32_t(rng()));
+    }
+    n->setStateSet(randomStateSet(rng).get());
+    n->setName(std::string(name(op.kind)) + "#" + std::to_string(op.id));
+    _nodes[op.id] = n;
+    _info[op.id] = info;
+}
+
+bool GraphBuilder::link(osg::Group* parent, osg::Node* child, std::uint32_t seed)
+{
+    if (!parent || !child || parent->containsNode(child) || isDescendant(child, parent))
+        return false;
+    std::mt19937 rng(seed);
+    if (osg::Switch* s = dynamic_cast<osg::Switch*>(parent))
+        return s->addChild(child, rng() % 5 != 0);
+    if (osg::LOD* lod = dynamic_cast<osg::LOD*>(parent))
+        return rng() % 6 == 0 ? lod->addChild(child, NeverFrom, Always) : lod->addChild(child, 0.0f, Always);
+    return parent->addChild(child);
+}
+
+bool GraphBuilder::apply(const Op& op)
+{
+    switch (op.type)
+    {
+    case OpType::MakeNode: makeNode(op); return true;
+    case OpType::Link:
+    case OpType::AddChild: return link(group(op.a), node(op.b), op.seed);
+    case OpType::Reparent:
+    {
+        osg::ref_ptr<osg::Node> child = node(op.b);
+        osg::Group* to = group(op.a);
+        if (!child || !to || isDescendant(child.get(), to))
+            return false;
+        while (child->getNumParents() > 0)
+            child->getParent(0)->removeChild(child.get());
+        return link(to, child.get(), op.seed);
+    }
+    case OpType::RemoveChild:
+    {
+        osg::Node* child = node(op.b);
+        if (!child || child->getNumParents() == 0)
+            return false;
+        return child->getParent(op.seed % child->getNumParents())->removeChild(child);
+    }
+    case OpType::SetNormalMethod:
+        _normalMethod = op.seed & 1 ? DeformationNode::TANGENT_SPACE : DeformationNode::DIRECT;
+        for (auto& n : _nodes)
+            if (DeformationNode* d = dynamic_cast<DeformationNode*>(n.second.get()))
+                applyNormalMethod(*d, op.seed >> (1 + n.first % 16));
+        return true;
+    default: return edit(op);
+    }
+}
+
+bool GraphBuilder::edit(const Op& op)
+{
+    osg::Node* n = node(op.a);
+    if (!n)
+        return false;
+    std::mt19937 rng(op.seed);
+    if (op.type == OpType::SetMatrix)
+    {
+        osg::MatrixTransform* mt = dynamic_cast<osg::MatrixTransform*>(n);
+        if (mt)
+            mt->setMatrix(conformal(rng));
+        return mt != nullptr;
+    }
+    if (op.type == OpType::Toggle)
+    {
+        osg::Group* g = n->asGroup();
+        if (!g || g->getNumChildren() == 0)
+            return false;
+        const unsigned int i = op.seed % g->getNumChildren();
+        if (osg::Switch* s = dynamic_cast<osg::Switch*>(g))
+        {
+            s->setValue(i, !s->getValue(i));
+            return true;
+        }
+        if (osg::LOD* lod = dynamic_cast<osg::LOD*>(g))
+        {
+            lod->setRange(i, lod->getMinRange(i) > 0.0f ? 0.0f : NeverFrom, Always);
+            return true;
+        }
+        return false;
+    }
+    DeformationNode* d = dynamic_cast<DeformationNode*>(n);
+    return d && editDeformation(op, *d, _info[op.a]);
+}
+
+bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
+{
+    std::mt19937 rng(op.seed);
+    DeformationGrid* grid = dynamic_cast<DeformationGrid*>(&d);
+    TrilinearTransform* cuboid = dynamic_cast<TrilinearTransform*>(&d);
+    switch (op.type)
+    {
+    case OpType::Reshape:
+        info.shape = std::uint32_t(rng());
+        info.sampledHalf = d.getDomain()._max;
+        if (grid)
+            shapeGrid(*grid, info.shape);
+        else
+            shapeCuboid(*cuboid, info.kind, info.shape);
+        return true;
+    case OpType::MovePoint:
+    {
+        if (info.kind == NodeKind::LinearCuboid)
+            return false; // it stays conformal
+        const osg::Vec3d delta = unitVector(rng) * real(rng, 0.01, 0.04);
+        if (cuboid)
+        {
+            const unsigned int i = unsigned(rng() % 8);
+            cuboid->setCorner(i, cuboid->getCorner(i) + delta);
+            return true;
+        }
+        const osg::Vec3i r = grid->getResolution();
+        const int i = int(rng() % (r.x() + 1)), j = int(rng() % (r.y() + 1)),
+                  k = int(rng() % (r.z() + 1));
+        grid->setControlPoint(i, j, k, grid->getControlPoint(i, j, k) + delta);
+        return true;
+    }
+    case OpType::SetDomain:
+    {
+        // Within [0.87, 1.15] of the domain the shape was sampled on: the content stays inside
+        // the ball (see the header); a linear cuboid's domain stays a cube.
+        osg::Vec3d half;
+        for (int a = 0; a < 3; ++a)
+            half[a] = std::clamp(info.sampledHalf[a] * real(rng, 0.87, 1.15), 0.66, 1.15);
+        if (info.kind == NodeKind::LinearCuboid)
+            half = osg::Vec3d(1, 1, 1) * std::clamp(info.sampledHalf.x() * real(rng, 0.87, 1.15), 0.66, 1.15);
+        if (grid)
+            grid->setDomain(domainOf(half));
+        else
+            cuboid->setDomain(domainOf(half));
+        return true;
+    }
+    case OpType::SetResolution:
+    {
+        if (!grid)
+            return false;
+        std::uniform_int_distribution<int> res(1, 4);
+        grid->setResolution(res(rng), res(rng), res(rng));
+        // Left at the identity (linear: OSG's matrix path) a third of the time.
+        if (rng() % 3 != 0)
+            shapeGrid(*grid, info.shape);
+        info.sampledHalf = d.getDomain()._max;
+        return true;
+    }
+    case OpType::SetInterpolation:
+        if (!grid)
+            return false;
+        grid->setInterpolation(DeformationGrid::Interpolation(rng() % 3));
+        return true;
+    case OpType::SetMode:
+        d.setEvaluationMode(rng() % 2 ? DeformationNode::HARDWARE : DeformationNode::PRECISE);
+        return true;
+    default: return false;
+    }
+}
+
+} // namespace randomgraph

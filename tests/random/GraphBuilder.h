@@ -1,0 +1,65 @@
+// Runs a scenario's operations on a real graph (RandomScenario.h): the nodes, their StateSets
+// from the drop-in corpus's vocabulary, and the edits.
+//
+// Every space of the graph keeps its content inside the ball of radius ContentRadius around its
+// origin: leaves are drawn inside it, matrices are rotations with a uniform scale in [0.75, 1]
+// and a translation that keeps the ball inside itself, and deformations are 0.65 times a
+// rotation plus a translation of at most 0.05 and a smooth wave of at most 0.06 per axis, over
+// domains of half extent 0.66 to 1.15. So every deformation's content lies inside its domain,
+// where HARDWARE (which clamps outside the domain) and PRECISE agree with the exact evaluation,
+// and nested content lies inside the outer domains. Matrices and linear cuboids stay conformal,
+// so that the direction of a normal below them is the same whether it is transformed as a
+// vector or by the inverse transpose (OSG's matrix path).
+#pragma once
+
+#include "RandomScenario.h"
+
+#include <osgTrilinear/DeformationNode>
+
+#include <osg/Group>
+
+#include <map>
+
+namespace randomgraph
+{
+
+constexpr double ContentRadius = 0.6;
+
+class GraphBuilder
+{
+public:
+    GraphBuilder();
+
+    /** The scene: the root group of the scenario (parent -1). */
+    osg::Group* root() const { return _root.get(); }
+
+    /** Runs one operation; false when it did nothing (its nodes gone, a cycle refused). */
+    bool apply(const Op& op);
+
+    /** The normal method every deformation follows (DIRECT where nodes inherit). */
+    osgTrilinear::DeformationNode::NormalMethod normalMethod() const { return _normalMethod; }
+
+private:
+    struct Info
+    {
+        NodeKind kind;
+        std::uint32_t shape = 0;  ///< seed of the deformation's current shape
+        osg::Vec3d sampledHalf;   ///< domain half extents the shape was sampled on
+    };
+
+    osg::Node* node(int id) const;
+    osg::Group* group(int id) const;
+    void makeNode(const Op& op);
+    bool link(osg::Group* parent, osg::Node* child, std::uint32_t seed);
+    bool edit(const Op& op);
+    bool editDeformation(const Op& op, osgTrilinear::DeformationNode& d, Info& info);
+    void applyNormalMethod(osgTrilinear::DeformationNode& d, std::uint32_t seed) const;
+
+    osg::ref_ptr<osg::Group> _root;
+    std::map<int, osg::ref_ptr<osg::Node>> _nodes;
+    std::map<int, Info> _info;
+    osgTrilinear::DeformationNode::NormalMethod _normalMethod =
+        osgTrilinear::DeformationNode::DIRECT;
+};
+
+} // namespace randomgraph

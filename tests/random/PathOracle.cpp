@@ -1,0 +1,138 @@
+#include "PathOracle.h"
+
+#include <osgTrilinear/math/Grid>
+
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/LOD>
+#include <osg/MatrixTransform>
+#include <osg/Switch>
+
+#include <glm/matrix.hpp>
+
+#include <vector>
+
+namespace randomgraph
+{
+
+using osgTrilinear::DeformationNode;
+namespace m = osgTrilinear::math;
+
+namespace
+{
+
+struct PathWalker
+{
+    DeformationNode::NormalMethod method;
+    OracleGraph out;
+    std::vector<osg::Node*> path; // root side first, the geode last
+
+    // One node's map of a point and of a normal at it (the normal first: it needs the point
+    // before the map).
+    void mapThrough(const osg::Node* n, osg::Vec3d& x, osg::Vec3d& normal) const
+    {
+        if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(n))
+        {
+            const m::Grid& g = d->getGrid();
+            const m::Vec3 q(x.x(), x.y(), x.z());
+            const m::Mat3 j = g.jacobian(q);
+            const m::Mat3 a =
+                method == DeformationNode::TANGENT_SPACE
+                    ? glm::determinant(j) * glm::inverse(glm::transpose(j)) // cof(J)
+                    : j;
+            const m::Vec3 nn = a * m::Vec3(normal.x(), normal.y(), normal.z());
+            normal = osg::Vec3d(nn.x, nn.y, nn.z);
+            normal.normalize();
+            const m::Vec3 p = g.evaluate(q);
+            x = osg::Vec3d(p.x, p.y, p.z);
+        }
+        else if (const osg::MatrixTransform* mt = dynamic_cast<const osg::MatrixTransform*>(n))
+        {
+            // Conformal (GraphBuilder.h): the vector and the inverse transpose agree in
+            // direction.
+            normal = osg::Matrixd::transform3x3(normal, mt->getMatrix());
+            normal.normalize();
+            x = x * mt->getMatrix();
+        }
+    }
+
+    osg::ref_ptr<osg::Geometry> deformedCopy(const osg::Geometry& g) const
+    {
+        osg::ref_ptr<osg::Geometry> copy = new osg::Geometry(g, osg::CopyOp::DEEP_COPY_ARRAYS);
+        osg::Vec3Array* v = dynamic_cast<osg::Vec3Array*>(copy->getVertexArray());
+        osg::Vec3Array* n = dynamic_cast<osg::Vec3Array*>(copy->getNormalArray());
+        if (!v)
+            return copy;
+        for (std::size_t i = 0; i < v->size(); ++i)
+        {
+            osg::Vec3d x((*v)[i]);
+            osg::Vec3d normal = n && i < n->size() ? osg::Vec3d((*n)[i]) : osg::Vec3d(0, 0, 1);
+            for (auto it = path.rbegin(); it != path.rend(); ++it)
+                mapThrough(*it, x, normal);
+            (*v)[i] = osg::Vec3(x);
+            if (n && i < n->size())
+                (*n)[i] = osg::Vec3(normal);
+        }
+        v->dirty();
+        if (n)
+            n->dirty();
+        copy->dirtyBound();
+        return copy;
+    }
+
+    void emit(const osg::Geode& geode)
+    {
+        // The path's StateSets on a chain of plain groups (the geode's on the copy of it).
+        osg::ref_ptr<osg::Group> top = new osg::Group;
+        osg::Group* at = top.get();
+        int nonLinear = 0;
+        for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        {
+            if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(path[i]))
+                nonLinear += d->isLinear() ? 0 : 1;
+            osg::ref_ptr<osg::Group> g = new osg::Group;
+            g->setStateSet(const_cast<osg::StateSet*>(path[i]->getStateSet()));
+            at->addChild(g.get());
+            at = g.get();
+        }
+        osg::ref_ptr<osg::Geode> copy = new osg::Geode;
+        copy->setStateSet(const_cast<osg::StateSet*>(geode.getStateSet()));
+        for (unsigned int i = 0; i < geode.getNumDrawables(); ++i)
+            if (const osg::Geometry* g = geode.getDrawable(i)->asGeometry())
+                copy->addDrawable(deformedCopy(*g).get());
+        at->addChild(copy.get());
+        out.root->addChild(top.get());
+        ++out.paths;
+        out.deformedPaths += nonLinear > 0;
+        out.nestedPaths += nonLinear > 1;
+    }
+
+    void walk(osg::Node* n)
+    {
+        path.push_back(n);
+        if (const osg::Geode* geode = n->asGeode())
+            emit(*geode);
+        else if (osg::Group* g = n->asGroup())
+        {
+            const osg::Switch* s = dynamic_cast<const osg::Switch*>(g);
+            const osg::LOD* lod = dynamic_cast<const osg::LOD*>(g);
+            for (unsigned int i = 0; i < g->getNumChildren(); ++i)
+                if ((!s || s->getValue(i)) && (!lod || lod->getMinRange(i) <= 0.0f))
+                    walk(g->getChild(i));
+        }
+        path.pop_back();
+    }
+};
+
+} // namespace
+
+OracleGraph buildPathOracle(osg::Node* root, DeformationNode::NormalMethod method)
+{
+    PathWalker w{method, OracleGraph(), {}};
+    w.out.root = new osg::Group;
+    if (root)
+        w.walk(root);
+    return w.out;
+}
+
+} // namespace randomgraph

@@ -1,0 +1,257 @@
+#include "RandomScenario.h"
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace randomgraph
+{
+
+namespace
+{
+
+bool isDeformation(NodeKind k)
+{
+    return k == NodeKind::LinearCuboid || k == NodeKind::BentCuboid || k == NodeKind::Grid;
+}
+
+struct Generator
+{
+    std::mt19937 rng;
+    Scenario s;
+    std::vector<int> groups, geodes, deformations, grids, matrices, toggles, all;
+
+    explicit Generator(std::uint32_t seed) : rng(seed) { s.seed = seed; }
+
+    int uniform(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+    std::uint32_t word() { return std::uint32_t(rng()); }
+    template <class T> int pick(const std::vector<T>& v) { return v[uniform(0, int(v.size()) - 1)]; }
+
+    int add(Op op)
+    {
+        op.id = int(s.ops.size());
+        s.ops.push_back(op);
+        return op.id;
+    }
+
+    int makeNode(NodeKind kind)
+    {
+        Op op;
+        op.type = OpType::MakeNode;
+        op.kind = kind;
+        op.seed = word();
+        const int id = add(op);
+        all.push_back(id);
+        if (kind == NodeKind::Geode)
+            geodes.push_back(id);
+        else
+            groups.push_back(id);
+        if (isDeformation(kind))
+            deformations.push_back(id);
+        if (kind == NodeKind::Grid || kind == NodeKind::BentCuboid)
+            grids.push_back(id);
+        if (kind == NodeKind::Matrix)
+            matrices.push_back(id);
+        if (kind == NodeKind::Switch || kind == NodeKind::Lod)
+            toggles.push_back(id);
+        return id;
+    }
+
+    void link(int parent, int child, int frame = -1)
+    {
+        Op op;
+        op.type = frame < 0 ? OpType::Link : OpType::AddChild;
+        op.frame = frame;
+        op.a = parent;
+        op.b = child;
+        op.seed = word();
+        add(op);
+    }
+
+    NodeKind randomGroupKind()
+    {
+        // Deformations are the subject: half of the inner nodes, grids the most.
+        static const NodeKind kinds[] = {NodeKind::Grid,         NodeKind::Grid,
+                                         NodeKind::Grid,         NodeKind::BentCuboid,
+                                         NodeKind::BentCuboid,   NodeKind::LinearCuboid,
+                                         NodeKind::Matrix,       NodeKind::Matrix,
+                                         NodeKind::Group,        NodeKind::Switch,
+                                         NodeKind::Lod};
+        return kinds[uniform(0, int(sizeof(kinds) / sizeof(kinds[0])) - 1)];
+    }
+
+    void build()
+    {
+        const int inner = uniform(2, 9);
+        std::vector<int> parentOf;
+        for (int i = 0; i < inner; ++i)
+        {
+            // A parent among the earlier inner nodes (or the root): chains and fans both occur.
+            const int parent = groups.empty() || uniform(0, 3) == 0 ? -1 : pick(groups);
+            const int id = makeNode(randomGroupKind());
+            link(parent, id);
+        }
+        const int leaves = uniform(2, 5);
+        for (int i = 0; i < leaves; ++i)
+        {
+            const int parent = uniform(0, 5) == 0 ? -1 : pick(groups);
+            const int id = makeNode(NodeKind::Geode);
+            link(parent, id);
+        }
+        // Shared children: a subtree (or a leaf) below a second parent. A link that would make a
+        // cycle is refused when it runs.
+        const int shared = uniform(0, 2);
+        for (int i = 0; i < shared; ++i)
+            link(pick(groups), uniform(0, 1) ? pick(geodes) : pick(groups));
+    }
+
+    void edit(int frame)
+    {
+        Op op;
+        op.frame = frame;
+        op.seed = word();
+        const int what = uniform(0, 13);
+        switch (what)
+        {
+        case 0:
+        case 1:
+            op.type = OpType::Reshape;
+            op.a = pick(deformations.empty() ? groups : deformations);
+            break;
+        case 2:
+        case 3:
+            op.type = OpType::MovePoint;
+            op.a = pick(grids.empty() ? groups : grids);
+            break;
+        case 4:
+            op.type = OpType::SetDomain;
+            op.a = pick(deformations.empty() ? groups : deformations);
+            break;
+        case 5:
+            op.type = OpType::SetResolution;
+            op.a = pick(grids.empty() ? groups : grids);
+            break;
+        case 6:
+            op.type = OpType::SetInterpolation;
+            op.a = pick(grids.empty() ? groups : grids);
+            break;
+        case 7:
+            op.type = OpType::SetMode;
+            op.a = pick(deformations.empty() ? groups : deformations);
+            break;
+        case 8:
+            op.type = OpType::SetNormalMethod;
+            break;
+        case 9:
+            op.type = OpType::SetMatrix;
+            op.a = pick(matrices.empty() ? groups : matrices);
+            break;
+        case 10:
+            op.type = OpType::Reparent;
+            op.a = uniform(0, 4) == 0 ? -1 : pick(groups);
+            op.b = pick(all);
+            break;
+        case 11:
+            op.type = OpType::AddChild;
+            op.a = pick(groups);
+            op.b = pick(all);
+            break;
+        case 12:
+            op.type = OpType::RemoveChild;
+            op.b = pick(all);
+            break;
+        default:
+            op.type = OpType::Toggle;
+            op.a = pick(toggles.empty() ? groups : toggles);
+            break;
+        }
+        add(op);
+    }
+};
+
+} // namespace
+
+Scenario generateScenario(std::uint32_t seed)
+{
+    Generator g(seed);
+    g.build();
+    g.s.frames = g.uniform(3, 8);
+    for (int f = 1; f < g.s.frames; ++f) // frame 0 shows the graph as built
+    {
+        const int edits = g.uniform(1, 3);
+        for (int e = 0; e < edits; ++e)
+            g.edit(f);
+    }
+    return g.s;
+}
+
+Scenario keepOps(const Scenario& s, const std::vector<int>& keep)
+{
+    const std::set<int> kept(keep.begin(), keep.end());
+    Scenario out;
+    out.seed = s.seed;
+    out.frames = s.frames;
+    for (const Op& op : s.ops)
+        if (kept.count(op.id))
+            out.ops.push_back(op);
+    return out;
+}
+
+const char* name(OpType t)
+{
+    switch (t)
+    {
+    case OpType::MakeNode: return "MakeNode";
+    case OpType::Link: return "Link";
+    case OpType::Reshape: return "Reshape";
+    case OpType::MovePoint: return "MovePoint";
+    case OpType::SetDomain: return "SetDomain";
+    case OpType::SetResolution: return "SetResolution";
+    case OpType::SetInterpolation: return "SetInterpolation";
+    case OpType::SetMode: return "SetMode";
+    case OpType::SetNormalMethod: return "SetNormalMethod";
+    case OpType::SetMatrix: return "SetMatrix";
+    case OpType::Reparent: return "Reparent";
+    case OpType::AddChild: return "AddChild";
+    case OpType::RemoveChild: return "RemoveChild";
+    case OpType::Toggle: return "Toggle";
+    }
+    return "?";
+}
+
+const char* name(NodeKind k)
+{
+    switch (k)
+    {
+    case NodeKind::Group: return "Group";
+    case NodeKind::Matrix: return "MatrixTransform";
+    case NodeKind::LinearCuboid: return "LinearTrilinearTransform";
+    case NodeKind::BentCuboid: return "BentTrilinearTransform";
+    case NodeKind::Grid: return "DeformationGrid";
+    case NodeKind::Switch: return "Switch";
+    case NodeKind::Lod: return "LOD";
+    case NodeKind::Geode: return "Geode";
+    }
+    return "?";
+}
+
+std::string describe(const Scenario& s)
+{
+    std::ostringstream o;
+    o << "seed " << s.seed << ", " << s.frames << " frames, " << s.ops.size() << " ops:\n";
+    for (const Op& op : s.ops)
+    {
+        o << "  #" << op.id << " frame " << op.frame << " " << name(op.type);
+        if (op.type == OpType::MakeNode)
+            o << " " << name(op.kind);
+        if (op.a != -1 || op.type == OpType::Link || op.type == OpType::Reparent)
+            o << " a=" << op.a;
+        if (op.b != -1)
+            o << " b=" << op.b;
+        o << "\n";
+    }
+    return o.str();
+}
+
+} // namespace randomgraph
