@@ -190,10 +190,12 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
     if (const osg::Group* group = node.asGroup())
     {
         // Keeps the group's kind (Switch, LOD, ...) and settings; only the children change.
+        // Replaced in place: removing and adding them again would reset a Switch's values and an
+        // LOD's ranges to their defaults (every child on, ranges from 0).
         osg::ref_ptr<osg::Group> g =
             static_cast<osg::Group*>(group->clone(osg::CopyOp::SHALLOW_COPY));
-        g->removeChildren(0, g->getNumChildren());
-        bakeChildren(*group, *g, map, normals);
+        for (unsigned int i = 0; i < group->getNumChildren(); ++i)
+            g->setChild(i, bakeNode(*group->getChild(i), map, normals).get());
         // A LOD chooses by the distance of its deformed centre (as the GPU path does).
         if (osg::LOD* lod = dynamic_cast<osg::LOD*>(g.get()))
             lod->setCenter(

@@ -15,7 +15,9 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <sstream>
 #include <string>
+#include <vector>
 
 using namespace randomgraph;
 
@@ -34,7 +36,7 @@ std::string explain(const RunResult& r)
     o << r.failedPath << " picture of frame " << r.failedFrame << ": silhouette "
       << r.difference.silhouette << ", mean colour " << r.difference.meanColour << " (covered "
       << r.difference.coveredExpected << " expected, " << r.difference.coveredActual
-      << " drawn)";
+      << " drawn, " << r.difference.coveredOne << " in one only, " << r.difference.coveredBoth << " in both)";
     return o.str();
 }
 
@@ -124,4 +126,56 @@ TEST(DifferentialGLTest, IgnoredEditFails)
     const RunResult ignored = runScenario(s, reshape.id);
     EXPECT_TRUE(ignored.failed);
     EXPECT_EQ(ignored.failedFrame, 1);
+}
+
+namespace
+{
+
+// A shrunk scenario: the seed's operations with these ids, over frames frames.
+Scenario regressionCase(std::uint32_t seed, int frames, const std::vector<int>& ids)
+{
+    Scenario s = keepOps(generateScenario(seed), ids);
+    s.frames = frames;
+    return s;
+}
+
+} // namespace
+
+// Runs one case given as OSGTRILINEAR_DIFFERENTIAL_CASE="seed frames id,id,..." (for
+// scripts/differential.sh and investigation); without it, does nothing and says so.
+TEST(DifferentialGLTest, GivenCase)
+{
+    const char* spec = std::getenv("OSGTRILINEAR_DIFFERENTIAL_CASE");
+    if (!spec || !*spec)
+    {
+        std::printf("[differential] no OSGTRILINEAR_DIFFERENTIAL_CASE given\n");
+        return;
+    }
+    std::istringstream in(spec);
+    std::uint32_t seed = 0;
+    int frames = 0;
+    std::string list;
+    in >> seed >> frames >> list;
+    std::vector<int> ids;
+    std::istringstream items(list);
+    for (std::string item; std::getline(items, item, ',');)
+        ids.push_back(std::atoi(item.c_str()));
+    const Scenario s = list.empty() ? generateScenario(seed) : regressionCase(seed, frames, ids);
+    std::printf("%s", describe(s).c_str());
+    const RunResult r = runScenario(s);
+    if (r.failed)
+        testsupport::writeOracleImages(r.outcome, "case");
+    EXPECT_FALSE(r.failed) << explain(r);
+}
+
+// Regression cases: failing seeds shrunk by shrinkScenario().
+
+// Seed 24: BentCuboid > Grid > Group > Switch > Geode, the Switch's child turned off at frame 1.
+// The CPU path still drew it: the bake (Bake.cpp) copied a Switch (or an LOD) and added the
+// baked children again, which reset the values to on (and an LOD's ranges).
+TEST(DifferentialGLTest, Seed24SwitchedOffChildInCpuBake)
+{
+    const RunResult r = runScenario(regressionCase(24, 2, {0, 1, 2, 3, 4, 5, 10, 11, 22, 23, 26}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
 }

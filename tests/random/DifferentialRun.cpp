@@ -86,14 +86,23 @@ OracleRender capture(osgTrilinear::HeadlessViewer& viewer, bool cpu)
     return r;
 }
 
-// Both pictures empty (everything switched off) is a match.
+// The limits are fractions of the covered pixels; a graph whose visible content is a few
+// pixels (a square seen edge-on, everything else switched off) gets the budget of a
+// MinBudgetPixels object instead: there one flipped edge pixel or one grazing-lit pixel is
+// already a percent. Both pictures empty is a match.
+const unsigned int MinBudgetPixels = 200;
+
 bool matches(const OracleDifference& d, const OracleRender& a, const OracleRender& b,
              const OracleThresholds& t)
 {
-    if (d.within(t))
-        return true;
-    return a.valid() && b.valid() && !d.comparable && d.coveredExpected == 0 &&
-           d.coveredActual == 0;
+    if (!a.valid() || !b.valid())
+        return false;
+    if (!d.comparable)
+        return d.coveredExpected == 0 && d.coveredActual == 0;
+    const double either = std::max(d.coveredEither, MinBudgetPixels);
+    const double both = std::max(d.coveredBoth, MinBudgetPixels);
+    return d.coveredOne <= t.silhouette * either &&
+           d.meanColour * d.coveredBoth <= t.meanColour * both;
 }
 
 } // namespace

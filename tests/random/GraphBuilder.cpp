@@ -46,7 +46,7 @@ osg::Vec3d unitVector(std::mt19937& rng)
 // inside itself (OSG's row-vector convention).
 osg::Matrixd conformal(std::mt19937& rng)
 {
-    const double s = real(rng, 0.75, 1.0);
+    const double s = real(rng, 0.85, 1.0);
     const osg::Vec3d t = unitVector(rng) * real(rng, 0.0, (1.0 - s) * ContentRadius);
     return osg::Matrixd::scale(s, s, s) * osg::Matrixd::rotate(real(rng, -3.1, 3.1), unitVector(rng)) *
            osg::Matrixd::translate(t);
@@ -57,12 +57,12 @@ m::Function shapeFunction(std::uint32_t seed)
 {
     std::mt19937 rng(seed);
     const osg::Matrixd r = osg::Matrixd::rotate(real(rng, -0.6, 0.6), unitVector(rng));
-    const osg::Vec3d t = unitVector(rng) * real(rng, 0.0, 0.05);
-    const double amp = real(rng, 0.02, 0.06), k = real(rng, 1.5, 3.0);
+    const osg::Vec3d t = unitVector(rng) * real(rng, 0.0, 0.03);
+    const double amp = real(rng, 0.02, 0.04), k = real(rng, 1.5, 3.0);
     const double p0 = real(rng, 0, 6.3), p1 = real(rng, 0, 6.3), p2 = real(rng, 0, 6.3);
     return [=](const m::Vec3& q)
     {
-        const osg::Vec3d x = osg::Matrixd::transform3x3(osg::Vec3d(q.x, q.y, q.z), r) * 0.65 + t;
+        const osg::Vec3d x = osg::Matrixd::transform3x3(osg::Vec3d(q.x, q.y, q.z), r) * 0.8 + t;
         return m::Vec3(x.x() + amp * std::sin(k * q.y + p0), x.y() + amp * std::sin(k * q.z + p1),
                        x.z() + amp * std::sin(k * q.x + p2));
     };
@@ -387,13 +387,13 @@ bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
     }
     case OpType::SetDomain:
     {
-        // Within [0.87, 1.15] of the domain the shape was sampled on: the content stays inside
-        // the ball (see the header); a linear cuboid's domain stays a cube.
+        // Up to 1.2 times the domain the shape was sampled on (never smaller): the content stays
+        // inside the ball (see the header); a linear cuboid's domain stays a cube.
         osg::Vec3d half;
         for (int a = 0; a < 3; ++a)
-            half[a] = std::clamp(info.sampledHalf[a] * real(rng, 0.87, 1.15), 0.66, 1.15);
+            half[a] = info.sampledHalf[a] * real(rng, 1.0, 1.2);
         if (info.kind == NodeKind::LinearCuboid)
-            half = osg::Vec3d(1, 1, 1) * std::clamp(info.sampledHalf.x() * real(rng, 0.87, 1.15), 0.66, 1.15);
+            half = osg::Vec3d(1, 1, 1) * info.sampledHalf.x() * real(rng, 1.0, 1.2);
         if (grid)
             grid->setDomain(domainOf(half));
         else

@@ -2,10 +2,11 @@
 // from the drop-in corpus's vocabulary, and the edits.
 //
 // Every space of the graph keeps its content inside the ball of radius ContentRadius around its
-// origin: leaves are drawn inside it, matrices are rotations with a uniform scale in [0.75, 1]
-// and a translation that keeps the ball inside itself, and deformations are 0.65 times a
-// rotation plus a translation of at most 0.05 and a smooth wave of at most 0.06 per axis, over
-// domains of half extent 0.66 to 1.15. So every deformation's content lies inside its domain,
+// origin: leaves are drawn inside it, matrices are rotations with a uniform scale in [0.85, 1]
+// and a translation that keeps the ball inside itself, and deformations are 0.8 times a
+// rotation plus a translation of at most 0.03 and a smooth wave of at most 0.04 per axis
+// (0.8 * 0.6 + 0.03 + 0.04 * sqrt(3) < 0.6), over domains of half extent 0.7 to 1.2 that an
+// edit only grows (the shape then shrinks). So every deformation's content lies inside its domain,
 // where HARDWARE (which clamps outside the domain) and PRECISE agree with the exact evaluation,
 // and nested content lies inside the outer domains. Matrices and linear cuboids stay conformal,
 // so that the direction of a normal below them is the same whether it is transformed as a

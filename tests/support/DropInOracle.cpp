@@ -91,6 +91,9 @@ OracleDifference compareOracleRenders(const OracleRender& a, const OracleRender&
                     sum += std::abs(int(p[c]) - int(q[c]));
             }
         }
+    d.coveredEither = either;
+    d.coveredOne = one;
+    d.coveredBoth = both;
     d.comparable = either > 0;
     d.silhouette = either ? double(one) / either : 0.0;
     d.meanColour = both ? sum / (3.0 * 255.0 * both) : (either ? 1.0 : 0.0);

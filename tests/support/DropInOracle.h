@@ -69,6 +69,9 @@ struct OracleDifference
     double meanColour = 1.0;
     unsigned int coveredExpected = 0; ///< pixels the expected picture covers
     unsigned int coveredActual = 0;
+    unsigned int coveredEither = 0; ///< pixels covered in either picture
+    unsigned int coveredOne = 0;    ///< pixels covered in exactly one
+    unsigned int coveredBoth = 0;   ///< pixels covered in both (the mean colour's pixels)
 
     bool within(const OracleThresholds& t = OracleThresholds()) const
     {
