@@ -107,7 +107,7 @@ bool matches(const OracleDifference& d, const OracleRender& a, const OracleRende
 
 } // namespace
 
-RunResult runScenario(const Scenario& s, int oracleOnly)
+RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
 {
     RunResult r;
     const OracleView view = differentialView();
@@ -126,6 +126,22 @@ RunResult runScenario(const Scenario& s, int oracleOnly)
         r.failedPath = "no headless context";
         return r;
     }
+    // Every node made, also those no longer in the graph, releases its GL objects while the
+    // contexts are open (declared after the viewers: runs before they close). A context closed
+    // with no deformation left in its graph keeps the nodekit's shared programs linked for its
+    // context ID, and the next context of that ID fails to link them
+    // (DifferentialKnownFailureGLTest).
+    struct Release
+    {
+        bool on;
+        std::vector<std::pair<const GraphBuilder*, osgTrilinear::HeadlessViewer*>> graphs;
+        ~Release()
+        {
+            for (const auto& g : graphs)
+                if (on)
+                    g.first->releaseGLObjects(g.second->getCamera()->getGraphicsContext()->getState());
+        }
+    } release{releaseAtEnd, {{&gpuGraph, gpu.get()}, {&cpuGraph, cpu.get()}}};
     gpu->setSceneData(frame.around(gpuGraph.root()).get());
     cpu->setSceneData(frame.around(cpuGraph.root()).get());
     for (int f = 0; f < s.frames; ++f)

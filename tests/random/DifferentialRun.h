@@ -36,8 +36,9 @@ testsupport::OracleThresholds differentialThresholds();
 testsupport::OracleView differentialView();
 
 /** Runs the scenario; oracleOnly, when given, is run on the oracle's copy of the graph but not
- *  on the rendered one (to show that an ignored edit fails). */
-RunResult runScenario(const Scenario& s, int oracleOnly = -1);
+ *  on the rendered one (to show that an ignored edit fails). releaseAtEnd releases the GL
+ *  objects of every node made before the viewers close (see DifferentialRun.cpp). */
+RunResult runScenario(const Scenario& s, int oracleOnly = -1, bool releaseAtEnd = true);
 
 /** Removes operations from a failing scenario while it still fails (at most maxRuns reruns). */
 Scenario shrinkScenario(const Scenario& failing, int maxRuns = 400);

@@ -200,6 +200,13 @@ bool isDescendant(const osg::Node* of, const osg::Node* candidate)
 
 GraphBuilder::GraphBuilder() : _root(new osg::Group) {}
 
+void GraphBuilder::releaseGLObjects(osg::State* state) const
+{
+    _root->releaseGLObjects(state);
+    for (const auto& n : _nodes)
+        n.second->releaseGLObjects(state);
+}
+
 osg::Node* GraphBuilder::node(int id) const
 {
     auto it = _nodes.find(id);

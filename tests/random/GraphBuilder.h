@@ -37,6 +37,9 @@ public:
     /** Runs one operation; false when it did nothing (its nodes gone, a cycle refused). */
     bool apply(const Op& op);
 
+    /** Releases the GL objects of every node made, in the graph or not (see DifferentialRun). */
+    void releaseGLObjects(osg::State* state) const;
+
     /** The normal method every deformation follows (DIRECT where nodes inherit). */
     osgTrilinear::DeformationNode::NormalMethod normalMethod() const { return _normalMethod; }
 
