@@ -4,8 +4,9 @@
 // the exact evaluation of every path drawn by plain OSG (DifferentialRun.h, PathOracle.h).
 //
 // CI runs a fixed list of seeds (RandomGraphs); scripts/differential.sh runs more for a given
-// time or count through OSGTRILINEAR_DIFFERENTIAL_{SEED,COUNT,SECONDS}. A failing seed is shrunk
-// and printed as a regression case to add below.
+// time or count through OSGTRILINEAR_DIFFERENTIAL_{SEED,COUNT,SECONDS}, or one case through
+// OSGTRILINEAR_DIFFERENTIAL_CASE. A failing seed is shrunk and printed as a regression case to
+// add below.
 
 #include "DifferentialRun.h"
 
@@ -35,12 +36,42 @@ std::string explain(const RunResult& r)
     std::ostringstream o;
     o << r.failedPath << " picture of frame " << r.failedFrame << ": silhouette "
       << r.difference.silhouette << ", mean colour " << r.difference.meanColour << " (covered "
-      << r.difference.coveredExpected << " expected, " << r.difference.coveredActual
-      << " drawn, " << r.difference.coveredOne << " in one only, " << r.difference.coveredBoth << " in both)";
+      << r.difference.coveredExpected << " expected, " << r.difference.coveredActual << " drawn, "
+      << r.difference.coveredOne << " in one only, " << r.difference.coveredBoth
+      << " in both); compositions " << r.compositions << " (" << r.cappedCompositions
+      << " capped), largest composition error " << r.largestCompositionError;
     return o.str();
 }
 
-// The CI budget: about 40 s on llvmpipe with the two cores of the CI machine.
+// A shrunk scenario: the seed's operations with these ids, over frames frames.
+Scenario regressionCase(std::uint32_t seed, int frames, const std::vector<int>& ids)
+{
+    Scenario s = keepOps(generateScenario(seed), ids);
+    s.frames = frames;
+    return s;
+}
+
+// A case given as OSGTRILINEAR_DIFFERENTIAL_CASE="seed frames id,id,..." (a regression case's
+// numbers) or "seed" (the whole scenario of a seed).
+bool givenCase(Scenario& s)
+{
+    const char* spec = std::getenv("OSGTRILINEAR_DIFFERENTIAL_CASE");
+    if (!spec || !*spec)
+        return false;
+    std::istringstream in(spec);
+    std::uint32_t seed = 0;
+    int frames = 0;
+    std::string list;
+    in >> seed >> frames >> list;
+    std::vector<int> ids;
+    std::istringstream items(list);
+    for (std::string item; std::getline(items, item, ',');)
+        ids.push_back(std::atoi(item.c_str()));
+    s = list.empty() ? generateScenario(seed) : regressionCase(seed, frames, ids);
+    return true;
+}
+
+// The CI budget: 60 graphs, about 40 s on llvmpipe (EGL, two cores).
 const long CiGraphs = 60;
 
 } // namespace
@@ -51,6 +82,16 @@ TEST(DifferentialGLTest, RandomGraphs)
     const long count = envNumber("OSGTRILINEAR_DIFFERENTIAL_COUNT", CiGraphs);
     const long seconds = envNumber("OSGTRILINEAR_DIFFERENTIAL_SECONDS", 0);
     const auto start = std::chrono::steady_clock::now();
+    Scenario given;
+    if (givenCase(given))
+    {
+        std::printf("%s", describe(given).c_str());
+        const RunResult r = runScenario(given);
+        if (r.failed)
+            testsupport::writeOracleImages(r.outcome, "case");
+        EXPECT_FALSE(r.failed) << explain(r);
+        return;
+    }
     unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
     double worstSilhouette = 0.0, worstColour = 0.0;
     for (long seed = first;; ++seed)
@@ -128,46 +169,6 @@ TEST(DifferentialGLTest, IgnoredEditFails)
     EXPECT_EQ(ignored.failedFrame, 1);
 }
 
-namespace
-{
-
-// A shrunk scenario: the seed's operations with these ids, over frames frames.
-Scenario regressionCase(std::uint32_t seed, int frames, const std::vector<int>& ids)
-{
-    Scenario s = keepOps(generateScenario(seed), ids);
-    s.frames = frames;
-    return s;
-}
-
-} // namespace
-
-// Runs one case given as OSGTRILINEAR_DIFFERENTIAL_CASE="seed frames id,id,..." (for
-// scripts/differential.sh and investigation); without it, does nothing and says so.
-TEST(DifferentialGLTest, GivenCase)
-{
-    const char* spec = std::getenv("OSGTRILINEAR_DIFFERENTIAL_CASE");
-    if (!spec || !*spec)
-    {
-        std::printf("[differential] no OSGTRILINEAR_DIFFERENTIAL_CASE given\n");
-        return;
-    }
-    std::istringstream in(spec);
-    std::uint32_t seed = 0;
-    int frames = 0;
-    std::string list;
-    in >> seed >> frames >> list;
-    std::vector<int> ids;
-    std::istringstream items(list);
-    for (std::string item; std::getline(items, item, ',');)
-        ids.push_back(std::atoi(item.c_str()));
-    const Scenario s = list.empty() ? generateScenario(seed) : regressionCase(seed, frames, ids);
-    std::printf("%s", describe(s).c_str());
-    const RunResult r = runScenario(s);
-    if (r.failed)
-        testsupport::writeOracleImages(r.outcome, "case");
-    EXPECT_FALSE(r.failed) << explain(r);
-}
-
 // Regression cases: failing seeds shrunk by shrinkScenario().
 
 // Seed 24: BentCuboid > Grid > Group > Switch > Geode, the Switch's child turned off at frame 1.
@@ -178,4 +179,15 @@ TEST(DifferentialGLTest, Seed24SwitchedOffChildInCpuBake)
     const RunResult r = runScenario(regressionCase(24, 2, {0, 1, 2, 3, 4, 5, 10, 11, 22, 23, 26}));
     EXPECT_FALSE(r.failed) << explain(r);
     EXPECT_EQ(r.frames, 2u);
+}
+
+// Seed 3: five nested non-linear deformations (Grid > linear cuboid > Grid > Grid > Grid >
+// sphere) after a re-parent at frame 1. Composed within the tolerance (error 0.0019), yet 3 of
+// the 166 covered pixels flip: the case that sets the edge-shift budget (DifferentialRun.cpp).
+TEST(DifferentialGLTest, Seed3FiveNestedDeformations)
+{
+    const RunResult r = runScenario(regressionCase(3, 2, {0, 1, 2, 3, 4, 5, 6, 8, 9, 12, 13, 20}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+    EXPECT_GT(r.compositions, 0u);
 }

@@ -5,6 +5,7 @@
 
 #include <osgTrilinear/Capabilities>
 #include <osgTrilinear/Headless>
+#include <osgTrilinear/Statistics>
 
 #include <osg/LightSource>
 
@@ -92,6 +93,30 @@ OracleRender capture(osgTrilinear::HeadlessViewer& viewer, bool cpu)
 // already a percent. Both pictures empty is a match.
 const unsigned int MinBudgetPixels = 200;
 
+// Nested non-linear paths are composed within 1e-3 of the composed grid's size: up to 0.0025
+// units in this view, where a pixel is 2 * 2.9 * tan(15 deg) / 96 = 0.016 units, so an edge moves
+// by up to 0.15 pixel and flips about that fraction of the silhouette's pixels. Measured: seed 3
+// (five nested deformations, composition error 0.0019) flips 3 of 45 boundary pixels of a
+// 166-pixel object. An ignored or stale edit moves edges by 0.6 pixel and more (the smallest
+// control point move is 0.01 units).
+const double EdgeShiftPixels = 0.15;
+
+// Covered pixels of the expected picture with an uncovered 4-neighbour (or on the border).
+unsigned int silhouettePixels(const osg::Image& depth)
+{
+    auto covered = [&](int x, int y)
+    {
+        return x >= 0 && y >= 0 && x < depth.s() && y < depth.t() &&
+               *reinterpret_cast<const float*>(depth.data(x, y)) < 1.0f;
+    };
+    unsigned int n = 0;
+    for (int y = 0; y < depth.t(); ++y)
+        for (int x = 0; x < depth.s(); ++x)
+            n += covered(x, y) && !(covered(x - 1, y) && covered(x + 1, y) && covered(x, y - 1) &&
+                                    covered(x, y + 1));
+    return n;
+}
+
 bool matches(const OracleDifference& d, const OracleRender& a, const OracleRender& b,
              const OracleThresholds& t)
 {
@@ -101,15 +126,13 @@ bool matches(const OracleDifference& d, const OracleRender& a, const OracleRende
         return d.coveredExpected == 0 && d.coveredActual == 0;
     const double either = std::max(d.coveredEither, MinBudgetPixels);
     const double both = std::max(d.coveredBoth, MinBudgetPixels);
-    return d.coveredOne <= t.silhouette * either &&
-           d.meanColour * d.coveredBoth <= t.meanColour * both;
+    const double flips =
+        std::max(t.silhouette * either, EdgeShiftPixels * silhouettePixels(*a.depth));
+    return d.coveredOne <= flips && d.meanColour * d.coveredBoth <= t.meanColour * both;
 }
 
-} // namespace
-
-RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
+void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& r)
 {
-    RunResult r;
     const OracleView view = differentialView();
     const OracleThresholds limits = differentialThresholds();
     const Frame frame;
@@ -124,7 +147,7 @@ RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
     {
         r.failed = true;
         r.failedPath = "no headless context";
-        return r;
+        return;
     }
     // Every node made, also those no longer in the graph, releases its GL objects while the
     // contexts are open (declared after the viewers: runs before they close). A context closed
@@ -139,7 +162,8 @@ RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
         {
             for (const auto& g : graphs)
                 if (on)
-                    g.first->releaseGLObjects(g.second->getCamera()->getGraphicsContext()->getState());
+                    g.first->releaseGLObjects(
+                        g.second->getCamera()->getGraphicsContext()->getState());
         }
     } release{releaseAtEnd, {{&gpuGraph, gpu.get()}, {&cpuGraph, cpu.get()}}};
     gpu->setSceneData(frame.around(gpuGraph.root()).get());
@@ -183,7 +207,7 @@ RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
                 r.failedPath = which;
                 r.difference = o.difference;
                 r.outcome = o;
-                return r;
+                return;
             }
             if (o.difference.comparable)
             {
@@ -193,6 +217,19 @@ RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
         }
         ++r.frames;
     }
+}
+
+} // namespace
+
+RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
+{
+    RunResult r;
+    osgTrilinear::resetDeformationStatistics();
+    runFrames(s, oracleOnly, releaseAtEnd, r);
+    const osgTrilinear::DeformationStatistics st = osgTrilinear::getDeformationStatistics();
+    r.compositions = st.compositions;
+    r.cappedCompositions = st.cappedCompositions;
+    r.largestCompositionError = st.largestCompositionError;
     return r;
 }
 

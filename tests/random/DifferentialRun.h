@@ -26,7 +26,9 @@ struct RunResult
     unsigned int frames = 0;            ///< frames compared (each: GPU and CPU pictures)
     unsigned int paths = 0, deformedPaths = 0, nestedPaths = 0; ///< summed over frames
     unsigned int opsRun = 0, opsRefused = 0;
-    double worstSilhouette = 0.0, worstMeanColour = 0.0; ///< over the frames that passed
+    double worstSilhouette = 0.0, worstMeanColour = 0.0;   ///< over the frames that passed
+    unsigned int compositions = 0, cappedCompositions = 0; ///< DeformationStatistics of the run
+    double largestCompositionError = 0.0;
 };
 
 /** The measures that count a frame as failed (see DifferentialRun.cpp for their reasons). */

@@ -48,8 +48,8 @@ osg::Matrixd conformal(std::mt19937& rng)
 {
     const double s = real(rng, 0.85, 1.0);
     const osg::Vec3d t = unitVector(rng) * real(rng, 0.0, (1.0 - s) * ContentRadius);
-    return osg::Matrixd::scale(s, s, s) * osg::Matrixd::rotate(real(rng, -3.1, 3.1), unitVector(rng)) *
-           osg::Matrixd::translate(t);
+    return osg::Matrixd::scale(s, s, s) *
+           osg::Matrixd::rotate(real(rng, -3.1, 3.1), unitVector(rng)) * osg::Matrixd::translate(t);
 }
 
 // The smooth deformation of a shape seed (see GraphBuilder.h for its bound).
@@ -73,8 +73,8 @@ osg::BoundingBoxd domainOf(const osg::Vec3d& half)
     return osg::BoundingBoxd(-half, half);
 }
 
-void cuboidCorners(const osg::BoundingBoxd& d, const std::function<osg::Vec3d(const osg::Vec3d&)>& f,
-                   osg::Vec3d corners[8])
+void cuboidCorners(const osg::BoundingBoxd& d,
+                   const std::function<osg::Vec3d(const osg::Vec3d&)>& f, osg::Vec3d corners[8])
 {
     for (int i = 0; i < 8; ++i)
         corners[i] = f(osg::Vec3d(i & 1 ? d.xMax() : d.xMin(), i & 2 ? d.yMax() : d.yMin(),
@@ -88,18 +88,20 @@ void shapeCuboid(TrilinearTransform& t, NodeKind kind, std::uint32_t seed)
     if (kind == NodeKind::LinearCuboid)
     {
         const osg::Matrixd mat = conformal(rng);
-        cuboidCorners(t.getDomain(), [&](const osg::Vec3d& p) { return p * mat; }, corners);
+        cuboidCorners(
+            t.getDomain(), [&](const osg::Vec3d& p) { return p * mat; }, corners);
     }
     else
     {
         const m::Function f = shapeFunction(seed);
-        cuboidCorners(t.getDomain(),
-                      [&](const osg::Vec3d& p)
-                      {
-                          const m::Vec3 q = f(m::Vec3(p.x(), p.y(), p.z()));
-                          return osg::Vec3d(q.x, q.y, q.z);
-                      },
-                      corners);
+        cuboidCorners(
+            t.getDomain(),
+            [&](const osg::Vec3d& p)
+            {
+                const m::Vec3 q = f(m::Vec3(p.x(), p.y(), p.z()));
+                return osg::Vec3d(q.x, q.y, q.z);
+            },
+            corners);
     }
     t.setCorners(corners);
 }
@@ -147,8 +149,12 @@ osg::ref_ptr<osg::StateSet> randomStateSet(std::mt19937& rng)
         ss->setAttributeAndModes(mat.get());
         break;
     }
-    case 3: ss->setTextureAttributeAndModes(0, testsupport::makeCheckerTexture().get()); break;
-    case 4: ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF); break;
+    case 3:
+        ss->setTextureAttributeAndModes(0, testsupport::makeCheckerTexture().get());
+        break;
+    case 4:
+        ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+        break;
     case 5:
     {
         osg::ref_ptr<osg::LightModel> lm = new osg::LightModel;
@@ -156,9 +162,15 @@ osg::ref_ptr<osg::StateSet> randomStateSet(std::mt19937& rng)
         ss->setAttributeAndModes(lm.get());
         break;
     }
-    case 6: ss->setMode(GL_LIGHT1, osg::StateAttribute::ON); break;
-    case 7: ss->setAttributeAndModes(new osg::ShadeModel(osg::ShadeModel::FLAT)); break;
-    default: ss->setAttributeAndModes(new osg::CullFace(osg::CullFace::BACK)); break;
+    case 6:
+        ss->setMode(GL_LIGHT1, osg::StateAttribute::ON);
+        break;
+    case 7:
+        ss->setAttributeAndModes(new osg::ShadeModel(osg::ShadeModel::FLAT));
+        break;
+    default:
+        ss->setAttributeAndModes(new osg::CullFace(osg::CullFace::BACK));
+        break;
     }
     return ss;
 }
@@ -239,16 +251,21 @@ void GraphBuilder::makeNode(const Op& op)
     info.sampledHalf = half;
     switch (op.kind)
     {
-    case NodeKind::Group: n = new osg::Group; break;
-    case NodeKind::Matrix: n = new osg::MatrixTransform(conformal(rng)); break;
+    case NodeKind::Group:
+        n = new osg::Group;
+        break;
+    case NodeKind::Matrix:
+        n = new osg::MatrixTransform(conformal(rng));
+        break;
     case NodeKind::LinearCuboid:
     case NodeKind::BentCuboid:
     {
         osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
         // A linear cuboid's domain is a cube: its map stays conformal (see the header).
-        t->setDomain(domainOf(op.kind == NodeKind::LinearCuboid ? osg::Vec3d(1, 1, 1) * half.x()
-                                                                 : half));
-        info.sampledHalf = op.kind == NodeKind::LinearCuboid ? osg::Vec3d(1, 1, 1) * half.x() : half;
+        t->setDomain(
+            domainOf(op.kind == NodeKind::LinearCuboid ? osg::Vec3d(1, 1, 1) * half.x() : half));
+        info.sampledHalf =
+            op.kind == NodeKind::LinearCuboid ? osg::Vec3d(1, 1, 1) * half.x() : half;
         shapeCuboid(*t, op.kind, info.shape);
         n = t;
         break;
@@ -259,14 +276,21 @@ void GraphBuilder::makeNode(const Op& op)
         std::uniform_int_distribution<int> res(1, 4);
         g->setResolution(res(rng), res(rng), res(rng));
         g->setDomain(domainOf(half));
-        g->setInterpolation(DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
+        g->setInterpolation(
+            DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
         shapeGrid(*g, info.shape);
         n = g;
         break;
     }
-    case NodeKind::Switch: n = new osg::Switch; break;
-    case NodeKind::Lod: n = new osg::LOD; break;
-    case NodeKind::Geode: n = randomGeode(rng); break;
+    case NodeKind::Switch:
+        n = new osg::Switch;
+        break;
+    case NodeKind::Lod:
+        n = new osg::LOD;
+        break;
+    case NodeKind::Geode:
+        n = randomGeode(rng);
+        break;
     }
     if (DeformationNode* d = dynamic_cast<DeformationNode*>(n.get()))
     {
@@ -287,7 +311,8 @@ bool GraphBuilder::link(osg::Group* parent, osg::Node* child, std::uint32_t seed
     if (osg::Switch* s = dynamic_cast<osg::Switch*>(parent))
         return s->addChild(child, rng() % 5 != 0);
     if (osg::LOD* lod = dynamic_cast<osg::LOD*>(parent))
-        return rng() % 6 == 0 ? lod->addChild(child, NeverFrom, Always) : lod->addChild(child, 0.0f, Always);
+        return rng() % 6 == 0 ? lod->addChild(child, NeverFrom, Always)
+                              : lod->addChild(child, 0.0f, Always);
     return parent->addChild(child);
 }
 
@@ -295,9 +320,12 @@ bool GraphBuilder::apply(const Op& op)
 {
     switch (op.type)
     {
-    case OpType::MakeNode: makeNode(op); return true;
+    case OpType::MakeNode:
+        makeNode(op);
+        return true;
     case OpType::Link:
-    case OpType::AddChild: return link(group(op.a), node(op.b), op.seed);
+    case OpType::AddChild:
+        return link(group(op.a), node(op.b), op.seed);
     case OpType::Reparent:
     {
         osg::ref_ptr<osg::Node> child = node(op.b);
@@ -321,7 +349,8 @@ bool GraphBuilder::apply(const Op& op)
             if (DeformationNode* d = dynamic_cast<DeformationNode*>(n.second.get()))
                 applyNormalMethod(*d, op.seed >> (1 + n.first % 16));
         return true;
-    default: return edit(op);
+    default:
+        return edit(op);
     }
 }
 
@@ -427,7 +456,8 @@ bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
     case OpType::SetMode:
         d.setEvaluationMode(rng() % 2 ? DeformationNode::HARDWARE : DeformationNode::PRECISE);
         return true;
-    default: return false;
+    default:
+        return false;
     }
 }
 

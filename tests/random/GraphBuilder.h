@@ -47,8 +47,8 @@ private:
     struct Info
     {
         NodeKind kind;
-        std::uint32_t shape = 0;  ///< seed of the deformation's current shape
-        osg::Vec3d sampledHalf;   ///< domain half extents the shape was sampled on
+        std::uint32_t shape = 0; ///< seed of the deformation's current shape
+        osg::Vec3d sampledHalf;  ///< domain half extents the shape was sampled on
     };
 
     osg::Node* node(int id) const;

@@ -36,10 +36,9 @@ struct PathWalker
             const m::Grid& g = d->getGrid();
             const m::Vec3 q(x.x(), x.y(), x.z());
             const m::Mat3 j = g.jacobian(q);
-            const m::Mat3 a =
-                method == DeformationNode::TANGENT_SPACE
-                    ? glm::determinant(j) * glm::inverse(glm::transpose(j)) // cof(J)
-                    : j;
+            const m::Mat3 a = method == DeformationNode::TANGENT_SPACE
+                                  ? glm::determinant(j) * glm::inverse(glm::transpose(j)) // cof(J)
+                                  : j;
             const m::Vec3 nn = a * m::Vec3(normal.x(), normal.y(), normal.z());
             normal = osg::Vec3d(nn.x, nn.y, nn.z);
             normal.normalize();

@@ -26,7 +26,10 @@ struct Generator
 
     int uniform(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
     std::uint32_t word() { return std::uint32_t(rng()); }
-    template <class T> int pick(const std::vector<T>& v) { return v[uniform(0, int(v.size()) - 1)]; }
+    template <class T> int pick(const std::vector<T>& v)
+    {
+        return v[uniform(0, int(v.size()) - 1)];
+    }
 
     int add(Op op)
     {
@@ -72,12 +75,10 @@ struct Generator
     NodeKind randomGroupKind()
     {
         // Deformations are the subject: half of the inner nodes, grids the most.
-        static const NodeKind kinds[] = {NodeKind::Grid,         NodeKind::Grid,
-                                         NodeKind::Grid,         NodeKind::BentCuboid,
-                                         NodeKind::BentCuboid,   NodeKind::LinearCuboid,
-                                         NodeKind::Matrix,       NodeKind::Matrix,
-                                         NodeKind::Group,        NodeKind::Switch,
-                                         NodeKind::Lod};
+        static const NodeKind kinds[] = {
+            NodeKind::Grid,       NodeKind::Grid,         NodeKind::Grid,   NodeKind::BentCuboid,
+            NodeKind::BentCuboid, NodeKind::LinearCuboid, NodeKind::Matrix, NodeKind::Matrix,
+            NodeKind::Group,      NodeKind::Switch,       NodeKind::Lod};
         return kinds[uniform(0, int(sizeof(kinds) / sizeof(kinds[0])) - 1)];
     }
 
@@ -202,20 +203,34 @@ const char* name(OpType t)
 {
     switch (t)
     {
-    case OpType::MakeNode: return "MakeNode";
-    case OpType::Link: return "Link";
-    case OpType::Reshape: return "Reshape";
-    case OpType::MovePoint: return "MovePoint";
-    case OpType::SetDomain: return "SetDomain";
-    case OpType::SetResolution: return "SetResolution";
-    case OpType::SetInterpolation: return "SetInterpolation";
-    case OpType::SetMode: return "SetMode";
-    case OpType::SetNormalMethod: return "SetNormalMethod";
-    case OpType::SetMatrix: return "SetMatrix";
-    case OpType::Reparent: return "Reparent";
-    case OpType::AddChild: return "AddChild";
-    case OpType::RemoveChild: return "RemoveChild";
-    case OpType::Toggle: return "Toggle";
+    case OpType::MakeNode:
+        return "MakeNode";
+    case OpType::Link:
+        return "Link";
+    case OpType::Reshape:
+        return "Reshape";
+    case OpType::MovePoint:
+        return "MovePoint";
+    case OpType::SetDomain:
+        return "SetDomain";
+    case OpType::SetResolution:
+        return "SetResolution";
+    case OpType::SetInterpolation:
+        return "SetInterpolation";
+    case OpType::SetMode:
+        return "SetMode";
+    case OpType::SetNormalMethod:
+        return "SetNormalMethod";
+    case OpType::SetMatrix:
+        return "SetMatrix";
+    case OpType::Reparent:
+        return "Reparent";
+    case OpType::AddChild:
+        return "AddChild";
+    case OpType::RemoveChild:
+        return "RemoveChild";
+    case OpType::Toggle:
+        return "Toggle";
     }
     return "?";
 }
@@ -224,14 +239,22 @@ const char* name(NodeKind k)
 {
     switch (k)
     {
-    case NodeKind::Group: return "Group";
-    case NodeKind::Matrix: return "MatrixTransform";
-    case NodeKind::LinearCuboid: return "LinearTrilinearTransform";
-    case NodeKind::BentCuboid: return "BentTrilinearTransform";
-    case NodeKind::Grid: return "DeformationGrid";
-    case NodeKind::Switch: return "Switch";
-    case NodeKind::Lod: return "LOD";
-    case NodeKind::Geode: return "Geode";
+    case NodeKind::Group:
+        return "Group";
+    case NodeKind::Matrix:
+        return "MatrixTransform";
+    case NodeKind::LinearCuboid:
+        return "LinearTrilinearTransform";
+    case NodeKind::BentCuboid:
+        return "BentTrilinearTransform";
+    case NodeKind::Grid:
+        return "DeformationGrid";
+    case NodeKind::Switch:
+        return "Switch";
+    case NodeKind::Lod:
+        return "LOD";
+    case NodeKind::Geode:
+        return "Geode";
     }
     return "?";
 }

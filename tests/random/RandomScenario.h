@@ -17,13 +17,13 @@ namespace randomgraph
 enum class NodeKind
 {
     Group,
-    Matrix,        ///< osg::MatrixTransform, a rotation, uniform scale and translation
-    LinearCuboid,  ///< TrilinearTransform whose corners are an affine image of its domain
-    BentCuboid,    ///< TrilinearTransform with non-linear corners
-    Grid,          ///< DeformationGrid (trilinear, Catmull-Rom or B-spline, 1..4 cells an axis)
+    Matrix,       ///< osg::MatrixTransform, a rotation, uniform scale and translation
+    LinearCuboid, ///< TrilinearTransform whose corners are an affine image of its domain
+    BentCuboid,   ///< TrilinearTransform with non-linear corners
+    Grid,         ///< DeformationGrid (trilinear, Catmull-Rom or B-spline, 1..4 cells an axis)
     Switch,
-    Lod,           ///< osg::LOD whose children are either always or never in range
-    Geode,         ///< a leaf: a sphere or a square, with colours and texture coordinates
+    Lod,   ///< osg::LOD whose children are either always or never in range
+    Geode, ///< a leaf: a sphere or a square, with colours and texture coordinates
 };
 
 enum class OpType
@@ -35,13 +35,13 @@ enum class OpType
     SetDomain,     ///< a deformation: a new domain (control points kept)
     SetResolution, ///< a grid: new resolution (identity), then resampled or not
     SetInterpolation,
-    SetMode,          ///< a deformation: PRECISE or HARDWARE
-    SetNormalMethod,  ///< every deformation: DIRECT (some INHERIT) or TANGENT_SPACE
-    SetMatrix,        ///< a matrix transform: a new matrix
-    Reparent,         ///< b leaves all its parents and goes below a
-    AddChild,         ///< b below a as well (a shared child)
-    RemoveChild,      ///< b leaves one of its parents
-    Toggle,           ///< a switch or LOD: one child's value flipped
+    SetMode,         ///< a deformation: PRECISE or HARDWARE
+    SetNormalMethod, ///< every deformation: DIRECT (some INHERIT) or TANGENT_SPACE
+    SetMatrix,       ///< a matrix transform: a new matrix
+    Reparent,        ///< b leaves all its parents and goes below a
+    AddChild,        ///< b below a as well (a shared child)
+    RemoveChild,     ///< b leaves one of its parents
+    Toggle,          ///< a switch or LOD: one child's value flipped
 };
 
 struct Op
