@@ -113,6 +113,13 @@ TEST(DifferentialGLTest, RandomGraphs)
             continue;
         ++failures;
         testsupport::writeOracleImages(r.outcome, "seed" + std::to_string(seed));
+        // The first failures are shrunk (each costs up to a few hundred reruns); the others are
+        // reported as they are.
+        if (failures > 3)
+        {
+            ADD_FAILURE() << "seed " << seed << " fails: " << explain(r) << " (not shrunk)";
+            continue;
+        }
         const Scenario shrunk = shrinkScenario(s);
         const RunResult again = runScenario(shrunk);
         ADD_FAILURE() << "seed " << seed << " fails: " << explain(r) << "\nshrunk to "
