@@ -3,6 +3,7 @@
 #include <osgTrilinear/DeformationNode>
 
 #include <osg/Geometry>
+#include <osg/LOD>
 #include <osg/Switch>
 
 #include <cstring>
@@ -14,7 +15,7 @@ namespace
 {
 
 // What a subgraph's CPU-deformed copy depends on: its structure, matrices, deformation
-// revisions, switch values and vertex arrays.
+// revisions, switch values, LOD ranges and vertex arrays.
 class SignatureVisitor : public osg::NodeVisitor
 {
 public:
@@ -47,6 +48,19 @@ public:
     {
         for (bool on : node.getValueList())
             mix(std::size_t(on));
+        apply(static_cast<osg::Group&>(node));
+    }
+
+    void apply(osg::LOD& node) override
+    {
+        // The copy keeps the LOD's choice: a range changed is a new copy.
+        mix(std::size_t(node.getRangeMode()));
+        mix(std::size_t(node.getCenterMode()));
+        for (const osg::LOD::MinMaxPair& range : node.getRangeList())
+        {
+            mix(double(range.first));
+            mix(double(range.second));
+        }
         apply(static_cast<osg::Group&>(node));
     }
 

@@ -11,7 +11,7 @@ namespace osgTrilinear
 class DeformationNode;
 
 /** A hash of a deformation node's subgraph: structure, matrices, deformation revisions, switch
- *  values, vertex arrays. A new value means a baked copy is out of date. */
+ *  values, LOD ranges, vertex arrays. A new value means a baked copy is out of date. */
 std::size_t subgraphSignature(const DeformationNode& node);
 
 } // namespace osgTrilinear

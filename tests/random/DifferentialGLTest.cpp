@@ -71,8 +71,21 @@ bool givenCase(Scenario& s)
     return true;
 }
 
-// The CI budget: 60 graphs, about 40 s on llvmpipe (EGL, two cores).
-const long CiGraphs = 60;
+// The CI budget: 120 graphs, 23 s on llvmpipe (EGL) on an idle two-core machine, 80 s on a busy
+// one (measured). The sanitizer build
+// (several times slower) runs the first 20 of them: what it adds is memory and undefined
+// behaviour checks of the same code paths, not more pictures.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+const long CiGraphs = 20;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+const long CiGraphs = 20;
+#else
+const long CiGraphs = 120;
+#endif
+#else
+const long CiGraphs = 120;
+#endif
 
 } // namespace
 
@@ -197,4 +210,26 @@ TEST(DifferentialGLTest, Seed3FiveNestedDeformations)
     EXPECT_FALSE(r.failed) << explain(r);
     EXPECT_EQ(r.frames, 2u);
     EXPECT_GT(r.compositions, 0u);
+}
+
+// Seed 220 (the 10-minute run): a checker-textured square below a non-linear cuboid over a grid
+// made Catmull-Rom at frame 2, a corner moved at frame 3. Composed within the tolerance; the
+// texture's edges move with the silhouette's: the case that sets the nested mean colour limit.
+TEST(DifferentialGLTest, Seed220TexturedSquareBelowNestedCubicGrid)
+{
+    const RunResult r =
+        runScenario(regressionCase(220, 4, {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 14, 16}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 4u);
+    EXPECT_GT(r.compositions, 0u);
+}
+
+// Seed 636 (the 10-minute run): MatrixTransform > Group > Grid > LOD > Geode, the LOD's child
+// put out of range at frame 1. The CPU path still drew it: the signature of the baked copy
+// (SubgraphSignature.cpp) held Switch values but no LOD ranges, so the copy was not made again.
+TEST(DifferentialGLTest, Seed636LodChildOutOfRangeInCpuBake)
+{
+    const RunResult r = runScenario(regressionCase(636, 2, {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 20}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
 }

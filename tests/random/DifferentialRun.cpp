@@ -117,9 +117,18 @@ unsigned int silhouettePixels(const osg::Image& depth)
     return n;
 }
 
+// Where a nested path is drawn, the same edge shift moves texture edges inside the content: a
+// checker-textured square below a non-linear cuboid over a Catmull-Rom grid (seed 220,
+// composition error 0.0026 of a 2.4-unit grid, within the tolerance) differs by a mean colour of
+// 0.0208. Such frames get 0.03; the faults of DifferentialGLTest's notes differ by 0.04 and more
+// where the silhouette does not show them.
+const double NestedMeanColour = 0.03;
+
 bool matches(const OracleDifference& d, const OracleRender& a, const OracleRender& b,
-             const OracleThresholds& t)
+             OracleThresholds t, bool nested)
 {
+    if (nested)
+        t.meanColour = std::max(t.meanColour, NestedMeanColour);
     if (!a.valid() || !b.valid())
         return false;
     if (!d.comparable)
@@ -200,7 +209,7 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& 
             const bool onCpu = which[0] == 'c';
             o.actual = capture(onCpu ? *cpu : *gpu, onCpu);
             o.difference = compareOracleRenders(o.expected, o.actual);
-            if (!matches(o.difference, o.expected, o.actual, limits))
+            if (!matches(o.difference, o.expected, o.actual, limits, oracle.nestedPaths > 0))
             {
                 r.failed = true;
                 r.failedFrame = f;
