@@ -101,7 +101,12 @@ TEST(DifferentialGLTest, RandomGraphs)
         std::printf("%s", describe(given).c_str());
         const RunResult r = runScenario(given);
         if (r.failed)
+        {
             testsupport::writeOracleImages(r.outcome, "case");
+            const RunResult fresh = runScenario(builtAtOnce(given, r.failedFrame));
+            std::printf("[differential] the graph of frame %d built at once: %s\n", r.failedFrame,
+                        fresh.failed ? explain(fresh).c_str() : "passes");
+        }
         EXPECT_FALSE(r.failed) << explain(r);
         return;
     }

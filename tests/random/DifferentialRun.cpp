@@ -276,6 +276,20 @@ Scenario shrinkScenario(const Scenario& failing, int maxRuns)
     return best;
 }
 
+Scenario builtAtOnce(const Scenario& s, int frame)
+{
+    Scenario out;
+    out.seed = s.seed;
+    out.frames = 1;
+    for (Op op : s.ops)
+        if (op.frame <= frame)
+        {
+            op.frame = -1;
+            out.ops.push_back(op);
+        }
+    return out;
+}
+
 std::string idList(const Scenario& s)
 {
     std::ostringstream o;

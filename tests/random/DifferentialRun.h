@@ -45,6 +45,11 @@ RunResult runScenario(const Scenario& s, int oracleOnly = -1, bool releaseAtEnd 
 /** Removes operations from a failing scenario while it still fails (at most maxRuns reruns). */
 Scenario shrinkScenario(const Scenario& failing, int maxRuns = 400);
 
+/** The graph of the scenario's frame built at once: every operation up to that frame moved into
+ *  the build, one frame. When it passes where the scenario failed, the failure is the nodekit's
+ *  state across frames (an edit not followed), not the graph. */
+Scenario builtAtOnce(const Scenario& s, int frame);
+
 /** The ids of a scenario's operations, as a regression case lists them. */
 std::string idList(const Scenario& s);
 
