@@ -1,0 +1,240 @@
+// The randomized differential test of whole graphs (issue 24, point 1): random DAGs of
+// transforms, deformations (cuboids, trilinear, Catmull-Rom and B-spline grids), Switches and
+// LODs with shared children and the drop-in corpus's state, edited frame after frame, against
+// the exact evaluation of every path drawn by plain OSG (DifferentialRun.h, PathOracle.h).
+//
+// CI runs a fixed list of seeds (RandomGraphs); scripts/differential.sh runs more for a given
+// time or count through OSGTRILINEAR_DIFFERENTIAL_{SEED,COUNT,SECONDS}, or one case through
+// OSGTRILINEAR_DIFFERENTIAL_CASE. A failing seed is shrunk and printed as a regression case to
+// add below.
+
+#include "DifferentialRun.h"
+
+#include <support/ImageCompare.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace randomgraph;
+
+namespace
+{
+
+long envNumber(const char* name, long fallback)
+{
+    const char* v = std::getenv(name);
+    return v && *v ? std::strtol(v, nullptr, 10) : fallback;
+}
+
+std::string explain(const RunResult& r)
+{
+    std::ostringstream o;
+    o << r.failedPath << " picture of frame " << r.failedFrame << ": silhouette "
+      << r.difference.silhouette << ", mean colour " << r.difference.meanColour << " (covered "
+      << r.difference.coveredExpected << " expected, " << r.difference.coveredActual << " drawn, "
+      << r.difference.coveredOne << " in one only, " << r.difference.coveredBoth
+      << " in both); compositions " << r.compositions << " (" << r.cappedCompositions
+      << " capped), largest composition error " << r.largestCompositionError;
+    return o.str();
+}
+
+// A shrunk scenario: the seed's operations with these ids, over frames frames.
+Scenario regressionCase(std::uint32_t seed, int frames, const std::vector<int>& ids)
+{
+    Scenario s = keepOps(generateScenario(seed), ids);
+    s.frames = frames;
+    return s;
+}
+
+// A case given as OSGTRILINEAR_DIFFERENTIAL_CASE="seed frames id,id,..." (a regression case's
+// numbers) or "seed" (the whole scenario of a seed).
+bool givenCase(Scenario& s)
+{
+    const char* spec = std::getenv("OSGTRILINEAR_DIFFERENTIAL_CASE");
+    if (!spec || !*spec)
+        return false;
+    std::istringstream in(spec);
+    std::uint32_t seed = 0;
+    int frames = 0;
+    std::string list;
+    in >> seed >> frames >> list;
+    std::vector<int> ids;
+    std::istringstream items(list);
+    for (std::string item; std::getline(items, item, ',');)
+        ids.push_back(std::atoi(item.c_str()));
+    s = list.empty() ? generateScenario(seed) : regressionCase(seed, frames, ids);
+    return true;
+}
+
+// The CI budget: 120 graphs, 23 s on llvmpipe (EGL) on an idle two-core machine, 80 s on a busy
+// one (measured). The sanitizer build
+// (several times slower) runs the first 20 of them: what it adds is memory and undefined
+// behaviour checks of the same code paths, not more pictures.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+const long CiGraphs = 20;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+const long CiGraphs = 20;
+#else
+const long CiGraphs = 120;
+#endif
+#else
+const long CiGraphs = 120;
+#endif
+
+} // namespace
+
+TEST(DifferentialGLTest, RandomGraphs)
+{
+    const long first = envNumber("OSGTRILINEAR_DIFFERENTIAL_SEED", 1);
+    const long count = envNumber("OSGTRILINEAR_DIFFERENTIAL_COUNT", CiGraphs);
+    const long seconds = envNumber("OSGTRILINEAR_DIFFERENTIAL_SECONDS", 0);
+    const auto start = std::chrono::steady_clock::now();
+    Scenario given;
+    if (givenCase(given))
+    {
+        std::printf("%s", describe(given).c_str());
+        const RunResult r = runScenario(given);
+        if (r.failed)
+        {
+            testsupport::writeOracleImages(r.outcome, "case");
+            const RunResult fresh = runScenario(builtAtOnce(given, r.failedFrame));
+            std::printf("[differential] the graph of frame %d built at once: %s\n", r.failedFrame,
+                        fresh.failed ? explain(fresh).c_str() : "passes");
+        }
+        EXPECT_FALSE(r.failed) << explain(r);
+        return;
+    }
+    unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
+    double worstSilhouette = 0.0, worstColour = 0.0;
+    for (long seed = first;; ++seed)
+    {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (seconds > 0 ? elapsed >= double(seconds) : seed >= first + count)
+            break;
+        const Scenario s = generateScenario(std::uint32_t(seed));
+        const RunResult r = runScenario(s);
+        ++graphs;
+        frames += r.frames;
+        paths += r.paths;
+        deformed += r.deformedPaths;
+        nested += r.nestedPaths;
+        worstSilhouette = std::max(worstSilhouette, r.worstSilhouette);
+        worstColour = std::max(worstColour, r.worstMeanColour);
+        if (!r.failed)
+            continue;
+        ++failures;
+        testsupport::writeOracleImages(r.outcome, "seed" + std::to_string(seed));
+        // The first failures are shrunk (each costs up to a few hundred reruns); the others are
+        // reported as they are.
+        if (failures > 3)
+        {
+            ADD_FAILURE() << "seed " << seed << " fails: " << explain(r) << " (not shrunk)";
+            continue;
+        }
+        const Scenario shrunk = shrinkScenario(s);
+        const RunResult again = runScenario(shrunk);
+        ADD_FAILURE() << "seed " << seed << " fails: " << explain(r) << "\nshrunk to "
+                      << shrunk.ops.size() << " ops, " << shrunk.frames
+                      << " frames (fails: " << (again.failed ? explain(again) : "no") << "):\n"
+                      << describe(shrunk) << "regression case: seed " << seed << ", frames "
+                      << shrunk.frames << ", ops " << idList(shrunk);
+    }
+    std::printf("[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
+                "oracle), %u paths drawn (%u deformed, %u nested), %u failed; worst passing "
+                "silhouette %.4f, mean colour %.4f\n",
+                graphs, frames, paths, deformed, nested, failures, worstSilhouette, worstColour);
+    EXPECT_EQ(failures, 0u);
+    EXPECT_GT(deformed, 0u);
+    EXPECT_GT(nested, 0u);
+}
+
+// The comparison sees an ignored edit: the edit reaches the oracle's graph but not the rendered
+// ones. A grid below the root over one sphere, reshaped at frame 1.
+TEST(DifferentialGLTest, IgnoredEditFails)
+{
+    Scenario s;
+    s.frames = 2;
+    Op grid;
+    grid.id = 0;
+    grid.kind = NodeKind::Grid;
+    grid.seed = 7;
+    Op geode;
+    geode.id = 1;
+    geode.kind = NodeKind::Geode;
+    geode.seed = 11;
+    Op link1;
+    link1.id = 2;
+    link1.type = OpType::Link;
+    link1.a = -1;
+    link1.b = 0;
+    Op link2;
+    link2.id = 3;
+    link2.type = OpType::Link;
+    link2.a = 0;
+    link2.b = 1;
+    Op reshape;
+    reshape.id = 4;
+    reshape.type = OpType::Reshape;
+    reshape.frame = 1;
+    reshape.a = 0;
+    reshape.seed = 5;
+    s.ops = {grid, geode, link1, link2, reshape};
+    const RunResult honest = runScenario(s);
+    EXPECT_FALSE(honest.failed) << explain(honest);
+    EXPECT_EQ(honest.frames, 2u);
+    const RunResult ignored = runScenario(s, reshape.id);
+    EXPECT_TRUE(ignored.failed);
+    EXPECT_EQ(ignored.failedFrame, 1);
+}
+
+// Regression cases: failing seeds shrunk by shrinkScenario().
+
+// Seed 24: BentCuboid > Grid > Group > Switch > Geode, the Switch's child turned off at frame 1.
+// The CPU path still drew it: the bake (Bake.cpp) copied a Switch (or an LOD) and added the
+// baked children again, which reset the values to on (and an LOD's ranges).
+TEST(DifferentialGLTest, Seed24SwitchedOffChildInCpuBake)
+{
+    const RunResult r = runScenario(regressionCase(24, 2, {0, 1, 2, 3, 4, 5, 10, 11, 22, 23, 26}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+}
+
+// Seed 3: five nested non-linear deformations (Grid > linear cuboid > Grid > Grid > Grid >
+// sphere) after a re-parent at frame 1. Composed within the tolerance (error 0.0019), yet 3 of
+// the 166 covered pixels flip: the case that sets the edge-shift budget (DifferentialRun.cpp).
+TEST(DifferentialGLTest, Seed3FiveNestedDeformations)
+{
+    const RunResult r = runScenario(regressionCase(3, 2, {0, 1, 2, 3, 4, 5, 6, 8, 9, 12, 13, 20}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+    EXPECT_GT(r.compositions, 0u);
+}
+
+// Seed 220 (the 10-minute run): a checker-textured square below a non-linear cuboid over a grid
+// made Catmull-Rom at frame 2, a corner moved at frame 3. Composed within the tolerance; the
+// texture's edges move with the silhouette's: the case that sets the nested mean colour limit.
+TEST(DifferentialGLTest, Seed220TexturedSquareBelowNestedCubicGrid)
+{
+    const RunResult r =
+        runScenario(regressionCase(220, 4, {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 14, 16}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 4u);
+    EXPECT_GT(r.compositions, 0u);
+}
+
+// Seed 636 (the 10-minute run): MatrixTransform > Group > Grid > LOD > Geode, the LOD's child
+// put out of range at frame 1. The CPU path still drew it: the signature of the baked copy
+// (SubgraphSignature.cpp) held Switch values but no LOD ranges, so the copy was not made again.
+TEST(DifferentialGLTest, Seed636LodChildOutOfRangeInCpuBake)
+{
+    const RunResult r = runScenario(regressionCase(636, 2, {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 20}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+}
