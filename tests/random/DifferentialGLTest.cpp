@@ -238,3 +238,23 @@ TEST(DifferentialGLTest, Seed636LodChildOutOfRangeInCpuBake)
     EXPECT_FALSE(r.failed) << explain(r);
     EXPECT_EQ(r.frames, 2u);
 }
+
+// Seed 9 then seed 10, each in new viewers (contexts 0, 1, 2 again). Seed 9 removes its only
+// deformation from the graph at frame 1 and its viewers close with no deformation in their
+// graphs. DeformationNode::releaseGLObjects was the only place that released the nodekit's
+// shared programs for a context: the default programs kept the per-context program of the
+// closed context 0, and seed 10's new context 0 reused it (glLinkProgram of
+// "osgTrilinear_default_precise" failed, "vertex shader lacks `main'", and its deformed content
+// was not drawn: 24 pixels missing at frame 0). Now a closing context releases its share of the
+// shared programs itself. runScenario() otherwise releases every node's GL objects before its
+// viewers close, which hides this from the random run.
+TEST(DifferentialGLTest, SharedProgramsOfAClosedContextWithoutDeformations)
+{
+    Scenario first = keepOps(generateScenario(9), {0, 1, 2, 3, 4, 5, 11});
+    first.frames = 2;
+    const RunResult a = runScenario(first, -1, false);
+    EXPECT_FALSE(a.failed);
+    const RunResult b = runScenario(generateScenario(10), -1, false);
+    EXPECT_FALSE(b.failed) << b.failedPath << " picture of frame " << b.failedFrame
+                           << ": silhouette " << b.difference.silhouette;
+}

@@ -3,8 +3,11 @@
 #include "EmbeddedShaders.h"
 #include "state/ProgramAdapter.h"
 
+#include <osg/ContextData>
+#include <osg/GLObjects>
 #include <osg/Notify>
 #include <osg/Shader>
+#include <osg/State>
 
 #include <OpenThreads/Mutex>
 #include <OpenThreads/ScopedLock>
@@ -90,6 +93,55 @@ osg::ref_ptr<osg::Program> (&defaultPrograms())[2]
     return programs;
 }
 
+// The shared programs (default and derived) belong to no node: a context that closes releases
+// its share of them (OSG calls every GraphicsObjectManager of the context when it closes), so
+// that the next context given the same ID links them again, whether or not a deformation was
+// left in the graph to release them. Registered by the first draw of a default program in a
+// context (the draw thread, where ContextData may be changed).
+class SharedProgramRelease : public osg::GraphicsObjectManager
+{
+public:
+    explicit SharedProgramRelease(unsigned int contextID)
+        : osg::GraphicsObjectManager("osgTrilinear::SharedProgramRelease", contextID)
+    {
+    }
+
+    void flushDeletedGLObjects(double, double&) override {}
+    void flushAllDeletedGLObjects() override {}
+    void deleteAllGLObjects() override { release(); }
+    void discardAllGLObjects() override { release(); }
+
+private:
+    void release()
+    {
+        osg::ref_ptr<osg::State> state = new osg::State;
+        state->setContextID(getContextID());
+        releaseDefaultPrograms(state.get());
+        releaseDerivedPrograms(state.get());
+    }
+};
+
+// The default programs: osg::Programs that register the release above for their context.
+class DefaultProgram : public osg::Program
+{
+public:
+    DefaultProgram() = default;
+    DefaultProgram(const DefaultProgram& p, const osg::CopyOp& copyop = osg::CopyOp::SHALLOW_COPY)
+        : osg::Program(p, copyop)
+    {
+    }
+    META_StateAttribute(osgTrilinear, DefaultProgram, PROGRAM);
+
+    void apply(osg::State& state) const override
+    {
+        osg::get<SharedProgramRelease>(state.getContextID());
+        osg::Program::apply(state);
+    }
+
+protected:
+    ~DefaultProgram() override = default;
+};
+
 } // namespace
 
 void releaseDefaultPrograms(osg::State* state)
@@ -115,7 +167,7 @@ osg::Program* getDefaultProgram(DeformationNode::EvaluationMode mode)
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(defaultProgramMutex());
     if (!programs[index])
     {
-        osg::ref_ptr<osg::Program> program = new osg::Program;
+        osg::ref_ptr<osg::Program> program = new DefaultProgram;
         program->setName(index ? "osgTrilinear_default_hardware" : "osgTrilinear_default_precise");
         addDeformationShaders(program.get(), mode);
         program->addShader(vertexShader("osgTrilinear_lighting.glsl"));
