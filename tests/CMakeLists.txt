@@ -211,6 +211,7 @@ if(OSGTRILINEAR_BUILD_PLUGINS)
     # The tiles hold deformation nodes: the DatabasePager reads them with this build's plugin.
     add_executable(osgTrilinearPagedGLTest
         churn/ChurnTestUtil.h
+        churn/PagedScene.h
         churn/PagedGLTest.cpp
     )
     target_compile_definitions(osgTrilinearPagedGLTest PRIVATE
@@ -220,6 +221,20 @@ if(OSGTRILINEAR_BUILD_PLUGINS)
     add_dependencies(osgTrilinearPagedGLTest osgdb_serializers_osgtrilinear)
     gtest_discover_tests(osgTrilinearPagedGLTest DISCOVERY_TIMEOUT 60
         PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+    # The soak: two views over the paged scene with random edits, 1,000 frames (scripts/soak.sh
+    # runs 10,000).
+    add_executable(osgTrilinearSoakGLTest
+        churn/ChurnTestUtil.h
+        churn/PagedScene.h
+        churn/SoakGLTest.cpp
+    )
+    target_compile_definitions(osgTrilinearSoakGLTest PRIVATE
+        OSGTRILINEAR_PLUGIN_LIB_DIR="${PROJECT_BINARY_DIR}/lib")
+    target_link_libraries(osgTrilinearSoakGLTest PRIVATE
+        osgTrilinear::Headless osgTrilinear::osgTrilinear GTest::gtest_main)
+    add_dependencies(osgTrilinearSoakGLTest osgdb_serializers_osgtrilinear)
+    gtest_discover_tests(osgTrilinearSoakGLTest DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}" TIMEOUT 240)
 endif()
 
 # The threading contract: every threading model with animated deformations and two cull threads,

@@ -14,6 +14,7 @@
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <vector>
@@ -92,6 +93,25 @@ bool parseFirstWord(osgDB::InputStream& is, const std::string& word, int& nx, in
     return true;
 }
 
+// A resolution read but not yet applied: a grid other than 1x1x1 takes its resolution together
+// with its ControlPoints, so that a file whose points are missing (a 2x832x1024 grid: 2.5
+// million identity points) is refused before anything is allocated. One per reading thread
+// (the pager reads on its own); Resolution and ControlPoints are read one after the other.
+struct PendingResolution
+{
+    const osgDB::InputStream* stream = nullptr;
+    const DeformationGrid* node = nullptr;
+    osg::Vec3i cells;
+    int kind = DeformationGrid::TRILINEAR;
+
+    bool of(const osgDB::InputStream& is, const DeformationGrid& n) const
+    {
+        return stream == &is && node == &n;
+    }
+};
+
+thread_local PendingResolution pending;
+
 // The resolution is checked against math::Grid's caps before anything is allocated.
 bool readResolution(osgDB::InputStream& is, DeformationGrid& node)
 {
@@ -123,10 +143,32 @@ bool readResolution(osgDB::InputStream& is, DeformationGrid& node)
     if (kind < DeformationGrid::TRILINEAR || kind > DeformationGrid::CUBIC_BSPLINE)
         return ser::fail(is, "DeformationGrid::Resolution",
                          "unknown interpolation " + std::to_string(kind) + " (expected 0 to 2)");
+    pending = PendingResolution();
+    if (osg::Vec3i(nx, ny, nz) != osg::Vec3i(1, 1, 1))
+    {
+        pending = PendingResolution{&is, &node, osg::Vec3i(nx, ny, nz), kind};
+        return true;
+    }
     node.setResolution(nx, ny, nz);
     node.setInterpolation(DeformationGrid::Interpolation(kind));
     return true;
 }
+
+// After the whole node: a resolution still pending had no ControlPoints.
+struct RefuseGridWithoutPoints : public osgDB::FinishedObjectReadCallback
+{
+    void objectRead(osgDB::InputStream& is, osg::Object& object) override
+    {
+        const DeformationGrid* node = dynamic_cast<const DeformationGrid*>(&object);
+        if (!node || !pending.of(is, *node))
+            return;
+        const osg::Vec3i cells = pending.cells;
+        pending = PendingResolution();
+        if (!ser::failedBefore(is))
+            ser::fail(is, "DeformationGrid::ControlPoints",
+                      "resolution " + resolutionText(cells) + " without its control points");
+    }
+};
 
 bool writeResolution(osgDB::OutputStream& os, const DeformationGrid& node)
 {
@@ -158,19 +200,30 @@ bool readControlPoints(osgDB::InputStream& is, DeformationGrid& node)
     const unsigned int count = is.readSize();
     if (ser::failedBefore(is))
         return false;
-    const osg::Vec3i res = node.getResolution();
+    const bool isPending = pending.of(is, node);
+    const osg::Vec3i res = isPending ? pending.cells : node.getResolution();
+    const int kind = isPending ? pending.kind : int(node.getInterpolation());
+    pending = PendingResolution();
     const std::size_t expected = pointCount(res);
     if (count != expected)
         return ser::fail(is, where,
                          std::to_string(count) + " points in the file, resolution " +
                              resolutionText(res) + " needs " + std::to_string(expected));
     ser::BracketedList list(is);
-    std::vector<osg::Vec3d> points(expected);
-    for (osg::Vec3d& p : points)
+    // Grown as the points are read: memory follows the bytes in the file, not the count.
+    std::vector<osg::Vec3d> points;
+    points.reserve(std::min<std::size_t>(expected, 4096));
+    for (std::size_t i = 0; i < expected; ++i)
+    {
+        osg::Vec3d p;
         if (!ser::readFinite(is, where, p))
             return false;
+        points.push_back(p);
+    }
     if (!list.close())
         return false;
+    node.setResolution(res);
+    node.setInterpolation(DeformationGrid::Interpolation(kind));
     node.setControlPoints(points);
     return true;
 }
@@ -200,4 +253,5 @@ REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_DeformationGrid,
     ADD_USER_SERIALIZER(Domain);
     ADD_USER_SERIALIZER(Resolution);
     ADD_USER_SERIALIZER(ControlPoints);
+    wrapper->addFinishedObjectReadCallback(new RefuseGridWithoutPoints);
 }

@@ -200,6 +200,42 @@ inline bool readDomain(osgDB::InputStream& is, const std::string& where, osg::Bo
     return true;
 }
 
+/** Reads a wrapped (quoted) string of at most maxLength bytes. osgDB's binary readWrappedString
+ *  sizes the string by the size word in the file before reading it (one mutated byte: gigabytes);
+ *  here the size is read and bounded first. (Text is read a character at a time: no size.) */
+inline bool readBoundedString(osgDB::InputStream& is, const std::string& where, std::string& s,
+                              unsigned int maxLength)
+{
+    if (!is.isBinary())
+    {
+        is.readWrappedString(s);
+        if (failedBefore(is))
+            return false;
+        if (s.size() > maxLength)
+            return fail(is, where,
+                        "a name of " + std::to_string(s.size()) + " bytes (at most " +
+                            std::to_string(maxLength) + ")");
+        return true;
+    }
+    int size = 0;
+    is >> size;
+    if (failedBefore(is))
+        return false;
+    if (size < 0 || unsigned(size) > maxLength)
+        return fail(is, where,
+                    "a name of " + std::to_string(size) + " bytes (at most " +
+                        std::to_string(maxLength) + ")");
+    // A character at a time: each read checks the stream (readCharArray does not).
+    s.assign(std::size_t(size), '\0');
+    for (char& c : s)
+    {
+        is >> c;
+        if (failedBefore(is))
+            return false;
+    }
+    return true;
+}
+
 inline bool isUnitCube(const osg::BoundingBoxd& b)
 {
     return b._min == osg::Vec3d(0.0, 0.0, 0.0) && b._max == osg::Vec3d(1.0, 1.0, 1.0);

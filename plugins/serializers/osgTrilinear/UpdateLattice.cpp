@@ -15,6 +15,8 @@
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
 
+#include <algorithm>
+
 namespace
 {
 
@@ -26,8 +28,10 @@ bool checkPoses(const UpdateLattice& cb)
     return !cb.getPoses().empty();
 }
 
-// Counts are bounded (poses by 4096, points by math::Grid::MaxControlPoints) before any
-// allocation.
+// Counts are bounded (poses by 4096, points by math::Grid::MaxControlPoints, names by
+// MaxNameLength bytes) before any allocation.
+const unsigned int MaxNameLength = 4096;
+
 bool readPoses(osgDB::InputStream& is, UpdateLattice& cb)
 {
     const char* where = "UpdateLattice::Poses";
@@ -42,17 +46,23 @@ bool readPoses(osgDB::InputStream& is, UpdateLattice& cb)
     ser::BracketedList list(is);
     for (UpdateLattice::Pose& pose : poses)
     {
-        is.readWrappedString(pose.name);
+        if (!ser::readBoundedString(is, where, pose.name, MaxNameLength))
+            return false;
         const unsigned int points = is.readSize();
         if (ser::failedBefore(is))
             return false;
         if (points > osgTrilinear::math::Grid::MaxControlPoints)
             return ser::fail(is, where, std::to_string(points) + " points in a pose");
-        pose.points.resize(points);
+        // Grown as the points are read: memory follows the bytes in the file, not the count.
+        pose.points.reserve(std::min(points, 4096u));
         ser::BracketedList poseList(is);
-        for (osg::Vec3d& p : pose.points)
+        for (unsigned int i = 0; i < points; ++i)
+        {
+            osg::Vec3d p;
             if (!ser::readFinite(is, where, p))
                 return false;
+            pose.points.push_back(p);
+        }
         if (!poseList.close())
             return false;
     }
