@@ -19,6 +19,9 @@
 // object (osgDB readObject) with its own three properties free, and its frame is computed on a
 // fixed triangle. The nested osgTrilinear::Anchor objects of older attachment files are not
 // admitted: they are read by OSG's readObject (class names, block sizes, osg::Object fields).
+// An UpdateLattice (a node callback: its osg::Callback fields are OSG's) is read as an object with
+// its poses free (names, counts, points), and blended into a fixed 2 x 1 x 1 grid, its weights
+// set by name.
 // These templates' own files are the seeds for them: with OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS=dir
 // set, the fuzzer writes them into dir at start (scripts/fuzz.sh passes dir as a corpus).
 //
@@ -27,6 +30,7 @@
 #include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/UpdateLattice>
 
 #include <osg/FrameStamp>
 #include <osg/Geometry>
@@ -93,6 +97,7 @@ struct Template
 const std::vector<std::string> NodeWords = {
     "EvaluationMode", "Domain", "Resolution", "ControlPoints", "Corners", "}", ""};
 const std::vector<std::string> AnchorWords = {"Vertices", "Position", "TangentPoint", "}", ""};
+const std::vector<std::string> LatticeWords = {"Poses", "}", ""};
 
 osgDB::ReaderWriter* reader = nullptr;
 osg::ref_ptr<osgDB::Options> asciiOptions, binaryOptions;
@@ -256,6 +261,43 @@ void addAnchorTemplates()
     templateSeeds.emplace_back("anchor.osgt", at);
 }
 
+// The fixed grid that poses are blended into (12 points).
+osg::ref_ptr<osgTrilinear::DeformationGrid> latticeGrid()
+{
+    osg::ref_ptr<osgTrilinear::DeformationGrid> g = new osgTrilinear::DeformationGrid;
+    g->setDomain(osg::BoundingBoxd(0.0, 0.0, 0.0, 2.0, 1.0, 1.0));
+    g->setResolution(2, 1, 1);
+    return g;
+}
+
+void addLatticeTemplates()
+{
+    osg::ref_ptr<osgTrilinear::UpdateLattice> a = new osgTrilinear::UpdateLattice,
+                                              b = new osgTrilinear::UpdateLattice;
+    std::vector<osg::Vec3d> points = latticeGrid()->getControlPoints();
+    points[4] += osg::Vec3d(0.0, 0.0, 0.5);
+    b->addPose("bend", points);
+    const std::string ab = write(*a, binaryOptions.get()), bb = write(*b, binaryOptions.get());
+    Template t;
+    t.object = true;
+    t.sizeAt = blockSizeAt(ab, "osgTrilinear::UpdateLattice");
+    // The first difference is the presence flag of the poses.
+    t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8);
+    t.prefix = ab.substr(0, t.propertiesAt);
+    binaryTemplates.push_back(t);
+    const std::string at = write(*a, asciiOptions.get());
+    Template ta;
+    ta.object = true;
+    ta.propertiesAt = at.find('\n', at.find("UniqueID")) + 1;
+    ta.prefix = at.substr(0, ta.propertiesAt);
+    ta.next = LatticeWords;
+    asciiTemplates.push_back(ta);
+    points[7] -= osg::Vec3d(0.25, 0.0, 0.0);
+    b->addPose("squash", points);
+    templateSeeds.emplace_back("lattice.osgb", write(*b, binaryOptions.get()));
+    templateSeeds.emplace_back("lattice.osgt", write(*b, asciiOptions.get()));
+}
+
 // With OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS set: the templates' files into that folder.
 void writeTemplateSeeds()
 {
@@ -312,6 +354,25 @@ void exercise(const osgTrilinear::Anchor& a)
         std::abort(); // the reader let weights through that the frame cannot take
 }
 
+// Poses read: blended into the fixed grid at half weight each, and applied by an update.
+void exercise(osgTrilinear::UpdateLattice& lattice)
+{
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = latticeGrid();
+    for (const osgTrilinear::UpdateLattice::Pose& pose : lattice.getPoses())
+        lattice.setWeight(pose.name, 0.5f);
+    std::vector<osg::Vec3d> points;
+    if (lattice.blend(*grid, points))
+        for (const osg::Vec3d& p : points)
+            if (!finite(p))
+                std::abort(); // the reader let poses through whose blend is not finite
+    grid->setUpdateCallback(&lattice);
+    osg::ref_ptr<osgUtil::UpdateVisitor> update = new osgUtil::UpdateVisitor;
+    grid->accept(*update);
+    Exercise e;
+    grid->accept(e);
+    grid->setUpdateCallback(nullptr);
+}
+
 } // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)
@@ -338,6 +399,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
     addTemplates(t1.get(), t2.get());
     addAttachmentTemplates();
     addAnchorTemplates();
+    addLatticeTemplates();
     writeTemplateSeeds();
     return 0;
 }
@@ -356,6 +418,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         osgDB::ReaderWriter::ReadResult rr = reader->readObject(in, options);
         if (auto* a = dynamic_cast<osgTrilinear::Anchor*>(rr.getObject()))
             exercise(*a);
+        else if (auto* l = dynamic_cast<osgTrilinear::UpdateLattice*>(rr.getObject()))
+            exercise(*l);
         return 0;
     }
     osgDB::ReaderWriter::ReadResult rr = reader->readNode(in, options);

@@ -59,7 +59,7 @@ std::vector<osg::observer_ptr<DeformationNode>> deformedNodes(osg::Node& root)
     return v.nodes;
 }
 
-osg::ref_ptr<osgViewer::View> addView(osgViewer::CompositeViewer& viewer, osg::GraphicsContext* gc,
+osg::ref_ptr<osgViewer::View> addView(osgViewer::CompositeViewer& viewer, HeadlessContext* gc,
                                       int slot, osg::Node* scene)
 {
     osg::ref_ptr<osgViewer::View> view = new osgViewer::View;
