@@ -101,7 +101,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"anchor-nested-vertex-word.osgt", "Anchor::Vertices: 'x' is not a vertex index"},
         BadFile{"anchor-nested-position-zero-sum.osgt",
                 "Anchor::Position: barycentric coordinates sum to zero"},
-        BadFile{"anchor-nested-tangent-inf.osgb", "Anchor::TangentPoint: a value is not finite"}),
+        BadFile{"anchor-nested-tangent-inf.osgb", "Anchor::TangentPoint: a value is not finite"},
+        BadFile{"grid-without-points.osgt", "resolution 2x832x1024 without its control points"},
+        BadFile{"grid-without-points.osgb", "resolution 2x832x1024 without its control points"},
+        BadFile{"pose-name-huge.osgb", "UpdateLattice::Poses: a name of 2147483632 bytes"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;

@@ -74,17 +74,22 @@ osg::ref_ptr<osg::Group> makeScene(osgAnimation::BasicAnimationManager* manager)
 
 } // namespace
 
-TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
+class KeyframedLatticeFile : public ::testing::TestWithParam<std::string>
+{
+};
+
+// Text and binary (the binary file is also the base of the bad-file samples of pose names).
+TEST_P(KeyframedLatticeFile, RoundTripPlaysThePosesAtTheKeyedTimes)
 {
     usePluginsOfThisBuild();
+    const std::string file = perTest("keyed." + GetParam());
     osg::ref_ptr<osg::Group> original = makeScene(new osgAnimation::BasicAnimationManager);
-    ASSERT_TRUE(osgDB::writeNodeFile(*original, perTest("keyed.osgt")));
-    const std::string text = readText(perTest("keyed.osgt"));
+    ASSERT_TRUE(osgDB::writeNodeFile(*original, file));
+    const std::string text = readText(file);
     EXPECT_EQ(text.find("Unsupported wrapper"), std::string::npos);
     EXPECT_NE(text.find("osgTrilinear::UpdateLattice"), std::string::npos);
 
-    osg::ref_ptr<osg::Group> root =
-        dynamic_cast<osg::Group*>(osgDB::readRefNodeFile(perTest("keyed.osgt")).get());
+    osg::ref_ptr<osg::Group> root = dynamic_cast<osg::Group*>(osgDB::readRefNodeFile(file).get());
     ASSERT_TRUE(root);
     DeformationGrid* grid = dynamic_cast<DeformationGrid*>(root->getChild(0));
     ASSERT_TRUE(grid);
@@ -118,6 +123,10 @@ TEST(KeyframedLattice, FileRoundTripPlaysThePosesAtTheKeyedTimes)
     attachtest::update(root.get(), 4, 2.0);
     EXPECT_EQ(grid->getControlPoints(), pose(-2.0));
 }
+
+INSTANTIATE_TEST_SUITE_P(Formats, KeyframedLatticeFile, ::testing::Values("osgt", "osgb"),
+                         [](const ::testing::TestParamInfo<std::string>& info)
+                         { return info.param; });
 
 TEST(KeyframedLattice, BadPosesAreRefused)
 {

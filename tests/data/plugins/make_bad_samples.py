@@ -163,3 +163,26 @@ write("anchors-nested-count-huge.osgb",
       replace_unique(nested_b, b"\x01" + struct.pack("<II", 3, 2),
                      b"\x01" + struct.pack("<II", 3, 100000)))
 print("wrote", len(os.listdir(out)), "samples into", out)
+
+# A grid whose resolution is not 1x1x1 without its ControlPoints: refused before the 2.5 million
+# identity points of 2x832x1024 are made. Binary: the points' presence flag cleared, the list cut
+# and the object's block size (after its class name) patched to the shorter file.
+write("grid-without-points.osgt",
+      b"\n".join(lines[: first - 1] + [l for l in lines[first - 1 :] if l.startswith(b"}")][-1:])
+      .replace(b"Resolution 2 3 4", b"Resolution 2 832 1024") + b"\n")
+flag = grid_b.index(res + count) + len(res)
+end = flag + len(count) + 8 + 60 * 24  # the count, the list's block size, the points
+cut = grid_b[:flag] + b"\x00" + grid_b[end:]
+cut = cut.replace(res, struct.pack("<3i", 2, 832, 1024), 1)
+name = b"osgTrilinear::DeformationGrid"
+size_at = cut.index(name) + len(name)
+write("grid-without-points.osgb",
+      cut[:size_at] + struct.pack("<q", len(cut) - size_at) + cut[size_at + 8 :])
+
+# UpdateLattice: a pose name whose size word is 2 GB (osgDB's readWrappedString would allocate it
+# before reading), from the binary file of the keyframed-lattice test.
+with open(os.path.join(src, "Formats_KeyframedLatticeFile_RoundTripPlaysThePosesAtTheKeyedTimes_osgb_"
+                       "keyed.osgb"), "rb") as f:
+    keyed_b = f.read()
+at = keyed_b.index(struct.pack("<i", 4) + b"bend", keyed_b.index(b"osgTrilinear::UpdateLattice"))
+write("pose-name-huge.osgb", keyed_b[:at] + struct.pack("<i", 0x7FFFFFF0) + keyed_b[at + 4 :])
