@@ -102,6 +102,7 @@ TEST_P(PagedGLTest, TilesDrawLikeTheirBakeAndLeaveNoStateWhenExpired)
         EXPECT_FALSE(tileLeft(scene, everDrawn))
             << "expired tiles or their deformations are still alive";
         EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u); // the grid's
+        stopPager(*pager);
     }
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 0u);
     removeTileFiles(dir);

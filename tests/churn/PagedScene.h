@@ -15,6 +15,7 @@
 #include <osg/Geometry>
 #include <osg/PagedLOD>
 #include <osg/observer_ptr>
+#include <osgDB/DatabasePager>
 #include <osgDB/WriteFile>
 
 #include <gtest/gtest.h>
@@ -272,6 +273,17 @@ inline void removeTileFiles(const std::string& dir)
         std::remove((dir + "/below_" + std::to_string(k) + ".osgb").c_str());
     }
     rmdir(dir.c_str());
+}
+
+/** Stops the pager's threads and joins them. DatabasePager::cancel() waits until its threads no
+ *  longer run, but never joins them (nor does its destructor): ThreadSanitizer reports each as a
+ *  leaked thread at exit. Called when the test renders no more frames (a frame would start new
+ *  threads). */
+inline void stopPager(osgDB::DatabasePager& pager)
+{
+    pager.cancel();
+    for (unsigned int i = 0; i < pager.getNumDatabaseThreads(); ++i)
+        pager.getDatabaseThread(i)->join();
 }
 
 } // namespace pagedtest

@@ -7,8 +7,8 @@
 // unseen for a frame go when the next frame's cull begins); resident memory is flat after the
 // warm-up.
 //
-// 1,000 frames by default (.ci/run); OSGTRILINEAR_SOAK_FRAMES sets the count (scripts/soak.sh:
-// 10,000). The memory check is made from frame 2,000 on (a frame 1,000 mark and the last frame)
+// 1,000 frames by default (.ci/run's Release pass; 300 under the sanitizers);
+// OSGTRILINEAR_SOAK_FRAMES sets the count (scripts/soak.sh: 10,000). The memory check is made from frame 2,000 on (a frame 1,000 mark and the last frame)
 // in a build without sanitizers; shorter runs print the figures only.
 #include <osgTrilinear/HeadlessContext>
 #include <osgTrilinear/Statistics>
@@ -147,7 +147,7 @@ private:
 
 TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
 {
-    const unsigned int frames = framesFromEnvironment("OSGTRILINEAR_SOAK_FRAMES", 1000u);
+    const unsigned int frames = framesFromEnvironment("OSGTRILINEAR_SOAK_FRAMES", sanitized() ? 300u : 1000u);
     osgDB::Registry::instance()->getLibraryFilePathList().push_front(OSGTRILINEAR_PLUGIN_LIB_DIR);
     const std::string dir = makeTempDir();
     ASSERT_FALSE(dir.empty());
@@ -213,7 +213,7 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
             EXPECT_GE(maxCached, 3u) << "tiles' deformations were drawn";
         }
         viewer->stopThreading();
-        pager->cancel(); // its threads joined before the scene goes
+        stopPager(*pager);
     }
     std::printf("soak: %u frames, 2 views, %u expiries, at most %u cached paths (%u live), RSS "
                 "frame 200 %.1f MiB, frame 1000 %.1f MiB, frame %u %.1f MiB\n",
