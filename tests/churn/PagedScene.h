@@ -99,11 +99,16 @@ public:
     void operator()(osg::Node* node, osg::NodeVisitor* nv) override
     {
         frame = nv->getFrameStamp() ? nv->getFrameStamp()->getFrameNumber() : 0;
-        distance = nv->getDistanceToViewPoint(static_cast<osg::LOD*>(node)->getCenter(), true);
+        const osg::LOD* lod = static_cast<osg::LOD*>(node);
+        distance = nv->getDistanceToViewPoint(lod->getCenter(), true);
+        if (lod->getNumChildren() > 0 && lod->getMinRange(0) <= distance &&
+            distance < lod->getMaxRange(0))
+            enteredFrame = frame;
         traverse(node, nv);
     }
     unsigned int frame = ~0u;
-    float distance = 0.0f;
+    float distance = 0.0f;           ///< seen by the last cull that reached the LOD
+    unsigned int enteredFrame = ~0u; ///< the last frame a cull (of any view) entered the tile
 };
 
 struct PagedTile
@@ -115,6 +120,11 @@ struct PagedTile
     {
         return probe->frame == frameNumber && lod->getNumChildren() > 0 &&
                lod->getMinRange(0) <= probe->distance && probe->distance < lod->getMaxRange(0);
+    }
+    /** Entered by the cull of any view in frameNumber (drawnIn(): by the last cull). */
+    bool enteredIn(unsigned int frameNumber) const
+    {
+        return probe->enteredFrame == frameNumber && lod->getNumChildren() > 0;
     }
 };
 
@@ -182,13 +192,14 @@ public:
         return bakeDeformations(*oracle);
     }
 
-    /** The deformation nodes the cull entered in frameNumber (the grid and drawn tiles' ones). */
-    std::vector<osg::observer_ptr<DeformationNode>>
-    deformationsDrawn(unsigned int frameNumber) const
+    /** The deformation nodes the cull entered in frameNumber (the grid and drawn tiles' ones):
+     *  the last cull's, or with anyView those of every view's cull. */
+    std::vector<osg::observer_ptr<DeformationNode>> deformationsDrawn(unsigned int frameNumber,
+                                                                      bool anyView = false) const
     {
         std::vector<osg::observer_ptr<DeformationNode>> d{grid.get()};
         for (const PagedTile& t : above)
-            if (t.drawnIn(frameNumber))
+            if (anyView ? t.enteredIn(frameNumber) : t.drawnIn(frameNumber))
             {
                 osg::Group* tile = t.lod->getChild(0)->asGroup();
                 for (unsigned int i = 0; tile && i < tile->getNumChildren(); ++i)

@@ -3,13 +3,14 @@
 // (tiles streamed by the DatabasePager, loaded and expired all along), below an animated grid,
 // with random edits from a fixed seed (control points, interpolation, evaluation mode, normal
 // method, the grid's resolution, the corners of the tiles' cuboids). At every frame the cached
-// paths are at most the deformed paths of the graph of this frame and the one before (paths
-// unseen for a frame go when the next frame's cull begins); resident memory is flat after the
-// warm-up.
+// paths are at most the deformed paths the views entered in this frame and the one before (paths
+// unseen for a frame go when the next frame's cull begins: loaded tiles out of range keep none);
+// resident memory is flat after the warm-up.
 //
 // 1,000 frames by default (.ci/run's Release pass; 300 under the sanitizers);
-// OSGTRILINEAR_SOAK_FRAMES sets the count (scripts/soak.sh: 10,000). The memory check is made from frame 2,000 on (a frame 1,000 mark and the last frame)
-// in a build without sanitizers; shorter runs print the figures only.
+// OSGTRILINEAR_SOAK_FRAMES sets the count (scripts/soak.sh: 10,000). The memory check is made from
+// frame 2,000 on (a frame 1,000 mark and the last frame) in a build without sanitizers; shorter
+// runs print the figures only.
 #include <osgTrilinear/HeadlessContext>
 #include <osgTrilinear/Statistics>
 
@@ -36,29 +37,6 @@ namespace
 
 const int Side = 32; // each view's viewport
 
-// The deformation nodes the graph holds now (a tree: a node is one path), as observers: the
-// count of those of this frame and the one before bounds the cached paths.
-class DeformedNodes : public osg::NodeVisitor
-{
-public:
-    DeformedNodes() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
-    void apply(osg::Transform& t) override
-    {
-        if (DeformationNode* d = dynamic_cast<DeformationNode*>(&t))
-            if (!d->isLinear())
-                nodes.push_back(d);
-        traverse(t);
-    }
-    std::vector<osg::observer_ptr<DeformationNode>> nodes;
-};
-
-std::vector<osg::observer_ptr<DeformationNode>> deformedNodes(osg::Node& root)
-{
-    DeformedNodes v;
-    root.accept(v);
-    return v.nodes;
-}
-
 osg::ref_ptr<osgViewer::View> addView(osgViewer::CompositeViewer& viewer, HeadlessContext* gc,
                                       int slot, osg::Node* scene)
 {
@@ -70,6 +48,8 @@ osg::ref_ptr<osgViewer::View> addView(osgViewer::CompositeViewer& viewer, Headle
     camera->setDrawBuffer(gc->getDefaultBuffer());
     camera->setReadBuffer(gc->getDefaultBuffer());
     camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+    // Every path below a tile in range is entered (the bound below counts those).
+    camera->setCullingMode(osg::CullSettings::NO_CULLING);
     camera->setProjectionMatrix(osg::Matrixd::perspective(50.0, 1.0, 0.5, 100.0));
     view->setSceneData(scene);
     viewer.addView(view.get());
@@ -147,7 +127,8 @@ private:
 
 TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
 {
-    const unsigned int frames = framesFromEnvironment("OSGTRILINEAR_SOAK_FRAMES", sanitized() ? 300u : 1000u);
+    const unsigned int frames =
+        framesFromEnvironment("OSGTRILINEAR_SOAK_FRAMES", sanitized() ? 300u : 1000u);
     osgDB::Registry::instance()->getLibraryFilePathList().push_front(OSGTRILINEAR_PLUGIN_LIB_DIR);
     const std::string dir = makeTempDir();
     ASSERT_FALSE(dir.empty());
@@ -182,17 +163,18 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
                     osg::Vec3d(0, 0, 1)));
             edits.apply(f);
             viewer->frame();
-            // The graph this frame culled (the pager merged and removed tiles before the cull).
-            const std::vector<osg::observer_ptr<DeformationNode>> now = deformedNodes(*scene.root);
+            // The deformations the two views' culls entered in this frame.
+            const std::vector<osg::observer_ptr<DeformationNode>> now =
+                scene.deformationsDrawn(viewer->getViewerFrameStamp()->getFrameNumber(), true);
             // (The pager expires a tile 0.1 s of reference time after its last traversal.)
             std::this_thread::sleep_for(std::chrono::microseconds(500));
-            // Culled before or in this frame: at most the paths of this frame's graph and the
-            // one before (alive: expired tiles are deleted by the pager's thread).
+            // At most the paths entered in this frame and the one before, as far as their nodes
+            // live (expired tiles are deleted by the pager's thread).
             const unsigned int live = aliveUnion(now, previous);
             const unsigned int cached = getDeformationStatistics().cachedPaths;
             if (cached > live && ++overBound <= 5)
                 ADD_FAILURE() << "frame " << f << ": " << cached << " cached paths, " << live
-                              << " deformed paths alive in this frame's graph and the one before";
+                              << " deformed paths entered in this frame and the one before";
             maxCached = std::max(maxCached, cached);
             maxLive = std::max(maxLive, live);
             previous = now;
