@@ -104,7 +104,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"anchor-nested-tangent-inf.osgb", "Anchor::TangentPoint: a value is not finite"},
         BadFile{"grid-without-points.osgt", "resolution 2x832x1024 without its control points"},
         BadFile{"grid-without-points.osgb", "resolution 2x832x1024 without its control points"},
-        BadFile{"pose-name-huge.osgb", "UpdateLattice::Poses: a name of 2147483632 bytes"}),
+        BadFile{"pose-name-huge.osgb", "UpdateLattice::Poses: a name of 2147483632 bytes"},
+        BadFile{"pose-name-unterminated.osgt",
+                "UpdateLattice::Poses: the file ends inside a name"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;

@@ -21,6 +21,7 @@
 #include <locale>
 #include <sstream>
 #include <string>
+#include <typeinfo>
 
 namespace osgTrilinear
 {
@@ -200,40 +201,88 @@ inline bool readDomain(osgDB::InputStream& is, const std::string& where, osg::Bo
     return true;
 }
 
-/** Reads a wrapped (quoted) string of at most maxLength bytes. osgDB's binary readWrappedString
- *  sizes the string by the size word in the file before reading it (one mutated byte: gigabytes);
- *  here the size is read and bounded first. (Text is read a character at a time: no size.) */
+/** The text stream under an ASCII (.osgt) InputStream, else null (binary; XML, whose iterator
+ *  reads from its parsed tree). osgDB keeps the iterator protected: a member pointer formed in a
+ *  derived class reaches it without casting the stream. */
+struct InputIteratorAccess : osgDB::InputStream
+{
+    static std::istream* asciiStreamOf(osgDB::InputStream& is)
+    {
+        osg::ref_ptr<osgDB::InputIterator> osgDB::InputStream::*member = &InputIteratorAccess::_in;
+        osgDB::InputIterator* in = (is.*member).get();
+        if (is.isBinary() || !in ||
+            std::string(typeid(*in).name()).find("AsciiInputIterator") == std::string::npos)
+            return nullptr;
+        return in->getStream();
+    }
+};
+
+/** Reads a wrapped (quoted) string of at most maxLength bytes. osgDB's readWrappedString trusts
+ *  what it reads: binary, it sizes the string by the size word in the file before reading it
+ *  (one mutated byte: gigabytes); text, a file that ends inside the quotes loops for ever,
+ *  appending the last character (its read at the end of the file is never checked). Here the
+ *  binary size is bounded first, and text is read from the stream a character at a time, in
+ *  osgDB's format (backslash escapes; an unquoted word ends at a space or a line end). */
 inline bool readBoundedString(osgDB::InputStream& is, const std::string& where, std::string& s,
                               unsigned int maxLength)
 {
-    if (!is.isBinary())
+    const std::string tooLong = "a name of more than " + std::to_string(maxLength) + " bytes";
+    s.clear();
+    if (is.isBinary())
     {
-        is.readWrappedString(s);
+        int size = 0;
+        is >> size;
         if (failedBefore(is))
             return false;
-        if (s.size() > maxLength)
+        if (size < 0 || unsigned(size) > maxLength)
             return fail(is, where,
-                        "a name of " + std::to_string(s.size()) + " bytes (at most " +
+                        "a name of " + std::to_string(size) + " bytes (at most " +
                             std::to_string(maxLength) + ")");
+        // A character at a time: each read checks the stream (readCharArray does not).
+        s.assign(std::size_t(size), '\0');
+        for (char& c : s)
+        {
+            is >> c;
+            if (failedBefore(is))
+                return false;
+        }
         return true;
     }
-    int size = 0;
-    is >> size;
-    if (failedBefore(is))
-        return false;
-    if (size < 0 || unsigned(size) > maxLength)
-        return fail(is, where,
-                    "a name of " + std::to_string(size) + " bytes (at most " +
-                        std::to_string(maxLength) + ")");
-    // A character at a time: each read checks the stream (readCharArray does not).
-    s.assign(std::size_t(size), '\0');
-    for (char& c : s)
+    std::istream* in = InputIteratorAccess::asciiStreamOf(is);
+    if (!in)
     {
-        is >> c;
-        if (failedBefore(is))
-            return false;
+        is.readWrappedString(s); // XML (not reached by bad sizes: its text is parsed already)
+        return !failedBefore(is);
     }
-    return true;
+    char c = 0;
+    do
+        if (!in->get(c))
+            return fail(is, where, "the file ends before a name");
+    while (c == ' ' || c == '\n' || c == '\r' || c == '\t');
+    if (c != '"')
+    {
+        while (c != ' ' && c != '\n' && c != '\r')
+        {
+            if (s.size() >= maxLength)
+                return fail(is, where, tooLong);
+            s += c;
+            if (!in->get(c))
+                return true; // the word ends the file
+        }
+        return true;
+    }
+    for (;;)
+    {
+        if (!in->get(c))
+            return fail(is, where, "the file ends inside a name");
+        if (c == '"')
+            return true;
+        if (c == '\\' && !in->get(c))
+            return fail(is, where, "the file ends inside a name");
+        if (s.size() >= maxLength)
+            return fail(is, where, tooLong);
+        s += c;
+    }
 }
 
 inline bool isUnitCube(const osg::BoundingBoxd& b)

@@ -186,3 +186,10 @@ with open(os.path.join(src, "Formats_KeyframedLatticeFile_RoundTripPlaysThePoses
     keyed_b = f.read()
 at = keyed_b.index(struct.pack("<i", 4) + b"bend", keyed_b.index(b"osgTrilinear::UpdateLattice"))
 write("pose-name-huge.osgb", keyed_b[:at] + struct.pack("<i", 0x7FFFFFF0) + keyed_b[at + 4 :])
+
+# A text file that ends inside a pose name (osgDB's readWrappedString loops there for ever).
+with open(os.path.join(src, "Formats_KeyframedLatticeFile_RoundTripPlaysThePosesAtTheKeyedTimes_osgt_"
+                       "keyed.osgt"), "rb") as f:
+    keyed_t = f.read()
+at = keyed_t.index(b'"bend"', keyed_t.index(b"osgTrilinear::UpdateLattice"))
+write("pose-name-unterminated.osgt", keyed_t[: at + 4])
