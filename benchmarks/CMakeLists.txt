@@ -18,7 +18,7 @@ add_library(osgtrilinear_bench_support STATIC
     common/MinimalDeformGroup.cpp
     ${OSGTRILINEAR_BENCH_EMBEDDED_SHADERS})
 target_include_directories(osgtrilinear_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(osgtrilinear_bench_support PUBLIC osgTrilinear::Headless)
+target_link_libraries(osgtrilinear_bench_support PUBLIC osgTrilinear::Headless osgTrilinear::osgTrilinear)
 
 add_executable(osgtrilinear_bench_math osgtrilinear_bench_math.cpp)
 target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear benchmark::benchmark)
@@ -80,7 +80,7 @@ endif()
 # The per-frame cost of following the fixed-function state below a deformation (the internal
 # FixedFunctionState.cpp compiled in).
 add_executable(osgtrilinear_bench_state osgtrilinear_bench_state.cpp
-    ${PROJECT_SOURCE_DIR}/osgTrilinear/src/FixedFunctionState.cpp)
+    ${PROJECT_SOURCE_DIR}/osgTrilinear/src/state/FixedFunctionState.cpp)
 target_include_directories(osgtrilinear_bench_state PRIVATE ${PROJECT_SOURCE_DIR}/osgTrilinear/src)
 target_include_directories(osgtrilinear_bench_state SYSTEM PRIVATE ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(osgtrilinear_bench_state PRIVATE ${OPENSCENEGRAPH_LIBRARIES}
