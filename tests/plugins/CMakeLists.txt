@@ -32,7 +32,8 @@ add_executable(osgTrilinearPluginsTest
     KeyframedLatticeTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
-target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice GTest::gtest_main)
+target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
+    GTest::gtest_main)
 add_dependencies(osgTrilinearPluginsTest osgdb_serializers_osgtrilinear osgdb_deform)
 gtest_discover_tests(osgTrilinearPluginsTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${plugin_test_env}")
