@@ -9,6 +9,21 @@ function(osgtrilinear_library_properties target)
         INSTALL_RPATH "$ORIGIN")
 endfunction()
 
+# A library of a part (the folder of the calling CMakeLists): its public include/ folder for
+# the build and the install, and its installed library and headers.
+function(osgtrilinear_part_library target)
+    osgtrilinear_library_properties(${target})
+    target_include_directories(${target} PUBLIC
+        $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    install(TARGETS ${target} EXPORT osgTrilinearTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/osgTrilinear
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
 # The parts, each a library with its own include/ and src/ (docs/ARCHITECTURE.md): the math
 # core first, the nodes (this folder), then what builds on them.
 add_subdirectory(math)
@@ -87,7 +102,7 @@ target_include_directories(osgTrilinear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_library(osgTrilinear::osgTrilinear ALIAS osgTrilinear)
 target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_LIBRARY
     OSGTRILINEAR_VERSION_STRING="${PROJECT_VERSION}")
-osgtrilinear_library_properties(osgTrilinear)
+osgtrilinear_part_library(osgTrilinear)
 # Where the installed plugins lie, relative to the installed library (src/nodes/PluginFolder.cpp).
 cmake_path(ABSOLUTE_PATH OSGTRILINEAR_PLUGIN_INSTALL_DIR BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}"
     OUTPUT_VARIABLE plugin_install_dir)
@@ -95,9 +110,6 @@ file(RELATIVE_PATH plugin_dir_from_libdir "${CMAKE_INSTALL_FULL_LIBDIR}" "${plug
 target_compile_definitions(osgTrilinear PRIVATE
     OSGTRILINEAR_PLUGIN_DIR_FROM_LIBDIR="${plugin_dir_from_libdir}")
 target_link_libraries(osgTrilinear PRIVATE ${CMAKE_DL_LIBS})
-target_include_directories(osgTrilinear PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # OpenSceneGraph has no imported targets: the installed package finds it again on the user's
 # machine (cmake/osgTrilinearConfig.cmake.in) instead of exporting this machine's paths.
 target_include_directories(osgTrilinear SYSTEM PUBLIC
@@ -105,11 +117,6 @@ target_include_directories(osgTrilinear SYSTEM PUBLIC
 target_link_libraries(osgTrilinear PUBLIC osgTrilinearMath glm::glm
     "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>")
 
-install(TARGETS osgTrilinear EXPORT osgTrilinearTargets
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_subdirectory(lattice)
 add_subdirectory(attachment)

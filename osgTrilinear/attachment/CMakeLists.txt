@@ -19,13 +19,5 @@ add_library(osgTrilinearAttachment SHARED ${OSGTRILINEAR_ATTACHMENT_SOURCES}
 add_library(osgTrilinear::Attachment ALIAS osgTrilinearAttachment)
 set_target_properties(osgTrilinearAttachment PROPERTIES EXPORT_NAME Attachment)
 target_compile_definitions(osgTrilinearAttachment PRIVATE OSGTRILINEAR_ATTACHMENT_LIBRARY)
-osgtrilinear_library_properties(osgTrilinearAttachment)
-target_include_directories(osgTrilinearAttachment PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+osgtrilinear_part_library(osgTrilinearAttachment)
 target_link_libraries(osgTrilinearAttachment PUBLIC osgTrilinear)
-install(TARGETS osgTrilinearAttachment EXPORT osgTrilinearTargets
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

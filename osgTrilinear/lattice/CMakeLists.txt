@@ -17,13 +17,5 @@ add_library(osgTrilinearLattice SHARED ${OSGTRILINEAR_LATTICE_SOURCES}
 add_library(osgTrilinear::Lattice ALIAS osgTrilinearLattice)
 set_target_properties(osgTrilinearLattice PROPERTIES EXPORT_NAME Lattice)
 target_compile_definitions(osgTrilinearLattice PRIVATE OSGTRILINEAR_LATTICE_LIBRARY)
-osgtrilinear_library_properties(osgTrilinearLattice)
-target_include_directories(osgTrilinearLattice PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+osgtrilinear_part_library(osgTrilinearLattice)
 target_link_libraries(osgTrilinearLattice PUBLIC osgTrilinear)
-install(TARGETS osgTrilinearLattice EXPORT osgTrilinearTargets
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -39,17 +39,9 @@ add_library(osgTrilinearMath SHARED ${OSGTRILINEAR_MATH_SOURCES} ${OSGTRILINEAR_
 add_library(osgTrilinear::math ALIAS osgTrilinearMath)
 set_target_properties(osgTrilinearMath PROPERTIES EXPORT_NAME math)
 target_compile_definitions(osgTrilinearMath PRIVATE OSGTRILINEAR_MATH_LIBRARY)
-osgtrilinear_library_properties(osgTrilinearMath)
-target_include_directories(osgTrilinearMath PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+osgtrilinear_part_library(osgTrilinearMath)
 target_link_libraries(osgTrilinearMath PUBLIC glm::glm)
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     target_link_options(osgTrilinearMath PRIVATE "LINKER:--no-undefined")
 endif()
 
-install(TARGETS osgTrilinearMath EXPORT osgTrilinearTargets
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/osgTrilinear DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

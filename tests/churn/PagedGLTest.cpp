@@ -54,6 +54,7 @@ TEST_P(PagedGLTest, TilesDrawLikeTheirBakeAndLeaveNoStateWhenExpired)
         pager->registerPagedLODs(scene.root.get()); // (those the pager did not load itself)
 
         std::vector<osg::observer_ptr<DeformationNode>> previous;
+        EnteredWindow window;
         unsigned int samples = 0, maxTiles = 0, expiries = 0, maxCached = 0;
         std::vector<bool> loaded(scene.above.size(), false);
         for (unsigned int i = 0; i < Frames; ++i)
@@ -65,9 +66,12 @@ TEST_P(PagedGLTest, TilesDrawLikeTheirBakeAndLeaveNoStateWhenExpired)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
             const std::vector<osg::observer_ptr<DeformationNode>> drawn =
                 scene.deformationsDrawn(f.frameNumber);
-            // The paths entered in this frame and the one before, as far as their nodes live.
+            // At least the paths entered in this frame and the one before, as far as their
+            // nodes live; at most those entered in the grace period (getPathGraceFrames()).
+            window.push(drawn);
             const unsigned int cached = getDeformationStatistics().cachedPaths;
-            EXPECT_EQ(cached, aliveUnion(drawn, previous)) << "frame " << i;
+            EXPECT_GE(cached, aliveUnion(drawn, previous)) << "frame " << i;
+            EXPECT_LE(cached, window.alive()) << "frame " << i;
             maxCached = std::max(maxCached, cached);
             maxTiles = std::max(maxTiles, unsigned(drawn.size() - 1));
             for (const osg::observer_ptr<DeformationNode>& o : drawn)

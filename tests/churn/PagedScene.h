@@ -9,6 +9,7 @@
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
+#include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
 
 #include <osg/Geode>
@@ -24,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -225,6 +227,33 @@ inline unsigned int aliveUnion(const std::vector<osg::observer_ptr<DeformationNo
                 seen.push_back(o.get());
     return unsigned(seen.size());
 }
+
+/** The deformations entered in the frames whose paths may still be cached: the grace period
+ *  (getPathGraceFrames()) and the frame before it, up to this one. */
+class EnteredWindow
+{
+public:
+    void push(const std::vector<osg::observer_ptr<DeformationNode>>& entered)
+    {
+        _frames.push_back(entered);
+        while (_frames.size() > std::size_t(getPathGraceFrames()) + 2)
+            _frames.pop_front();
+    }
+
+    /** How many of them are alive (each once). */
+    unsigned int alive() const
+    {
+        std::vector<const DeformationNode*> seen;
+        for (const auto& list : _frames)
+            for (const osg::observer_ptr<DeformationNode>& o : list)
+                if (o.valid() && std::find(seen.begin(), seen.end(), o.get()) == seen.end())
+                    seen.push_back(o.get());
+        return unsigned(seen.size());
+    }
+
+private:
+    std::deque<std::vector<osg::observer_ptr<DeformationNode>>> _frames;
+};
 
 inline osg::Matrixd flightView(double x)
 {

@@ -154,7 +154,7 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
 
         Edits edits(scene);
         std::vector<bool> loaded(scene.above.size(), false);
-        std::vector<osg::observer_ptr<DeformationNode>> previous;
+        EnteredWindow window;
         for (unsigned int f = 1; f <= frames; ++f)
         {
             for (int v = 0; v < 2; ++v)
@@ -168,16 +168,16 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
                 scene.deformationsDrawn(viewer->getViewerFrameStamp()->getFrameNumber(), true);
             // (The pager expires a tile 0.1 s of reference time after its last traversal.)
             std::this_thread::sleep_for(std::chrono::microseconds(500));
-            // At most the paths entered in this frame and the one before, as far as their nodes
-            // live (expired tiles are deleted by the pager's thread).
-            const unsigned int live = aliveUnion(now, previous);
+            // At most the paths entered in the grace period (getPathGraceFrames()) up to this
+            // frame, as far as their nodes live (expired tiles are deleted by the pager's thread).
+            window.push(now);
+            const unsigned int live = window.alive();
             const unsigned int cached = getDeformationStatistics().cachedPaths;
             if (cached > live && ++overBound <= 5)
                 ADD_FAILURE() << "frame " << f << ": " << cached << " cached paths, " << live
                               << " deformed paths entered in this frame and the one before";
             maxCached = std::max(maxCached, cached);
             maxLive = std::max(maxLive, live);
-            previous = now;
             expiries += countExpiries(scene, loaded);
             if (f == 200)
                 rssWarm = residentBytes();

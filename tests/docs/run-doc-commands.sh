@@ -91,6 +91,8 @@ for doc in "${docs[@]}"; do
         # Compiled while the command lines run (it takes longer than they do).
         (
             if ! "${DOC_CXX:-c++}" -std=c++17 -fsyntax-only -I"$src/osgTrilinear/include" \
+                -I"$src/osgTrilinear/math/include" -I"$src/osgTrilinear/lattice/include" \
+                -I"$src/osgTrilinear/attachment/include" -I"$src/osgTrilinear/headless/include" \
                 "$program"; then
                 echo "docs test: the C++ program at line $(sed -n '1s/#line \([0-9]*\).*/\1/p' \
                     "$program") of $rel does not compile" >&2

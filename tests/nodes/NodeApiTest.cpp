@@ -148,7 +148,8 @@ TEST(NodeApiTest, SettingsChangeTheRevisionButNotTheGridRevision)
     g->setMaxCompositionResolution(16);
     EXPECT_EQ(g->getRevision(), r0 + 3);
     EXPECT_EQ(g->getGridRevision(), grid0);
-    g->setEvaluationMode(osgTrilinear::DeformationNode::HARDWARE); // the texture's filtering changes
+    g->setEvaluationMode(
+        osgTrilinear::DeformationNode::HARDWARE); // the texture's filtering changes
     EXPECT_EQ(g->getGridRevision(), grid0 + 1);
     g->setControlPoint(1, 1, 1, osg::Vec3d(0.5, 0.5, 0.7));
     EXPECT_EQ(g->getGridRevision(), grid0 + 2);

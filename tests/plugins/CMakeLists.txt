@@ -68,7 +68,7 @@ if(OSGTRILINEAR_BUILD_APPS)
     target_compile_definitions(osgTrilinearEditToolGLTest PRIVATE ${plugin_test_definitions}
         OSGTRILINEAR_EDIT_TOOL="$<TARGET_FILE:osgtrilinear_edit>")
     target_link_libraries(osgTrilinearEditToolGLTest PRIVATE osgTrilinear::Headless
-        osgTrilinear::osgTrilinear osgTrilinearSceneSupport osgTrilinearTestSupport
+        osgTrilinear::Lattice osgTrilinear::Attachment osgTrilinearSceneSupport osgTrilinearTestSupport
         GTest::gtest_main)
     add_dependencies(osgTrilinearEditToolGLTest osgtrilinear_edit osgdb_serializers_osgtrilinear
         osgdb_deform)

@@ -94,9 +94,10 @@ struct KeepRule
                registry.framesStarted - c->second.generation > IdleFrames;
     }
 
-    /** Whether each node of the path is still a child of the one before it. Walked up from the
-     *  deformation node that owns the path (alive): a node is dereferenced only once it is
-     *  known to be a parent of a live node (a deleted group leaves its children's parent lists). */
+    /** Whether each node of the path is still a child of the one before it, and its root still
+     *  held by something. Walked up from the deformation node that owns the path (alive): a node
+     *  is dereferenced only once it is known to be a parent of a live node (a deleted group
+     *  leaves its children's parent lists). */
     static bool inGraph(const osg::NodePath& path)
     {
         for (std::size_t i = path.size(); i-- > 1;)
@@ -108,7 +109,9 @@ struct KeepRule
                              { return static_cast<const osg::Node*>(g) == above; }))
                 return false;
         }
-        return true;
+        // The cull visitor's paths start below the camera: a root no camera (or group) holds
+        // any more was taken out of its view (setSceneData() of another scene).
+        return path.empty() || path[0]->getNumParents() > 0;
     }
 };
 

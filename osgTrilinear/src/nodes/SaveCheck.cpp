@@ -115,16 +115,32 @@ private:
                std::string(osgGetVersion()) + "/, or set OSG_LIBRARY_PATH)";
     }
 
+public:
+    /** The callback that was installed before this one. */
+    osgDB::Registry::WriteFileCallback* next() const { return _next.get(); }
+
+private:
     osg::ref_ptr<osgDB::Registry::WriteFileCallback> _next;
 };
 
+// Installed when the library is loaded, taken back when it is unloaded: the Registry outlives a
+// nodekit that came with a plugin (osgviewer unloads its plugins in the Registry's destructor,
+// whose callback would then call into unmapped code).
 struct InstallSaveCheckOnLoad
 {
     InstallSaveCheckOnLoad()
     {
         osgDB::Registry* registry = osgDB::Registry::instance();
-        registry->setWriteFileCallback(new SaveCheck(registry->getWriteFileCallback()));
+        check = new SaveCheck(registry->getWriteFileCallback());
+        registry->setWriteFileCallback(check.get());
     }
+    ~InstallSaveCheckOnLoad()
+    {
+        osgDB::Registry* registry = osgDB::Registry::instance();
+        if (registry && registry->getWriteFileCallback() == check.get())
+            registry->setWriteFileCallback(check->next());
+    }
+    osg::ref_ptr<SaveCheck> check;
 } installSaveCheckOnLoad;
 
 } // namespace
