@@ -17,12 +17,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace plugintest
 {
@@ -221,9 +223,13 @@ inline std::string toolEnvironment()
 /** Runs a shell command; returns its exit status and appends its output to output. */
 inline int run(const std::string& command, std::string& output)
 {
-    const std::string log = "plugintest_command.log";
+    // A log of this process's own: ctest runs the tests (processes) in parallel in one folder.
+    static int count = 0;
+    const std::string log =
+        "plugintest_command_" + std::to_string(getpid()) + "_" + std::to_string(++count) + ".log";
     const int rc = std::system((command + " > " + log + " 2>&1").c_str());
     output += readText(log);
+    std::remove(log.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
 }
 
