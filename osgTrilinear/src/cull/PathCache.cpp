@@ -76,6 +76,12 @@ struct KeepRule
 
     /** Whether state last seen in seen goes; path: the path's nodes, checked to be still in the
      *  graph when it was not seen in the frame before (null: per-view state, no grace). */
+    /** Whether state last seen in seen was seen in the starting viewer's frame before. */
+    bool seenBefore(const FrameMark& seen) const
+    {
+        return hasPrevious && seen.counter == previous.counter && seen.frame == previous.frame;
+    }
+
     bool drops(const FrameMark& seen, const osg::NodePath* path = nullptr) const
     {
         if (seen.counter == previous.counter)
@@ -87,7 +93,12 @@ struct KeepRule
             if (!path)
                 return true;
             // (unsigned: a frame count that went back reads as far in the past)
-            return previous.frame - seen.frame > graceFrames || !inGraph(*path);
+            const unsigned int unseen = previous.frame - seen.frame;
+            if (unseen > graceFrames)
+                return true;
+            // Whether its nodes are still in the graph: when it is first missed (a subgraph
+            // removed), then every eighth frame (what was hidden, then removed).
+            return (unseen == 1 || unseen % 8 == 0) && !inGraph(*path);
         }
         auto c = registry.counters.find(seen.counter);
         return c == registry.counters.end() ||
@@ -226,6 +237,14 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
 
 void PathCache::sweep(const KeepRule& keep, Entries& dropped)
 {
+    // Most nodes have one path with no per-view state (nested paths): seen in the frame before,
+    // nothing of it goes.
+    if (_paths.size() == 1)
+    {
+        const DeformationPath& p = *_paths.begin()->second;
+        if (p.views.empty() && keep.seenBefore(p.lastSeen))
+            return;
+    }
     for (auto it = _paths.begin(); it != _paths.end();)
     {
         DeformationPath& p = *it->second;
