@@ -536,3 +536,47 @@ TEST(AppProgramGLTest, DerivedProgramsAreCachedAndKeepTheOtherStages)
 }
 
 } // namespace
+
+// Issue 22, point 8: a program that reads OSG's matrix uniforms in a context whose osg::State
+// does not set them (setUseModelViewAndProjectionUniforms(true)) draws nothing without a
+// deformation, while below one the derived program provides them: the application's mistake is
+// warned about once, naming the uniform. A program reading only the gl_ built-ins is not.
+TEST(AppProgramUniformsGLTest, OsgMatrixUniformsTheStateDoesNotSetAreWarnedOnce)
+{
+    const char* const osgUniformsVertex = R"(#version 120
+uniform mat4 osg_ModelViewProjectionMatrix;
+void main()
+{
+    gl_Position = osg_ModelViewProjectionMatrix * gl_Vertex;
+    gl_FrontColor = gl_Color;
+}
+)";
+    const char* const builtInVertex = R"(#version 120
+void main()
+{
+    gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+    gl_FrontColor = gl_Color;
+}
+)";
+    for (const bool osgUniforms : {true, false})
+    {
+        osg::ref_ptr<osg::Program> program = new osg::Program;
+        program->setName(osgUniforms ? "user_reads_osg_uniforms" : "user_reads_gl_builtins");
+        program->addShader(
+            new osg::Shader(osg::Shader::VERTEX, osgUniforms ? osgUniformsVertex : builtInVertex));
+        nodetest::ScopedNotifyCapture notes;
+        for (Placement placement : {Placement::Above, Placement::Below})
+        {
+            osg::ref_ptr<DeformationGrid> grid = bentGrid();
+            osg::ref_ptr<osg::Group> scene =
+                deformedScene(grid.get(), program.get(), placement, false);
+            ASSERT_TRUE(render(scene.get()).valid());
+            ASSERT_TRUE(render(scene.get()).valid());
+        }
+        unsigned int warnings = 0;
+        for (const std::string& m : notes->messages)
+            warnings += m.find("osg_ModelViewProjectionMatrix") != std::string::npos &&
+                        m.find("setUseModelViewAndProjectionUniforms") != std::string::npos;
+        EXPECT_EQ(warnings, osgUniforms ? 1u : 0u) << program->getName();
+    }
+}

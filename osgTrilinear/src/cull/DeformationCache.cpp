@@ -154,7 +154,8 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     if (programRoot)
         defineTexGenNodeModes(cv, programRoot->_parent, *stateSet);
     const bool programsAdapted =
-        !programRoot || _programs.endSubgraph(*programRoot, node.getEvaluationMode());
+        !programRoot ||
+        _programs.endSubgraph(*programRoot, node.getEvaluationMode(), cv.getState());
     if (programRoot && programsAdapted)
         deformDepths(depthSorted, cv, *programRoot, active.space);
     cv.popModelViewMatrix();

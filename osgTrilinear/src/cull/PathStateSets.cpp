@@ -156,7 +156,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
             v->lightingSet = true;
         }
         // The default program, the application's own or one derived from it.
-        ProgramBinding::bind(ss, v->program, reaching, mode);
+        ProgramBinding::bind(ss, v->program, reaching, mode, cv.getState());
     }
     // The outer grid's points are relative to its point origin: the translation to it goes into
     // the model-view matrix in double, so that what reaches the GPU stays small.

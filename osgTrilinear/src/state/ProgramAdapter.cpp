@@ -573,6 +573,37 @@ void resizeDerivedPrograms(unsigned int maxSize)
         s.second->resizeGLObjectBuffers(maxSize);
 }
 
+void warnOsgMatrixUniformsUnset(const osg::Program& program, const osg::State& state)
+{
+    if (state.getUseModelViewAndProjectionUniforms())
+        return;
+    // Each program is read once: whether it names a matrix uniform the State would set.
+    static OpenThreads::Mutex mutex;
+    static std::vector<osg::observer_ptr<const osg::Program>> read;
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+        for (auto it = read.begin(); it != read.end();)
+        {
+            if (it->get() == &program)
+                return;
+            it = it->valid() ? std::next(it) : read.erase(it);
+        }
+        read.emplace_back(&program);
+    }
+    const char* const names[] = {"osg_ModelViewMatrix", "osg_ModelViewProjectionMatrix",
+                                 "osg_ProjectionMatrix", "osg_NormalMatrix"};
+    for (unsigned int i = 0; i < program.getNumShaders(); ++i)
+        for (const char* name : names)
+            if (program.getShader(i)->getShaderSource().find(name) != std::string::npos)
+            {
+                OSG_WARN << "osgTrilinear: the program \"" << program.getName() << "\" reads "
+                         << name << ", which this context's osg::State does not set "
+                         << "(setUseModelViewAndProjectionUniforms(true)): without a deformation "
+                         << "it draws nothing; below one the deformation provides it" << std::endl;
+                return;
+            }
+}
+
 void warnProgramOnCpu(const osg::Object& object, const std::string& reason)
 {
     static OpenThreads::Mutex mutex;

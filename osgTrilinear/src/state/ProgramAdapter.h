@@ -61,4 +61,10 @@ void resizeDefaultPrograms(unsigned int maxSize);
 /** Warns once per program (or StateSet) and reason that its subgraph is deformed on the CPU. */
 void warnProgramOnCpu(const osg::Object& object, const std::string& reason);
 
+/** Warns once per program when it reads OSG's matrix uniforms (osg_ModelViewMatrix, ...) in a
+ *  context whose osg::State does not set them (setUseModelViewAndProjectionUniforms()): without
+ *  the deformation such a program draws nothing, below it the derived program provides them,
+ *  so the application's mistake would show only where nothing deforms. */
+void warnOsgMatrixUniformsUnset(const osg::Program& program, const osg::State& state);
+
 } // namespace osgTrilinear

@@ -223,7 +223,7 @@ bool ProgramBinding::isBound(const osg::StateSet& stateSet, const ProgramSlot& s
 
 void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
                           const osgUtil::StateGraph* reachingGraph,
-                          DeformationNode::EvaluationMode mode)
+                          DeformationNode::EvaluationMode mode, const osg::State* state)
 {
     const osg::StateSet::RefAttributePair* reaching = reachingProgram(reachingGraph);
     const osg::Program* program = asProgram(reaching);
@@ -241,6 +241,8 @@ void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
         stateSet.setAttributeAndModes(getDefaultProgram(mode));
         return;
     }
+    if (state)
+        warnOsgMatrixUniformsUnset(*program, *state);
     osg::Program* derived = deformingProgram(*program, mode, nullptr);
     if (!derived || derived == program)
     {
@@ -272,7 +274,8 @@ void ProgramBinding::beginSubgraph(osgUtil::StateGraph& root)
     root.setUserData(nullptr);
 }
 
-bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode)
+bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode,
+                                 const osg::State* state)
 {
     bool substituted = false;
     Blocking blocking;
@@ -309,6 +312,8 @@ bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::Eva
                 }
                 child.second->setStateSet(copy);
                 substituted = true;
+                if (state)
+                    warnOsgMatrixUniformsUnset(*program, *state);
             }
             visit(*child.second);
         }

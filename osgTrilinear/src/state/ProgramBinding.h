@@ -49,7 +49,8 @@ public:
      *  the state reaching it (the default program where there is none, the application's own if
      *  it calls the nodekit's functions, else the derived one). */
     static void bind(osg::StateSet& stateSet, ProgramSlot& slot,
-                     const osgUtil::StateGraph* reaching, DeformationNode::EvaluationMode mode);
+                     const osgUtil::StateGraph* reaching, DeformationNode::EvaluationMode mode,
+                     const osg::State* state);
 
     /** Whether bind() would leave stateSet as it is. */
     static bool isBound(const osg::StateSet& stateSet, const ProgramSlot& slot,
@@ -60,7 +61,8 @@ public:
 
     /** After: substitutes the derived programs; false when a program cannot be adapted, with the
      *  subgraph's render leaves of this frame removed (draw it on the CPU instead). */
-    bool endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode);
+    bool endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode,
+                     const osg::State* state);
 
 private:
     OpenThreads::Mutex _mutex;
