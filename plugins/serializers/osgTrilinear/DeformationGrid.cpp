@@ -14,6 +14,9 @@
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>
 
+#include <OpenThreads/Mutex>
+#include <OpenThreads/ScopedLock>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -110,7 +113,47 @@ struct PendingResolution
     }
 };
 
-thread_local PendingResolution pending;
+// The resolutions pending, one per stream being read (the pager reads on a thread of its own).
+// A list under a lock, not a thread_local: a plugin's thread-local storage outlives its dlclose()
+// in LeakSanitizer's view of the threads, whose exit-time scan then crashes on it.
+class PendingResolutions
+{
+public:
+    /** Forgets what is pending on the stream, then keeps p (when it names a stream). */
+    void set(const osgDB::InputStream& is, const PendingResolution& p)
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
+        _list.erase(std::remove_if(_list.begin(), _list.end(),
+                                   [&is](const PendingResolution& q) { return q.stream == &is; }),
+                    _list.end());
+        if (p.stream)
+            _list.push_back(p);
+    }
+
+    /** Takes what is pending for this node of this stream; false when nothing is. */
+    bool take(const osgDB::InputStream& is, const DeformationGrid& node, PendingResolution& out)
+    {
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
+        for (auto it = _list.begin(); it != _list.end(); ++it)
+            if (it->of(is, node))
+            {
+                out = *it;
+                _list.erase(it);
+                return true;
+            }
+        return false;
+    }
+
+private:
+    OpenThreads::Mutex _mutex;
+    std::vector<PendingResolution> _list;
+};
+
+PendingResolutions& pendingResolutions()
+{
+    static PendingResolutions* pending = new PendingResolutions; // (read during static teardown)
+    return *pending;
+}
 
 // The resolution is checked against math::Grid's caps before anything is allocated.
 bool readResolution(osgDB::InputStream& is, DeformationGrid& node)
@@ -143,12 +186,12 @@ bool readResolution(osgDB::InputStream& is, DeformationGrid& node)
     if (kind < DeformationGrid::TRILINEAR || kind > DeformationGrid::CUBIC_BSPLINE)
         return ser::fail(is, "DeformationGrid::Resolution",
                          "unknown interpolation " + std::to_string(kind) + " (expected 0 to 2)");
-    pending = PendingResolution();
     if (osg::Vec3i(nx, ny, nz) != osg::Vec3i(1, 1, 1))
     {
-        pending = PendingResolution{&is, &node, osg::Vec3i(nx, ny, nz), kind};
+        pendingResolutions().set(is, PendingResolution{&is, &node, osg::Vec3i(nx, ny, nz), kind});
         return true;
     }
+    pendingResolutions().set(is, PendingResolution());
     node.setResolution(nx, ny, nz);
     node.setInterpolation(DeformationGrid::Interpolation(kind));
     return true;
@@ -160,10 +203,10 @@ struct RefuseGridWithoutPoints : public osgDB::FinishedObjectReadCallback
     void objectRead(osgDB::InputStream& is, osg::Object& object) override
     {
         const DeformationGrid* node = dynamic_cast<const DeformationGrid*>(&object);
-        if (!node || !pending.of(is, *node))
+        PendingResolution pending;
+        if (!node || !pendingResolutions().take(is, *node, pending))
             return;
         const osg::Vec3i cells = pending.cells;
-        pending = PendingResolution();
         if (!ser::failedBefore(is))
             ser::fail(is, "DeformationGrid::ControlPoints",
                       "resolution " + resolutionText(cells) + " without its control points");
@@ -200,10 +243,10 @@ bool readControlPoints(osgDB::InputStream& is, DeformationGrid& node)
     const unsigned int count = is.readSize();
     if (ser::failedBefore(is))
         return false;
-    const bool isPending = pending.of(is, node);
+    PendingResolution pending;
+    const bool isPending = pendingResolutions().take(is, node, pending);
     const osg::Vec3i res = isPending ? pending.cells : node.getResolution();
     const int kind = isPending ? pending.kind : int(node.getInterpolation());
-    pending = PendingResolution();
     const std::size_t expected = pointCount(res);
     if (count != expected)
         return ser::fail(is, where,
