@@ -22,6 +22,9 @@
 // An UpdateLattice (a node callback: its osg::Callback fields are OSG's) is read as an object with
 // its poses free (names, counts, points), and blended into a fixed 2 x 1 x 1 grid, its weights
 // set by name.
+// Every template is made twice, for versions 0 and 1 of the osgTrilinear domain (a version-1
+// file names the domain in its header and holds DeformationNode's composition settings after its
+// EvaluationMode, where the fuzzed part of grids and cuboids begins).
 // These templates' own files are the seeds for them: with OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS=dir
 // set, the fuzzer writes them into dir at start (scripts/fuzz.sh passes dir as a corpus).
 //
@@ -94,14 +97,41 @@ struct Template
     std::vector<std::string> next;
 };
 
-const std::vector<std::string> NodeWords = {
-    "EvaluationMode", "Domain", "Resolution", "ControlPoints", "Corners", "}", ""};
+const std::vector<std::string> NodeWords = {"EvaluationMode",
+                                            "CompositionTolerance",
+                                            "MaxCompositionResolution",
+                                            "Domain",
+                                            "Resolution",
+                                            "ControlPoints",
+                                            "Corners",
+                                            "}",
+                                            ""};
 const std::vector<std::string> AnchorWords = {"Vertices", "Position", "TangentPoint", "}", ""};
 const std::vector<std::string> LatticeWords = {"Poses", "}", ""};
 
 osgDB::ReaderWriter* reader = nullptr;
-osg::ref_ptr<osgDB::Options> asciiOptions, binaryOptions;
+osg::ref_ptr<osgDB::Options> asciiOptions, binaryOptions; // reading (the file names its version)
 std::vector<Template> binaryTemplates, asciiTemplates;
+
+// How the templates being made are written: one set per version of the osgTrilinear domain
+// (a file of version 1 names it in its header, which is part of every template's prefix, and
+// holds the properties added in it), their seeds' names prefixed by the version's.
+struct Writing
+{
+    osg::ref_ptr<osgDB::Options> ascii, binary;
+    std::string seedPrefix;
+} writing;
+
+void writeVersion(int version)
+{
+    const std::string domains = "osgTrilinear:" + std::to_string(version);
+    writing.ascii = new osgDB::Options;
+    writing.ascii->setPluginStringData("fileType", "Ascii");
+    writing.ascii->setPluginStringData("CustomDomains", domains);
+    writing.binary = new osgDB::Options;
+    writing.binary->setPluginStringData("CustomDomains", domains);
+    writing.seedPrefix = "v" + std::to_string(version) + "-";
+}
 
 std::string write(const osg::Object& object, const osgDB::Options* options)
 {
@@ -125,15 +155,15 @@ void addTemplates(osgTrilinear::DeformationNode* plain, osgTrilinear::Deformatio
 {
     moded->setEvaluationMode(osgTrilinear::DeformationNode::HARDWARE);
     // Binary: the block size is the first difference, the properties the next one after it.
-    const std::string a = write(*plain, binaryOptions.get());
-    const std::string b = write(*moded, binaryOptions.get());
+    const std::string a = write(*plain, writing.binary.get());
+    const std::string b = write(*moded, writing.binary.get());
     Template t;
     t.sizeAt = firstDifference(a, b, 0);
     t.propertiesAt = firstDifference(a, b, t.sizeAt + 8);
     t.prefix = a.substr(0, t.propertiesAt);
     binaryTemplates.push_back(t);
     // ASCII: everything before the first property (after "UniqueID 1").
-    const std::string at = write(*plain, asciiOptions.get());
+    const std::string at = write(*plain, writing.ascii.get());
     const std::size_t id = at.find("UniqueID");
     const std::size_t eol = at.find('\n', id);
     Template ta;
@@ -204,13 +234,13 @@ void addAttachmentTemplates()
     osg::ref_ptr<osg::Geometry> host = makeHost();
     osg::ref_ptr<osgTrilinear::Attachment> a = makeAttachment(host.get(), 0),
                                            b = makeAttachment(host.get(), 1);
-    const std::string ab = write(*a, binaryOptions.get()), bb = write(*b, binaryOptions.get());
+    const std::string ab = write(*a, writing.binary.get()), bb = write(*b, writing.binary.get());
     Template t;
     t.sizeAt = blockSizeAt(ab, "osgTrilinear::Attachment");
     // The first difference is anchor 0's first vertex, after the column and row counts.
     t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8) - 8;
     const std::string inlineMarker(4, '\xff');
-    const std::string at = write(*a, asciiOptions.get());
+    const std::string at = write(*a, writing.ascii.get());
     const std::string marker = "Anchors INLINE ";
     if (t.propertiesAt < 4 || ab.compare(t.propertiesAt - 4, 4, inlineMarker) != 0 ||
         at.find(marker) == std::string::npos)
@@ -225,14 +255,16 @@ void addAttachmentTemplates()
     ta.prefix = at.substr(0, ta.propertiesAt);
     asciiTemplates.push_back(ta);
     // Seeds: the template itself and one with every optional property written.
-    templateSeeds.emplace_back("attachment.osgb", ab);
-    templateSeeds.emplace_back("attachment.osgt", at);
+    templateSeeds.emplace_back(writing.seedPrefix + "attachment.osgb", ab);
+    templateSeeds.emplace_back(writing.seedPrefix + "attachment.osgt", at);
     a->setThickness(-0.5);
     a->setOffset(0.25);
     a->setWidth(2.0);
     a->setFollowHostTransforms(false);
-    templateSeeds.emplace_back("attachment-properties.osgb", write(*a, binaryOptions.get()));
-    templateSeeds.emplace_back("attachment-properties.osgt", write(*a, asciiOptions.get()));
+    templateSeeds.emplace_back(writing.seedPrefix + "attachment-properties.osgb",
+                               write(*a, writing.binary.get()));
+    templateSeeds.emplace_back(writing.seedPrefix + "attachment-properties.osgt",
+                               write(*a, writing.ascii.get()));
 }
 
 void addAnchorTemplates()
@@ -242,7 +274,7 @@ void addAnchorTemplates()
                                                                     osg::Vec3d(0.1, 0.8, 0.1)),
                                        b = new osgTrilinear::Anchor(*a);
     b->setVertices(7, 1, 5);
-    const std::string ab = write(*a, binaryOptions.get()), bb = write(*b, binaryOptions.get());
+    const std::string ab = write(*a, writing.binary.get()), bb = write(*b, writing.binary.get());
     Template t;
     t.object = true;
     t.sizeAt = blockSizeAt(ab, "osgTrilinear::Anchor");
@@ -250,15 +282,15 @@ void addAnchorTemplates()
     t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8) - 1;
     t.prefix = ab.substr(0, t.propertiesAt);
     binaryTemplates.push_back(t);
-    const std::string at = write(*a, asciiOptions.get());
+    const std::string at = write(*a, writing.ascii.get());
     Template ta;
     ta.object = true;
     ta.propertiesAt = at.find('\n', at.find("UniqueID")) + 1;
     ta.prefix = at.substr(0, ta.propertiesAt);
     ta.next = AnchorWords;
     asciiTemplates.push_back(ta);
-    templateSeeds.emplace_back("anchor.osgb", ab);
-    templateSeeds.emplace_back("anchor.osgt", at);
+    templateSeeds.emplace_back(writing.seedPrefix + "anchor.osgb", ab);
+    templateSeeds.emplace_back(writing.seedPrefix + "anchor.osgt", at);
 }
 
 // The fixed grid that poses are blended into (12 points).
@@ -277,7 +309,7 @@ void addLatticeTemplates()
     std::vector<osg::Vec3d> points = latticeGrid()->getControlPoints();
     points[4] += osg::Vec3d(0.0, 0.0, 0.5);
     b->addPose("bend", points);
-    const std::string ab = write(*a, binaryOptions.get()), bb = write(*b, binaryOptions.get());
+    const std::string ab = write(*a, writing.binary.get()), bb = write(*b, writing.binary.get());
     Template t;
     t.object = true;
     t.sizeAt = blockSizeAt(ab, "osgTrilinear::UpdateLattice");
@@ -285,7 +317,7 @@ void addLatticeTemplates()
     t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8);
     t.prefix = ab.substr(0, t.propertiesAt);
     binaryTemplates.push_back(t);
-    const std::string at = write(*a, asciiOptions.get());
+    const std::string at = write(*a, writing.ascii.get());
     Template ta;
     ta.object = true;
     ta.propertiesAt = at.find('\n', at.find("UniqueID")) + 1;
@@ -294,8 +326,9 @@ void addLatticeTemplates()
     asciiTemplates.push_back(ta);
     points[7] -= osg::Vec3d(0.25, 0.0, 0.0);
     b->addPose("squash", points);
-    templateSeeds.emplace_back("lattice.osgb", write(*b, binaryOptions.get()));
-    templateSeeds.emplace_back("lattice.osgt", write(*b, asciiOptions.get()));
+    templateSeeds.emplace_back(writing.seedPrefix + "lattice.osgb",
+                               write(*b, writing.binary.get()));
+    templateSeeds.emplace_back(writing.seedPrefix + "lattice.osgt", write(*b, writing.ascii.get()));
 }
 
 // With OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS set: the templates' files into that folder.
@@ -395,11 +428,15 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
                                                 g2 = new osgTrilinear::DeformationGrid;
     osg::ref_ptr<osgTrilinear::TrilinearTransform> t1 = new osgTrilinear::TrilinearTransform,
                                                    t2 = new osgTrilinear::TrilinearTransform;
-    addTemplates(g1.get(), g2.get());
-    addTemplates(t1.get(), t2.get());
-    addAttachmentTemplates();
-    addAnchorTemplates();
-    addLatticeTemplates();
+    for (int version : {0, 1})
+    {
+        writeVersion(version);
+        addTemplates(g1.get(), g2.get());
+        addTemplates(t1.get(), t2.get());
+        addAttachmentTemplates();
+        addAnchorTemplates();
+        addLatticeTemplates();
+    }
     writeTemplateSeeds();
     return 0;
 }

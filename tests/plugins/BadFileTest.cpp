@@ -105,8 +105,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"grid-without-points.osgt", "resolution 2x832x1024 without its control points"},
         BadFile{"grid-without-points.osgb", "resolution 2x832x1024 without its control points"},
         BadFile{"pose-name-huge.osgb", "UpdateLattice::Poses: a name of 2147483632 bytes"},
-        BadFile{"pose-name-unterminated.osgt",
-                "UpdateLattice::Poses: the file ends inside a name"}),
+        BadFile{"pose-name-unterminated.osgt", "UpdateLattice::Poses: the file ends inside a name"},
+        // Composition settings out of the setters' ranges (which would keep the default).
+        BadFile{"settings-tolerance-negative.osgt", "CompositionTolerance: -0.5 is not in (0, 1)"},
+        BadFile{"settings-tolerance-nan.osgt", "CompositionTolerance: a value is not finite"},
+        BadFile{"settings-tolerance-nan.osgb", "CompositionTolerance: nan is not in (0, 1)"},
+        BadFile{"settings-tolerance-one.osgx", "CompositionTolerance: 1 is not in (0, 1)"},
+        BadFile{"settings-cap-zero.osgt",
+                "MaxCompositionResolution: 0 cells per axis is not in 1..1024"},
+        BadFile{"settings-cap-zero.osgb",
+                "MaxCompositionResolution: 0 cells per axis is not in 1..1024"},
+        BadFile{"settings-cap-negative.osgt", "MaxCompositionResolution: '-3' is not a cell count"},
+        BadFile{"settings-cap-huge.osgb",
+                "MaxCompositionResolution: 4294967295 cells per axis is not in 1..1024"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;

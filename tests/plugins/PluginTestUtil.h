@@ -156,6 +156,14 @@ inline ::testing::AssertionResult sameDeformation(const osgTrilinear::Deformatio
         return ::testing::AssertionFailure() << "evaluation mode differs";
     if (a->getNormalMethod() != b->getNormalMethod())
         return ::testing::AssertionFailure() << "normal method differs";
+    if (a->getCompositionTolerance() != b->getCompositionTolerance())
+        return ::testing::AssertionFailure()
+               << "composition tolerance differs: " << a->getCompositionTolerance() << " vs "
+               << b->getCompositionTolerance();
+    if (a->getMaxCompositionResolution() != b->getMaxCompositionResolution())
+        return ::testing::AssertionFailure()
+               << "composition cap differs: " << a->getMaxCompositionResolution() << " vs "
+               << b->getMaxCompositionResolution();
     const osgTrilinear::math::Grid& ga = a->getGrid();
     const osgTrilinear::math::Grid& gb = b->getGrid();
     if (ga.resolution() != gb.resolution())

@@ -22,6 +22,15 @@ namespace
 // Values that need all 17 digits to survive a text round trip.
 const osg::Vec3d Odd(0.1234567890123456789, -1.0 / 3.0, 1e-17 + 2.0 / 7.0);
 
+// Non-default composition settings, the tolerance one that needs all 17 digits, and the
+// evaluation mode.
+void setCompositionSettings(DeformationNode& node)
+{
+    node.setCompositionTolerance(1.0 / 3.0 * 1e-2);
+    node.setMaxCompositionResolution(12);
+    node.setEvaluationMode(DeformationNode::HARDWARE);
+}
+
 osg::ref_ptr<osg::Node> transformWith(const std::string& property)
 {
     osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
@@ -34,6 +43,8 @@ osg::ref_ptr<osg::Node> transformWith(const std::string& property)
         t->setEvaluationMode(DeformationNode::HARDWARE);
     else if (property == "NormalMethod")
         t->setNormalMethod(DeformationNode::TANGENT_SPACE);
+    else if (property == "CompositionSettings")
+        setCompositionSettings(*t);
     else if (property == "All")
     {
         t->setDomain(osg::BoundingBoxd(-1.0, -1.0, -1.0, 2.0, 3.0, 4.0));
@@ -65,6 +76,16 @@ osg::ref_ptr<osg::Node> gridWith(const std::string& property)
         g->setEvaluationMode(DeformationNode::HARDWARE);
     else if (property == "NormalMethod")
         g->setNormalMethod(DeformationNode::DIRECT);
+    else if (property == "CompositionSettings")
+    {
+        // With every other setting of the node's base: the committed samples
+        // v0/*-settings.* (written before these two were serialized) hold it.
+        g->setResolution(3, 2, 2);
+        g->setControlPoint(1, 1, 1, Odd);
+        g->setInterpolation(DeformationGrid::CATMULL_ROM);
+        g->setNormalMethod(DeformationNode::TANGENT_SPACE);
+        setCompositionSettings(*g);
+    }
     else if (property == "CatmullRom")
     {
         g->setResolution(3, 2, 2);
@@ -115,11 +136,12 @@ std::vector<Case> allCases()
     std::vector<Case> cases;
     for (const char* format : {"osgt", "osgb", "osgx"})
     {
-        for (const char* p :
-             {"Default", "Domain", "Corners", "EvaluationMode", "NormalMethod", "All"})
+        for (const char* p : {"Default", "Domain", "Corners", "EvaluationMode", "NormalMethod",
+                              "CompositionSettings", "All"})
             cases.push_back({"TrilinearTransform", p, format});
-        for (const char* p : {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode",
-                              "NormalMethod", "CatmullRom", "BSplineOneCell", "All"})
+        for (const char* p :
+             {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode", "NormalMethod",
+              "CompositionSettings", "CatmullRom", "BSplineOneCell", "All"})
             cases.push_back({"DeformationGrid", p, format});
     }
     return cases;
@@ -160,13 +182,18 @@ TEST_P(SerializerRoundTrip, EveryValueReadsBack)
     // value that was really written.
     // (The normal method is written inside EvaluationMode, by its name.)
     // (The interpolation is written inside Resolution, by its name.)
-    const std::string written = c.property == "CatmullRom"       ? "CATMULL_ROM"
-                                : c.property == "BSplineOneCell" ? "1:CUBIC_BSPLINE"
-                                : c.property != "NormalMethod"   ? c.property
-                                : c.node == "TrilinearTransform" ? "TANGENT_SPACE"
-                                                                 : "DIRECT";
+    // (The composition settings are two properties, checked below.)
+    const std::string written = c.property == "CompositionSettings" ? "CompositionTolerance"
+                                : c.property == "CatmullRom"        ? "CATMULL_ROM"
+                                : c.property == "BSplineOneCell"    ? "1:CUBIC_BSPLINE"
+                                : c.property != "NormalMethod"      ? c.property
+                                : c.node == "TrilinearTransform"    ? "TANGENT_SPACE"
+                                                                    : "DIRECT";
     if (c.format != "osgb" && c.property != "Default" && c.property != "All")
         EXPECT_NE(readText(file).find(written), std::string::npos);
+    if (c.format != "osgb" && c.property == "CompositionSettings")
+        for (const char* name : {"CompositionTolerance", "MaxCompositionResolution"})
+            EXPECT_NE(readText(file).find(name), std::string::npos) << name;
     addToSeedCorpus(file, c.node + "_" + c.property + "." + c.format);
 }
 
@@ -184,6 +211,7 @@ TEST(SerializerDefaults, DefaultPropertiesAreNotWrittenInAscii)
     EXPECT_EQ(text.find("Domain"), std::string::npos) << text;
     EXPECT_EQ(text.find("Resolution"), std::string::npos) << text;
     EXPECT_EQ(text.find("EvaluationMode"), std::string::npos) << text;
+    EXPECT_EQ(text.find("Composition"), std::string::npos) << text;
     EXPECT_NE(text.find("ControlPoints 8"), std::string::npos) << text;
 }
 
@@ -223,6 +251,62 @@ TEST(SerializerVersion, Version0SamplesStillLoad)
         osg::ref_ptr<osg::Node> transform =
             osgDB::readRefNodeFile(dataDir() + "/v0/transform." + std::string(ext));
         EXPECT_TRUE(sameScene(expectedTransform.get(), transform.get())) << ext << notes.text();
+    }
+}
+
+// Files written before the composition settings were serialized (version 0, by the plugin of
+// main 0342aaa, from the case CompositionSettings above) read with every other property and the
+// settings' defaults.
+TEST(SerializerVersion, Version0FilesReadTheCompositionDefaults)
+{
+    usePluginsOfThisBuild();
+    for (const char* node : {"grid", "transform"})
+    {
+        osg::ref_ptr<osg::Node> expected = std::string(node) == "grid"
+                                               ? gridWith("CompositionSettings")
+                                               : transformWith("CompositionSettings");
+        auto* deformation = dynamic_cast<DeformationNode*>(expected.get());
+        deformation->setCompositionTolerance(DeformationNode::DefaultCompositionTolerance);
+        deformation->setMaxCompositionResolution(DeformationNode::DefaultMaxCompositionResolution);
+        for (const char* ext : {"osgt", "osgb", "osgx"})
+        {
+            NotifyCapture notes;
+            const std::string file = dataDir() + "/v0/" + node + "-settings." + ext;
+            osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(file);
+            EXPECT_TRUE(sameScene(expected.get(), back.get())) << file << notes.text();
+            EXPECT_EQ(notes.text(), "") << file;
+        }
+    }
+}
+
+// Binary files hold the settings where they name version 1 of the domain, which the nodekit asks
+// for; a writer that names version 0 (for builds from before version 1) leaves them out, and
+// one that names a domain of its own keeps it (OpenSceneGraph 3.6.5 writes one domain right), with
+// a warning that the settings are not written.
+TEST(SerializerVersion, BinaryFilesKeepTheWritersDomain)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Node> original = gridWith("CompositionSettings");
+    const std::string file = perTest("settings.osgb");
+    for (const char* domains : {"osgTrilinear:0", "someDomain:3"})
+    {
+        osg::ref_ptr<osgDB::Options> options =
+            new osgDB::Options(std::string("CustomDomains=") + domains);
+        NotifyCapture notes;
+        ASSERT_TRUE(osgDB::writeNodeFile(*original, file, options.get()));
+        const bool other = std::string(domains) == "someDomain:3";
+        EXPECT_EQ(notes.contains("the composition settings of its deformation nodes are not in "
+                                 "the file"),
+                  other)
+            << notes.text();
+        EXPECT_NE(readText(file).find(other ? "someDomain" : "osgTrilinear"), std::string::npos);
+        osg::ref_ptr<osg::Node> back = osgDB::readRefNodeFile(file);
+        auto* grid = dynamic_cast<DeformationNode*>(back.get());
+        ASSERT_NE(grid, nullptr) << domains;
+        EXPECT_EQ(grid->getCompositionTolerance(), DeformationNode::DefaultCompositionTolerance);
+        EXPECT_EQ(grid->getMaxCompositionResolution(),
+                  DeformationNode::DefaultMaxCompositionResolution);
+        EXPECT_EQ(grid->getNormalMethod(), DeformationNode::TANGENT_SPACE) << domains;
     }
 }
 

@@ -7,6 +7,17 @@
 // graph (node, drawable, callback) and refuses the write, with one message, when one is missing.
 // A callback the application had installed before keeps running after the check; one installed
 // later replaces the check (osgDB has a single slot).
+//
+// In binary writes the same callback asks for the nodekit's serializer version: osgDB writes a
+// custom domain's version, and the binary form of the properties added in it, only when the
+// CustomDomains option names the domain, which no ordinary writer does (osgconv, an
+// application's writeNodeFile). So unless the writer's options name osgTrilinear already (e.g.
+// "CustomDomains=osgTrilinear:0", for readers built before version 1), an .osgb write goes on
+// with "osgTrilinear:N" added, N = OSGTRILINEAR_SERIALIZER_VERSION (<osgTrilinear/Version>).
+// Text files carry those properties by name and need no version; .osgx must not have one
+// (OpenSceneGraph 3.6.5's XML reader cannot read the header line back).
+
+#include <osgTrilinear/Version>
 
 #include <osgDB/FileNameUtils>
 #include <osgDB/ObjectWrapper>
@@ -14,9 +25,11 @@
 
 #include <osg/Callback>
 #include <osg/NodeVisitor>
+#include <osg/Notify>
 #include <osg/Version>
 
 #include <set>
+#include <sstream>
 #include <string>
 
 namespace
@@ -24,10 +37,22 @@ namespace
 
 const char* const Library = "osgTrilinear";
 
+std::string extensionOf(const std::string& fileName)
+{
+    return osgDB::convertToLowerCase(osgDB::getFileExtension(fileName));
+}
+
 bool writtenBySerializers(const std::string& fileName)
 {
-    const std::string ext = osgDB::convertToLowerCase(osgDB::getFileExtension(fileName));
+    const std::string ext = extensionOf(fileName);
     return ext == "osgt" || ext == "osgb" || ext == "osgx" || ext == "osg2";
+}
+
+// The binary forms (.osg2 is binary unless told otherwise).
+bool writtenInBinary(const std::string& fileName)
+{
+    const std::string ext = extensionOf(fileName);
+    return ext == "osgb" || ext == "osg2";
 }
 
 // The classes of the nodekit in a graph, by "osgTrilinear::Class".
@@ -56,6 +81,44 @@ private:
     }
 };
 
+// True when a CustomDomains value ("domain:version;...") names the nodekit's domain.
+bool namesDomain(const std::string& domains)
+{
+    std::istringstream in(domains);
+    std::string entry;
+    while (std::getline(in, entry, ';'))
+        if (entry.compare(0, entry.find(':'), Library) == 0)
+            return true;
+    return false;
+}
+
+// The writer's options, with the nodekit's domain at `version` added to CustomDomains unless
+// they name it already. OpenSceneGraph 3.6.5 parses one domain of that option right (with
+// "a:1;b:2" it writes "a 2"): beside a domain of the writer's, the nodekit's stays at 0, with a
+// warning, since the properties of later versions are then not in the binary file.
+osg::ref_ptr<const osgDB::Options> withDomainVersion(const osgDB::Options* options, int version,
+                                                     const std::string& fileName)
+{
+    const std::string domains = options ? options->getPluginStringData("CustomDomains") : "";
+    if (version == 0 || namesDomain(domains))
+        return options;
+    if (!domains.empty())
+    {
+        OSG_WARN << "osgTrilinear: writing '" << fileName << "' with CustomDomains=" << domains
+                 << ", osgTrilinear's serializers at version 0 (OpenSceneGraph 3.6.5 writes one "
+                    "custom domain right): the composition settings of its deformation nodes "
+                    "are not in the file"
+                 << std::endl;
+        return options;
+    }
+    osg::ref_ptr<osgDB::Options> copy =
+        options ? static_cast<osgDB::Options*>(options->clone(osg::CopyOp::SHALLOW_COPY))
+                : new osgDB::Options;
+    copy->setPluginStringData("CustomDomains",
+                              std::string(Library) + ":" + std::to_string(version));
+    return copy;
+}
+
 class SaveCheck : public osgDB::Registry::WriteFileCallback
 {
 public:
@@ -64,24 +127,25 @@ public:
     osgDB::ReaderWriter::WriteResult writeNode(const osg::Node& node, const std::string& fileName,
                                                const osgDB::Options* options) override
     {
-        const std::string problem = writtenBySerializers(fileName) ? missingWrappers(node) : "";
+        osg::ref_ptr<const osgDB::Options> versioned = options;
+        const std::string problem = prepare(&node, fileName, versioned);
         if (!problem.empty())
             return refused(fileName, problem);
-        return _next.valid() ? _next->writeNode(node, fileName, options)
-                             : WriteFileCallback::writeNode(node, fileName, options);
+        return _next.valid() ? _next->writeNode(node, fileName, versioned.get())
+                             : WriteFileCallback::writeNode(node, fileName, versioned.get());
     }
 
     osgDB::ReaderWriter::WriteResult writeObject(const osg::Object& object,
                                                  const std::string& fileName,
                                                  const osgDB::Options* options) override
     {
-        const osg::Node* node = dynamic_cast<const osg::Node*>(&object);
+        osg::ref_ptr<const osgDB::Options> versioned = options;
         const std::string problem =
-            node && writtenBySerializers(fileName) ? missingWrappers(*node) : "";
+            prepare(dynamic_cast<const osg::Node*>(&object), fileName, versioned);
         if (!problem.empty())
             return refused(fileName, problem);
-        return _next.valid() ? _next->writeObject(object, fileName, options)
-                             : WriteFileCallback::writeObject(object, fileName, options);
+        return _next.valid() ? _next->writeObject(object, fileName, versioned.get())
+                             : WriteFileCallback::writeObject(object, fileName, versioned.get());
     }
 
 private:
@@ -93,15 +157,34 @@ private:
                                                 "': " + problem);
     }
 
-    // Empty when every object of the nodekit in the graph has its wrapper.
-    static std::string missingWrappers(const osg::Node& node)
+    // Why the write of node (null: not a node) must not happen, empty when it may; options
+    // become the ones to write with.
+    static std::string prepare(const osg::Node* node, const std::string& fileName,
+                               osg::ref_ptr<const osgDB::Options>& options)
+    {
+        if (!node || !writtenBySerializers(fileName))
+            return "";
+        const std::set<std::string> classes = classesOf(*node);
+        const std::string problem = missingWrappers(classes);
+        if (problem.empty() && !classes.empty() && writtenInBinary(fileName))
+            options = withDomainVersion(options.get(), OSGTRILINEAR_SERIALIZER_VERSION, fileName);
+        return problem;
+    }
+
+    static std::set<std::string> classesOf(const osg::Node& node)
     {
         CollectClasses collect;
         const_cast<osg::Node&>(node).accept(collect);
+        return collect.classes;
+    }
+
+    // Empty when every object of the nodekit in the graph has its wrapper.
+    static std::string missingWrappers(const std::set<std::string>& classes)
+    {
         osgDB::ObjectWrapperManager* wrappers =
             osgDB::Registry::instance()->getObjectWrapperManager();
         std::string missing;
-        for (const std::string& name : collect.classes)
+        for (const std::string& name : classes)
             if (!wrappers->findWrapper(name))
                 missing += (missing.empty() ? "" : ", ") + name;
         if (missing.empty())

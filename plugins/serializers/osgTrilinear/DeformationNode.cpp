@@ -9,6 +9,13 @@
 // mode alone, normal method 0 = INHERIT_NORMAL_METHOD); ASCII/XML, one word: the mode's name,
 // followed by ':' and the normal method's name when that is not INHERIT_NORMAL_METHOD
 // (e.g. "PRECISE:TANGENT_SPACE").
+//
+// Version 1 of the osgTrilinear domain adds the composition settings as two properties of their
+// own, after EvaluationMode: in binary files only when the file names version 1 in its header
+// (a version-0 binary file keeps its layout and reads the defaults), in text files by name (a
+// file without them reads the defaults). osgDB writes a custom domain's version only when the
+// CustomDomains option asks for it; the nodekit's write callback asks for it in binary writes
+// (src/nodes/SaveCheck.cpp).
 
 #include <osgTrilinear/DeformationNode>
 
@@ -104,6 +111,58 @@ bool writeEvaluationMode(osgDB::OutputStream& os, const DeformationNode& node)
     return true;
 }
 
+// The composition settings, refused where the setters refuse them (which would only warn and
+// keep the default): here a bad value fails the read.
+bool checkCompositionTolerance(const DeformationNode& node)
+{
+    return node.getCompositionTolerance() != DeformationNode::DefaultCompositionTolerance;
+}
+
+bool readCompositionTolerance(osgDB::InputStream& is, DeformationNode& node)
+{
+    const char* where = "DeformationNode::CompositionTolerance";
+    double tolerance = 0.0;
+    if (ser::failedBefore(is) || !ser::readDouble(is, where, tolerance))
+        return false;
+    if (!(tolerance > 0.0 && tolerance < 1.0)) // NaN too
+        return ser::fail(is, where, ser::formatDouble(tolerance) + " is not in (0, 1)");
+    node.setCompositionTolerance(tolerance);
+    return true;
+}
+
+bool writeCompositionTolerance(osgDB::OutputStream& os, const DeformationNode& node)
+{
+    ser::writeDouble(os, node.getCompositionTolerance());
+    os << std::endl;
+    return true;
+}
+
+bool checkMaxCompositionResolution(const DeformationNode& node)
+{
+    return node.getMaxCompositionResolution() != DeformationNode::DefaultMaxCompositionResolution;
+}
+
+bool readMaxCompositionResolution(osgDB::InputStream& is, DeformationNode& node)
+{
+    const char* where = "DeformationNode::MaxCompositionResolution";
+    unsigned int cells = 0;
+    if (!ser::readUnsigned(is, where, "a cell count", cells))
+        return false;
+    const unsigned int cap = osgTrilinear::math::Grid::MaxResolutionPerAxis;
+    if (cells < 1 || cells > cap)
+        return ser::fail(is, where,
+                         std::to_string(cells) + " cells per axis is not in 1.." +
+                             std::to_string(cap));
+    node.setMaxCompositionResolution(int(cells));
+    return true;
+}
+
+bool writeMaxCompositionResolution(osgDB::OutputStream& os, const DeformationNode& node)
+{
+    os << static_cast<unsigned int>(node.getMaxCompositionResolution()) << std::endl;
+    return true;
+}
+
 } // namespace
 
 REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_DeformationNode, nullptr,
@@ -113,4 +172,13 @@ REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_DeformationNode, nullp
 {
     // Version 0 of the osgTrilinear domain (see the top of this file and plugins/README.md).
     ADD_USER_SERIALIZER(EvaluationMode);
+    // Version 1: in binary files that name it, in every text file (see AddedUserSerializer).
+    wrapper->addSerializer(new ser::AddedUserSerializer<MyClass>(
+                               "CompositionTolerance", &checkCompositionTolerance,
+                               &readCompositionTolerance, &writeCompositionTolerance, 1),
+                           osgDB::BaseSerializer::RW_USER);
+    wrapper->addSerializer(new ser::AddedUserSerializer<MyClass>(
+                               "MaxCompositionResolution", &checkMaxCompositionResolution,
+                               &readMaxCompositionResolution, &writeMaxCompositionResolution, 1),
+                           osgDB::BaseSerializer::RW_USER);
 }

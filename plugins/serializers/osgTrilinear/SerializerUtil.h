@@ -14,6 +14,7 @@
 #include <osg/Vec3d>
 #include <osgDB/InputStream>
 #include <osgDB/OutputStream>
+#include <osgDB/Serializer>
 
 #include <cctype>
 #include <cmath>
@@ -30,7 +31,8 @@ namespace serializers
 
 /** The version domain of the osgTrilinear wrappers (REGISTER_CUSTOM_OBJECT_WRAPPER). Files that
  *  carry no "#CustomDomain osgTrilinear N" header are version 0: the properties every wrapper
- *  registers outside an UPDATE_TO_VERSION_SCOPED block. */
+ *  registers but the AddedUserSerializer ones of a later version. Version 1 adds the
+ *  composition settings of DeformationNode (OSGTRILINEAR_SERIALIZER_VERSION). */
 constexpr const char* Domain = "osgTrilinear";
 
 /** Warns and fails the read: returns false for the serializer to return. */
@@ -78,6 +80,14 @@ private:
     bool _open = true;
 };
 
+/** A double in 17 significant digits (every value reads back bit for bit). */
+inline std::string formatDouble(double d)
+{
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.17g", d);
+    return text;
+}
+
 /** Writes a double. ASCII and XML get 17 significant digits (the stream's default precision
  *  of 6 would lose data); binary gets the 8 bytes. */
 inline void writeDouble(osgDB::OutputStream& os, double d)
@@ -87,9 +97,7 @@ inline void writeDouble(osgDB::OutputStream& os, double d)
         os << d;
         return;
     }
-    char text[32];
-    std::snprintf(text, sizeof(text), "%.17g", d);
-    os << std::string(text);
+    os << formatDouble(d);
 }
 
 inline void writeVec3d(osgDB::OutputStream& os, const osg::Vec3d& v)
@@ -284,6 +292,44 @@ inline bool readBoundedString(osgDB::InputStream& is, const std::string& where, 
         s += c;
     }
 }
+
+/**
+ * A property added after version 0 to a wrapper whose existing binary layout must hold: binary
+ * streams carry it (presence flag and value, as osgDB's UserSerializer) only from version `since`
+ * of the osgTrilinear domain on, which the file names in its header ("#CustomDomain"); text
+ * streams (.osgt, .osgx) always, by name, so that a text file without it reads the default.
+ * Not UPDATE_TO_VERSION_SCOPED, which gates text by the version too: OpenSceneGraph 3.6.5
+ * cannot read a custom domain back from an .osgx file (its XML reader takes the header's
+ * "CustomDomain" for an object and fails the read), so a versioned property could never be
+ * written there.
+ */
+template <typename C> class AddedUserSerializer : public osgDB::UserSerializer<C>
+{
+public:
+    AddedUserSerializer(const char* name, typename osgDB::UserSerializer<C>::Checker check,
+                        typename osgDB::UserSerializer<C>::Reader read,
+                        typename osgDB::UserSerializer<C>::Writer write, int since)
+        : osgDB::UserSerializer<C>(name, check, read, write), _since(since)
+    {
+    }
+
+    bool read(osgDB::InputStream& is, osg::Object& object) override
+    {
+        if (is.isBinary() && is.getFileVersion(Domain) < _since)
+            return true;
+        return osgDB::UserSerializer<C>::read(is, object);
+    }
+
+    bool write(osgDB::OutputStream& os, const osg::Object& object) override
+    {
+        if (os.isBinary() && os.getFileVersion(Domain) < _since)
+            return true;
+        return osgDB::UserSerializer<C>::write(os, object);
+    }
+
+private:
+    int _since;
+};
 
 inline bool isUnitCube(const osg::BoundingBoxd& b)
 {

@@ -2,13 +2,15 @@
 """Makes the bad-file samples of tests/data/plugins/bad/ from valid files that the plugin tests
 write (osgTrilinearPluginsTest, in <build>/tests/plugins/roundtrip_*) and, for attachments and
 anchors, from the committed samples tests/data/plugins/v0/attachment-{inline,nested}.*. Run once
-when the format changes:  python3 tests/data/plugins/make_bad_samples.py <build>/tests/plugins"""
+when the format changes:  python3 tests/data/plugins/make_bad_samples.py <build>/tests/plugins
+[out folder] (default: bad/ beside this script) [settings: only the composition settings
+samples, from the files of a build whose serializers write them]."""
 import os
 import struct
 import sys
 
 src = sys.argv[1]
-out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad")
+out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad")
 os.makedirs(out, exist_ok=True)
 
 
@@ -25,6 +27,42 @@ def write(name, data):
 def replace_once(data, old, new):
     assert data.count(old) >= 1, (old, new)
     return data.replace(old, new, 1)
+
+
+def replace_unique(data, old, new):
+    assert data.count(old) == 1, (old, data.count(old))
+    return data.replace(old, new)
+
+
+# The composition settings (version 1 of the osgTrilinear domain): a negative tolerance, NaN, a
+# cap of 0, a negative or huge one, a tolerance of 1 (XML). Binary: each setting after its
+# presence flag, the tolerance's 8 bytes, the cap's 4.
+def settings_samples():
+    settings_t = read("DeformationGrid_CompositionSettings.osgt")
+    tolerance_t = b"CompositionTolerance 0.0033333333333333331"
+    cap_t = b"MaxCompositionResolution 12"
+    write("settings-tolerance-negative.osgt",
+          replace_unique(settings_t, tolerance_t, b"CompositionTolerance -0.5"))
+    write("settings-tolerance-nan.osgt", replace_unique(settings_t, tolerance_t, b"CompositionTolerance nan"))
+    write("settings-cap-zero.osgt", replace_unique(settings_t, cap_t, b"MaxCompositionResolution 0"))
+    write("settings-cap-negative.osgt", replace_unique(settings_t, cap_t, b"MaxCompositionResolution -3"))
+    settings_x = read("TrilinearTransform_CompositionSettings.osgx")
+    write("settings-tolerance-one.osgx",
+          replace_unique(settings_x, b"\"0.0033333333333333331\"", b"\"1\""))
+    settings_b = read("DeformationGrid_CompositionSettings.osgb")
+    tolerance_b = b"\x01" + struct.pack("<d", 1.0 / 3.0 * 1e-2)
+    cap_b = b"\x01" + struct.pack("<I", 12)
+    write("settings-tolerance-nan.osgb",
+          replace_unique(settings_b, tolerance_b + cap_b, b"\x01" + struct.pack("<d", float("nan")) + cap_b))
+    write("settings-cap-zero.osgb",
+          replace_unique(settings_b, tolerance_b + cap_b, tolerance_b + b"\x01" + struct.pack("<I", 0)))
+    write("settings-cap-huge.osgb",
+          replace_unique(settings_b, tolerance_b + cap_b, tolerance_b + b"\x01" + struct.pack("<I", 0xFFFFFFFF)))
+
+
+if len(sys.argv) > 3 and sys.argv[3] == "settings":
+    settings_samples()
+    sys.exit(0)
 
 
 # ASCII, from a 2x3x4 grid with 60 control points.
@@ -112,10 +150,6 @@ def sample(name):
         return f.read()
 
 
-def replace_unique(data, old, new):
-    assert data.count(old) == 1, (old, data.count(old))
-    return data.replace(old, new)
-
 
 inline_t = sample("attachment-inline.osgt")
 first_t = b"0 1 6 0 0.33333333333333331 0.5 0 0.2857142857142857 0.7142857142857143"
@@ -162,7 +196,6 @@ write("anchor-nested-tangent-inf.osgb",
 write("anchors-nested-count-huge.osgb",
       replace_unique(nested_b, b"\x01" + struct.pack("<II", 3, 2),
                      b"\x01" + struct.pack("<II", 3, 100000)))
-print("wrote", len(os.listdir(out)), "samples into", out)
 
 # A grid whose resolution is not 1x1x1 without its ControlPoints: refused before the 2.5 million
 # identity points of 2x832x1024 are made. Binary: the points' presence flag cleared, the list cut
@@ -193,3 +226,6 @@ with open(os.path.join(src, "Formats_KeyframedLatticeFile_RoundTripPlaysThePoses
     keyed_t = f.read()
 at = keyed_t.index(b'"bend"', keyed_t.index(b"osgTrilinear::UpdateLattice"))
 write("pose-name-unterminated.osgt", keyed_t[: at + 4])
+
+settings_samples()
+print("wrote", len(os.listdir(out)), "samples into", out)
