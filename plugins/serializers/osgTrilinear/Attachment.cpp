@@ -254,7 +254,7 @@ REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_Attachment, new osgTri
                                osgTrilinear::Attachment,
                                "osg::Object osg::Node osg::Group osg::Transform "
                                "osgTrilinear::DeformationNode osgTrilinear::DeformationGrid "
-                               "osgTrilinear::Attachment")
+                               "osgTrilinear::Attachment osgTrilinear::DeformationNodeSettings")
 {
     // Version 0 of the osgTrilinear domain.
     ADD_USER_SERIALIZER(Host);

@@ -290,7 +290,8 @@ bool writeControlPoints(osgDB::OutputStream& os, const DeformationGrid& node)
 REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_DeformationGrid,
                                new osgTrilinear::DeformationGrid, osgTrilinear::DeformationGrid,
                                "osg::Object osg::Node osg::Group osg::Transform "
-                               "osgTrilinear::DeformationNode osgTrilinear::DeformationGrid")
+                               "osgTrilinear::DeformationNode osgTrilinear::DeformationGrid "
+                               "osgTrilinear::DeformationNodeSettings")
 {
     // Version 0 of the osgTrilinear domain (see DeformationNode.cpp).
     ADD_USER_SERIALIZER(Domain);

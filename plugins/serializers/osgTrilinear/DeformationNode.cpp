@@ -11,7 +11,7 @@
 // (e.g. "PRECISE:TANGENT_SPACE").
 //
 // Version 1 of the osgTrilinear domain adds the composition settings as two properties of their
-// own, after EvaluationMode: in binary files only when the file names version 1 in its header
+// own, the last of a node (below): in binary files only when the file names version 1 in its header
 // (a version-0 binary file keeps its layout and reads the defaults), in text files by name (a
 // file without them reads the defaults). osgDB writes a custom domain's version only when the
 // CustomDomains option asks for it; the nodekit's write callback asks for it in binary writes
@@ -172,6 +172,19 @@ REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_DeformationNode, nullp
 {
     // Version 0 of the osgTrilinear domain (see the top of this file and plugins/README.md).
     ADD_USER_SERIALIZER(EvaluationMode);
+}
+
+// The composition settings: a wrapper of their own, for DeformationNode, that TrilinearTransform,
+// DeformationGrid and Attachment list last among their associates, so that these properties
+// come after every other one of a node. A build from before version 1 has then read all it
+// knows: its text reader stops at the first property it does not know (with them after
+// EvaluationMode it read the grid's points as the defaults), its binary reader seeks past the
+// rest of the object.
+REGISTER_CUSTOM_OBJECT_WRAPPER2(osgTrilinear, osgTrilinear_DeformationNodeSettings, nullptr,
+                                osgTrilinear::DeformationNode,
+                                "osgTrilinear::DeformationNodeSettings",
+                                "osgTrilinear::DeformationNodeSettings")
+{
     // Version 1: in binary files that name it, in every text file (see AddedUserSerializer).
     wrapper->addSerializer(new ser::AddedUserSerializer<MyClass>(
                                "CompositionTolerance", &checkCompositionTolerance,

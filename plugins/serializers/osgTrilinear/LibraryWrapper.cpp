@@ -5,6 +5,7 @@
 #include <osgDB/Registry>
 
 USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationNode)
+USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationNodeSettings)
 USE_SERIALIZER_WRAPPER(osgTrilinear_TrilinearTransform)
 USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationGrid)
 USE_SERIALIZER_WRAPPER(osgTrilinear_Anchor)

@@ -82,7 +82,8 @@ REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_TrilinearTransform,
                                new osgTrilinear::TrilinearTransform,
                                osgTrilinear::TrilinearTransform,
                                "osg::Object osg::Node osg::Group osg::Transform "
-                               "osgTrilinear::DeformationNode osgTrilinear::TrilinearTransform")
+                               "osgTrilinear::DeformationNode osgTrilinear::TrilinearTransform "
+                               "osgTrilinear::DeformationNodeSettings")
 {
     // Version 0 of the osgTrilinear domain (see DeformationNode.cpp).
     ADD_USER_SERIALIZER(Domain);
