@@ -9,9 +9,17 @@ function(osgtrilinear_library_properties target)
         INSTALL_RPATH "$ORIGIN")
 endfunction()
 
-# A library of a part (the folder of the calling CMakeLists): its public include/ folder for
-# the build and the install, and its installed library and headers.
+# The library of a part (the folder of the calling CMakeLists):
+#   osgtrilinear_part_library(<target> NAME <name> DEFINE <macro> SOURCES <files>...)
+# makes the shared library <target> of <files>, its alias osgTrilinear::<name> (the name it is
+# exported under), built with <macro> defined (its export header's switch to export), with its
+# public include/ folder for the build and the install, and installs it and its headers.
 function(osgtrilinear_part_library target)
+    cmake_parse_arguments(PARSE_ARGV 1 part "" "NAME;DEFINE" "SOURCES")
+    add_library(${target} SHARED ${part_SOURCES})
+    add_library(osgTrilinear::${part_NAME} ALIAS ${target})
+    set_target_properties(${target} PROPERTIES EXPORT_NAME ${part_NAME})
+    target_compile_definitions(${target} PRIVATE ${part_DEFINE})
     osgtrilinear_library_properties(${target})
     target_include_directories(${target} PUBLIC
         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -96,13 +104,10 @@ include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)
 osgtrilinear_embed_shaders(${OSGTRILINEAR_EMBEDDED_SHADERS} HEADER state/EmbeddedShaders.h
     NAMESPACE osgTrilinear::embedded FILES ${OSGTRILINEAR_SHADER_FILES})
 
-add_library(osgTrilinear SHARED ${OSGTRILINEAR_SOURCES} ${OSGTRILINEAR_EMBEDDED_SHADERS}
-    ${OSGTRILINEAR_HEADERS})
+osgtrilinear_part_library(osgTrilinear NAME osgTrilinear DEFINE OSGTRILINEAR_LIBRARY
+    SOURCES ${OSGTRILINEAR_SOURCES} ${OSGTRILINEAR_EMBEDDED_SHADERS} ${OSGTRILINEAR_HEADERS})
 target_include_directories(osgTrilinear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-add_library(osgTrilinear::osgTrilinear ALIAS osgTrilinear)
-target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_LIBRARY
-    OSGTRILINEAR_VERSION_STRING="${PROJECT_VERSION}")
-osgtrilinear_part_library(osgTrilinear)
+target_compile_definitions(osgTrilinear PRIVATE OSGTRILINEAR_VERSION_STRING="${PROJECT_VERSION}")
 # Where the installed plugins lie, relative to the installed library (src/nodes/PluginFolder.cpp).
 cmake_path(ABSOLUTE_PATH OSGTRILINEAR_PLUGIN_INSTALL_DIR BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}"
     OUTPUT_VARIABLE plugin_install_dir)

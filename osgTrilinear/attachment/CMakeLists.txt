@@ -13,11 +13,7 @@ set(OSGTRILINEAR_ATTACHMENT_SOURCES
     src/Attachment.cpp
     src/AnchorPlacement.cpp
 )
-
-add_library(osgTrilinearAttachment SHARED ${OSGTRILINEAR_ATTACHMENT_SOURCES}
-    ${OSGTRILINEAR_ATTACHMENT_HEADERS})
-add_library(osgTrilinear::Attachment ALIAS osgTrilinearAttachment)
-set_target_properties(osgTrilinearAttachment PROPERTIES EXPORT_NAME Attachment)
-target_compile_definitions(osgTrilinearAttachment PRIVATE OSGTRILINEAR_ATTACHMENT_LIBRARY)
-osgtrilinear_part_library(osgTrilinearAttachment)
+osgtrilinear_part_library(osgTrilinearAttachment NAME Attachment
+    DEFINE OSGTRILINEAR_ATTACHMENT_LIBRARY
+    SOURCES ${OSGTRILINEAR_ATTACHMENT_SOURCES} ${OSGTRILINEAR_ATTACHMENT_HEADERS})
 target_link_libraries(osgTrilinearAttachment PUBLIC osgTrilinear)

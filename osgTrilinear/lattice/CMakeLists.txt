@@ -12,10 +12,6 @@ set(OSGTRILINEAR_LATTICE_SOURCES
     src/LatticeEditor.cpp
     src/UpdateLattice.cpp
 )
-add_library(osgTrilinearLattice SHARED ${OSGTRILINEAR_LATTICE_SOURCES}
-    ${OSGTRILINEAR_LATTICE_HEADERS})
-add_library(osgTrilinear::Lattice ALIAS osgTrilinearLattice)
-set_target_properties(osgTrilinearLattice PROPERTIES EXPORT_NAME Lattice)
-target_compile_definitions(osgTrilinearLattice PRIVATE OSGTRILINEAR_LATTICE_LIBRARY)
-osgtrilinear_part_library(osgTrilinearLattice)
+osgtrilinear_part_library(osgTrilinearLattice NAME Lattice DEFINE OSGTRILINEAR_LATTICE_LIBRARY
+    SOURCES ${OSGTRILINEAR_LATTICE_SOURCES} ${OSGTRILINEAR_LATTICE_HEADERS})
 target_link_libraries(osgTrilinearLattice PUBLIC osgTrilinear)
