@@ -45,9 +45,8 @@ osgtrilinear_add_plugin(osgdb_serializers_osgtrilinear
 # The wrappers register themselves from static constructors: every object must be linked.
 add_dependencies(osgdb_serializers_osgtrilinear osgTrilinearSerializers)
 
+# Its specifications ("twist(90,y)") are the math core's (<osgTrilinear/math/DeformSpec>).
 osgtrilinear_add_plugin(osgdb_deform
-    deform/DeformSpec.h
-    deform/DeformSpec.cpp
     deform/ReaderWriterDeform.cpp
 )
 

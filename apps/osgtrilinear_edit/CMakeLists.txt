@@ -1,6 +1,6 @@
-# osgtrilinear_edit: see and edit the lattices of a scene, save, bake. It uses the
-# .deform pseudo-loader's specification code directly (plugins/deform/DeformSpec.cpp), so that
-# --twist and the other kinds work without the plugin.
+# osgtrilinear_edit: see and edit the lattices of a scene, save, bake. Its --twist and the other
+# kinds are the .deform pseudo-loader's specifications (<osgTrilinear/math/DeformSpec>, in the
+# math core), so they work without the plugin.
 add_executable(osgtrilinear_edit
     osgtrilinear_edit.cpp
     EditScene.cpp
@@ -8,12 +8,8 @@ add_executable(osgtrilinear_edit
     EditBatch.cpp
     EditBatch.h
     EditView.cpp
-    EditView.h
-    ${PROJECT_SOURCE_DIR}/plugins/deform/DeformSpec.cpp
-    ${PROJECT_SOURCE_DIR}/plugins/deform/DeformSpec.h)
-target_include_directories(osgtrilinear_edit PRIVATE ${PROJECT_SOURCE_DIR}/plugins/deform)
-target_compile_definitions(osgtrilinear_edit PRIVATE
-    OSGTRILINEAR_EDIT_LIBDIRS="../lib:../${CMAKE_INSTALL_LIBDIR}")
+    EditView.h)
+# (Its plugins are found by the nodekit, beside the library: src/nodes/PluginFolder.cpp.)
 target_link_libraries(osgtrilinear_edit PRIVATE osgTrilinear::Lattice osgTrilinear::Headless)
 set_target_properties(osgtrilinear_edit PROPERTIES
     INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

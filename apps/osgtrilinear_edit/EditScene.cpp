@@ -1,40 +1,19 @@
 #include "EditScene.h"
 
-#include "DeformSpec.h"
-
 #include <osgTrilinear/Bake>
+#include <osgTrilinear/math/DeformSpec>
 
 #include <osgDB/ObjectWrapper>
 #include <osgDB/ReadFile>
 #include <osgDB/Registry>
 #include <osgDB/WriteFile>
 
-#include <climits>
 #include <sstream>
-
-#include <unistd.h>
 
 namespace edit
 {
 
 using osgTrilinear::DeformationNode;
-
-void findPluginsBesideProgram()
-{
-    char buffer[PATH_MAX];
-    const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-    if (n <= 0)
-        return;
-    const std::string exe(buffer, std::size_t(n));
-    const std::string folder = exe.substr(0, exe.find_last_of('/') + 1);
-    osgDB::FilePathList& paths = osgDB::Registry::instance()->getLibraryFilePathList();
-    std::istringstream dirs(OSGTRILINEAR_EDIT_LIBDIRS);
-    std::string dir;
-    std::vector<std::string> found;
-    while (std::getline(dirs, dir, ':'))
-        found.push_back(folder + dir);
-    paths.insert(paths.begin(), found.begin(), found.end());
-}
 
 osg::ref_ptr<osg::Node> loadModel(const std::string& file, std::string& error)
 {
@@ -71,12 +50,12 @@ osg::ref_ptr<osgTrilinear::DeformationGrid> wrapModel(osg::Node* model, const st
         s = math::Grid::create(r, domain, grid);
     else
     {
-        osgTrilinear::deform::Spec spec;
-        s = osgTrilinear::deform::parse("model." + kind, spec);
+        osgTrilinear::math::deform::Spec spec;
+        s = osgTrilinear::math::deform::parse("model." + kind, spec);
         if (s && r == math::IVec3(0))
-            r = osgTrilinear::deform::defaultResolution(spec);
+            r = osgTrilinear::math::deform::defaultResolution(spec);
         if (s)
-            s = osgTrilinear::deform::makeGrid(spec, domain, r, grid);
+            s = osgTrilinear::math::deform::makeGrid(spec, domain, r, grid);
     }
     if (!s)
     {

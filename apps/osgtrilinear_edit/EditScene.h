@@ -14,10 +14,6 @@
 namespace edit
 {
 
-/** Puts <program folder>/../lib (and ../<libdir>) first on osgDB's library path, so that the
- *  build's or the installation's plugins are found beside the program. */
-void findPluginsBesideProgram();
-
 /** Loads a model with osgDB; null (and a message in error) on failure. */
 osg::ref_ptr<osg::Node> loadModel(const std::string& file, std::string& error);
 

@@ -204,7 +204,6 @@ int main(int argc, char** argv)
         args.getApplicationUsage()->write(std::cout);
         return 0;
     }
-    edit::findPluginsBesideProgram();
 
     osg::Vec3i res(0, 0, 0);
     const bool grid = args.read("--grid", res.x(), res.y(), res.z());

@@ -1,5 +1,6 @@
 # The math core (osgTrilinear::math): cuboids, grids, composition, bounds, inverse and the
-# analytic deformations, in double precision, on GLM and the standard library only.
+# analytic deformations (and their text form, DeformSpec), in double precision, on GLM and the
+# standard library only.
 
 set(OSGTRILINEAR_MATH_HEADERS
     include/osgTrilinear/math/Export
@@ -11,6 +12,7 @@ set(OSGTRILINEAR_MATH_HEADERS
     include/osgTrilinear/math/Inverse
     include/osgTrilinear/math/Deformations
     include/osgTrilinear/math/Bounds
+    include/osgTrilinear/math/DeformSpec
 )
 set(OSGTRILINEAR_MATH_SOURCES
     src/Types.cpp
@@ -23,6 +25,7 @@ set(OSGTRILINEAR_MATH_SOURCES
     src/Inverse.cpp
     src/Deformations.cpp
     src/Bounds.cpp
+    src/DeformSpec.cpp
 )
 # The math core: GLM and the standard library only. Its library is linked with --no-undefined
 # (a call into OpenSceneGraph fails the link), and an OpenSceneGraph include fails the configure.
@@ -35,11 +38,8 @@ foreach(file ${OSGTRILINEAR_MATH_HEADERS} ${OSGTRILINEAR_MATH_SOURCES})
             "${osg_includes}")
     endif()
 endforeach()
-add_library(osgTrilinearMath SHARED ${OSGTRILINEAR_MATH_SOURCES} ${OSGTRILINEAR_MATH_HEADERS})
-add_library(osgTrilinear::math ALIAS osgTrilinearMath)
-set_target_properties(osgTrilinearMath PROPERTIES EXPORT_NAME math)
-target_compile_definitions(osgTrilinearMath PRIVATE OSGTRILINEAR_MATH_LIBRARY)
-osgtrilinear_part_library(osgTrilinearMath)
+osgtrilinear_part_library(osgTrilinearMath NAME math DEFINE OSGTRILINEAR_MATH_LIBRARY
+    SOURCES ${OSGTRILINEAR_MATH_SOURCES} ${OSGTRILINEAR_MATH_HEADERS})
 target_link_libraries(osgTrilinearMath PUBLIC glm::glm)
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     target_link_options(osgTrilinearMath PRIVATE "LINKER:--no-undefined")

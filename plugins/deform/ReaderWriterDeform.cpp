@@ -5,7 +5,7 @@
 // (or any kind with the option DeformBake) reads the scene baked into plain geometry
 // (osgTrilinear::bakeDeformations), e.g. for osgconv.
 
-#include "DeformSpec.h"
+#include <osgTrilinear/math/DeformSpec>
 
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
@@ -21,7 +21,7 @@ namespace
 {
 
 namespace math = osgTrilinear::math;
-namespace deform = osgTrilinear::deform;
+namespace deform = osgTrilinear::math::deform;
 
 class ReaderWriterDeform : public osgDB::ReaderWriter
 {

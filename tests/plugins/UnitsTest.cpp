@@ -2,7 +2,8 @@
 // The unit convention (issue 22, docs/GUIDE.md "Units"): degrees in the .deform pseudo-loader,
 // radians in the math API, <osgTrilinear/Units> between them. The loader's grid for
 // "kind(degrees,axis)" is the API's Grid::sample of the same kind at degreesToRadians(degrees)
-// over toMathBox(the node's domain), bit for bit; the conversions against OSG's constants.
+// over the node's domain, bit for bit; the conversions against OSG's constants; the box helpers
+// of <osgTrilinear/Units> (deprecated) are <osgTrilinear/Convert>'s.
 #include "PluginTestUtil.h"
 
 #include <osgTrilinear/Units>
@@ -34,7 +35,7 @@ TEST(Units, DegreesInTheLoaderAreRadiansInTheApi)
             osgDB::readRefNodeFile(perTest("box.osgt") + "." + c.spec + ".deform", options.get())
                 .get());
         ASSERT_TRUE(loaded) << c.spec;
-        const math::Box domain = toMathBox(loaded->getDomain());
+        const math::Box domain = convert::toMath(loaded->getDomain());
         math::Grid api;
         ASSERT_TRUE(math::Grid::sample(math::IVec3(4, 6, 2), domain, c.api(domain), api));
         EXPECT_EQ(loaded->getGrid().points(), api.points()) << c.spec;
@@ -56,10 +57,16 @@ TEST(Units, ConversionsAndBoxes)
     EXPECT_FALSE(parseAxis("", axis));
 
     const osg::BoundingBoxd b(-1.5, 0.25, 1e-9, 2.0, 7.125, 3e8);
-    const math::Box m = toMathBox(b);
+    const math::Box m = convert::toMath(b);
     EXPECT_EQ(m.min, math::Vec3(-1.5, 0.25, 1e-9));
     EXPECT_EQ(m.max, math::Vec3(2.0, 7.125, 3e8));
-    const osg::BoundingBoxd back = toBoundingBox(m);
+    const osg::BoundingBoxd back = convert::toOsg(m);
     EXPECT_EQ(back._min, b._min);
     EXPECT_EQ(back._max, b._max);
+    // The old names, kept for users' code, give the same boxes.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+    EXPECT_EQ(toMathBox(b).max, m.max);
+    EXPECT_EQ(toBoundingBox(m)._min, b._min);
+#pragma GCC diagnostic pop
 }

@@ -1,7 +1,5 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include "DeformSpec.h"
-
-#include <osgTrilinear/Units>
+#include <osgTrilinear/math/DeformSpec>
 
 #include <algorithm>
 #include <cctype>
@@ -10,6 +8,8 @@
 #include <cstdlib>
 
 namespace osgTrilinear
+{
+namespace math
 {
 namespace deform
 {
@@ -270,4 +270,5 @@ math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3&
 }
 
 } // namespace deform
+} // namespace math
 } // namespace osgTrilinear
