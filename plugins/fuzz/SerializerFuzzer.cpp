@@ -122,14 +122,16 @@ struct Writing
     std::string seedPrefix;
 } writing;
 
+// Version 0 as ordinary writers write it, with no domain in the header.
 void writeVersion(int version)
 {
-    const std::string domains = "osgTrilinear:" + std::to_string(version);
     writing.ascii = new osgDB::Options;
     writing.ascii->setPluginStringData("fileType", "Ascii");
-    writing.ascii->setPluginStringData("CustomDomains", domains);
     writing.binary = new osgDB::Options;
-    writing.binary->setPluginStringData("CustomDomains", domains);
+    if (version > 0)
+        for (osgDB::Options* options : {writing.ascii.get(), writing.binary.get()})
+            options->setPluginStringData("CustomDomains",
+                                         "osgTrilinear:" + std::to_string(version));
     writing.seedPrefix = "v" + std::to_string(version) + "-";
 }
 
