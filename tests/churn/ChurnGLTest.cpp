@@ -427,6 +427,37 @@ TEST(ChurnGLTest, HiddenPathsComeBackWithinTheGracePeriodWithoutComposing)
     EXPECT_EQ(getDeformationStatistics().compositions, 1u);
     setPathGraceFrames(DefaultPathGraceFrames);
 
+    // The default grace period, to its last frame: the paths stay while the frames missed
+    // (those before the one that begins) are no more than the grace period; then they go.
+    viewer->renderFrame();
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    sw->setValue(0, false);
+    for (unsigned int i = 0; i < DefaultPathGraceFrames + 1; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+
+    // Hidden, then removed from the graph while hidden: gone within eight frames (its nodes are
+    // checked again every eighth frame), long before the grace period ends.
+    sw->setValue(0, true);
+    viewer->renderFrame();
+    viewer->renderFrame();
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    sw->setValue(0, false);
+    for (int i = 0; i < 3; ++i)
+        viewer->renderFrame();
+    sw->removeChild(nested.get());
+    sw->insertChild(0, new osg::Group, false); // the cuboid keeps its place
+    for (int i = 0; i < 9; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+    sw->removeChild(0u);
+    sw->insertChild(0, nested.get(), true);
+    viewer->renderFrame();
+    viewer->renderFrame();
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, 3u);
+
     // Removed from the graph (the test still holds its nodes): gone at the next frame, grace
     // period or not, so that what is kept stays bounded by what the graph holds.
     sw->removeChild(nested.get());

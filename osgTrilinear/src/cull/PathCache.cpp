@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <unordered_set>
 
 namespace osgTrilinear
@@ -40,18 +41,35 @@ unsigned int getPathGraceFrames()
     return g_graceFrames.load(std::memory_order_relaxed);
 }
 
-// The caches that hold paths, and the frame each viewer (frame counter) culls. Never destroyed:
-// nodes may be released by static destructors after this unit's own.
+// The caches that hold paths, and the frame each viewer (frame counter) culls, with the caches
+// it has to look at when its next frame begins. Never destroyed: nodes may be released by static
+// destructors after this unit's own.
 struct PathRegistry
 {
+    /** A cache to look at, and the frame its viewer last reached it in when it was filed (a
+     *  cache reached again since is filed again: the older entry is passed over). */
+    struct Filed
+    {
+        PathCache* cache;
+        unsigned int reached;
+    };
     struct Counter
     {
         unsigned int frame = 0;
         unsigned int generation = 0; ///< the value of frames started at its last frame
+        /** The caches reached in its frame (frame), and in the frame it began before. */
+        std::vector<PathCache*> reached;
+        std::vector<PathCache*> reachedBefore;
+        unsigned int reachedBeforeFrame = ~0u;
+        /** Hidden caches by the frame whose end makes them due (a graph check or the end of a
+         *  path's grace). */
+        std::map<unsigned int, std::vector<Filed>> due;
     };
     std::unordered_set<PathCache*> caches;
     std::unordered_map<const void*, Counter> counters;
     unsigned int framesStarted = 0; ///< by all viewers
+
+    bool holds(PathCache* cache) const { return caches.count(cache) != 0; }
 };
 
 namespace
@@ -65,8 +83,8 @@ PathRegistry& registry()
 
 } // namespace
 
-// What a sweep keeps: for the viewer starting a frame, what it reached in its frame before;
-// for the others, what they reached while they go on.
+// What a sweep keeps: for the viewer starting a frame, what it reached in its frame before (and
+// its hidden paths during their grace); for the others, what they reached while they go on.
 struct KeepRule
 {
     const PathRegistry& registry;
@@ -74,35 +92,61 @@ struct KeepRule
     bool hasPrevious;
     unsigned int graceFrames; ///< of the starting viewer, for paths (views get none)
 
-    /** Whether state last seen in seen goes; path: the path's nodes, checked to be still in the
-     *  graph when it was not seen in the frame before (null: per-view state, no grace). */
     /** Whether state last seen in seen was seen in the starting viewer's frame before. */
     bool seenBefore(const FrameMark& seen) const
     {
         return hasPrevious && seen.counter == previous.counter && seen.frame == previous.frame;
     }
 
-    bool drops(const FrameMark& seen, const osg::NodePath* path = nullptr) const
+    /** Whether a viewer other than the starting one stopped drawing. */
+    bool idle(const void* counter) const
     {
-        if (seen.counter == previous.counter)
-        {
-            if (!hasPrevious)
-                return true;
-            if (seen.frame == previous.frame)
-                return false;
-            if (!path)
-                return true;
-            // (unsigned: a frame count that went back reads as far in the past)
-            const unsigned int unseen = previous.frame - seen.frame;
-            if (unseen > graceFrames)
-                return true;
-            // Whether its nodes are still in the graph: when it is first missed (a subgraph
-            // removed), then every eighth frame (what was hidden, then removed).
-            return (unseen == 1 || unseen % 8 == 0) && !inGraph(*path);
-        }
-        auto c = registry.counters.find(seen.counter);
+        auto c = registry.counters.find(counter);
         return c == registry.counters.end() ||
                registry.framesStarted - c->second.generation > IdleFrames;
+    }
+
+    /** Whether per-view state last seen in seen goes (no grace). */
+    bool dropsView(const FrameMark& seen) const
+    {
+        if (seen.counter != previous.counter)
+            return idle(seen.counter);
+        return !hasPrevious || seen.frame != previous.frame;
+    }
+
+    /** Whether a path goes: unseen past its grace, or its nodes no longer in the graph (checked
+     *  when it is first missed, a subgraph removed, then every eighth frame, what was hidden and
+     *  then removed). */
+    bool dropsPath(DeformationPath& p) const
+    {
+        const FrameMark& seen = p.lastSeen;
+        if (seen.counter != previous.counter)
+            return idle(seen.counter);
+        if (!hasPrevious)
+            return true;
+        if (seen.frame == previous.frame)
+            return false;
+        // (unsigned: a frame count that went back reads as far in the past)
+        if (previous.frame - seen.frame > graceFrames)
+            return true;
+        const bool checkedForThis =
+            p.graphCheckedFor.counter == seen.counter && p.graphCheckedFor.frame == seen.frame;
+        if (checkedForThis && previous.frame - p.graphCheckedAt < GraphCheckFrames)
+            return false;
+        p.graphCheckedFor = seen;
+        p.graphCheckedAt = previous.frame;
+        return !inGraph(p.path);
+    }
+
+    /** The frame whose end makes a hidden path of the starting viewer due. */
+    unsigned int due(const DeformationPath& p) const
+    {
+        const FrameMark& seen = p.lastSeen;
+        const bool checkedForThis =
+            p.graphCheckedFor.counter == seen.counter && p.graphCheckedFor.frame == seen.frame;
+        const unsigned int check =
+            checkedForThis ? p.graphCheckedAt + GraphCheckFrames : seen.frame + 1;
+        return std::min(check, seen.frame + graceFrames + 1);
     }
 
     /** Whether each node of the path is still a child of the one before it, and its root still
@@ -124,6 +168,8 @@ struct KeepRule
         // any more was taken out of its view (setSceneData() of another scene).
         return path.empty() || path[0]->getNumParents() > 0;
     }
+
+    static const unsigned int GraphCheckFrames = 8;
 };
 
 OpenThreads::Mutex& pathCacheMutex()
@@ -194,6 +240,7 @@ PathCache::~PathCache()
 
 std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame)
 {
+    touch(frame);
     if (_last && _last->path == path)
     {
         _last->lastSeen = frame;
@@ -212,6 +259,41 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
     return p;
 }
 
+void PathCache::touch(const FrameMark& frame)
+{
+    for (FrameMark& t : _touched)
+        if (t.counter == frame.counter)
+        {
+            if (t.frame == frame.frame)
+                return;
+            t.frame = frame.frame;
+            registry().counters[frame.counter].reached.push_back(this);
+            return;
+        }
+    _touched.push_back(frame);
+    registry().counters[frame.counter].reached.push_back(this);
+}
+
+unsigned int PathCache::touchedFrame(const void* counter) const
+{
+    for (const FrameMark& t : _touched)
+        if (t.counter == counter)
+            return t.frame;
+    return ~0u;
+}
+
+unsigned int PathCache::nextDue(const KeepRule& keep) const
+{
+    unsigned int due = ~0u;
+    for (const auto& p : _paths)
+    {
+        const FrameMark& seen = p.second->lastSeen;
+        if (seen.counter == keep.previous.counter && seen.frame != keep.previous.frame)
+            due = std::min(due, keep.due(*p.second));
+    }
+    return due;
+}
+
 void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
 {
     PathRegistry& r = registry();
@@ -219,20 +301,88 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     if (known != r.counters.end() && known->second.frame == frame.frame)
         return;
     ++r.framesStarted;
-    const bool hasPrevious = known != r.counters.end();
+    // A frame count that went back starts the viewer anew: what it reached goes.
+    const bool hasPrevious = known != r.counters.end() && known->second.frame < frame.frame;
     const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
                         hasPrevious, getPathGraceFrames()};
-    for (auto it = r.caches.begin(); it != r.caches.end();)
+    // Sweeps a cache the registry still holds (false: it holds it no more).
+    auto visit = [&](PathCache* cache)
     {
-        (*it)->sweep(keep, dropped);
-        it = (*it)->_paths.empty() ? r.caches.erase(it) : std::next(it);
+        if (!r.holds(cache))
+            return false;
+        cache->sweep(keep, dropped);
+        return true;
+    };
+    auto sweepAll = [&](PathRegistry::Counter& c)
+    {
+        for (PathCache* cache : c.reached)
+            visit(cache);
+        for (PathCache* cache : c.reachedBefore)
+            visit(cache);
+        for (auto& bucket : c.due)
+            for (const PathRegistry::Filed& f : bucket.second)
+                visit(f.cache);
+    };
+    if (known != r.counters.end())
+    {
+        PathRegistry::Counter& c = known->second;
+        if (!hasPrevious)
+        {
+            sweepAll(c);
+            c.reached.clear();
+            c.reachedBefore.clear();
+            c.due.clear();
+        }
+        else
+        {
+            const unsigned int previous = c.frame;
+            // Reached in the frame before: per-view state of views that did not reach them, and
+            // their other paths.
+            for (PathCache* cache : c.reached)
+                visit(cache);
+            // Reached in the frame before that, and not since: first missed; then filed by the
+            // frame they fall due in.
+            auto file = [&](PathCache* cache)
+            {
+                if (cache->_paths.empty())
+                    return;
+                const unsigned int due = cache->nextDue(keep);
+                if (due != ~0u)
+                    c.due[due].push_back(
+                        PathRegistry::Filed{cache, cache->touchedFrame(frame.counter)});
+            };
+            for (PathCache* cache : c.reachedBefore)
+                if (r.holds(cache) && cache->touchedFrame(frame.counter) == c.reachedBeforeFrame &&
+                    visit(cache))
+                    file(cache);
+            while (!c.due.empty() && c.due.begin()->first <= previous)
+            {
+                std::vector<PathRegistry::Filed> bucket = std::move(c.due.begin()->second);
+                c.due.erase(c.due.begin());
+                for (const PathRegistry::Filed& f : bucket)
+                    if (r.holds(f.cache) && f.cache->touchedFrame(frame.counter) == f.reached &&
+                        visit(f.cache))
+                        file(f.cache);
+            }
+            c.reachedBefore.swap(c.reached);
+            c.reached.clear();
+            c.reachedBeforeFrame = previous;
+        }
     }
-    // Idle viewers are forgotten (what they reached went above).
+    // Idle viewers are forgotten: what they reached goes.
     for (auto it = r.counters.begin(); it != r.counters.end();)
-        it = it->first != frame.counter && r.framesStarted - it->second.generation > IdleFrames
-                 ? r.counters.erase(it)
-                 : std::next(it);
-    r.counters[frame.counter] = PathRegistry::Counter{frame.frame, r.framesStarted};
+    {
+        if (it->first != frame.counter && r.framesStarted - it->second.generation > IdleFrames)
+        {
+            sweepAll(it->second);
+            it = r.counters.erase(it);
+        }
+        else
+            ++it;
+    }
+    PathRegistry::Counter& c = r.counters[frame.counter];
+    c.frame = frame.frame;
+    c.generation = r.framesStarted;
 }
 
 void PathCache::sweep(const KeepRule& keep, Entries& dropped)
@@ -248,7 +398,7 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
     for (auto it = _paths.begin(); it != _paths.end();)
     {
         DeformationPath& p = *it->second;
-        if (keep.drops(p.lastSeen, &p.path))
+        if (keep.dropsPath(p))
         {
             if (_last == it->second)
                 _last.reset();
@@ -258,9 +408,17 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
         }
         // The state of views (cull visitors) that did not push the path in that frame.
         for (auto v = p.views.begin(); v != p.views.end();)
-            v = keep.drops(v->second.lastSeen) ? p.views.erase(v) : std::next(v);
+            v = keep.dropsView(v->second.lastSeen) ? p.views.erase(v) : std::next(v);
         ++it;
     }
+    if (_paths.empty())
+        registry().caches.erase(this);
+    // Viewers that were forgotten are forgotten here too.
+    if (_touched.size() > 1)
+        _touched.erase(std::remove_if(_touched.begin(), _touched.end(),
+                                      [&](const FrameMark& t)
+                                      { return keep.registry.counters.count(t.counter) == 0; }),
+                       _touched.end());
 }
 
 } // namespace osgTrilinear

@@ -160,6 +160,11 @@ struct DeformationPath
     /** The frame in which a nested path below this one was last culled (outermost paths). */
     unsigned int nestedFrame = ~0u;
     FrameMark lastSeen; ///< the frame a cull last reached the path in
+    /** The lastSeen its nodes were last checked to be in the graph for, and the frame (of that
+     *  viewer) of the check: a hidden path is checked when it is first missed, then every
+     *  eighth frame. */
+    FrameMark graphCheckedFor;
+    unsigned int graphCheckedAt = 0;
 
     // The CPU path: the children deformed on the CPU, and what they were made from.
     osg::ref_ptr<osg::Node> baked;
@@ -186,14 +191,17 @@ struct KeepRule;
 /**
  * The paths of one node, found by their node path.
  *
- * A path that no cull traversal reached in a frame is dropped when the next frame's cull
- * begins (beginFrame()): every cache that holds paths is in a registry, so paths of nodes that
- * left the graph are dropped too, and the sweep costs what the paths kept (those seen in the
- * frame before) cost, never what all paths ever seen did. Frames are those of the viewer that
- * last reached a path (frameMarkOf()): viewers that count their frames each on their own do not
- * drop each other's paths, and what a viewer that stopped drawing reached goes after a few
- * frames of the others. Every member is called with pathCacheMutex() held, the destructor
- * excepted (it takes the lock).
+ * A path that no cull traversal reached in a frame keeps its state for the grace period
+ * (getPathGraceFrames()); its per-view state, and a path whose nodes left the graph, go when
+ * the next frame's cull begins (beginFrame()). Every cache that holds paths is in a registry,
+ * and each viewer's frames schedule the caches they have to look at: the caches reached in the
+ * frame before and the one before that, and the hidden caches whose next check or end of grace
+ * falls due. A frame's sweep costs what the culled paths cost plus the hidden ones that fall
+ * due, never what all cached paths do. Frames are those of the viewer that last reached a path
+ * (frameMarkOf()): viewers that count their frames each on their own do not drop each other's
+ * paths, and what a viewer that stopped drawing reached goes after a few frames of the others.
+ * Every member is called with pathCacheMutex() held, the destructor excepted (it takes the
+ * lock).
  */
 class PathCache
 {
@@ -228,11 +236,22 @@ private:
         std::size_t operator()(const osg::NodePath& path) const;
     };
 
+    friend struct PathRegistry;
+
     void sweep(const KeepRule& keep, Entries& dropped);
+    /** Marks the cache reached in frame (filed with its viewer once per frame). */
+    void touch(const FrameMark& frame);
+    /** The frame (of the viewer) this cache was last reached in by it, ~0u: never. */
+    unsigned int touchedFrame(const void* counter) const;
+    /** The earliest frame of the viewer keep sweeps for at whose start a hidden path of the
+     *  cache falls due (a graph check or the end of its grace), ~0u: none. */
+    unsigned int nextDue(const KeepRule& keep) const;
 
     std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
     /** The path found last: most nodes are reached by one path, found again without a hash. */
     std::shared_ptr<DeformationPath> _last;
+    /** The frame each viewer last reached the cache in (most caches know one viewer). */
+    std::vector<FrameMark> _touched;
 };
 
 } // namespace osgTrilinear
