@@ -87,6 +87,9 @@ TEST(AttachmentSerializerTest, EveryPropertyRoundTripsAndTheHostIsShared)
         {
             osg::ref_ptr<osg::Group> scene = makeScene(hostFirst);
             Attachment* a = attachmentOf(scene.get());
+            // The composition settings (version 1), the last properties, after the anchors.
+            a->setCompositionTolerance(0.0625);
+            a->setMaxCompositionResolution(7);
             update(scene.get(), 1, 0.0);
             const std::string path = std::string("attachment_roundtrip_") +
                                      (hostFirst ? "hostfirst." : "hostlast.") + ext;
@@ -114,6 +117,8 @@ TEST(AttachmentSerializerTest, EveryPropertyRoundTripsAndTheHostIsShared)
             EXPECT_EQ(b->getWidth(), a->getWidth()) << path;
             EXPECT_EQ(b->getFollowHostTransforms(), a->getFollowHostTransforms());
             EXPECT_EQ(b->getDomain(), a->getDomain()) << path;
+            EXPECT_EQ(b->getCompositionTolerance(), 0.0625) << path;
+            EXPECT_EQ(b->getMaxCompositionResolution(), 7) << path;
             ASSERT_EQ(b->getNumChildren(), 1u);
             osg::Group* readRoot = read->asGroup();
             EXPECT_EQ(b->getChild(0), readRoot->getChild(readRoot->getNumChildren() - 1))

@@ -192,8 +192,15 @@ TEST_P(SerializerRoundTrip, EveryValueReadsBack)
     if (c.format != "osgb" && c.property != "Default" && c.property != "All")
         EXPECT_NE(readText(file).find(written), std::string::npos);
     if (c.format != "osgb" && c.property == "CompositionSettings")
+    {
+        const std::string text = readText(file);
         for (const char* name : {"CompositionTolerance", "MaxCompositionResolution"})
-            EXPECT_NE(readText(file).find(name), std::string::npos) << name;
+            EXPECT_NE(text.find(name), std::string::npos) << name;
+        // After every other property of the node, where a build from before them has read all
+        // it knows (its text reader stops at the first property it does not know).
+        const char* last = c.node == "TrilinearTransform" ? "Corners" : "ControlPoints";
+        EXPECT_GT(text.find("CompositionTolerance"), text.find(last)) << text;
+    }
     addToSeedCorpus(file, c.node + "_" + c.property + "." + c.format);
 }
 
