@@ -34,7 +34,9 @@ int main(int argc, char** argv)
         argc, argv,
         "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only] [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
-        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]");
+        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]\n"
+        "  [--profile M|MU|GM|GL|GN]   (cull part: steady frames of one variant for\n"
+        "                               valgrind --tool=callgrind --instr-atstart=no)");
     const int status = line.parse(
         [&](const std::string& a)
         {
@@ -79,6 +81,8 @@ int main(int argc, char** argv)
                 return line.integer(cfg.cullWidth) && line.integer(cfg.cullHeight);
             if (a == "--helix")
                 return line.integer(cfg.helixCount);
+            if (a == "--profile")
+                return line.text(cfg.profileVariant);
             if (a == "--grace")
             {
                 // The frames a path unseen keeps its state (0: the behaviour before it existed).

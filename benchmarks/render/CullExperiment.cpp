@@ -1,7 +1,7 @@
 // Part 2 of osgtrilinear_bench_render: the cull time of a helix of small spheres, each under its
 // own transform (MatrixTransform, linear TrilinearTransform, non-linear TrilinearTransform)
-// below one global non-linear DeformationGrid, against plain MatrixTransforms, with the
-// composition time per object.
+// below one global non-linear DeformationGrid, against plain MatrixTransforms (bare, and with a
+// StateSet holding one uniform each), with the composition time per object.
 #include "RenderBenchmark.h"
 
 #include "BenchSupport.h"
@@ -15,6 +15,8 @@
 
 #include <osg/MatrixTransform>
 #include <osg/Switch>
+
+#include <valgrind/callgrind.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,16 +34,28 @@ namespace m = osgTrilinear::math;
 
 const double HelixRadius = 15.0, HelixHeight = 30.0, Turns = 10.0, SphereRadius = 0.5;
 
-// The four variants: child i of the switch is variant i.
+// The variants: child i of the switch is variant i.
+enum VariantIndex
+{
+    PlainM = 0,
+    PlainMU = 1,
+    GridM = 2,
+    GridL = 3,
+    GridN = 4,
+    VariantCount = 5
+};
+
 std::vector<Variant> cullVariants()
 {
-    const char* const table[4][2] = {
+    const char* const table[VariantCount][2] = {
         {"M", "MatrixTransform per sphere, no deformation (plain OSG)"},
+        {"MU", "MatrixTransform per sphere with a StateSet of one vec3[10] uniform, one shared "
+               "small program (plain OSG's per-object state)"},
         {"GM", "MatrixTransform per sphere below the global grid"},
         {"GL", "linear TrilinearTransform per sphere below the global grid"},
         {"GN", "non-linear TrilinearTransform per sphere below the global grid"}};
-    std::vector<Variant> variants(4);
-    for (std::size_t i = 0; i < 4; ++i)
+    std::vector<Variant> variants(VariantCount);
+    for (std::size_t i = 0; i < VariantCount; ++i)
     {
         variants[i].key = table[i][0];
         variants[i].description = table[i][1];
@@ -57,13 +71,23 @@ struct HelixScene
     osg::ref_ptr<osg::Switch> sw;
     std::vector<osg::ref_ptr<osgTrilinear::TrilinearTransform>> nonLinearNodes; ///< of GN
 
-    void addMatrixHelix(osg::Group* g) const
+    /** perObjectUniform: each MatrixTransform gets a StateSet with a vec3[10] uniform of its
+     *  own (what an application does for per-object parameters in plain OSG). */
+    void addMatrixHelix(osg::Group* g, bool perObjectUniform = false) const
     {
         const double r = SphereRadius;
         for (const osg::Vec3d& c : centres)
         {
             osg::ref_ptr<osg::MatrixTransform> mt =
                 new osg::MatrixTransform(osg::Matrixd::scale(r, r, r) * osg::Matrixd::translate(c));
+            if (perObjectUniform)
+            {
+                osg::ref_ptr<osg::Uniform> u =
+                    new osg::Uniform(osg::Uniform::FLOAT_VEC3, "bench_objectParameters", 10);
+                for (unsigned int i = 0; i < 10; ++i)
+                    u->setElement(i, osg::Vec3f(c) * float(i));
+                mt->getOrCreateStateSet()->addUniform(u.get());
+            }
             mt->addChild(sphere.get());
             g->addChild(mt.get());
         }
@@ -95,6 +119,29 @@ struct HelixScene
     }
 };
 
+// A small lit program that reads the per-object uniform (variant MU).
+osg::ref_ptr<osg::Program> makePerObjectProgram()
+{
+    osg::ref_ptr<osg::Program> program = new osg::Program;
+    program->addShader(new osg::Shader(osg::Shader::VERTEX, R"(#version 120
+uniform vec3 bench_objectParameters[10];
+varying vec4 colour;
+void main()
+{
+    vec3 n = normalize(gl_NormalMatrix * gl_Normal);
+    float d = max(dot(n, normalize(gl_LightSource[0].position.xyz)), 0.0);
+    colour = gl_FrontMaterial.ambient * 0.2 + gl_FrontMaterial.diffuse * d +
+             vec4(bench_objectParameters[9] * 1e-6, 0.0);
+    gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+}
+)"));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, R"(#version 120
+varying vec4 colour;
+void main() { gl_FragColor = colour; }
+)"));
+    return program;
+}
+
 HelixScene buildHelix(const Config& cfg)
 {
     HelixScene scene;
@@ -123,6 +170,9 @@ HelixScene buildHelix(const Config& cfg)
 
     scene.plain = new osg::Group;
     scene.addMatrixHelix(scene.plain.get());
+    osg::ref_ptr<osg::Group> perObject = new osg::Group;
+    perObject->getOrCreateStateSet()->setAttributeAndModes(makePerObjectProgram().get());
+    scene.addMatrixHelix(perObject.get(), true);
     osg::ref_ptr<osgTrilinear::DeformationGrid> gridMatrix = globalGrid();
     scene.addMatrixHelix(gridMatrix.get());
     osg::ref_ptr<osgTrilinear::DeformationGrid> gridLinear = globalGrid();
@@ -138,6 +188,7 @@ HelixScene buildHelix(const Config& cfg)
     scene.sw = new osg::Switch;
     scene.sw->getOrCreateStateSet()->setAttributeAndModes(makeMaterial().get());
     scene.sw->addChild(scene.plain.get());
+    scene.sw->addChild(perObject.get());
     scene.sw->addChild(gridMatrix.get());
     scene.sw->addChild(gridLinear.get());
     scene.sw->addChild(gridNonLinear.get());
@@ -166,10 +217,26 @@ CullRun measureCull(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, Hel
         run.ok;
     run.steady = osgTrilinear::getDeformationStatistics();
 
+    // Steady frames of one variant, the only ones callgrind instruments
+    // (valgrind --tool=callgrind --instr-atstart=no; a no-op otherwise).
+    for (std::size_t v = 0; v < variants.size(); ++v)
+        if (variants[v].key == cfg.profileVariant)
+        {
+            scene.sw->setSingleChildOn(unsigned(v));
+            renderTimed(viewer);
+            renderTimed(viewer);
+            CALLGRIND_START_INSTRUMENTATION;
+            for (int i = 0; i < cfg.cullFramesPerRound; ++i)
+                renderTimed(viewer);
+            CALLGRIND_STOP_INSTRUMENTATION;
+            std::printf("Profiled %d steady frames of %s (%d objects each)\n\n",
+                        cfg.cullFramesPerRound, variants[v].key.c_str(), cfg.helixCount);
+        }
+
     // Recomposition in steady state: every non-linear TrilinearTransform changed (the same
     // corner set again bumps its revision), then one frame.
     const int recomposeFrames = std::max(1, cfg.cullRounds);
-    scene.sw->setSingleChildOn(3);
+    scene.sw->setSingleChildOn(GridN);
     renderTimed(viewer);
     for (int i = 0; i < recomposeFrames; ++i)
     {
@@ -216,23 +283,27 @@ void printCullFigures(const Config& cfg, const HelixScene& scene,
 {
     const int count = cfg.helixCount;
     const double base = median(variants[0].cull);
-    const double gn = median(variants[3].cull);
-    const double perObjectFirst = (variants[3].first.cullMs - gn) / double(count) * 1000.0;
+    const double mu = median(variants[PlainMU].cull);
+    const double gm = median(variants[GridM].cull);
+    const double gn = median(variants[GridN].cull);
+    const double perObjectFirst = (variants[GridN].first.cullMs - gn) / double(count) * 1000.0;
     const double perObjectRecompose = (median(run.recomposeCull) - gn) / double(count) * 1000.0;
     std::printf("\n| cull figure | value | note |\n|---|---:|---|\n");
     std::printf(
         "| (GN)/(M) non-linear TrilinearTransforms / MatrixTransforms | %.2f | goal <= 1.5: "
         "%s |\n",
         base > 0.0 ? gn / base : 0.0, base > 0.0 && gn / base <= 1.5 ? "met" : "NOT met");
-    std::printf("| (GN)/(GM) | %.2f | same global grid above both |\n",
-                median(variants[1].cull) > 0.0 ? gn / median(variants[1].cull) : 0.0);
+    std::printf("| (GN)/(MU) against plain OSG's per-object uniform | %.2f | goal <= 1.5: %s |\n",
+                mu > 0.0 ? gn / mu : 0.0, mu > 0.0 && gn / mu <= 1.5 ? "met" : "NOT met");
+    std::printf("| (GN)/(GM) | %.2f | same global grid above both |\n", gm > 0.0 ? gn / gm : 0.0);
     std::printf("| (GL)/(M) linear TrilinearTransforms / MatrixTransforms | %.2f | |\n",
-                base > 0.0 ? median(variants[2].cull) / base : 0.0);
-    std::printf("| steady cull per object, (GN) | %.2f us | (M): %.2f us |\n",
-                gn / double(count) * 1000.0, base / double(count) * 1000.0);
+                base > 0.0 ? median(variants[GridL].cull) / base : 0.0);
+    std::printf("| steady cull per object, (GN) | %.2f us | (M): %.2f us, (MU): %.2f us |\n",
+                gn / double(count) * 1000.0, base / double(count) * 1000.0,
+                mu / double(count) * 1000.0);
     std::printf("| composition per object, first frame ((GN) first - steady) / %d | %.2f us | %u "
                 "compositions |\n",
-                count, perObjectFirst, variants[3].first.compositions);
+                count, perObjectFirst, variants[GridN].first.compositions);
     std::printf("| recomposition per object, all %zu changed ((GN) frame - steady) / %d | %.2f us "
                 "| median of %zu frames, %.2f ms cull, %u compositions per frame |\n",
                 scene.nonLinearNodes.size(), count, perObjectRecompose, run.recomposeCull.size(),

@@ -2,6 +2,8 @@
 // scene (FrameExperiment.cpp) and the cull time of a helix of small spheres (CullExperiment.cpp).
 #pragma once
 
+#include <string>
+
 namespace renderbench
 {
 
@@ -20,6 +22,8 @@ struct Config
     int helixRings = 6, helixSegments = 8;
     int cullWidth = 320, cullHeight = 240;
     int cullRounds = 5, cullFramesPerRound = 10;
+    /** The cull variant whose steady frames callgrind instruments (--profile KEY). */
+    std::string profileVariant;
 };
 
 /** Part 1: prints its tables; false when a frame was not drawn or the setup failed. */

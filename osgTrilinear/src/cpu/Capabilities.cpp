@@ -26,13 +26,16 @@ std::atomic<bool>& forced()
 
 } // namespace
 
+bool isGpuPathSupported(const osg::GLExtensions& ext)
+{
+    return ext.glVersion >= 3.0f && ext.isGlslSupported && ext.glslLanguageVersion >= 1.3f &&
+           ext.isTexture3DSupported;
+}
+
 bool isGpuPathSupported(unsigned int contextID)
 {
     const osg::GLExtensions* ext = osg::GLExtensions::Get(contextID, false);
-    if (!ext)
-        return false;
-    return ext->glVersion >= 3.0f && ext->isGlslSupported && ext->glslLanguageVersion >= 1.3f &&
-           ext->isTexture3DSupported;
+    return ext && isGpuPathSupported(*ext);
 }
 
 void setCpuDeformationForced(bool value)

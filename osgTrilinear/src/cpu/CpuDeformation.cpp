@@ -26,9 +26,10 @@ bool usesGpuPath(const osgUtil::CullVisitor& cv)
     if (getCpuDeformationForced())
         return false;
     const unsigned int contextID = cv.getState() ? cv.getState()->getContextID() : 0;
-    if (!osg::GLExtensions::Get(contextID, false))
+    const osg::GLExtensions* extensions = osg::GLExtensions::Get(contextID, false);
+    if (!extensions)
         return false; // extensions unknown yet: draw on the CPU this once
-    if (isGpuPathSupported(contextID))
+    if (isGpuPathSupported(*extensions))
         return true;
     static OpenThreads::Mutex mutex;
     static std::vector<unsigned int> warned;
@@ -36,9 +37,8 @@ bool usesGpuPath(const osgUtil::CullVisitor& cv)
     if (std::find(warned.begin(), warned.end(), contextID) == warned.end())
     {
         warned.push_back(contextID);
-        const osg::GLExtensions* ext = osg::GLExtensions::Get(contextID, false);
-        OSG_WARN << "osgTrilinear: the GL context " << contextID << " (OpenGL " << ext->glVersion
-                 << ", GLSL " << ext->glslLanguageVersion
+        OSG_WARN << "osgTrilinear: the GL context " << contextID << " (OpenGL "
+                 << extensions->glVersion << ", GLSL " << extensions->glslLanguageVersion
                  << ") lacks what the GPU path needs (OpenGL 3.0, GLSL 1.30, "
                  << "3D textures); non-linear deformations are applied on the CPU" << std::endl;
     }

@@ -36,40 +36,35 @@ struct Active
     FrameMark frame;                   ///< frameMarkOf(cv) when it was entered
     const osgUtil::RenderStage* stage; ///< the render stage it was entered in
 };
+// (Read once per cull step: each access of a thread_local in a shared library is a call.)
 thread_local std::vector<Active> t_active;
 
-const Active* activeEntry(const osgUtil::CullVisitor* cv)
+const Active* activeEntry(const std::vector<Active>& active, const osgUtil::CullVisitor* cv)
 {
-    for (auto it = t_active.rbegin(); it != t_active.rend(); ++it)
+    for (auto it = active.rbegin(); it != active.rend(); ++it)
         if (it->cv == cv)
             return &*it;
     return nullptr;
 }
 
-std::shared_ptr<DeformationPath> activeParent(const osgUtil::CullVisitor* cv)
-{
-    const Active* a = activeEntry(cv);
-    return a ? a->path : nullptr;
-}
-
 // The path is active while its subgraph is traversed.
 struct ActivePath
 {
-    ActivePath(const osgUtil::CullVisitor& cv, Active active)
+    ActivePath(std::vector<Active>& active, Active entry) : _active(active)
     {
-        active.cv = &cv;
-        t_active.push_back(std::move(active));
+        _active.push_back(std::move(entry));
     }
-    ~ActivePath() { t_active.pop_back(); }
+    ~ActivePath() { _active.pop_back(); }
+    std::vector<Active>& _active;
 };
 
 // The space below the node on the path entered: the outermost deformation's grid and
-// model-view matrix, and for a nested path its inner stage.
+// model-view matrix, and for a nested path (parent: the deformation above) its inner stage.
 DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& entry,
-                         const osgUtil::CullVisitor& cv, bool placed)
+                         const osgUtil::CullVisitor& cv, bool placed, const Active* parent)
 {
     DeformedSpace space;
-    if (const Active* parent = entry.parent ? activeEntry(&cv) : nullptr)
+    if (parent)
     {
         space = parent->space;
         if (placed) // (only the placement of LODs reads it)
@@ -96,9 +91,11 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 
 void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
-    // (Programs are checked by the outermost deformation, for its whole subgraph.)
-    const Active* above = activeEntry(&cv);
-    if ((!gpu && !usesGpuPath(cv)) || (!above && _programs.needsCpu(cv)))
+    // (Programs and the GPU path are checked by the outermost deformation, for its whole
+    // subgraph.)
+    std::vector<Active>& actives = t_active;
+    const Active* above = activeEntry(actives, &cv);
+    if (!above && ((!gpu && !usesGpuPath(cv)) || _programs.needsCpu(cv)))
     {
         cullOnCpu(node, cv);
         return;
@@ -107,13 +104,15 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     osg::StateSet* stateSet = nullptr;
     PathCache::Entries dropped; // released after the lock
     bool placedBelow = false;
-    // Below an active deformation of the same render stage the frame is the one it found.
-    const FrameMark frame =
-        above && above->stage == cv.getRenderStage() ? above->frame : frameMarkOf(cv);
+    // Below an active deformation of the same render stage the frame is the one it found (and
+    // began).
+    const bool frameBegun = above && above->stage == cv.getRenderStage();
+    const FrameMark frame = frameBegun ? above->frame : frameMarkOf(cv);
     {
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        PathCache::beginFrame(frame, dropped);
-        entry = enterPath(node, cv, frame);
+        if (!frameBegun)
+            PathCache::beginFrame(frame, dropped);
+        entry = enterPath(node, cv, frame, above ? above->path : nullptr);
         if (!entry)
             return; // no valid stage to draw with (warned)
         stateSet = entry->parent
@@ -127,9 +126,9 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
     }
     const DeformedCulling culling(node, cv, !entry->parent);
     const osg::Matrixd modelView = *cv.getModelViewMatrix();
-    const Active* parent = entry->parent ? activeEntry(&cv) : nullptr;
+    const Active* parent = entry->parent ? above : nullptr; // (entry->parent is above's path)
     const bool placed = parent ? parent->placed : placedBelow;
-    const Active active{&cv,    entry, spaceBelow(node, *entry, cv, placed),
+    const Active active{&cv,    entry, spaceBelow(node, *entry, cv, placed, parent),
                         placed, frame, cv.getRenderStage()};
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
@@ -142,7 +141,7 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         _programs.beginSubgraph(*programRoot);
     const DepthSortMark depthSorted = programRoot ? markDepthSorted(cv) : DepthSortMark();
     {
-        const ActivePath activePath(cv, active);
+        const ActivePath activePath(actives, active);
         const PositionalStateMark positional = markPositionalState(cv);
         if (active.placed)
             cullChildrenPlaced(node, cv, active.space);
@@ -165,12 +164,12 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
 }
 
 std::shared_ptr<DeformationPath>
-DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark)
+DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark,
+                            const std::shared_ptr<DeformationPath>& parent)
 {
     const unsigned int frame = frameNumber(cv);
     checkFold(node);
     std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), mark);
-    std::shared_ptr<DeformationPath> parent = activeParent(&cv);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
     const math::Vec3 origin = node.getGrid().domain().center();
@@ -203,8 +202,8 @@ DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, con
         if (!p->parent)
             p->nestedFrame = frame;
     const math::Vec3& po = parent->domainOrigin;
-    const osg::Matrixd between =
-        *cv.getModelViewMatrix() * osg::Matrixd::translate(po.x, po.y, po.z);
+    osg::Matrixd between = *cv.getModelViewMatrix();
+    between.postMultTranslate(osg::Vec3d(po.x, po.y, po.z));
     if (!entry->composedOnce || entry->parent != parent ||
         entry->ownRevision != node.getRevision() ||
         entry->parentInnerVersion != parent->innerVersion || entry->between != between)

@@ -39,9 +39,11 @@ public:
 
 private:
     /** The path being culled, its inner stage composed again if its inputs changed; null when
-     *  no valid stage exists. Called with the cache lock held. */
+     *  no valid stage exists. parent: the path of the non-linear deformation being culled above
+     *  (null: this one is outermost). Called with the cache lock held. */
     std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv,
-                                               const FrameMark& frame);
+                                               const FrameMark& frame,
+                                               const std::shared_ptr<DeformationPath>& parent);
     void updateOuterStage(const DeformationNode& node);
     /** Looks for a fold once per revision of the node's grid (lock held). */
     void checkFold(const DeformationNode& node);
