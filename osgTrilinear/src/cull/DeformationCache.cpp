@@ -50,9 +50,9 @@ const Active* activeEntry(const std::vector<Active>& active, const osgUtil::Cull
 // The path is active while its subgraph is traversed.
 struct ActivePath
 {
-    ActivePath(std::vector<Active>& active, Active entry) : _active(active)
+    ActivePath(std::vector<Active>& active, const Active& entry) : _active(active)
     {
-        _active.push_back(std::move(entry));
+        _active.push_back(entry);
     }
     ~ActivePath() { _active.pop_back(); }
     std::vector<Active>& _active;
@@ -63,10 +63,10 @@ struct ActivePath
 DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& entry,
                          const osgUtil::CullVisitor& cv, bool placed, const Active* parent)
 {
-    DeformedSpace space;
+    // (Copied from the parent's in place: no identity matrices made to be overwritten.)
+    DeformedSpace space = parent ? parent->space : DeformedSpace();
     if (parent)
     {
-        space = parent->space;
         if (placed) // (only the placement of LODs reads it)
             space.innerLinear =
                 parent->space.inner ? entry.between * parent->space.innerLinear : entry.between;
@@ -125,7 +125,8 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
             markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
     }
     const DeformedCulling culling(node, cv, !entry->parent);
-    const osg::Matrixd modelView = *cv.getModelViewMatrix();
+    // (Held by the model-view stack until this step returns.)
+    const osg::RefMatrix& modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->parent ? above : nullptr; // (entry->parent is above's path)
     const bool placed = parent ? parent->placed : placedBelow;
     const Active active{&cv,    entry, spaceBelow(node, *entry, cv, placed, parent),
