@@ -6,6 +6,7 @@
 set(OSGTRILINEAR_BENCH_SHADER_FILES
     ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bench_minimal.vert
     ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bench_minimal_filtered.vert
+    ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bench_minimal_lit.vert
 )
 set(OSGTRILINEAR_BENCH_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/BenchEmbeddedShaders.cpp)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)

@@ -34,7 +34,8 @@ int main(int argc, char** argv)
         argc, argv,
         "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only] [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
-        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]");
+        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]\n"
+        "  [--variant KEY] [--warmup N]");
     const int status = line.parse(
         [&](const std::string& a)
         {
@@ -77,6 +78,10 @@ int main(int argc, char** argv)
                 return line.integer(cfg.frameWidth) && line.integer(cfg.frameHeight);
             if (a == "--cull-size")
                 return line.integer(cfg.cullWidth) && line.integer(cfg.cullHeight);
+            if (a == "--variant")
+                return line.text(cfg.variant);
+            if (a == "--warmup")
+                return line.integer(cfg.warmupFrames, 0);
             if (a == "--helix")
                 return line.integer(cfg.helixCount);
             if (a == "--grace")

@@ -4,7 +4,7 @@
 // texture coordinates, fog coordinate, point size). The fixed-function fragment stage stays
 // (texture environments, colour sum, fog), since the program has no fragment shader.
 
-vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian);
+vec4 osgTrilinear_deformVertexStages(vec4 vertex, out mat3 stages);
 vec3 osgTrilinear_deformNormal(vec3 normal, mat3 jacobian);
 void osgTrilinear_light(vec3 ecPos, vec3 n, vec4 vertexColor, gl_MaterialParameters mp, out vec4 primary,
                         out vec4 secondary);
@@ -37,19 +37,37 @@ mat3 osgTrilinear_cofactor(mat3 m)
 // normal matrix (AB)^-T applied to the normal (the deformation itself keeps normals unit, DESIGN
 // section 5), unless GL_NORMALIZE makes it unit or GL_RESCALE_NORMAL divides by the normal
 // matrix's scale (OpenGL 2.1, section 2.11.3).
-vec3 osgTrilinear_fixedNormal(vec3 normal, mat3 J)
+//
+// G: the grid stages' Jacobian (J = A G B). Deformed with DIRECT, A^-T G B^-T n is
+// cof(A) G (N n) / det(A), three matrix-vector products as the fixed pipeline's one; the other
+// cases take the whole J.
+vec3 osgTrilinear_fixedNormal(vec3 normal, mat3 G)
 {
     mat3 A = mat3(osgTrilinear_outerModelView);
     mat3 cofA = osgTrilinear_cofactor(A);
+    vec3 Nn = gl_NormalMatrix * normal;
+#if defined(OSGTRILINEAR_DEFORM) && (!defined(OSGTRILINEAR_NORMAL_METHOD) || OSGTRILINEAR_NORMAL_METHOD == 1)
+    vec3 m = cofA * (G * Nn);
+    float lm = length(m);
+    // A degenerate G gives the direction of a zero vector as deformNormal() does, (0, 0, 1).
+    vec3 n = lm > 0.0 ? m * ((dot(A[0], cofA[0]) < 0.0 ? -1.0 : 1.0) / lm)
+                      : normalize(cofA * (vec3(0.0, 0.0, 1.0) * cofA));
+#else
+#ifdef OSGTRILINEAR_DEFORM
+    mat3 J = A * G * mat3(gl_ModelViewMatrix);
+#else
+    mat3 J = mat3(gl_ModelViewMatrix);
+#endif
 #if !defined(OSGTRILINEAR_NORMAL_METHOD) || OSGTRILINEAR_NORMAL_METHOD == 1
-    vec3 n = osgTrilinear_deformNormal(transpose(gl_NormalMatrix) * (gl_NormalMatrix * normal), J);
+    vec3 n = osgTrilinear_deformNormal(transpose(gl_NormalMatrix) * Nn, J);
     n = normalize(cofA * (n * cofA)); // v * M = M^T v
 #else
     vec3 n = osgTrilinear_deformNormal(normal, J);
 #endif
+#endif
 #ifndef OSGTRILINEAR_NORMALIZE
     // (AB)^-T n = cof(A) N n / det(A).
-    float len = length(cofA * (gl_NormalMatrix * normal));
+    float len = length(cofA * Nn);
 #ifdef OSGTRILINEAR_RESCALE_NORMAL
     // f = 1 / |third row of (AB)^-1| = |det A| / |cof(A) N e3|.
     float l2 = length(cofA * gl_NormalMatrix[2]);
@@ -64,9 +82,9 @@ vec3 osgTrilinear_fixedNormal(vec3 normal, mat3 J)
 
 void main()
 {
-    mat3 jacobian;
-    vec4 ec = osgTrilinear_deformVertex(gl_Vertex, jacobian);
-    vec3 n = osgTrilinear_fixedNormal(gl_Normal, jacobian);
+    mat3 stages;
+    vec4 ec = osgTrilinear_deformVertexStages(gl_Vertex, stages);
+    vec3 n = osgTrilinear_fixedNormal(gl_Normal, stages);
     gl_Position = gl_ProjectionMatrix * ec;
     gl_ClipVertex = ec;
 #ifdef OSGTRILINEAR_FOG_COORDINATE

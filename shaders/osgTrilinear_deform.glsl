@@ -25,12 +25,14 @@ uniform mat4 osgTrilinear_outerModelView;
 vec3 osgTrilinear_evaluate(vec3 q, out mat3 J);
 vec3 osgTrilinear_evaluateInner(vec3 x, out mat3 J);
 
-// Object coordinates -> eye coordinates through the whole deformed hierarchy. jacobian receives
-// the Jacobian of that whole mapping (linear parts and domain scaling included).
-vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
+// Object coordinates -> eye coordinates through the whole deformed hierarchy. stages receives
+// the Jacobian of the grid stages alone (inner and outer, between the inner model-view matrix B
+// and the outer one A; the identity outside a deformation), so that a caller that needs the
+// Jacobian only applied to a vector spends matrix-vector products, not A G B.
+vec4 osgTrilinear_deformVertexStages(vec4 vertex, out mat3 stages)
 {
 #ifndef OSGTRILINEAR_DEFORM
-    jacobian = mat3(gl_ModelViewMatrix);
+    stages = mat3(1.0);
     return gl_ModelViewMatrix * vertex;
 #else
     vec4 local = gl_ModelViewMatrix * vertex;
@@ -40,13 +42,27 @@ vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
     mat3 Ji;
     q = osgTrilinear_evaluateInner(q, Ji);
     vec3 p = osgTrilinear_evaluate(q, J);
-    jacobian = mat3(osgTrilinear_outerModelView) * J * Ji * mat3(gl_ModelViewMatrix);
+    stages = J * Ji;
 #else
     vec3 p = osgTrilinear_evaluate(q, J);
-    jacobian = mat3(osgTrilinear_outerModelView) * J * mat3(gl_ModelViewMatrix);
+    stages = J;
 #endif
     return osgTrilinear_outerModelView * vec4(p, 1.0);
 #endif
+}
+
+// The same; jacobian receives the Jacobian of the whole mapping (linear parts and domain
+// scaling included), A G B.
+vec4 osgTrilinear_deformVertex(vec4 vertex, out mat3 jacobian)
+{
+    mat3 stages;
+    vec4 ec = osgTrilinear_deformVertexStages(vertex, stages);
+#ifndef OSGTRILINEAR_DEFORM
+    jacobian = mat3(gl_ModelViewMatrix);
+#else
+    jacobian = mat3(osgTrilinear_outerModelView) * stages * mat3(gl_ModelViewMatrix);
+#endif
+    return ec;
 }
 
 // The deformed normal in eye space by the node's normal method (design contract, section 5):

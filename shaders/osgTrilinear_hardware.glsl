@@ -17,6 +17,14 @@ uniform vec3 osgTrilinear_domainMin;
 uniform vec3 osgTrilinear_domainScale;
 uniform int osgTrilinear_interpolation; // 0 trilinear, 1 Catmull-Rom, 2 cubic B-spline
 
+// OSGTRILINEAR_INTERPOLATION: the same as a define (osgTrilinear_precise.glsl says why).
+#pragma import_defines(OSGTRILINEAR_INTERPOLATION)
+#ifdef OSGTRILINEAR_INTERPOLATION
+#define osgTrilinear_kind OSGTRILINEAR_INTERPOLATION
+#else
+#define osgTrilinear_kind osgTrilinear_interpolation
+#endif
+
 void osgTrilinear_cubicWeights(int kind, float t, out vec4 w, out vec4 d);
 vec3 osgTrilinear_evaluateCubicCell(sampler3D grid, ivec3 resolution, int kind, vec3 s, vec3 scale,
                                     out mat3 J);
@@ -76,9 +84,9 @@ vec3 osgTrilinear_evaluateBSpline(vec3 s, out mat3 J)
 vec3 osgTrilinear_evaluate(vec3 q, out mat3 J)
 {
     vec3 s = (q - osgTrilinear_domainMin) * osgTrilinear_domainScale;
-    if (osgTrilinear_interpolation == 2)
+    if (osgTrilinear_kind == 2)
         return osgTrilinear_evaluateBSpline(s, J);
-    if (osgTrilinear_interpolation == 1)
+    if (osgTrilinear_kind == 1)
         return osgTrilinear_evaluateCubicCell(osgTrilinear_grid, osgTrilinear_resolution, 1, s,
                                               osgTrilinear_domainScale, J);
     vec3 p = osgTrilinear_fetch(s);

@@ -9,6 +9,17 @@ uniform vec3 osgTrilinear_domainMin;      // domain box minimum (grid-local spac
 uniform vec3 osgTrilinear_domainScale;    // cells per local unit: resolution / domain extent
 uniform int osgTrilinear_interpolation;   // 0 trilinear, 1 Catmull-Rom, 2 cubic B-spline
 
+// OSGTRILINEAR_INTERPOLATION: the same value as a define, set by the nodekit beside the grid's
+// uniforms, so that a program draws only its grid's interpolation: a branch on a uniform costs
+// both sides where the shader runs as SIMD lanes under masks (llvmpipe: the 64 texelFetch of the
+// cubic cell for every trilinear vertex). Without it the uniform chooses.
+#pragma import_defines(OSGTRILINEAR_INTERPOLATION)
+#ifdef OSGTRILINEAR_INTERPOLATION
+#define osgTrilinear_kind OSGTRILINEAR_INTERPOLATION
+#else
+#define osgTrilinear_kind osgTrilinear_interpolation
+#endif
+
 vec3 osgTrilinear_evaluateCell(sampler3D grid, ivec3 resolution, vec3 s, vec3 scale, out mat3 J);
 vec3 osgTrilinear_evaluateCubicCell(sampler3D grid, ivec3 resolution, int kind, vec3 s, vec3 scale,
                                     out mat3 J);
@@ -17,10 +28,9 @@ vec3 osgTrilinear_evaluateCubicCell(sampler3D grid, ivec3 resolution, int kind, 
 vec3 osgTrilinear_evaluate(vec3 q, out mat3 J)
 {
     vec3 s = (q - osgTrilinear_domainMin) * osgTrilinear_domainScale;
-    if (osgTrilinear_interpolation != 0)
+    if (osgTrilinear_kind != 0)
         return osgTrilinear_evaluateCubicCell(osgTrilinear_grid, osgTrilinear_resolution,
-                                              osgTrilinear_interpolation, s,
-                                              osgTrilinear_domainScale, J);
+                                              osgTrilinear_kind, s, osgTrilinear_domainScale, J);
     return osgTrilinear_evaluateCell(osgTrilinear_grid, osgTrilinear_resolution, s,
                                      osgTrilinear_domainScale, J);
 }

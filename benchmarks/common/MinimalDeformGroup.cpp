@@ -53,10 +53,8 @@ public:
     }
 };
 
-} // namespace
-
-osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& g,
-                                                const osg::Matrixd& outerMVP, bool filtered)
+osg::ref_ptr<osg::Group> makeGroup(const osgTrilinear::math::Grid& g, const osg::Matrixd& outerMVP,
+                                   bool filtered, const char* programName, const char* file)
 {
     const osgTrilinear::math::IVec3 n = g.resolution();
     osg::ref_ptr<osg::Image> image = new osg::Image;
@@ -84,9 +82,8 @@ osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& 
     texture->setUseHardwareMipMapGeneration(false);
 
     osg::ref_ptr<osg::Program> program = new osg::Program;
-    program->setName(filtered ? "bench_minimal_filtered" : "bench_minimal_trilinear");
-    const char* source =
-        embedded::findShader(filtered ? "bench_minimal_filtered.vert" : "bench_minimal.vert");
+    program->setName(programName);
+    const char* source = embedded::findShader(file);
     program->addShader(new osg::Shader(osg::Shader::VERTEX, source ? source : ""));
 
     const unsigned int unit = 7;
@@ -106,6 +103,27 @@ osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& 
                                     osg::Vec3f(float(scale.x), float(scale.y), float(scale.z))));
     ss->addUniform(new osg::Uniform("bench_outerModelViewProjection", osg::Matrixf(outerMVP)));
     group->setCullCallback(new MinimalDeformCullCallback);
+    return group;
+}
+
+} // namespace
+
+osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& g,
+                                                const osg::Matrixd& outerMVP, bool filtered)
+{
+    return filtered ? makeGroup(g, outerMVP, true, "bench_minimal_filtered",
+                                "bench_minimal_filtered.vert")
+                    : makeGroup(g, outerMVP, false, "bench_minimal_trilinear", "bench_minimal.vert");
+}
+
+osg::ref_ptr<osg::Group> makeMinimalLitDeformGroup(const osgTrilinear::math::Grid& g,
+                                                   const osg::Matrixd& outerModelView,
+                                                   const osg::Matrixd& projection)
+{
+    osg::ref_ptr<osg::Group> group = makeGroup(g, outerModelView * projection, false,
+                                               "bench_minimal_lit", "bench_minimal_lit.vert");
+    group->getStateSet()->addUniform(
+        new osg::Uniform("bench_outerModelView", osg::Matrixf(outerModelView)));
     return group;
 }
 

@@ -21,4 +21,11 @@ osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& 
                                                 const osg::Matrixd& outerMVP,
                                                 bool filtered = false);
 
+/** The same group with the lit minimal shader (bench_minimal_lit.vert): the normal by the
+ *  grid's Jacobian and one directional light with the material, the grid's space mapped to eye
+ *  space by outerModelView (the view matrix) and to clip space by projection. */
+osg::ref_ptr<osg::Group> makeMinimalLitDeformGroup(const osgTrilinear::math::Grid& g,
+                                                   const osg::Matrixd& outerModelView,
+                                                   const osg::Matrixd& projection);
+
 } // namespace benchsupport

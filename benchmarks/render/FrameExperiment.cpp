@@ -46,7 +46,10 @@ const Interpolated InterpolatedVariants[4] = {
     {"h0-bs", "cubic B-spline, HARDWARE (8 + 24 filtered fetches), unlit",
      osgTrilinear::DeformationGrid::CUBIC_BSPLINE, osgTrilinear::DeformationNode::HARDWARE}};
 
-// The variant table: child i of the switch is variant i.
+// The variant table: child i of the switch is variant i. (c1), last so that the indices of the
+// others stay, is the lit limit (b) is measured against.
+const std::size_t MinimalLitIndex = 9;
+
 std::vector<Variant> frameVariants()
 {
     const char* const table[5][2] = {
@@ -55,7 +58,7 @@ std::vector<Variant> frameVariants()
         {"c", "bare minimal trilinear shader (8 texelFetch + polynomial)"},
         {"b0", "DeformationGrid, default program, GL_LIGHTING OFF"},
         {"a0", "linear, GL_LIGHTING OFF"}};
-    std::vector<Variant> variants(9);
+    std::vector<Variant> variants(10);
     for (int i = 0; i < 5; ++i)
     {
         variants[std::size_t(i)].key = table[i][0];
@@ -66,6 +69,9 @@ std::vector<Variant> frameVariants()
         variants[std::size_t(5 + i)].key = InterpolatedVariants[i].key;
         variants[std::size_t(5 + i)].description = InterpolatedVariants[i].description;
     }
+    variants[MinimalLitIndex].key = "c1";
+    variants[MinimalLitIndex].description =
+        "minimal lit trilinear shader (8 texelFetch, polynomial, Jacobian normal, one light)";
     return variants;
 }
 
@@ -156,6 +162,10 @@ FrameScene buildFrameScene(const Config& cfg)
         d->setEvaluationMode(v.mode);
         scene.sw->addChild(unlit(d.get()).get());
     }
+    osg::ref_ptr<osg::Group> minimalLit = makeMinimalLitDeformGroup(
+        scene.grid, *scene.options.viewMatrix, projectionOf(scene.options));
+    scene.addPlaced(minimalLit.get());
+    scene.sw->addChild(minimalLit.get());
     return scene;
 }
 
@@ -227,12 +237,37 @@ void printFrameRatios(const std::vector<Variant>& variants)
                 ratio(fps(2), fps(0)));
     std::printf("| (b)/(c) nodekit / limit | %.3f | goal >= 0.95: %s |\n", ratio(fps(1), fps(2)),
                 ratio(fps(1), fps(2)) >= 0.95 ? "met" : "NOT met");
+    std::printf("| (b)/(c1) nodekit lit / lit limit | %.3f | goal >= 0.90: %s |\n",
+                ratio(fps(1), fps(9)), ratio(fps(1), fps(9)) >= 0.90 ? "met" : "NOT met");
     std::printf("| (b0)/(c) nodekit unlit / limit | %.3f | |\n", ratio(fps(3), fps(2)));
+    std::printf("| (h0)/(b0) HARDWARE / PRECISE, unlit | %.3f | |\n", ratio(fps(7), fps(3)));
     std::printf("| (b0)/(a0) nodekit unlit / linear unlit | %.3f | |\n", ratio(fps(3), fps(4)));
     std::printf("| (b)/(b0) cost of the lighting emulation | %.3f | lighting adds %.2f ms |\n",
                 ratio(fps(1), fps(3)), median(variants[1].wall) - median(variants[3].wall));
     std::printf("| (a)/(a0) cost of fixed-function lighting | %.3f | lighting adds %.2f ms |\n\n",
                 ratio(fps(0), fps(4)), median(variants[0].wall) - median(variants[4].wall));
+}
+
+// --variant KEY: only that variant's frames (for instruction counts of one program, e.g. under
+// callgrind), its row alone.
+bool runOneVariant(const Config& cfg, const FrameScene& scene,
+                   osgTrilinear::HeadlessViewer& viewer, std::vector<Variant>& variants)
+{
+    for (std::size_t i = 0; i < variants.size(); ++i)
+        if (variants[i].key == cfg.variant)
+        {
+            bool ok = true;
+            for (int round = 0; round < cfg.frameRounds; ++round)
+                ok = runVariant(viewer, scene.sw.get(), unsigned(i), variants[i],
+                                cfg.warmupFrames, cfg.framesPerRound) &&
+                     ok;
+            printFrameHeader(cfg, scene, viewer);
+            printFrameTable(std::vector<Variant>(1, variants[i]));
+            releaseDefaultPrograms(viewer);
+            return ok;
+        }
+    std::fprintf(stderr, "error: no frame variant %s\n", cfg.variant.c_str());
+    return false;
 }
 
 } // namespace
@@ -257,6 +292,8 @@ bool runFrameBenchmark(const Config& cfg)
     enableStats(*viewer);
     viewer->setSceneData(scene.sw.get());
     std::vector<Variant> variants = frameVariants();
+    if (!cfg.variant.empty())
+        return runOneVariant(cfg, scene, *viewer, variants) && ok;
     ok = runRounds(*viewer, scene.sw.get(), variants, cfg.frameRounds, cfg.warmupFrames,
                    cfg.framesPerRound) &&
          ok;

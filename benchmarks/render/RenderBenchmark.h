@@ -2,6 +2,8 @@
 // scene (FrameExperiment.cpp) and the cull time of a helix of small spheres (CullExperiment.cpp).
 #pragma once
 
+#include <string>
+
 namespace renderbench
 {
 
@@ -15,6 +17,7 @@ struct Config
     int rings = 96, segments = 100;
     int frameWidth = 640, frameHeight = 480;
     int frameRounds = 5, framesPerRound = 10, warmupFrames = 2;
+    std::string variant; ///< --variant: only this one (its key: a, b, c, ...)
     // Part 2: a helix of helixCount spheres.
     int helixCount = 2500;
     int helixRings = 6, helixSegments = 8;

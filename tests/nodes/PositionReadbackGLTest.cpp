@@ -37,8 +37,10 @@ Readback makeReadback(osg::Node* scene)
     return r;
 }
 
+// drawnBefore: the grid is first drawn with that interpolation, then changed to kind.
 double readbackError(DeformationNode::EvaluationMode mode, double& size,
-                     DeformationGrid::Interpolation kind = DeformationGrid::TRILINEAR)
+                     DeformationGrid::Interpolation kind = DeformationGrid::TRILINEAR,
+                     DeformationGrid::Interpolation drawnBefore = DeformationGrid::TRILINEAR)
 {
     namespace m = osgTrilinear::math;
     const m::Box box(m::Vec3(-1.0, -1.0, -0.5), m::Vec3(1.0, 1.0, 0.5));
@@ -53,7 +55,7 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size,
     EXPECT_TRUE(g.setPoints(pts).ok());
     osg::ref_ptr<DeformationGrid> node = new DeformationGrid;
     node->setGrid(g);
-    node->setInterpolation(kind);
+    node->setInterpolation(drawnBefore);
     node->setEvaluationMode(mode);
     size = glm::length(box.size());
 
@@ -82,6 +84,12 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size,
     viewer->setSceneData(r.camera.get());
     viewer->renderFrame();
     viewer->renderFrame();
+    if (kind != drawnBefore)
+    {
+        node->setInterpolation(kind);
+        viewer->renderFrame();
+        viewer->renderFrame();
+    }
 
     // HARDWARE B-spline clamps outside the domain; HARDWARE Catmull-Rom takes the exact path.
     const bool inside = mode == DeformationNode::PRECISE || kind == DeformationGrid::CATMULL_ROM;
@@ -142,5 +150,28 @@ TEST(PositionReadbackGLTest, CubicGridsMatchTheCpuInBothModes)
                         mode == DeformationNode::PRECISE ? "PRECISE" : "HARDWARE", error / size);
             // HARDWARE B-spline: eight filtered fetches, exact with llvmpipe's float weights.
             EXPECT_LE(error, 1e-5 * size);
+        }
+}
+
+// The program is specialised to the grid's interpolation (OSGTRILINEAR_INTERPOLATION): a grid
+// drawn as trilinear and then made cubic, or the other way, is drawn by the new interpolation's
+// program in both modes.
+TEST(PositionReadbackGLTest, ChangedInterpolationIsDrawnByItsProgram)
+{
+    const DeformationGrid::Interpolation changes[3][2] = {
+        {DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE},
+        {DeformationGrid::CUBIC_BSPLINE, DeformationGrid::CATMULL_ROM},
+        {DeformationGrid::CATMULL_ROM, DeformationGrid::TRILINEAR}};
+    for (const auto& change : changes)
+        for (DeformationNode::EvaluationMode mode :
+             {DeformationNode::PRECISE, DeformationNode::HARDWARE})
+        {
+            double size = 0.0;
+            const double error = readbackError(mode, size, change[1], change[0]);
+            // HARDWARE trilinear filters (its reported error above); the cubic paths are exact.
+            const bool filtered =
+                mode == DeformationNode::HARDWARE && change[1] == DeformationGrid::TRILINEAR;
+            EXPECT_LE(error, (filtered ? 1e-2 : 1e-5) * size)
+                << "interpolation " << change[0] << " then " << change[1] << ", mode " << mode;
         }
 }

@@ -212,13 +212,42 @@ bool upToDate(const osg::StateSet& stateSet, const ProgramSlot& slot,
                deformingProgram(*program, mode, nullptr);
 }
 
+// The outer grid's interpolation as the shaders read it (osgTrilinear_interpolation, put on
+// the StateSet with the grid's texture); -1 where there is none.
+int interpolationOf(const ProgramSlot& slot)
+{
+    int value = -1;
+    return slot.interpolation && slot.interpolation->get(value) ? value : -1;
+}
+
+// OSGTRILINEAR_INTERPOLATION from the grid's uniform: the evaluation files then compile only
+// the grid's interpolation (osgTrilinear_precise.glsl), one program variant per interpolation
+// the scene draws. The uniform is looked up here only (the cull checks the cached one).
+void bindInterpolation(osg::StateSet& stateSet, ProgramSlot& slot)
+{
+    static const std::string uniformName = "osgTrilinear_interpolation";
+    static const std::string defineName = "OSGTRILINEAR_INTERPOLATION";
+    slot.interpolation = stateSet.getUniform(uniformName);
+    const int value = interpolationOf(slot);
+    if (value == slot.interpolationDefine)
+        return;
+    if (value < 0)
+        stateSet.removeDefine(defineName);
+    else
+        stateSet.setDefine(defineName, std::to_string(value)); // 0 too: trilinear only
+    slot.interpolationDefine = value;
+}
+
 } // namespace
 
 bool ProgramBinding::isBound(const osg::StateSet& stateSet, const ProgramSlot& slot,
                              const osgUtil::StateGraph* reachingGraph,
                              DeformationNode::EvaluationMode mode)
 {
-    return upToDate(stateSet, slot, reachingProgram(reachingGraph), mode);
+    // The uniform object stays with the StateSet until the grid's texture is put on it again
+    // (a new generation), which binds again.
+    return interpolationOf(slot) == slot.interpolationDefine &&
+           upToDate(stateSet, slot, reachingProgram(reachingGraph), mode);
 }
 
 void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
@@ -228,6 +257,7 @@ void ProgramBinding::bind(osg::StateSet& stateSet, ProgramSlot& slot,
     const osg::StateSet::RefAttributePair* reaching = reachingProgram(reachingGraph);
     const osg::Program* program = asProgram(reaching);
     const unsigned int value = reaching ? reaching->second : 0u;
+    bindInterpolation(stateSet, slot);
     if (upToDate(stateSet, slot, reaching, mode))
         return;
     if (!slot.bound)

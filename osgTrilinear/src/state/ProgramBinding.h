@@ -13,6 +13,7 @@
 
 #include <osg/Program>
 #include <osg/StateSet>
+#include <osg/Uniform>
 #include <osg/observer_ptr>
 
 #include <OpenThreads/Mutex>
@@ -36,6 +37,10 @@ struct ProgramSlot
     osg::ref_ptr<const osg::Program> reaching; ///< the application's program it was bound for
     unsigned int reachingValue = 0;
     DeformationNode::EvaluationMode mode = DeformationNode::PRECISE;
+    /// The grid's interpolation uniform on the StateSet and the OSGTRILINEAR_INTERPOLATION value
+    /// set from it (-1: none), so the program is specialised to the grid it draws.
+    osg::ref_ptr<const osg::Uniform> interpolation;
+    int interpolationDefine = -1;
 };
 
 class ProgramBinding
@@ -52,7 +57,8 @@ public:
                      const osgUtil::StateGraph* reaching, DeformationNode::EvaluationMode mode,
                      const osg::State* state);
 
-    /** Whether bind() would leave stateSet as it is. */
+    /** Whether bind() would leave stateSet as it is (the grid's interpolation included: the
+     *  uniform's value changes with the grid, the StateSet it is on stays). */
     static bool isBound(const osg::StateSet& stateSet, const ProgramSlot& slot,
                         const osgUtil::StateGraph* reaching, DeformationNode::EvaluationMode mode);
 
