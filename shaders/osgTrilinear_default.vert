@@ -15,7 +15,7 @@ void osgTrilinear_texCoords(vec4 vertex, vec4 ec, vec3 n);
 // OSGTRILINEAR_FOG_COORDINATE: osg::Fog takes the fog coordinate array (GL_FOG_COORDINATE).
 // OSGTRILINEAR_POINT_ATTENUATION: osg::Point with distance attenuation (the nodekit enables
 // GL_VERTEX_PROGRAM_POINT_SIZE with it).
-#pragma import_defines(OSGTRILINEAR_TWO_SIDED, OSGTRILINEAR_NORMALIZE, OSGTRILINEAR_RESCALE_NORMAL, OSGTRILINEAR_FOG_COORDINATE, OSGTRILINEAR_POINT_ATTENUATION, OSGTRILINEAR_NORMAL_METHOD)
+#pragma import_defines(OSGTRILINEAR_TWO_SIDED, OSGTRILINEAR_NORMALIZE, OSGTRILINEAR_RESCALE_NORMAL, OSGTRILINEAR_FOG_COORDINATE, OSGTRILINEAR_POINT_ATTENUATION, OSGTRILINEAR_NORMAL_METHOD, OSGTRILINEAR_DEFORM)
 
 // The model-view matrix of the outermost deformation (osgTrilinear_deform.glsl).
 uniform mat4 osgTrilinear_outerModelView;

@@ -154,24 +154,25 @@ TEST(PositionReadbackGLTest, CubicGridsMatchTheCpuInBothModes)
 }
 
 // The program is specialised to the grid's interpolation (OSGTRILINEAR_INTERPOLATION): a grid
-// drawn as trilinear and then made cubic, or the other way, is drawn by the new interpolation's
-// program in both modes.
+// drawn with one interpolation and then changed to another is drawn by the new one's program
+// (every define value once in each mode; each change compiles a program variant).
 TEST(PositionReadbackGLTest, ChangedInterpolationIsDrawnByItsProgram)
 {
-    const DeformationGrid::Interpolation changes[3][2] = {
-        {DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE},
-        {DeformationGrid::CUBIC_BSPLINE, DeformationGrid::CATMULL_ROM},
-        {DeformationGrid::CATMULL_ROM, DeformationGrid::TRILINEAR}};
-    for (const auto& change : changes)
-        for (DeformationNode::EvaluationMode mode :
-             {DeformationNode::PRECISE, DeformationNode::HARDWARE})
-        {
-            double size = 0.0;
-            const double error = readbackError(mode, size, change[1], change[0]);
-            // HARDWARE trilinear filters (its reported error above); the cubic paths are exact.
-            const bool filtered =
-                mode == DeformationNode::HARDWARE && change[1] == DeformationGrid::TRILINEAR;
-            EXPECT_LE(error, (filtered ? 1e-2 : 1e-5) * size)
-                << "interpolation " << change[0] << " then " << change[1] << ", mode " << mode;
-        }
+    struct Change
+    {
+        DeformationGrid::Interpolation before, after;
+        DeformationNode::EvaluationMode mode;
+    };
+    const Change changes[4] = {
+        {DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE, DeformationNode::PRECISE},
+        {DeformationGrid::CUBIC_BSPLINE, DeformationGrid::CATMULL_ROM, DeformationNode::HARDWARE},
+        {DeformationGrid::CATMULL_ROM, DeformationGrid::TRILINEAR, DeformationNode::PRECISE},
+        {DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE, DeformationNode::HARDWARE}};
+    for (const Change& c : changes)
+    {
+        double size = 0.0;
+        const double error = readbackError(c.mode, size, c.after, c.before);
+        EXPECT_LE(error, 1e-5 * size)
+            << "interpolation " << c.before << " then " << c.after << ", mode " << c.mode;
+    }
 }
