@@ -35,7 +35,9 @@ int main(int argc, char** argv)
         "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only] [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
         "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]\n"
-        "  [--variant KEY] [--warmup N]");
+        "  [--variant KEY] [--warmup N]   (frame part: only that variant, e.g. under callgrind)\n"
+        "  [--profile M|MU|GM|GL|GN]   (cull part: steady frames of one variant for\n"
+        "                               valgrind --tool=callgrind --instr-atstart=no)");
     const int status = line.parse(
         [&](const std::string& a)
         {
@@ -84,6 +86,8 @@ int main(int argc, char** argv)
                 return line.integer(cfg.warmupFrames, 0);
             if (a == "--helix")
                 return line.integer(cfg.helixCount);
+            if (a == "--profile")
+                return line.text(cfg.profileVariant);
             if (a == "--grace")
             {
                 // The frames a path unseen keeps its state (0: the behaviour before it existed).
