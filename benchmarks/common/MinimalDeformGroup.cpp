@@ -111,9 +111,10 @@ osg::ref_ptr<osg::Group> makeGroup(const osgTrilinear::math::Grid& g, const osg:
 osg::ref_ptr<osg::Group> makeMinimalDeformGroup(const osgTrilinear::math::Grid& g,
                                                 const osg::Matrixd& outerMVP, bool filtered)
 {
-    return filtered ? makeGroup(g, outerMVP, true, "bench_minimal_filtered",
-                                "bench_minimal_filtered.vert")
-                    : makeGroup(g, outerMVP, false, "bench_minimal_trilinear", "bench_minimal.vert");
+    return filtered
+               ? makeGroup(g, outerMVP, true, "bench_minimal_filtered",
+                           "bench_minimal_filtered.vert")
+               : makeGroup(g, outerMVP, false, "bench_minimal_trilinear", "bench_minimal.vert");
 }
 
 osg::ref_ptr<osg::Group> makeMinimalLitDeformGroup(const osgTrilinear::math::Grid& g,

@@ -250,16 +250,16 @@ void printFrameRatios(const std::vector<Variant>& variants)
 
 // --variant KEY: only that variant's frames (for instruction counts of one program, e.g. under
 // callgrind), its row alone.
-bool runOneVariant(const Config& cfg, const FrameScene& scene,
-                   osgTrilinear::HeadlessViewer& viewer, std::vector<Variant>& variants)
+bool runOneVariant(const Config& cfg, const FrameScene& scene, osgTrilinear::HeadlessViewer& viewer,
+                   std::vector<Variant>& variants)
 {
     for (std::size_t i = 0; i < variants.size(); ++i)
         if (variants[i].key == cfg.variant)
         {
             bool ok = true;
             for (int round = 0; round < cfg.frameRounds; ++round)
-                ok = runVariant(viewer, scene.sw.get(), unsigned(i), variants[i],
-                                cfg.warmupFrames, cfg.framesPerRound) &&
+                ok = runVariant(viewer, scene.sw.get(), unsigned(i), variants[i], cfg.warmupFrames,
+                                cfg.framesPerRound) &&
                      ok;
             printFrameHeader(cfg, scene, viewer);
             printFrameTable(std::vector<Variant>(1, variants[i]));
