@@ -37,8 +37,10 @@ Readback makeReadback(osg::Node* scene)
     return r;
 }
 
+// drawnBefore: the grid is first drawn with that interpolation, then changed to kind.
 double readbackError(DeformationNode::EvaluationMode mode, double& size,
-                     DeformationGrid::Interpolation kind = DeformationGrid::TRILINEAR)
+                     DeformationGrid::Interpolation kind = DeformationGrid::TRILINEAR,
+                     DeformationGrid::Interpolation drawnBefore = DeformationGrid::TRILINEAR)
 {
     namespace m = osgTrilinear::math;
     const m::Box box(m::Vec3(-1.0, -1.0, -0.5), m::Vec3(1.0, 1.0, 0.5));
@@ -53,7 +55,7 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size,
     EXPECT_TRUE(g.setPoints(pts).ok());
     osg::ref_ptr<DeformationGrid> node = new DeformationGrid;
     node->setGrid(g);
-    node->setInterpolation(kind);
+    node->setInterpolation(drawnBefore);
     node->setEvaluationMode(mode);
     size = glm::length(box.size());
 
@@ -82,6 +84,12 @@ double readbackError(DeformationNode::EvaluationMode mode, double& size,
     viewer->setSceneData(r.camera.get());
     viewer->renderFrame();
     viewer->renderFrame();
+    if (kind != drawnBefore)
+    {
+        node->setInterpolation(kind);
+        viewer->renderFrame();
+        viewer->renderFrame();
+    }
 
     // HARDWARE B-spline clamps outside the domain; HARDWARE Catmull-Rom takes the exact path.
     const bool inside = mode == DeformationNode::PRECISE || kind == DeformationGrid::CATMULL_ROM;
@@ -143,4 +151,28 @@ TEST(PositionReadbackGLTest, CubicGridsMatchTheCpuInBothModes)
             // HARDWARE B-spline: eight filtered fetches, exact with llvmpipe's float weights.
             EXPECT_LE(error, 1e-5 * size);
         }
+}
+
+// The program is specialised to the grid's interpolation (OSGTRILINEAR_INTERPOLATION): a grid
+// drawn with one interpolation and then changed to another is drawn by the new one's program
+// (every define value once in each mode; each change compiles a program variant).
+TEST(PositionReadbackGLTest, ChangedInterpolationIsDrawnByItsProgram)
+{
+    struct Change
+    {
+        DeformationGrid::Interpolation before, after;
+        DeformationNode::EvaluationMode mode;
+    };
+    const Change changes[4] = {
+        {DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE, DeformationNode::PRECISE},
+        {DeformationGrid::CUBIC_BSPLINE, DeformationGrid::CATMULL_ROM, DeformationNode::HARDWARE},
+        {DeformationGrid::CATMULL_ROM, DeformationGrid::TRILINEAR, DeformationNode::PRECISE},
+        {DeformationGrid::TRILINEAR, DeformationGrid::CUBIC_BSPLINE, DeformationNode::HARDWARE}};
+    for (const Change& c : changes)
+    {
+        double size = 0.0;
+        const double error = readbackError(c.mode, size, c.after, c.before);
+        EXPECT_LE(error, 1e-5 * size)
+            << "interpolation " << c.before << " then " << c.after << ", mode " << c.mode;
+    }
 }
