@@ -94,10 +94,11 @@ OpenThreads::Mutex& substituteMutex()
 }
 
 // The StateSet to draw original with below a deformation; null when its program cannot be
-// adapted (reason says why).
+// adapted (reason says why). A program that reads osg_ matrix uniforms the State of the context
+// (state) does not set is warned about when its first substitute is made.
 osg::StateSet* substituteFor(const osg::StateSet& original, const osg::Program& program,
                              unsigned int value, DeformationNode::EvaluationMode mode,
-                             std::string& reason)
+                             const osg::State* state, std::string& reason)
 {
     osg::Program* derived = deformingProgram(program, mode, &reason);
     if (!derived)
@@ -117,6 +118,8 @@ osg::StateSet* substituteFor(const osg::StateSet& original, const osg::Program& 
         s.copy = new osg::StateSet(original, osg::CopyOp::SHALLOW_COPY);
         s.copy->setName(original.getName());
         s.copy->setAttribute(derived, value);
+        if (state)
+            warnOsgMatrixUniformsUnset(program, *state);
     }
     return s.copy.get();
 }
@@ -333,7 +336,7 @@ bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::Eva
             if (program && !isDeformationAware(*program))
             {
                 osg::StateSet* copy =
-                    substituteFor(*original, *program, pair->second, mode, reason);
+                    substituteFor(*original, *program, pair->second, mode, state, reason);
                 if (!copy)
                 {
                     blocking = Blocking{original, program, false};
@@ -342,8 +345,6 @@ bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::Eva
                 }
                 child.second->setStateSet(copy);
                 substituted = true;
-                if (state)
-                    warnOsgMatrixUniformsUnset(*program, *state);
             }
             visit(*child.second);
         }
