@@ -119,8 +119,13 @@ target_link_libraries(osgTrilinear PRIVATE ${CMAKE_DL_LIBS})
 # machine (cmake/osgTrilinearConfig.cmake.in) instead of exporting this machine's paths.
 target_include_directories(osgTrilinear SYSTEM PUBLIC
     "$<BUILD_INTERFACE:${OPENSCENEGRAPH_INCLUDE_DIRS}>")
+# The core uses osg, osgUtil and osgDB only; the parts link what else they use.
 target_link_libraries(osgTrilinear PUBLIC osgTrilinearMath glm::glm
-    "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>")
+    "$<BUILD_INTERFACE:${OSG_LIBRARIES};${OSGUTIL_LIBRARIES};${OSGDB_LIBRARIES};${OPENTHREADS_LIBRARIES}>")
+# (--no-undefined: a call into another OSG library, osgViewer say, fails to link.)
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_link_options(osgTrilinear PRIVATE "LINKER:--no-undefined")
+endif()
 
 
 add_subdirectory(lattice)

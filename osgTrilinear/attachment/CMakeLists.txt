@@ -16,4 +16,5 @@ set(OSGTRILINEAR_ATTACHMENT_SOURCES
 osgtrilinear_part_library(osgTrilinearAttachment NAME Attachment
     DEFINE OSGTRILINEAR_ATTACHMENT_LIBRARY
     SOURCES ${OSGTRILINEAR_ATTACHMENT_SOURCES} ${OSGTRILINEAR_ATTACHMENT_HEADERS})
-target_link_libraries(osgTrilinearAttachment PUBLIC osgTrilinear)
+target_link_libraries(osgTrilinearAttachment PUBLIC osgTrilinear
+    "$<BUILD_INTERFACE:${OSGANIMATION_LIBRARIES}>")

@@ -14,4 +14,5 @@ set(OSGTRILINEAR_LATTICE_SOURCES
 )
 osgtrilinear_part_library(osgTrilinearLattice NAME Lattice DEFINE OSGTRILINEAR_LATTICE_LIBRARY
     SOURCES ${OSGTRILINEAR_LATTICE_SOURCES} ${OSGTRILINEAR_LATTICE_HEADERS})
-target_link_libraries(osgTrilinearLattice PUBLIC osgTrilinear)
+target_link_libraries(osgTrilinearLattice PUBLIC osgTrilinear
+    "$<BUILD_INTERFACE:${OSGGA_LIBRARIES};${OSGVIEWER_LIBRARIES};${OSGANIMATION_LIBRARIES}>")

@@ -4,9 +4,9 @@
 #include "cull/Counters.h"
 
 #include <osg/FrameStamp>
+#include <osg/View>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/RenderStage>
-#include <osgViewer/View>
 
 #include <OpenThreads/ReentrantMutex>
 #include <OpenThreads/ScopedLock>
@@ -185,14 +185,14 @@ FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
     FrameMark m;
     const osg::FrameStamp* stamp = cv.getFrameStamp();
     m.frame = stamp ? stamp->getFrameNumber() : 0;
-    // The viewer of the view of the root camera: views of a CompositeViewer count frames
-    // together. (osgViewer gives each SceneView a copy of the frame stamp: no key.)
+    // The frame stamp of the view of the root camera: the views of a CompositeViewer share
+    // their viewer's, and count frames together. (osgViewer gives each SceneView a copy of the
+    // frame stamp, the cull visitor's: no key.)
     osgUtil::RenderStage* stage = cv.getRenderStage();
     osg::Camera* camera = stage ? stage->getCamera() : nullptr;
     osg::View* view = camera ? camera->getView() : nullptr;
-    osgViewer::View* viewerView = dynamic_cast<osgViewer::View*>(view);
-    if (viewerView && viewerView->getViewerBase())
-        m.counter = viewerView->getViewerBase();
+    if (view && view->getFrameStamp())
+        m.counter = view->getFrameStamp();
     else if (view)
         m.counter = view;
     else if (camera)

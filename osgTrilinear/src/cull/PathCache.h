@@ -42,9 +42,10 @@ struct FrameMark
     unsigned int frame = 0;
 };
 
-/** The frame a cull visitor traverses: counted by the viewer of its root camera's view
- *  (osgViewer gives each SceneView its own copy of the frame stamp, so the stamp is no key),
- *  else by that view, that camera or the frame stamp. */
+/** The frame a cull visitor traverses: counted by the frame stamp of its root camera's view
+ *  (a viewer's, shared by the views of a CompositeViewer; osgViewer gives each SceneView its
+ *  own copy of it, so the cull visitor's stamp is no key), else by that view, that camera or
+ *  the cull visitor's frame stamp. */
 FrameMark frameMarkOf(osgUtil::CullVisitor& cv);
 
 /**
