@@ -54,6 +54,7 @@ set(OSGTRILINEAR_HEADERS
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp
+    src/Registry.cpp
     # nodes/: the node classes and their edit protocol; saving them (the serializer plugin
     # found beside the library, no write that drops them).
     src/nodes/DeformationNode.cpp

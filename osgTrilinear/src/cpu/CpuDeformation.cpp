@@ -1,5 +1,7 @@
 #include "cpu/CpuDeformation.h"
 
+#include "Registry.h"
+
 #include <osgTrilinear/Capabilities>
 
 #include "cpu/SubgraphSignature.h"
@@ -31,12 +33,8 @@ bool usesGpuPath(const osgUtil::CullVisitor& cv)
         return false; // extensions unknown yet: draw on the CPU this once
     if (isGpuPathSupported(*extensions))
         return true;
-    static OpenThreads::Mutex mutex;
-    static std::vector<unsigned int> warned;
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
-    if (std::find(warned.begin(), warned.end(), contextID) == warned.end())
+    if (Registry::instance().firstNotice(contextID, "no GPU path"))
     {
-        warned.push_back(contextID);
         OSG_WARN << "osgTrilinear: the GL context " << contextID << " (OpenGL "
                  << extensions->glVersion << ", GLSL " << extensions->glslLanguageVersion
                  << ") lacks what the GPU path needs (OpenGL 3.0, GLSL 1.30, "
@@ -122,12 +120,6 @@ bool restoreOrigins(osgUtil::Intersector* intersector, const BakeOrigins& origin
     return true;
 }
 
-OpenThreads::Mutex& pickingMutex()
-{
-    static OpenThreads::Mutex mutex;
-    return mutex;
-}
-
 } // namespace
 
 void PickingCopy::intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv)
@@ -136,7 +128,7 @@ void PickingCopy::intersect(DeformationNode& node, osgUtil::IntersectionVisitor&
     osg::ref_ptr<osg::Node> baked;
     std::shared_ptr<const BakeOrigins> origins;
     {
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pickingMutex());
+        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_mutex);
         if (!_baked || _signature != signature)
         {
             auto map = std::make_shared<BakeOrigins>();

@@ -5,6 +5,8 @@
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationNode>
 
+#include <OpenThreads/Mutex>
+
 #include <memory>
 
 namespace osgUtil
@@ -37,6 +39,7 @@ private:
     osg::ref_ptr<osg::Node> _baked;
     std::shared_ptr<const BakeOrigins> _origins;
     std::size_t _signature = 0;
+    OpenThreads::Mutex _mutex; ///< intersection visitors of several threads meet on one node
 };
 
 } // namespace osgTrilinear

@@ -1,5 +1,7 @@
 #include "cull/PathCache.h"
 
+#include "Registry.h"
+
 #include "Fnv1a.h"
 #include "cull/Counters.h"
 
@@ -8,7 +10,6 @@
 #include <osgUtil/CullVisitor>
 #include <osgUtil/RenderStage>
 
-#include <OpenThreads/ReentrantMutex>
 #include <OpenThreads/ScopedLock>
 
 #include <osgTrilinear/Statistics>
@@ -174,10 +175,7 @@ struct KeepRule
 
 OpenThreads::Mutex& pathCacheMutex()
 {
-    // Re-entrant: a path released while the lock is held (a CPU copy baked again) may hold
-    // deformation nodes, whose caches then leave the registry.
-    static OpenThreads::ReentrantMutex* mutex = new OpenThreads::ReentrantMutex;
-    return *mutex;
+    return Registry::instance().cullMutex();
 }
 
 FrameMark frameMarkOf(osgUtil::CullVisitor& cv)

@@ -184,7 +184,8 @@ struct DeformationPath
 const void* viewKey(const osgUtil::CullVisitor& cv);
 
 /** The lock of every deformation cache (and of the registry of path caches): cull threads of
- *  several cameras may meet on the same path (its parent entries belong to other nodes). */
+ *  several cameras may meet on the same path (its parent entries belong to other nodes).
+ *  Registry::cullMutex(). */
 OpenThreads::Mutex& pathCacheMutex();
 
 struct KeepRule;

@@ -1,5 +1,7 @@
 #include "state/ProgramAdapter.h"
 
+#include "Registry.h"
+
 #include <osgTrilinear/Shaders>
 
 #include <osg/Notify>
@@ -320,8 +322,7 @@ namespace
 
 OpenThreads::Mutex& sharedShaderMutex()
 {
-    static OpenThreads::Mutex mutex;
-    return mutex;
+    return Registry::instance().programMutex();
 }
 
 std::map<std::string, osg::ref_ptr<osg::Shader>>& sharedShaders()
@@ -347,10 +348,9 @@ osg::Shader* sharedShader(const std::string& file)
 // shared by every derived program).
 const osg::Program& deformationShaders(DeformationNode::EvaluationMode mode)
 {
-    static OpenThreads::Mutex mutex;
     static osg::ref_ptr<osg::Program> programs[2];
     const int index = mode == DeformationNode::HARDWARE ? 1 : 0;
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
+    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(Registry::instance().programMutex());
     if (!programs[index])
     {
         programs[index] = new osg::Program;
@@ -497,8 +497,7 @@ bool sameShaders(const DerivedEntry& e, const osg::Program& p)
 
 OpenThreads::Mutex& derivedMutex()
 {
-    static OpenThreads::Mutex mutex;
-    return mutex;
+    return Registry::instance().programMutex();
 }
 
 std::map<std::pair<const osg::Program*, int>, DerivedEntry>& derivedCache()
@@ -578,18 +577,8 @@ void warnOsgMatrixUniformsUnset(const osg::Program& program, const osg::State& s
     if (state.getUseModelViewAndProjectionUniforms())
         return;
     // Each program is read once: whether it names a matrix uniform the State would set.
-    static OpenThreads::Mutex mutex;
-    static std::vector<osg::observer_ptr<const osg::Program>> read;
-    {
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
-        for (auto it = read.begin(); it != read.end();)
-        {
-            if (it->get() == &program)
-                return;
-            it = it->valid() ? std::next(it) : read.erase(it);
-        }
-        read.emplace_back(&program);
-    }
+    if (!Registry::instance().firstNotice(&program, "osg_ matrix uniforms"))
+        return;
     const char* const names[] = {"osg_ModelViewMatrix", "osg_ModelViewProjectionMatrix",
                                  "osg_ProjectionMatrix", "osg_NormalMatrix"};
     for (unsigned int i = 0; i < program.getNumShaders(); ++i)
@@ -606,13 +595,8 @@ void warnOsgMatrixUniformsUnset(const osg::Program& program, const osg::State& s
 
 void warnProgramOnCpu(const osg::Object& object, const std::string& reason)
 {
-    static OpenThreads::Mutex mutex;
-    static std::vector<std::pair<osg::observer_ptr<const osg::Object>, std::string>> warned;
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(mutex);
-    for (const auto& w : warned)
-        if (w.first.get() == &object && w.second == reason)
-            return;
-    warned.emplace_back(&object, reason);
+    if (!Registry::instance().firstNotice(&object, "on the CPU: " + reason))
+        return;
     OSG_WARN << "osgTrilinear: the "
              << (dynamic_cast<const osg::Program*>(&object) ? "program" : "StateSet") << " \""
              << object.getName() << "\" cannot be adapted to a non-linear deformation (" << reason

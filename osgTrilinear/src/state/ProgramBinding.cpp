@@ -1,5 +1,7 @@
 #include "state/ProgramBinding.h"
 
+#include "Registry.h"
+
 #include "Fnv1a.h"
 #include "state/ProgramAdapter.h"
 
@@ -89,8 +91,7 @@ struct Substitute
 
 OpenThreads::Mutex& substituteMutex()
 {
-    static OpenThreads::Mutex mutex;
-    return mutex;
+    return Registry::instance().programMutex();
 }
 
 // The StateSet to draw original with below a deformation; null when its program cannot be

@@ -1,5 +1,7 @@
 #include <osgTrilinear/Shaders>
 
+#include "Registry.h"
+
 #include "EmbeddedShaders.h"
 #include "state/ProgramAdapter.h"
 
@@ -83,8 +85,7 @@ namespace
 // The default programs (PRECISE, HARDWARE), made on first use and kept for the process.
 OpenThreads::Mutex& defaultProgramMutex()
 {
-    static OpenThreads::Mutex mutex;
-    return mutex;
+    return Registry::instance().programMutex();
 }
 
 osg::ref_ptr<osg::Program> (&defaultPrograms())[2]
