@@ -239,6 +239,29 @@ TEST(DifferentialGLTest, Seed636LodChildOutOfRangeInCpuBake)
     EXPECT_EQ(r.frames, 2u);
 }
 
+// Seeds 816 and 1077 (the second 10-minute run): a TrilinearTransform over a sphere, its domain
+// grown unevenly at the last frame (half extents 1.14, 1.00, 0.81 for 816). The GPU picture's
+// shading differed by a mean colour of 0.023 (limit 0.02). The generator's "bent" cuboid is
+// affine (the corners of its shape, a rotation plus one wave per axis along one other axis,
+// form a parallelepiped), so the node takes OSG's matrix path, where normals follow the normal
+// matrix, the inverse transpose (DESIGN.md section 1: osg::Transform's semantics); the oracle
+// transformed them as vectors (J n), which differs once the map is not conformal (read back per
+// vertex: up to 0.16 rad). The oracle now treats linear parts outside the non-linear
+// deformations as OSG's matrix path does.
+TEST(DifferentialGLTest, Seed816NormalsOfANonConformalLinearCuboid)
+{
+    const RunResult r = runScenario(regressionCase(816, 3, {0, 1, 10, 16, 17}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 3u);
+}
+
+TEST(DifferentialGLTest, Seed1077NormalsOfANonConformalLinearCuboid)
+{
+    const RunResult r = runScenario(regressionCase(1077, 2, {0, 1, 2, 3, 6, 7, 12, 13, 18}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+}
+
 // Seed 9 then seed 10, each in new viewers (contexts 0, 1, 2 again). Seed 9 removes its only
 // deformation from the graph at frame 1 and its viewers close with no deformation in their
 // graphs. DeformationNode::releaseGLObjects was the only place that released the nodekit's

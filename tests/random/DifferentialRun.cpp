@@ -162,7 +162,7 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& 
     // contexts are open (declared after the viewers: runs before they close). A context closed
     // with no deformation left in its graph keeps the nodekit's shared programs linked for its
     // context ID, and the next context of that ID fails to link them
-    // (DifferentialKnownFailureGLTest).
+    // (DifferentialGLTest.SharedProgramsOfAClosedContextWithoutDeformations).
     struct Release
     {
         bool on;

@@ -8,9 +8,12 @@
 // (0.8 * 0.6 + 0.03 + 0.04 * sqrt(3) < 0.6), over domains of half extent 0.7 to 1.2 that an
 // edit only grows (the shape then shrinks). So every deformation's content lies inside its domain,
 // where HARDWARE (which clamps outside the domain) and PRECISE agree with the exact evaluation,
-// and nested content lies inside the outer domains. Matrices and linear cuboids stay conformal,
-// so that the direction of a normal below them is the same whether it is transformed as a
-// vector or by the inverse transpose (OSG's matrix path).
+// and nested content lies inside the outer domains. Matrices and linear cuboids stay conformal.
+// Other deformations can be affine without being conformal: every "bent" cuboid is (the corners
+// of its shape, a rotation plus one wave per axis along one other axis, form a parallelepiped),
+// and so is a one-cell grid or an identity grid whose domain grew. Such a node takes OSG's
+// matrix path, where a normal follows the inverse transpose, not J n: the oracle does the same
+// (PathOracle.h).
 #pragma once
 
 #include "RandomScenario.h"

@@ -28,31 +28,47 @@ struct PathWalker
     std::vector<osg::Node*> path; // root side first, the geode last
 
     // One node's map of a point and of a normal at it (the normal first: it needs the point
-    // before the map).
-    void mapThrough(const osg::Node* n, osg::Vec3d& x, osg::Vec3d& normal) const
+    // before the map). normalMatrix: the node is a linear part of the path that OSG's matrix
+    // stack carries, whose normals follow OSG's normal matrix, the inverse transpose (the nodes
+    // above the outermost non-linear deformation and below the innermost one, and every node of
+    // a path without one: DESIGN.md section 1, a linear deformation has osg::Transform's
+    // semantics; ARCHITECTURE.md, "What else the nodes do"). The others are the deformation's
+    // Jacobian by the path's normal method: J n for DIRECT, cof(J) n for TANGENT_SPACE.
+    void mapThrough(const osg::Node* n, bool normalMatrix, osg::Vec3d& x, osg::Vec3d& normal) const
     {
+        m::Mat3 j(1.0);
+        const m::Vec3 q(x.x(), x.y(), x.z());
+        m::Vec3 p = q;
         if (const DeformationNode* d = dynamic_cast<const DeformationNode*>(n))
         {
             const m::Grid& g = d->getGrid();
-            const m::Vec3 q(x.x(), x.y(), x.z());
-            const m::Mat3 j = g.jacobian(q);
-            const m::Mat3 a = method == DeformationNode::TANGENT_SPACE
-                                  ? glm::determinant(j) * glm::inverse(glm::transpose(j)) // cof(J)
-                                  : j;
-            const m::Vec3 nn = a * m::Vec3(normal.x(), normal.y(), normal.z());
-            normal = osg::Vec3d(nn.x, nn.y, nn.z);
-            normal.normalize();
-            const m::Vec3 p = g.evaluate(q);
-            x = osg::Vec3d(p.x, p.y, p.z);
+            j = g.jacobian(q);
+            p = g.evaluate(q);
         }
         else if (const osg::MatrixTransform* mt = dynamic_cast<const osg::MatrixTransform*>(n))
         {
-            // Conformal (GraphBuilder.h): the vector and the inverse transpose agree in
-            // direction.
-            normal = osg::Matrixd::transform3x3(normal, mt->getMatrix());
-            normal.normalize();
-            x = x * mt->getMatrix();
+            // OSG's row vectors: x' = x M, so column r of the Jacobian (d x' / d x_r) is row r
+            // of M.
+            const osg::Matrixd& mm = mt->getMatrix();
+            for (int r = 0; r < 3; ++r)
+                j[r] = m::Vec3(mm(r, 0), mm(r, 1), mm(r, 2));
+            const osg::Vec3d y = x * mm;
+            p = m::Vec3(y.x(), y.y(), y.z());
         }
+        else
+            return;
+        const bool cofactor = normalMatrix || method == DeformationNode::TANGENT_SPACE;
+        const m::Mat3 a = cofactor ? glm::determinant(j) * glm::inverse(glm::transpose(j)) : j;
+        const m::Vec3 nn = a * m::Vec3(normal.x(), normal.y(), normal.z());
+        normal = osg::Vec3d(nn.x, nn.y, nn.z);
+        normal.normalize();
+        x = osg::Vec3d(p.x, p.y, p.z);
+    }
+
+    static bool isNonLinear(const osg::Node* n)
+    {
+        const DeformationNode* d = dynamic_cast<const DeformationNode*>(n);
+        return d && !d->isLinear();
     }
 
     osg::ref_ptr<osg::Geometry> deformedCopy(const osg::Geometry& g) const
@@ -62,12 +78,20 @@ struct PathWalker
         osg::Vec3Array* n = dynamic_cast<osg::Vec3Array*>(copy->getNormalArray());
         if (!v)
             return copy;
+        // The outermost and innermost non-linear deformations of the path (none: -1, -1).
+        int outer = -1, inner = -1;
+        for (int i = 0; i < int(path.size()); ++i)
+            if (isNonLinear(path[i]))
+            {
+                outer = outer < 0 ? i : outer;
+                inner = i;
+            }
         for (std::size_t i = 0; i < v->size(); ++i)
         {
             osg::Vec3d x((*v)[i]);
             osg::Vec3d normal = n && i < n->size() ? osg::Vec3d((*n)[i]) : osg::Vec3d(0, 0, 1);
-            for (auto it = path.rbegin(); it != path.rend(); ++it)
-                mapThrough(*it, x, normal);
+            for (int k = int(path.size()) - 1; k >= 0; --k)
+                mapThrough(path[k], !(k >= outer && k <= inner), x, normal);
             (*v)[i] = osg::Vec3(x);
             if (n && i < n->size())
                 (*n)[i] = osg::Vec3(normal);

@@ -1,9 +1,11 @@
 // The oracle of the differential test: every root-to-leaf path of a graph evaluated exactly by
 // the math core (the nested evaluation N1(N2(...Nk(x))) of every vertex, matrices included;
-// normals by the product of the nodes' Jacobians, each node's by the path's normal method) and
-// drawn as plain geometry by plain OpenSceneGraph. The oracle graph holds no osgTrilinear node
-// and no transform: a chain of plain osg::Groups per path with the path's StateSets, so that
-// the state below a deformation is what plain OSG makes of it.
+// normals by the product of the nodes' Jacobians: the non-linear deformations and what lies
+// between them by the path's normal method, the linear parts above and below them by their
+// inverse transposes as OSG's normal matrix takes them) and drawn as plain geometry by plain
+// OpenSceneGraph. The oracle graph holds no osgTrilinear node and no transform: a chain of plain
+// osg::Groups per path with the path's StateSets, so that the state below a deformation is what
+// plain OSG makes of it.
 #pragma once
 
 #include <osgTrilinear/DeformationNode>
