@@ -275,7 +275,11 @@ add_library(osgTrilinearRandomSupport STATIC
     random/DifferentialRun.h
     random/DifferentialRun.cpp
 )
-target_link_libraries(osgTrilinearRandomSupport PUBLIC osgTrilinearOracleSupport)
+target_link_libraries(osgTrilinearRandomSupport PUBLIC osgTrilinearOracleSupport
+    osgTrilinear::Attachment GTest::gtest)
+# The attachments' hosts: the skinned figure of the attachment example.
+target_include_directories(osgTrilinearRandomSupport PRIVATE
+    ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
 add_executable(osgTrilinearRandomGLTest random/DifferentialGLTest.cpp)
 target_link_libraries(osgTrilinearRandomGLTest PRIVATE osgTrilinearRandomSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearRandomGLTest DISCOVERY_TIMEOUT 60

@@ -111,6 +111,7 @@ TEST(DifferentialGLTest, RandomGraphs)
         return;
     }
     unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
+    unsigned int attached = 0, paged = 0, pagerFrames = 0;
     double worstSilhouette = 0.0, worstColour = 0.0;
     for (long seed = first;; ++seed)
     {
@@ -125,6 +126,9 @@ TEST(DifferentialGLTest, RandomGraphs)
         paths += r.paths;
         deformed += r.deformedPaths;
         nested += r.nestedPaths;
+        attached += r.attachedPaths;
+        paged += r.pagedPaths;
+        pagerFrames += r.pagerFrames;
         worstSilhouette = std::max(worstSilhouette, r.worstSilhouette);
         worstColour = std::max(worstColour, r.worstMeanColour);
         if (!r.failed)
@@ -147,12 +151,16 @@ TEST(DifferentialGLTest, RandomGraphs)
                       << shrunk.frames << ", ops " << idList(shrunk);
     }
     std::printf("[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
-                "oracle), %u paths drawn (%u deformed, %u nested), %u failed; worst passing "
+                "oracle), %u paths drawn (%u deformed, %u nested, %u below an attachment, %u "
+                "through a PagedLOD; %u frames waited for the pager), %u failed; worst passing "
                 "silhouette %.4f, mean colour %.4f\n",
-                graphs, frames, paths, deformed, nested, failures, worstSilhouette, worstColour);
+                graphs, frames, paths, deformed, nested, attached, paged, pagerFrames, failures,
+                worstSilhouette, worstColour);
     EXPECT_EQ(failures, 0u);
     EXPECT_GT(deformed, 0u);
     EXPECT_GT(nested, 0u);
+    EXPECT_GT(attached, 0u);
+    EXPECT_GT(paged, 0u);
 }
 
 // The comparison sees an ignored edit: the edit reaches the oracle's graph but not the rendered
@@ -260,6 +268,19 @@ TEST(DifferentialGLTest, Seed1077NormalsOfANonConformalLinearCuboid)
     const RunResult r = runScenario(regressionCase(1077, 2, {0, 1, 2, 3, 6, 7, 12, 13, 18}));
     EXPECT_FALSE(r.failed) << explain(r);
     EXPECT_EQ(r.frames, 2u);
+}
+
+// Seed 1 (the first run with PagedLODs): DeformationGrid > PagedLOD, its child a file. On the
+// CPU path the bake's copy of the PagedLOD requested the file and the DatabasePager merged the
+// child into the copy, where it was drawn undeformed (1414 pixels drawn, 915 expected); the
+// original never got it, so the subgraph was never baked again. The copy now hands the loaded
+// child to the original (Bake.cpp, PagedCopy).
+TEST(DifferentialGLTest, Seed1PagedChildBelowAGridOnTheCpuPath)
+{
+    const RunResult r = runScenario(regressionCase(1, 1, {2, 3, 31, 32}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 1u);
+    EXPECT_GT(r.pagedPaths, 0u);
 }
 
 // Seed 9 then seed 10, each in new viewers (contexts 0, 1, 2 again). Seed 9 removes its only

@@ -8,8 +8,11 @@
 #include <osgTrilinear/Statistics>
 
 #include <osg/LightSource>
+#include <osgDB/DatabasePager>
 
+#include <chrono>
 #include <sstream>
+#include <thread>
 
 namespace randomgraph
 {
@@ -63,20 +66,36 @@ struct Frame
         light->getLight()->setSpecular(osg::Vec4(0.5f, 0.5f, 0.5f, 1.0f));
     }
 
-    osg::ref_ptr<osg::Group> around(osg::Node* scene) const
+    // The attachments' hosts come before the scene: their update has run when the
+    // attachments refresh.
+    osg::ref_ptr<osg::Group> around(osg::Node* scene, osg::Node* hosts = nullptr) const
     {
         osg::ref_ptr<osg::Group> top = new osg::Group;
         top->setStateSet(state.get());
         top->addChild(light.get());
+        if (hosts)
+            top->addChild(hosts);
         top->addChild(scene);
         return top;
     }
 };
 
-OracleRender capture(osgTrilinear::HeadlessViewer& viewer, bool cpu)
+// A PagedLOD's child is requested in cull, loaded by the pager's thread and merged in a later
+// update: frames are drawn until the pager has nothing in progress (the frame that merged the
+// last child drew it), for at most PagerFrames frames.
+const int PagerFrames = 400;
+
+OracleRender capture(osgTrilinear::HeadlessViewer& viewer, bool cpu, unsigned int* pagerFrames)
 {
     osgTrilinear::setCpuDeformationForced(cpu);
-    const osgTrilinear::FrameCapture c = viewer.renderFrame();
+    osgTrilinear::FrameCapture c = viewer.renderFrame();
+    osgDB::DatabasePager* pager = viewer.getViewer()->getDatabasePager();
+    for (int i = 0; i < PagerFrames && c.drawn && pager && pager->getRequestsInProgress(); ++i)
+    {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        c = viewer.renderFrame();
+        ++*pagerFrames;
+    }
     osgTrilinear::setCpuDeformationForced(false);
     OracleRender r;
     if (c.drawn)
@@ -175,8 +194,10 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& 
                         g.second->getCamera()->getGraphicsContext()->getState());
         }
     } release{releaseAtEnd, {{&gpuGraph, gpu.get()}, {&cpuGraph, cpu.get()}}};
-    gpu->setSceneData(frame.around(gpuGraph.root()).get());
-    cpu->setSceneData(frame.around(cpuGraph.root()).get());
+    gpu->setSceneData(frame.around(gpuGraph.root(), gpuGraph.hosts()).get());
+    cpu->setSceneData(frame.around(cpuGraph.root(), cpuGraph.hosts()).get());
+    for (osgTrilinear::HeadlessViewer* v : {gpu.get(), cpu.get()})
+        v->getCamera()->setCullMask(~HostMask);
     for (int f = 0; f < s.frames; ++f)
     {
         for (const Op& op : s.ops)
@@ -190,24 +211,27 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& 
                 }
                 ++(ran ? r.opsRun : r.opsRefused);
             }
+        oracleGraph.updateHostsAndRefresh(unsigned(f));
         const OracleGraph oracle = buildPathOracle(oracleGraph.root(), oracleGraph.normalMethod());
         plain->setSceneData(frame.around(oracle.root.get()).get());
         // The first frame of a context may cull before the GL version is known: frame 0 is
         // drawn twice and the second one compared.
         if (f == 0)
         {
-            capture(*gpu, false);
-            capture(*cpu, true);
+            capture(*gpu, false, &r.pagerFrames);
+            capture(*cpu, true, &r.pagerFrames);
         }
         OracleOutcome o;
-        o.expected = capture(*plain, false);
+        o.expected = capture(*plain, false, &r.pagerFrames);
         r.paths += oracle.paths;
         r.deformedPaths += oracle.deformedPaths;
         r.nestedPaths += oracle.nestedPaths;
+        r.attachedPaths += oracle.attachedPaths;
+        r.pagedPaths += oracle.pagedPaths;
         for (const char* which : {"gpu", "cpu"})
         {
             const bool onCpu = which[0] == 'c';
-            o.actual = capture(onCpu ? *cpu : *gpu, onCpu);
+            o.actual = capture(onCpu ? *cpu : *gpu, onCpu, &r.pagerFrames);
             o.difference = compareOracleRenders(o.expected, o.actual);
             if (!matches(o.difference, o.expected, o.actual, limits, oracle.nestedPaths > 0))
             {

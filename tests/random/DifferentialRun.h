@@ -25,7 +25,9 @@ struct RunResult
     testsupport::OracleOutcome outcome; ///< of the failed comparison, for its images
     unsigned int frames = 0;            ///< frames compared (each: GPU and CPU pictures)
     unsigned int paths = 0, deformedPaths = 0, nestedPaths = 0; ///< summed over frames
+    unsigned int attachedPaths = 0, pagedPaths = 0;             ///< summed over frames
     unsigned int opsRun = 0, opsRefused = 0;
+    unsigned int pagerFrames = 0; ///< frames drawn while the pager loaded PagedLOD children
     double worstSilhouette = 0.0, worstMeanColour = 0.0;   ///< over the frames that passed
     unsigned int compositions = 0, cappedCompositions = 0; ///< DeformationStatistics of the run
     double largestCompositionError = 0.0;

@@ -2,6 +2,11 @@
 
 #include <support/TestScenes.h>
 
+#include <FigureScene.h>
+#include <attachment/AttachmentTestUtil.h>
+
+#include <osgTrilinear/AnchorPlacement>
+#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/math/Grid>
@@ -12,12 +17,19 @@
 #include <osg/LightModel>
 #include <osg/Material>
 #include <osg/MatrixTransform>
+#include <osg/PagedLOD>
 #include <osg/ShadeModel>
 #include <osg/Switch>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
 #include <random>
+#include <unistd.h>
 
 namespace randomgraph
 {
@@ -208,13 +220,118 @@ bool isDescendant(const osg::Node* of, const osg::Node* candidate)
     return false;
 }
 
+// The folder of this process's PagedLOD children and the files in it, removed at exit.
+struct PagedFiles
+{
+    std::mutex mutex;
+    std::string folder;
+    std::vector<std::string> files;
+
+    ~PagedFiles()
+    {
+        for (const std::string& f : files)
+            std::remove(f.c_str());
+        if (!folder.empty())
+            rmdir(folder.c_str());
+    }
+};
+
+PagedFiles& pagedFiles()
+{
+    static PagedFiles files;
+    return files;
+}
+
+// The file of a PagedLOD's child: a random leaf of the seed, written once (under a temporary
+// name, then renamed: a pager never reads half a file). Empty when it cannot be written.
+std::string pagedChildFile(std::uint32_t seed)
+{
+    PagedFiles& p = pagedFiles();
+    const std::string& folder = pagedFolder();
+    if (folder.empty())
+        return "";
+    const std::string name = folder + "/paged_" + std::to_string(seed) + ".osgt";
+    std::lock_guard<std::mutex> lock(p.mutex);
+    if (std::find(p.files.begin(), p.files.end(), name) != p.files.end())
+        return name;
+    std::mt19937 rng(seed);
+    const osg::ref_ptr<osg::Geode> geode = randomGeode(rng);
+    const std::string partial = folder + "/paged_" + std::to_string(seed) + "_partial.osgt";
+    if (!osgDB::writeNodeFile(*geode, partial) || std::rename(partial.c_str(), name.c_str()) != 0)
+    {
+        std::remove(partial.c_str());
+        return "";
+    }
+    p.files.push_back(name);
+    return name;
+}
+
 } // namespace
 
-GraphBuilder::GraphBuilder() : _root(new osg::Group) {}
+const std::string& pagedFolder()
+{
+    PagedFiles& p = pagedFiles();
+    std::lock_guard<std::mutex> lock(p.mutex);
+    if (p.folder.empty())
+    {
+        char name[] = "/tmp/osgtrilinear-random-XXXXXX";
+        if (const char* dir = mkdtemp(name))
+            p.folder = dir;
+    }
+    return p.folder;
+}
+
+GraphBuilder::GraphBuilder() : _root(new osg::Group), _hosts(new osg::Group)
+{
+    _hosts->setNodeMask(HostMask);
+}
+
+void GraphBuilder::updateHostsAndRefresh(unsigned int frame)
+{
+    attachtest::update(_hosts.get(), frame, 0.0);
+    for (const auto& n : _nodes)
+        if (Attachment* a = dynamic_cast<Attachment*>(n.second.get()))
+            a->refresh();
+}
+
+// A small skinned figure (osgAnimation: three bones bending a tube, software skinning) below
+// hosts(), and an attachment of 3 to 5 anchors along its back. The figure stands inside the
+// content ball (z from 0 to 0.5, radius 0.08; the grid reaches 0.3 off its back): the
+// attachment's own space is the host's (setFollowHostTransforms(false)), so its content stays
+// in the ball wherever the attachment sits in the graph.
+osg::ref_ptr<osg::Node> GraphBuilder::makeAttachment(std::mt19937& rng, const osg::Vec3d& half,
+                                                     Info& info)
+{
+    figure::Options o;
+    o.segments = o.rings = 8;
+    o.bones = 3;
+    o.radius = 0.08;
+    o.height = 0.5;
+    o.spheres = 1;
+    info.host = std::make_shared<figure::Figure>(figure::makeFigure(o));
+    figure::Figure& f = *info.host;
+    f.root->removeChild(f.skeleton.get());
+    _hosts->addChild(f.skeleton.get());
+    f.pose(real(rng, 0.0, 6.0));
+    osg::ref_ptr<Attachment> a = new Attachment;
+    a->setHost(f.rig.get());
+    const std::vector<osg::Vec3d> back = {osg::Vec3d(0.0, -1.5 * o.radius, 0.1 * o.height),
+                                          osg::Vec3d(0.0, -1.5 * o.radius, 0.9 * o.height)};
+    a->setAnchors(placement::alongPolyline(
+        *f.rig, back, unsigned(std::uniform_int_distribution<int>(3, 5)(rng))));
+    a->setFollowHostTransforms(false);
+    a->setThickness(real(rng, 0.12, 0.2));
+    a->setWidth(real(rng, 0.15, 0.3));
+    a->setDomain(domainOf(half));
+    a->setInterpolation(
+        DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
+    return a;
+}
 
 void GraphBuilder::releaseGLObjects(osg::State* state) const
 {
     _root->releaseGLObjects(state);
+    _hosts->releaseGLObjects(state);
     for (const auto& n : _nodes)
         n.second->releaseGLObjects(state);
 }
@@ -246,7 +363,7 @@ void GraphBuilder::makeNode(const Op& op)
 {
     std::mt19937 rng(op.seed);
     osg::ref_ptr<osg::Node> n;
-    Info info{op.kind, std::uint32_t(rng()), osg::Vec3d()};
+    Info info{op.kind, std::uint32_t(rng()), osg::Vec3d(), nullptr};
     const osg::Vec3d half(real(rng, 0.7, 1.0), real(rng, 0.7, 1.0), real(rng, 0.7, 1.0));
     info.sampledHalf = half;
     switch (op.kind)
@@ -291,6 +408,22 @@ void GraphBuilder::makeNode(const Op& op)
     case NodeKind::Geode:
         n = randomGeode(rng);
         break;
+    case NodeKind::Attachment:
+        n = makeAttachment(rng, half, info);
+        break;
+    case NodeKind::PagedLod:
+    {
+        // One child, in range at any distance, its centre and radius given (the node is culled
+        // and ranged by them before its child is loaded).
+        osg::ref_ptr<osg::PagedLOD> p = new osg::PagedLOD;
+        p->setFileName(0, pagedChildFile(std::uint32_t(rng())));
+        p->setRange(0, 0.0f, Always);
+        p->setCenterMode(osg::LOD::USER_DEFINED_CENTER);
+        p->setCenter(osg::Vec3());
+        p->setRadius(float(ContentRadius));
+        n = p;
+        break;
+    }
     }
     if (DeformationNode* d = dynamic_cast<DeformationNode*>(n.get()))
     {
@@ -343,6 +476,15 @@ bool GraphBuilder::apply(const Op& op)
             return false;
         return child->getParent(op.seed % child->getNumParents())->removeChild(child);
     }
+    case OpType::Pose:
+    {
+        auto it = _info.find(op.a);
+        if (it == _info.end() || !it->second.host)
+            return false;
+        std::mt19937 rng(op.seed);
+        it->second.host->pose(real(rng, 0.0, 6.0));
+        return true;
+    }
     case OpType::SetNormalMethod:
         _normalMethod = op.seed & 1 ? DeformationNode::TANGENT_SPACE : DeformationNode::DIRECT;
         for (auto& n : _nodes)
@@ -394,6 +536,12 @@ bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
     std::mt19937 rng(op.seed);
     DeformationGrid* grid = dynamic_cast<DeformationGrid*>(&d);
     TrilinearTransform* cuboid = dynamic_cast<TrilinearTransform*>(&d);
+    // An attachment's anchors set its lattice: its domain, interpolation and mode are edited,
+    // not its points or resolution.
+    if (info.kind == NodeKind::Attachment &&
+        (op.type == OpType::Reshape || op.type == OpType::MovePoint ||
+         op.type == OpType::SetResolution))
+        return false;
     switch (op.type)
     {
     case OpType::Reshape:

@@ -23,11 +23,28 @@
 #include <osg/Group>
 
 #include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace figure
+{
+struct Figure;
+}
 
 namespace randomgraph
 {
 
 constexpr double ContentRadius = 0.6;
+
+/** The node mask of the attachments' hosts (hosts()): the update traversal reaches them, the
+ *  pictures' cull masks leave them out. */
+constexpr unsigned int HostMask = 0x40000000u;
+
+/** The folder of this process where PagedLOD children are written (made on first use, emptied
+ *  and removed at exit). */
+const std::string& pagedFolder();
 
 class GraphBuilder
 {
@@ -36,6 +53,14 @@ public:
 
     /** The scene: the root group of the scenario (parent -1). */
     osg::Group* root() const { return _root.get(); }
+
+    /** The skeletons (with their skinned figures) that the attachments take as hosts: updated
+     *  before the scene, drawn nowhere (HostMask). */
+    osg::Group* hosts() const { return _hosts.get(); }
+
+    /** The oracle's update: the hosts' update traversal (skeletons, skinning), then every
+     *  attachment's refresh() through the public API, whether the graph reaches it or not. */
+    void updateHostsAndRefresh(unsigned int frame);
 
     /** Runs one operation; false when it did nothing (its nodes gone, a cycle refused). */
     bool apply(const Op& op);
@@ -50,19 +75,21 @@ private:
     struct Info
     {
         NodeKind kind;
-        std::uint32_t shape = 0; ///< seed of the deformation's current shape
-        osg::Vec3d sampledHalf;  ///< domain half extents the shape was sampled on
+        std::uint32_t shape = 0;              ///< seed of the deformation's current shape
+        osg::Vec3d sampledHalf;               ///< domain half extents the shape was sampled on
+        std::shared_ptr<figure::Figure> host; ///< an attachment's skinned figure
     };
 
     osg::Node* node(int id) const;
     osg::Group* group(int id) const;
     void makeNode(const Op& op);
+    osg::ref_ptr<osg::Node> makeAttachment(std::mt19937& rng, const osg::Vec3d& half, Info& info);
     bool link(osg::Group* parent, osg::Node* child, std::uint32_t seed);
     bool edit(const Op& op);
     bool editDeformation(const Op& op, osgTrilinear::DeformationNode& d, Info& info);
     void applyNormalMethod(osgTrilinear::DeformationNode& d, std::uint32_t seed) const;
 
-    osg::ref_ptr<osg::Group> _root;
+    osg::ref_ptr<osg::Group> _root, _hosts;
     std::map<int, osg::ref_ptr<osg::Node>> _nodes;
     std::map<int, Info> _info;
     osgTrilinear::DeformationNode::NormalMethod _normalMethod =

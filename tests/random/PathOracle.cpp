@@ -1,20 +1,25 @@
 #include "PathOracle.h"
 
+#include <osgTrilinear/Attachment>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/LOD>
 #include <osg/MatrixTransform>
+#include <osg/PagedLOD>
 #include <osg/Switch>
+#include <osgDB/ReadFile>
 
 #include <glm/matrix.hpp>
 
+#include <algorithm>
 #include <vector>
 
 namespace randomgraph
 {
 
+using osgTrilinear::Attachment;
 using osgTrilinear::DeformationNode;
 namespace m = osgTrilinear::math;
 
@@ -25,7 +30,8 @@ struct PathWalker
 {
     DeformationNode::NormalMethod method;
     OracleGraph out;
-    std::vector<osg::Node*> path; // root side first, the geode last
+    std::vector<osg::Node*> path;                // root side first, the geode last
+    std::vector<osg::ref_ptr<osg::Node>> loaded; // PagedLOD children read while walking
 
     // One node's map of a point and of a normal at it (the normal first: it needs the point
     // before the map). normalMatrix: the node is a linear part of the path that OSG's matrix
@@ -128,6 +134,12 @@ struct PathWalker
         ++out.paths;
         out.deformedPaths += nonLinear > 0;
         out.nestedPaths += nonLinear > 1;
+        out.attachedPaths += std::any_of(path.begin(), path.end(),
+                                         [](const osg::Node* n)
+                                         { return dynamic_cast<const Attachment*>(n) != nullptr; });
+        out.pagedPaths += std::any_of(path.begin(), path.end(),
+                                      [](const osg::Node* n)
+                                      { return dynamic_cast<const osg::PagedLOD*>(n) != nullptr; });
     }
 
     void walk(osg::Node* n)
@@ -135,6 +147,23 @@ struct PathWalker
         path.push_back(n);
         if (const osg::Geode* geode = n->asGeode())
             emit(*geode);
+        else if (osg::PagedLOD* paged = dynamic_cast<osg::PagedLOD*>(n))
+        {
+            // The pager's children read directly from their files (the oracle's copy of the
+            // graph has no pager); all of the generator's ranges start at 0.
+            for (unsigned int i = 0; i < paged->getNumFileNames(); ++i)
+            {
+                if (i < paged->getNumChildren())
+                    walk(paged->getChild(i));
+                else if (!paged->getFileName(i).empty())
+                    if (osg::ref_ptr<osg::Node> child = osgDB::readRefNodeFile(
+                            paged->getDatabasePath() + paged->getFileName(i)))
+                    {
+                        loaded.push_back(child);
+                        walk(child.get());
+                    }
+            }
+        }
         else if (osg::Group* g = n->asGroup())
         {
             const osg::Switch* s = dynamic_cast<const osg::Switch*>(g);
@@ -151,7 +180,7 @@ struct PathWalker
 
 OracleGraph buildPathOracle(osg::Node* root, DeformationNode::NormalMethod method)
 {
-    PathWalker w{method, OracleGraph(), {}};
+    PathWalker w{method, OracleGraph(), {}, {}};
     w.out.root = new osg::Group;
     if (root)
         w.walk(root);

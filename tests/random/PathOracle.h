@@ -21,10 +21,13 @@ struct OracleGraph
     unsigned int paths = 0;         ///< root-to-drawable paths drawn
     unsigned int deformedPaths = 0; ///< of those, paths below a non-linear deformation
     unsigned int nestedPaths = 0;   ///< below two or more non-linear deformations
+    unsigned int attachedPaths = 0; ///< below an attachment
+    unsigned int pagedPaths = 0;    ///< through a PagedLOD
 };
 
 /** The oracle of the graph below root (Switch values and LOD ranges of 0 included, other LOD
- *  children left out: the generator's ranges are all or nothing). */
+ *  children left out: the generator's ranges are all or nothing; a PagedLOD's children not
+ *  loaded are read from their files). */
 OracleGraph buildPathOracle(osg::Node* root, osgTrilinear::DeformationNode::NormalMethod method);
 
 } // namespace randomgraph

@@ -13,14 +13,15 @@ namespace
 
 bool isDeformation(NodeKind k)
 {
-    return k == NodeKind::LinearCuboid || k == NodeKind::BentCuboid || k == NodeKind::Grid;
+    return k == NodeKind::LinearCuboid || k == NodeKind::BentCuboid || k == NodeKind::Grid ||
+           k == NodeKind::Attachment;
 }
 
 struct Generator
 {
     std::mt19937 rng;
     Scenario s;
-    std::vector<int> groups, geodes, deformations, grids, matrices, toggles, all;
+    std::vector<int> groups, geodes, deformations, grids, matrices, toggles, attachments, all;
 
     explicit Generator(std::uint32_t seed) : rng(seed) { s.seed = seed; }
 
@@ -46,7 +47,7 @@ struct Generator
         op.seed = word();
         const int id = add(op);
         all.push_back(id);
-        if (kind == NodeKind::Geode)
+        if (kind == NodeKind::Geode || kind == NodeKind::PagedLod)
             geodes.push_back(id);
         else
             groups.push_back(id);
@@ -58,6 +59,8 @@ struct Generator
             matrices.push_back(id);
         if (kind == NodeKind::Switch || kind == NodeKind::Lod)
             toggles.push_back(id);
+        if (kind == NodeKind::Attachment)
+            attachments.push_back(id);
         return id;
     }
 
@@ -171,6 +174,58 @@ struct Generator
     }
 };
 
+// Attachments and PagedLODs, drawn from their own stream (see the header). Each comes in about
+// a third of the scenarios: an attachment below the root or an inner node, over a leaf of its
+// own, a shared leaf or an inner node, posed at some frames; a PagedLOD leaf below an inner
+// node (or the root), sometimes shared, re-parented or removed later.
+void addHostedAndPaged(Generator& g, std::uint32_t seed)
+{
+    std::mt19937 extra(seed ^ 0x9e3779b9u);
+    std::swap(g.rng, extra);
+    const bool attachment = g.uniform(0, 2) == 0, paged = g.uniform(0, 2) == 0;
+    if (attachment)
+    {
+        const int parent = g.uniform(0, 2) == 0 ? -1 : g.pick(g.groups);
+        const int id = g.makeNode(NodeKind::Attachment);
+        g.link(parent, id);
+        const int what = g.uniform(0, 3);
+        if (what == 0)
+            g.link(id, g.pick(g.groups));
+        else if (what == 1)
+            g.link(id, g.pick(g.geodes));
+        else
+            g.link(id, g.makeNode(NodeKind::Geode));
+        for (int f = 1; f < g.s.frames; ++f)
+            if (g.uniform(0, 2) != 0)
+            {
+                Op op;
+                op.type = OpType::Pose;
+                op.frame = f;
+                op.a = id;
+                op.seed = g.word();
+                g.add(op);
+            }
+    }
+    if (paged)
+    {
+        const int id = g.makeNode(NodeKind::PagedLod);
+        g.link(g.uniform(0, 3) == 0 ? -1 : g.pick(g.groups), id);
+        if (g.uniform(0, 2) == 0)
+            g.link(g.pick(g.groups), id);
+        if (g.s.frames > 1 && g.uniform(0, 2) == 0)
+        {
+            Op op;
+            op.type = g.uniform(0, 1) ? OpType::Reparent : OpType::RemoveChild;
+            op.frame = g.uniform(1, g.s.frames - 1);
+            op.a = op.type == OpType::Reparent ? g.pick(g.groups) : -1;
+            op.b = id;
+            op.seed = g.word();
+            g.add(op);
+        }
+    }
+    std::swap(g.rng, extra);
+}
+
 } // namespace
 
 Scenario generateScenario(std::uint32_t seed)
@@ -184,6 +239,7 @@ Scenario generateScenario(std::uint32_t seed)
         for (int e = 0; e < edits; ++e)
             g.edit(f);
     }
+    addHostedAndPaged(g, seed);
     return g.s;
 }
 
@@ -231,6 +287,8 @@ const char* name(OpType t)
         return "RemoveChild";
     case OpType::Toggle:
         return "Toggle";
+    case OpType::Pose:
+        return "Pose";
     }
     return "?";
 }
@@ -255,6 +313,10 @@ const char* name(NodeKind k)
         return "LOD";
     case NodeKind::Geode:
         return "Geode";
+    case NodeKind::Attachment:
+        return "Attachment";
+    case NodeKind::PagedLod:
+        return "PagedLOD";
     }
     return "?";
 }

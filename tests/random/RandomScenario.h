@@ -22,8 +22,10 @@ enum class NodeKind
     BentCuboid,   ///< TrilinearTransform with non-linear corners
     Grid,         ///< DeformationGrid (trilinear, Catmull-Rom or B-spline, 1..4 cells an axis)
     Switch,
-    Lod,   ///< osg::LOD whose children are either always or never in range
-    Geode, ///< a leaf: a sphere or a square, with colours and texture coordinates
+    Lod,        ///< osg::LOD whose children are either always or never in range
+    Geode,      ///< a leaf: a sphere or a square, with colours and texture coordinates
+    Attachment, ///< osgTrilinear::Attachment on a small skinned figure of its own (a Rig host)
+    PagedLod,   ///< a leaf: osg::PagedLOD whose one child is a file (a Geode) the test wrote
 };
 
 enum class OpType
@@ -42,6 +44,7 @@ enum class OpType
     AddChild,        ///< b below a as well (a shared child)
     RemoveChild,     ///< b leaves one of its parents
     Toggle,          ///< a switch or LOD: one child's value flipped
+    Pose,            ///< an attachment: its host figure posed at a time drawn from seed
 };
 
 struct Op
@@ -62,7 +65,10 @@ struct Scenario
     std::vector<Op> ops;
 };
 
-/** The scenario of a seed: 4 to 14 nodes, 3 to 8 frames of edits. */
+/** The scenario of a seed: 4 to 14 nodes, 3 to 8 frames of edits. Attachments and PagedLODs
+ *  come from a second random stream of the seed, their operations after all others: the
+ *  operations of the other kinds and their ids are those of the generator before them (the
+ *  regression cases name operations by id). */
 Scenario generateScenario(std::uint32_t seed);
 
 /** The scenario with only the operations whose id is in keep. */

@@ -6,6 +6,8 @@
 #include <osg/LOD>
 #include <osg/LightSource>
 #include <osg/Notify>
+#include <osg/PagedLOD>
+#include <osg/observer_ptr>
 
 #include <algorithm>
 
@@ -96,6 +98,35 @@ osg::ref_ptr<osg::Drawable> bakeDrawable(const osg::Drawable& drawable, const Po
 
 osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
                                  const NormalState& normals);
+
+// The copy of a PagedLOD: culled in place of the original, it is the one that requests the
+// children not loaded yet, and the DatabasePager merges what it loaded into it (in the update
+// traversal). The loaded child goes to the original instead: kept in the copy it would be drawn
+// undeformed; in the original it changes the subgraph, which is baked again with it. A child
+// the original already has (another path's copy loaded it first), or whose original is gone, is
+// dropped: the copy is out of date and replaced at its next cull.
+class PagedCopy : public osg::PagedLOD
+{
+public:
+    explicit PagedCopy(const osg::PagedLOD& original)
+        : osg::PagedLOD(original, osg::CopyOp::SHALLOW_COPY),
+          _original(const_cast<osg::PagedLOD*>(&original))
+    {
+    }
+
+    bool addChild(osg::Node* child) override
+    {
+        osg::ref_ptr<osg::PagedLOD> original;
+        if (!_original.lock(original) || original->getNumChildren() != getNumChildren())
+            return false;
+        return original->addChild(child);
+    }
+
+protected:
+    ~PagedCopy() override = default;
+
+    osg::observer_ptr<osg::PagedLOD> _original;
+};
 
 void bakeChildren(const osg::Group& from, osg::Group& to, const PointMap& map,
                   const NormalState& normals)
@@ -192,8 +223,10 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
         // Keeps the group's kind (Switch, LOD, ...) and settings; only the children change.
         // Replaced in place: removing and adding them again would reset a Switch's values and an
         // LOD's ranges to their defaults (every child on, ranges from 0).
+        const osg::PagedLOD* paged = dynamic_cast<const osg::PagedLOD*>(group);
         osg::ref_ptr<osg::Group> g =
-            static_cast<osg::Group*>(group->clone(osg::CopyOp::SHALLOW_COPY));
+            paged ? new PagedCopy(*paged)
+                  : static_cast<osg::Group*>(group->clone(osg::CopyOp::SHALLOW_COPY));
         for (unsigned int i = 0; i < group->getNumChildren(); ++i)
             g->setChild(i, bakeNode(*group->getChild(i), map, normals).get());
         // A LOD chooses by the distance of its deformed centre (as the GPU path does).
