@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The randomized differential test of whole graphs for a long run: random scene graphs edited
 # frame after frame, every frame's GPU and CPU pictures against the exact evaluation of every
-# path drawn by plain OSG (tests/random/). CI runs 120 graphs (seeds 1-120); this runs more.
+# path drawn by plain OSG (tests/random/). CI runs 104 graphs (seeds 1-104); this runs more.
 #   scripts/differential.sh 600s      graphs for 600 seconds
 #   scripts/differential.sh 5000      5000 graphs
-#   scripts/differential.sh 600s 1000 ... from seed 1000 (default: 121, after the CI's seeds)
+#   scripts/differential.sh 600s 1000 ... from seed 1000 (default: 105, after the CI's seeds)
 #   OSGTRILINEAR_DIFFERENTIAL_CASE="seed frames id,id,..." scripts/differential.sh   one case
 # A failing seed is shrunk and printed with the numbers of a regression case; its pictures
 # (expected, actual, diff) land in the build's tests/differential folder. Exit status 1 when a
@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build="${OSGTRILINEAR_BUILD_DIR:-build}"
 amount="${1:-600s}"
-first="${2:-121}"
+first="${2:-105}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" --parallel 2 --target osgTrilinearRandomGLTest
 export OSGTRILINEAR_HEADLESS="${OSGTRILINEAR_HEADLESS:-egl}"

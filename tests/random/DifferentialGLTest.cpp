@@ -71,20 +71,21 @@ bool givenCase(Scenario& s)
     return true;
 }
 
-// The CI budget: 120 graphs, 23 s on llvmpipe (EGL) on an idle two-core machine, 80 s on a busy
-// one (measured). The sanitizer build
-// (several times slower) runs the first 20 of them: what it adds is memory and undefined
-// behaviour checks of the same code paths, not more pictures.
+// The CI budget: 120 graphs took 23 s on llvmpipe (EGL) on an idle two-core machine, 80 s on a
+// busy one (measured), 11 s of CPU time. Attachments and PagedLODs made a graph 17 % dearer
+// (12.9 s of CPU for the 120): 104 graphs keep the budget. The sanitizer build (several times
+// slower) runs the first 20 of them: what it adds is memory and undefined behaviour checks of
+// the same code paths, not more pictures.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 const long CiGraphs = 20;
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 const long CiGraphs = 20;
 #else
-const long CiGraphs = 120;
+const long CiGraphs = 104;
 #endif
 #else
-const long CiGraphs = 120;
+const long CiGraphs = 104;
 #endif
 
 } // namespace
