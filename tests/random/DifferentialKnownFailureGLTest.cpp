@@ -1,0 +1,26 @@
+// Failing cases of the differential test that the nodekit does not pass yet, kept apart from CI
+// (ctest label known-failure) until they are fixed.
+
+#include "DifferentialRun.h"
+
+#include <gtest/gtest.h>
+
+using namespace randomgraph;
+
+// Seed 341 (the first long run with attachments): BentTrilinearTransform (linear) and an
+// Attachment over one shared sphere, a DeformationGrid over another; at frame 1 the grid's point
+// moves and the attachment's host is posed, so both CPU-path copies are baked again in one cull.
+// The CPU picture's draw then crashes (SIGSEGV inside llvmpipe's JIT code, OSMesa and EGL alike,
+// reading a vertex attribute at address 0x3cc = 81 * 12: a Vec3 array drawn from a buffer offset
+// with no buffer bound). Valgrind sees no error in the process. The ops that run nothing here (an
+// unlinked Geode, a refused Toggle) are needed for it: memory reuse matters, as with a stale
+// buffer binding that osg::State keeps for a GL buffer object the replaced copy released. Cause
+// not found.
+TEST(DifferentialKnownFailureGLTest, Seed341CrashWhenTwoCpuCopiesAreBakedAgainInOneFrame)
+{
+    Scenario s =
+        keepOps(generateScenario(341), {0, 1, 6, 7, 10, 11, 12, 13, 16, 19, 20, 27, 28, 29, 30});
+    s.frames = 2;
+    const RunResult r = runScenario(s);
+    EXPECT_FALSE(r.failed) << r.failedPath << " picture of frame " << r.failedFrame;
+}
