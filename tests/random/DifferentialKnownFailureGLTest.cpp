@@ -19,11 +19,10 @@ using namespace randomgraph;
 // refused Toggle) are needed for it: memory reuse matters, as with a binding osg::State skips
 // because a new GL buffer object has the address of one the replaced copy released (unbinding
 // the buffer before each frame does not avoid it, so not only across frames). Cause not found.
+// The whole scenario of the seed: the shrunk one (ops 0, 1, 6, 7, 10, 11, 12, 13, 16, 19, 20,
+// 27-30, 2 frames) crashed too until main's cull changes of issue 21 moved the allocations.
 TEST(DifferentialKnownFailureGLTest, Seed341CrashWhenTwoCpuCopiesAreBakedAgainInOneFrame)
 {
-    Scenario s =
-        keepOps(generateScenario(341), {0, 1, 6, 7, 10, 11, 12, 13, 16, 19, 20, 27, 28, 29, 30});
-    s.frames = 2;
-    const RunResult r = runScenario(s);
+    const RunResult r = runScenario(generateScenario(341));
     EXPECT_FALSE(r.failed) << r.failedPath << " picture of frame " << r.failedFrame;
 }
