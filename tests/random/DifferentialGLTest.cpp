@@ -71,20 +71,21 @@ bool givenCase(Scenario& s)
     return true;
 }
 
-// The CI budget: 120 graphs, 23 s on llvmpipe (EGL) on an idle two-core machine, 80 s on a busy
-// one (measured). The sanitizer build
-// (several times slower) runs the first 20 of them: what it adds is memory and undefined
-// behaviour checks of the same code paths, not more pictures.
+// The CI budget: 120 graphs took 23 s on llvmpipe (EGL) on an idle two-core machine, 80 s on a
+// busy one (measured), 11 s of CPU time. Attachments and PagedLODs made a graph 17 % dearer
+// (12.9 s of CPU for the 120): 104 graphs keep the budget. The sanitizer build (several times
+// slower) runs the first 20 of them: what it adds is memory and undefined behaviour checks of
+// the same code paths, not more pictures.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 const long CiGraphs = 20;
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 const long CiGraphs = 20;
 #else
-const long CiGraphs = 120;
+const long CiGraphs = 104;
 #endif
 #else
-const long CiGraphs = 120;
+const long CiGraphs = 104;
 #endif
 
 } // namespace
@@ -111,6 +112,7 @@ TEST(DifferentialGLTest, RandomGraphs)
         return;
     }
     unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
+    unsigned int attached = 0, paged = 0, pagerFrames = 0;
     double worstSilhouette = 0.0, worstColour = 0.0;
     for (long seed = first;; ++seed)
     {
@@ -125,6 +127,9 @@ TEST(DifferentialGLTest, RandomGraphs)
         paths += r.paths;
         deformed += r.deformedPaths;
         nested += r.nestedPaths;
+        attached += r.attachedPaths;
+        paged += r.pagedPaths;
+        pagerFrames += r.pagerFrames;
         worstSilhouette = std::max(worstSilhouette, r.worstSilhouette);
         worstColour = std::max(worstColour, r.worstMeanColour);
         if (!r.failed)
@@ -147,12 +152,16 @@ TEST(DifferentialGLTest, RandomGraphs)
                       << shrunk.frames << ", ops " << idList(shrunk);
     }
     std::printf("[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
-                "oracle), %u paths drawn (%u deformed, %u nested), %u failed; worst passing "
+                "oracle), %u paths drawn (%u deformed, %u nested, %u below an attachment, %u "
+                "through a PagedLOD; %u frames waited for the pager), %u failed; worst passing "
                 "silhouette %.4f, mean colour %.4f\n",
-                graphs, frames, paths, deformed, nested, failures, worstSilhouette, worstColour);
+                graphs, frames, paths, deformed, nested, attached, paged, pagerFrames, failures,
+                worstSilhouette, worstColour);
     EXPECT_EQ(failures, 0u);
     EXPECT_GT(deformed, 0u);
     EXPECT_GT(nested, 0u);
+    EXPECT_GT(attached, 0u);
+    EXPECT_GT(paged, 0u);
 }
 
 // The comparison sees an ignored edit: the edit reaches the oracle's graph but not the rendered
@@ -237,6 +246,42 @@ TEST(DifferentialGLTest, Seed636LodChildOutOfRangeInCpuBake)
     const RunResult r = runScenario(regressionCase(636, 2, {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 20}));
     EXPECT_FALSE(r.failed) << explain(r);
     EXPECT_EQ(r.frames, 2u);
+}
+
+// Seeds 816 and 1077 (the second 10-minute run): a TrilinearTransform over a sphere, its domain
+// grown unevenly at the last frame (half extents 1.14, 1.00, 0.81 for 816). The GPU picture's
+// shading differed by a mean colour of 0.023 (limit 0.02). The generator's "bent" cuboid is
+// affine (the corners of its shape, a rotation plus one wave per axis along one other axis,
+// form a parallelepiped), so the node takes OSG's matrix path, where normals follow the normal
+// matrix, the inverse transpose (DESIGN.md section 1: osg::Transform's semantics); the oracle
+// transformed them as vectors (J n), which differs once the map is not conformal (read back per
+// vertex: up to 0.16 rad). The oracle now treats linear parts outside the non-linear
+// deformations as OSG's matrix path does.
+TEST(DifferentialGLTest, Seed816NormalsOfANonConformalLinearCuboid)
+{
+    const RunResult r = runScenario(regressionCase(816, 3, {0, 1, 10, 16, 17}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 3u);
+}
+
+TEST(DifferentialGLTest, Seed1077NormalsOfANonConformalLinearCuboid)
+{
+    const RunResult r = runScenario(regressionCase(1077, 2, {0, 1, 2, 3, 6, 7, 12, 13, 18}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+}
+
+// Seed 1 (the first run with PagedLODs): DeformationGrid > PagedLOD, its child a file. On the
+// CPU path the bake's copy of the PagedLOD requested the file and the DatabasePager merged the
+// child into the copy, where it was drawn undeformed (1414 pixels drawn, 915 expected); the
+// original never got it, so the subgraph was never baked again. The copy now hands the loaded
+// child to the original (Bake.cpp, PagedCopy).
+TEST(DifferentialGLTest, Seed1PagedChildBelowAGridOnTheCpuPath)
+{
+    const RunResult r = runScenario(regressionCase(1, 1, {2, 3, 31, 32}));
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 1u);
+    EXPECT_GT(r.pagedPaths, 0u);
 }
 
 // Seed 9 then seed 10, each in new viewers (contexts 0, 1, 2 again). Seed 9 removes its only

@@ -7,27 +7,22 @@
 
 using namespace randomgraph;
 
-// Seeds 816 and 1077 (the second 10-minute run): one non-linear TrilinearTransform (PRECISE,
-// DIRECT normals) over a sphere, its domain grown unevenly at the last frame (half extents
-// 1.14, 1.00, 0.81 for 816). The GPU picture's silhouette is exact but its shading differs from
-// plain OSG drawing the exact evaluation (J n normals) by a mean colour of 0.023 (limit 0.02);
-// the CPU path's picture passes, and the graph built at once fails the same way (not a stale
-// state). Cause not found: the GPU path's lighting of strongly anisotropic Jacobians, or the
-// tail of the limit.
-TEST(DifferentialKnownFailureGLTest, Seed816ShadingOfAnUnevenlyGrownDomain)
+// Seed 341 (the first long run with attachments): BentTrilinearTransform (linear) and an
+// Attachment over one shared sphere, a DeformationGrid over another; at frame 1 the grid's point
+// moves and the attachment's host is posed, so both CPU-path copies are baked again in one cull.
+// The CPU picture's draw then crashes: SIGSEGV inside llvmpipe's JIT code (OSMesa and EGL
+// alike) reading address 0x3cc = 972 = 81 * 12, the offset of the normals in the buffer object of
+// the baked 81-vertex square (its vertices come first), so an array drawn from a buffer offset
+// with no buffer bound. The baked copies draw from buffer objects (their sources from display
+// lists); with OSG_VERTEX_BUFFER_HINT=VERTEX_BUFFER_OBJECT or VERTEX_ARRAY_OBJECT it passes, and
+// so it does under valgrind (no error reported). Ops that run nothing here (an unlinked Geode, a
+// refused Toggle) are needed for it: memory reuse matters, as with a binding osg::State skips
+// because a new GL buffer object has the address of one the replaced copy released (unbinding
+// the buffer before each frame does not avoid it, so not only across frames). Cause not found.
+// The whole scenario of the seed: the shrunk one (ops 0, 1, 6, 7, 10, 11, 12, 13, 16, 19, 20,
+// 27-30, 2 frames) crashed too until main's cull changes of issue 21 moved the allocations.
+TEST(DifferentialKnownFailureGLTest, Seed341CrashWhenTwoCpuCopiesAreBakedAgainInOneFrame)
 {
-    Scenario s = keepOps(generateScenario(816), {0, 1, 10, 16, 17});
-    s.frames = 3;
-    const RunResult r = runScenario(s);
-    EXPECT_FALSE(r.failed) << r.failedPath << " picture of frame " << r.failedFrame
-                           << ": mean colour " << r.difference.meanColour;
-}
-
-TEST(DifferentialKnownFailureGLTest, Seed1077ShadingOfAnUnevenlyGrownDomain)
-{
-    Scenario s = keepOps(generateScenario(1077), {0, 1, 2, 3, 6, 7, 12, 13, 18});
-    s.frames = 2;
-    const RunResult r = runScenario(s);
-    EXPECT_FALSE(r.failed) << r.failedPath << " picture of frame " << r.failedFrame
-                           << ": mean colour " << r.difference.meanColour;
+    const RunResult r = runScenario(generateScenario(341));
+    EXPECT_FALSE(r.failed) << r.failedPath << " picture of frame " << r.failedFrame;
 }
