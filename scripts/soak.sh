@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The full soak (tests/churn/SoakGLTest.cpp): 10,000 frames (or $1) of two views over paged tiles
 # below animated deformations with random edits; the resident memory every 1,000 frames, and the
-# check that it changed by at most 5 % between frame 1,000 and the last one (builds without
+# check that it changed by at most 5 % over the second half of the run (builds without
 # sanitizers). Builds the test in OSGTRILINEAR_BUILD_DIR (default build/) first.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

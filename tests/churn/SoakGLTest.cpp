@@ -133,7 +133,7 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
     const std::string dir = makeTempDir();
     ASSERT_FALSE(dir.empty());
     unsigned int maxCached = 0, maxLive = 0, overBound = 0, expiries = 0;
-    std::size_t rssWarm = 0, rss1000 = 0, rssLast = 0;
+    std::size_t rssWarm = 0, rss1000 = 0, rssHalf = 0, rssLast = 0;
     {
         PagedScene scene(dir);
         osg::ref_ptr<HeadlessContext> gc =
@@ -183,6 +183,8 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
                 rssWarm = residentBytes();
             if (f == 1000)
                 rss1000 = residentBytes();
+            if (f == std::max(1000u, frames / 2))
+                rssHalf = residentBytes();
             rssLast = residentBytes();
             if (f % 1000 == 0 && std::getenv("OSGTRILINEAR_SOAK_TRACE"))
                 std::printf("soak: frame %u, RSS %.1f MiB, %u cached paths\n", f,
@@ -201,12 +203,17 @@ TEST(SoakGLTest, PagedViewsWithEditsKeepPathsBoundedAndMemoryFlat)
                 "frame 200 %.1f MiB, frame 1000 %.1f MiB, frame %u %.1f MiB\n",
                 frames, expiries, maxCached, maxLive, rssWarm / 1048576.0, rss1000 / 1048576.0,
                 frames, rssLast / 1048576.0);
+    // Flat after warm-up: compared from the middle of the run (frame 1000 at the least). The
+    // program variants the random edits need are linked over the first thousands of frames (in
+    // a 10,000-frame run 42 by frame 1000, the last two between frames 1000 and 2000, 8 MiB),
+    // while a leak grows in the second half as in the first.
     if (frames >= 2000 && !sanitized())
     {
-        ASSERT_GT(rss1000, 0u);
-        const double growth = (double(rssLast) - double(rss1000)) / double(rss1000);
-        EXPECT_LE(std::abs(growth), 0.05) << "resident memory changed by " << growth * 100.0
-                                          << "% between frame 1000 and frame " << frames;
+        ASSERT_GT(rssHalf, 0u);
+        const double growth = (double(rssLast) - double(rssHalf)) / double(rssHalf);
+        EXPECT_LE(std::abs(growth), 0.05)
+            << "resident memory changed by " << growth * 100.0 << "% between frame "
+            << std::max(1000u, frames / 2) << " and frame " << frames;
     }
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 0u);
     removeTileFiles(dir);
