@@ -65,6 +65,7 @@ set(OSGTRILINEAR_SOURCES
     # cull/: the cull step of non-linear deformations, one responsibility per file.
     src/cull/DeformationCache.cpp
     src/cull/PathCache.cpp
+    src/cull/DeformationPath.cpp
     src/cull/InnerStage.cpp
     src/cull/GridTexture.cpp
     src/cull/PathStateSets.cpp

@@ -69,8 +69,8 @@ DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& ent
     {
         if (placed) // (only the placement of LODs reads it)
             space.innerLinear =
-                parent->space.inner ? entry.between * parent->space.innerLinear : entry.between;
-        space.inner = &entry.inner;
+                parent->space.inner ? entry.between() * parent->space.innerLinear : entry.between();
+        space.inner = &entry.inner();
     }
     else
     {
@@ -78,7 +78,7 @@ DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& ent
         space.outerModelView = *cv.getModelViewMatrix();
         space.referenceViewPoint = cv.getReferenceViewPoint();
     }
-    space.origin = convert::toOsg(entry.domainOrigin);
+    space.origin = convert::toOsg(entry.domainOrigin());
     return space;
 }
 
@@ -115,29 +115,28 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         entry = enterPath(node, cv, frame, above ? above->path : nullptr);
         if (!entry)
             return; // no valid stage to draw with (warned)
-        stateSet = entry->parent
+        stateSet = entry->isNested()
                        ? nestedStateSet(*entry, cv)
                        : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv, frame);
         // Under the lock: another camera's cull thread may be updating the watch, or marking
         // the same nested StateSet.
         placedBelow = _subgraphState.hasPlacedNodes();
-        if (entry->parent)
+        if (entry->isNested())
             markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
     }
-    const DeformedCulling culling(node, cv, !entry->parent);
+    const DeformedCulling culling(node, cv, !entry->isNested());
     // (Held by the model-view stack until this step returns.)
     const osg::RefMatrix& modelView = *cv.getModelViewMatrix();
-    const Active* parent = entry->parent ? above : nullptr; // (entry->parent is above's path)
+    const Active* parent = entry->isNested() ? above : nullptr; // (entry's parent is above's path)
     const bool placed = parent ? parent->placed : placedBelow;
     const Active active{&cv,    entry, spaceBelow(node, *entry, cv, placed, parent),
                         placed, frame, cv.getRenderStage()};
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
     // placement below does not handle), the eye point the domain origin.
-    cv.pushModelViewMatrix(entry->toLocalOrigin.get(),
-                           osg::Transform::ABSOLUTE_RF_INHERIT_VIEWPOINT);
+    cv.pushModelViewMatrix(entry->toLocalOrigin(), osg::Transform::ABSOLUTE_RF_INHERIT_VIEWPOINT);
     // Application programs below the outermost deformation draw with derived programs.
-    osgUtil::StateGraph* programRoot = entry->parent ? nullptr : cv.getCurrentStateGraph();
+    osgUtil::StateGraph* programRoot = entry->isNested() ? nullptr : cv.getCurrentStateGraph();
     if (programRoot)
         _programs.beginSubgraph(*programRoot);
     const DepthSortMark depthSorted = programRoot ? markDepthSorted(cv) : DepthSortMark();
@@ -148,8 +147,8 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
             cullChildrenPlaced(node, cv, active.space);
         else
             node.osg::Transform::traverse(cv);
-        deformPositionalState(positional, cv, entry->parent ? entry->inner : node.getGrid(),
-                              !entry->parent, modelView, convert::toOsg(entry->domainOrigin));
+        deformPositionalState(positional, cv, entry->isNested() ? entry->inner() : node.getGrid(),
+                              !entry->isNested(), modelView, convert::toOsg(entry->domainOrigin()));
     }
     if (programRoot)
         defineTexGenNodeModes(cv, programRoot->_parent, *stateSet);
@@ -173,53 +172,29 @@ DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, con
     std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), mark);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
-    const math::Vec3 origin = node.getGrid().domain().center();
-    const bool moved = !entry->toLocalOrigin || origin != entry->domainOrigin;
-    if (moved)
-    {
-        entry->domainOrigin = origin;
-        entry->toLocalOrigin =
-            new osg::RefMatrix(osg::Matrixd::translate(-origin.x, -origin.y, -origin.z));
-    }
+    const bool moved = entry->placeAt(node.getGrid().domain().center());
     if (!parent)
     {
         // Outermost: the node's own grid is the outer stage, shared by all paths below.
         prepareSubgraph(node);
         updateOuterStage(node);
-        if (entry->parent || !entry->composedOnce || moved)
-        {
-            // Nested paths below compose again (their inner stages are relative to the origin).
-            entry->parent.reset();
-            entry->kind = DeformationPath::NO_INNER;
-            entry->nested[0] = entry->nested[1] = DeformationPath::Nested();
-            entry->composedOnce = true;
-            ++entry->innerVersion;
-        }
+        entry->becomeOutermost(moved);
         return entry;
     }
     // Nested: below another non-linear deformation the model-view matrix holds only the linear
     // transforms between the two, then the parent's translation to its domain origin.
-    for (DeformationPath* p = parent.get(); p; p = p->parent.get())
-        if (!p->parent)
-            p->nestedFrame = frame;
-    const math::Vec3& po = parent->domainOrigin;
+    for (DeformationPath* p = parent.get(); p; p = p->parent().get())
+        if (!p->isNested())
+            p->noteNestedBelow(frame);
+    const math::Vec3& po = parent->domainOrigin();
     osg::Matrixd between = *cv.getModelViewMatrix();
     between.postMultTranslate(osg::Vec3d(po.x, po.y, po.z));
-    if (!entry->composedOnce || entry->parent != parent ||
-        entry->ownRevision != node.getRevision() ||
-        entry->parentInnerVersion != parent->innerVersion || entry->between != between)
+    if (entry->innerStageStale(parent, node.getRevision(), between))
     {
-        if (!entry->parent)
-            entry->views.clear(); // was outermost: its StateSets were of the other kind
-        entry->parent = parent;
-        entry->parentInnerVersion = parent->innerVersion;
-        entry->ownRevision = node.getRevision();
-        entry->between = between;
-        entry->composedOnce = true;
-        if (composeInnerStage(node, *entry))
-            ++entry->innerVersion; // bound into the StateSets as they are pushed
+        entry->setInnerInputs(parent, node.getRevision(), between);
+        composeInnerStage(node, *entry);
     }
-    return entry->kind == DeformationPath::NO_INNER ? nullptr : entry;
+    return entry->kind() == DeformationPath::NO_INNER ? nullptr : entry;
 }
 
 void DeformationCache::checkFold(const DeformationNode& node)
@@ -265,13 +240,12 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
         OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
         PathCache::beginFrame(frame, dropped);
         std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
-        if (!entry->baked || entry->bakedSignature != signature)
+        if (!entry->bakedFor(signature))
         {
-            entry->baked = bakeChildren(node, resolveNormalMethod(cv.getNodePath()));
-            entry->bakedSignature = signature;
+            entry->setBaked(bakeChildren(node, resolveNormalMethod(cv.getNodePath())), signature);
             counters::countComposition();
         }
-        baked = entry->baked;
+        baked = entry->baked();
     }
     baked->accept(cv);
 }
@@ -299,21 +273,7 @@ void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->resizeGLObjectBuffers(maxSize);
-    _paths.forEach(
-        [maxSize](DeformationPath& p)
-        {
-            if (p.innerTexture && p.innerTexture->valid())
-                p.innerTexture->getTexture()->resizeGLObjectBuffers(maxSize);
-            for (const DeformationPath::Nested& n : p.nested)
-                if (n.stateSet)
-                    n.stateSet->resizeGLObjectBuffers(maxSize);
-            for (auto& v : p.views)
-                for (const DeformationPath::View::Slot& s : v.second.slots)
-                    if (s.stateSet)
-                        s.stateSet->resizeGLObjectBuffers(maxSize);
-            if (p.baked)
-                p.baked->resizeGLObjectBuffers(maxSize);
-        });
+    _paths.forEach([maxSize](DeformationPath& p) { p.resizeGLObjectBuffers(maxSize); });
 }
 
 void DeformationCache::releaseGLObjects(osg::State* state) const
@@ -326,21 +286,7 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
     OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->releaseGLObjects(state);
-    _paths.forEach(
-        [state](const DeformationPath& p)
-        {
-            if (p.innerTexture && p.innerTexture->valid())
-                p.innerTexture->getTexture()->releaseGLObjects(state);
-            for (const DeformationPath::Nested& n : p.nested)
-                if (n.stateSet)
-                    n.stateSet->releaseGLObjects(state);
-            for (const auto& v : p.views)
-                for (const DeformationPath::View::Slot& s : v.second.slots)
-                    if (s.stateSet)
-                        s.stateSet->releaseGLObjects(state);
-            if (p.baked)
-                p.baked->releaseGLObjects(state);
-        });
+    _paths.forEach([state](const DeformationPath& p) { p.releaseGLObjects(state); });
     _picking.releaseGLObjects(state);
 }
 

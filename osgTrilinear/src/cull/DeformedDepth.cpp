@@ -54,8 +54,8 @@ bool spaceOf(const osgUtil::StateGraph* sg, const osgUtil::StateGraph& root, Def
         {
             if (nested)
             {
-                space.inner = &nested->inner;
-                space.origin = convert::toOsg(nested->domainOrigin);
+                space.inner = &nested->inner();
+                space.origin = convert::toOsg(nested->domainOrigin());
             }
             return true;
         }
@@ -85,7 +85,7 @@ DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv)
 
 void markNestedStateSet(osg::StateSet& stateSet, const std::shared_ptr<DeformationPath>& path)
 {
-    // A nested StateSet belongs to one path for its whole life (DeformationPath::nested): once
+    // A nested StateSet belongs to one path for its whole life (DeformationPath::nested()): once
     // marked, it stays marked for that path.
     if (!stateSet.getUserData())
         stateSet.setUserData(new NestedMark(path));

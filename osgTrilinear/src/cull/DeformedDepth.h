@@ -34,7 +34,7 @@ struct DepthSortMark
 
 DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv);
 
-struct DeformationPath;
+class DeformationPath;
 
 /** Marks a nested deformation's StateSet with its path (its user data), so that the depths of the
  *  leaves below it are placed through its inner stage. */

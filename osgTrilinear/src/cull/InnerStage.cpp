@@ -65,7 +65,7 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
 {
     // The linear transforms between the two deformations compose exactly with this grid.
     math::Grid local;
-    if (const math::Status s = math::compose(toMath(entry.between), node.getGrid(), local); !s)
+    if (const math::Status s = math::compose(toMath(entry.between()), node.getGrid(), local); !s)
     {
         OSG_WARN << "osgTrilinear: composing " << node.className() << " \"" << node.getName()
                  << "\" with the transforms above it failed: " << s.message() << std::endl;
@@ -74,11 +74,11 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
     math::ComposeOptions options;
     options.relativeTolerance = node.getCompositionTolerance();
     options.maxResolution = node.getMaxCompositionResolution();
-    if (entry.parent->kind == DeformationPath::NO_INNER)
+    math::ComposeResult result;
+    if (entry.parent()->kind() == DeformationPath::NO_INNER)
     {
         // The inner stage is trilinear on the GPU: a cubic grid is refined into trilinear
         // cells within the composition's tolerance (exact for a trilinear grid).
-        math::ComposeResult result;
         const math::Status status = math::linearize(local, options, result);
         if (!status)
         {
@@ -87,20 +87,16 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
                      << std::endl;
             return false;
         }
-        if (result.capped && !entry.capped)
+        if (result.capped && !entry.capped())
             OSG_NOTICE << "osgTrilinear: refining the cubic " << node.className() << " \""
                        << node.getName() << "\" reached the resolution cap; error " << result.error
                        << " over tolerance " << result.tolerance << std::endl;
-        entry.inner = std::move(result.grid);
-        entry.error = result.error;
-        entry.capped = result.capped;
     }
     else
     {
         // Below two or more non-linear deformations: the parent's inner stage is sampled at a
         // resolution that bounds the error.
-        math::ComposeResult result;
-        const math::Status status = math::compose(entry.parent->inner, local, options, result);
+        const math::Status status = math::compose(entry.parent()->inner(), local, options, result);
         if (!status)
         {
             OSG_WARN << "osgTrilinear: composing " << node.className() << " \"" << node.getName()
@@ -108,38 +104,27 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
                      << std::endl;
             return false;
         }
-        if (result.capped && !entry.capped)
+        if (result.capped && !entry.capped())
             OSG_NOTICE << "osgTrilinear: the composition of " << node.className() << " \""
                        << node.getName() << "\" reached the resolution cap; error " << result.error
                        << " over tolerance " << result.tolerance << std::endl;
-        entry.inner = std::move(result.grid);
-        entry.error = result.error;
-        entry.capped = result.capped;
     }
-    counters::countComposition(entry.error, entry.capped);
-    const math::Vec3& pointOrigin = outermostOf(entry).domainOrigin;
-    if (entry.inner.resolution() == math::IVec3(1))
-    {
-        entry.kind = DeformationPath::INNER_CUBOID;
-        if (!entry.cuboid)
-            entry.cuboid = newCuboidUniform();
-        setCuboid(*entry.cuboid, entry.inner, entry.domainOrigin, pointOrigin);
-    }
+    entry.setInnerStage(std::move(result.grid), result.error, result.capped);
+    counters::countComposition(entry.error(), entry.capped());
+    const math::Vec3& pointOrigin = outermostOf(entry).domainOrigin();
+    if (entry.kind() == DeformationPath::INNER_CUBOID)
+        setCuboid(entry.innerCuboid(newCuboidUniform), entry.inner(), entry.domainOrigin(),
+                  pointOrigin);
     else
-    {
-        entry.kind = DeformationPath::INNER_GRID;
-        if (!entry.innerTexture)
-            entry.innerTexture.reset(new GridTexture("osgTrilinear_inner_"));
-        entry.innerTexture->update(entry.inner, false, entry.domainOrigin, pointOrigin);
-    }
+        entry.innerGridTexture().update(entry.inner(), false, entry.domainOrigin(), pointOrigin);
     return true;
 }
 
 const DeformationPath& outermostOf(const DeformationPath& entry)
 {
     const DeformationPath* p = &entry;
-    while (p->parent)
-        p = p->parent.get();
+    while (p->isNested())
+        p = p->parent().get();
     return *p;
 }
 

@@ -120,7 +120,7 @@ struct KeepRule
      *  then removed). */
     bool dropsPath(DeformationPath& p) const
     {
-        const FrameMark& seen = p.lastSeen;
+        const FrameMark& seen = p.lastSeen();
         if (seen.counter != previous.counter)
             return idle(seen.counter);
         if (!hasPrevious)
@@ -130,23 +130,20 @@ struct KeepRule
         // (unsigned: a frame count that went back reads as far in the past)
         if (previous.frame - seen.frame > graceFrames)
             return true;
-        const bool checkedForThis =
-            p.graphCheckedFor.counter == seen.counter && p.graphCheckedFor.frame == seen.frame;
-        if (checkedForThis && previous.frame - p.graphCheckedAt < GraphCheckFrames)
+        const bool checkedForThis = p.graphCheckedForLastSighting();
+        if (checkedForThis && previous.frame - p.graphCheckedAt() < GraphCheckFrames)
             return false;
-        p.graphCheckedFor = seen;
-        p.graphCheckedAt = previous.frame;
-        return !inGraph(p.path);
+        p.markGraphChecked(previous.frame);
+        return !inGraph(p.nodePath());
     }
 
     /** The frame whose end makes a hidden path of the starting viewer due. */
     unsigned int due(const DeformationPath& p) const
     {
-        const FrameMark& seen = p.lastSeen;
-        const bool checkedForThis =
-            p.graphCheckedFor.counter == seen.counter && p.graphCheckedFor.frame == seen.frame;
+        const FrameMark& seen = p.lastSeen();
+        const bool checkedForThis = p.graphCheckedForLastSighting();
         const unsigned int check =
-            checkedForThis ? p.graphCheckedAt + GraphCheckFrames : seen.frame + 1;
+            checkedForThis ? p.graphCheckedAt() + GraphCheckFrames : seen.frame + 1;
         return std::min(check, seen.frame + graceFrames + 1);
     }
 
@@ -206,16 +203,6 @@ const void* viewKey(const osgUtil::CullVisitor& cv)
                               : static_cast<const void*>(&cv);
 }
 
-DeformationPath::DeformationPath()
-{
-    counters::countPaths(1);
-}
-
-DeformationPath::~DeformationPath()
-{
-    counters::countPaths(-1);
-}
-
 std::size_t PathCache::PathHash::operator()(const osg::NodePath& path) const
 {
     Fnv1a h;
@@ -239,9 +226,9 @@ PathCache::~PathCache()
 std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame)
 {
     touch(frame);
-    if (_last && _last->path == path)
+    if (_last && _last->nodePath() == path)
     {
-        _last->lastSeen = frame;
+        _last->markSeen(frame);
         return _last;
     }
     std::shared_ptr<DeformationPath>& p = _paths[path];
@@ -249,10 +236,9 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
     {
         if (_paths.size() == 1)
             registry().caches.insert(this);
-        p = std::make_shared<DeformationPath>();
-        p->path = path;
+        p = std::make_shared<DeformationPath>(path);
     }
-    p->lastSeen = frame;
+    p->markSeen(frame);
     _last = p;
     return p;
 }
@@ -285,7 +271,7 @@ unsigned int PathCache::nextDue(const KeepRule& keep) const
     unsigned int due = ~0u;
     for (const auto& p : _paths)
     {
-        const FrameMark& seen = p.second->lastSeen;
+        const FrameMark& seen = p.second->lastSeen();
         if (seen.counter == keep.previous.counter && seen.frame != keep.previous.frame)
             due = std::min(due, keep.due(*p.second));
     }
@@ -390,7 +376,7 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
     if (_paths.size() == 1)
     {
         const DeformationPath& p = *_paths.begin()->second;
-        if (p.views.empty() && keep.seenBefore(p.lastSeen))
+        if (!p.hasViews() && keep.seenBefore(p.lastSeen()))
             return;
     }
     for (auto it = _paths.begin(); it != _paths.end();)
@@ -405,8 +391,7 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
             continue;
         }
         // The state of views (cull visitors) that did not push the path in that frame.
-        for (auto v = p.views.begin(); v != p.views.end();)
-            v = keep.dropsView(v->second.lastSeen) ? p.views.erase(v) : std::next(v);
+        p.dropViews([&keep](const FrameMark& seen) { return keep.dropsView(seen); });
         ++it;
     }
     if (_paths.empty())

@@ -59,32 +59,15 @@ DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path)
 namespace
 {
 
-// The path's normal method, resolved again only after some node's method changed; the define
-// of a StateSet is set when the method or the StateSet is new (stamp: the epoch it is set for).
+// The define of a StateSet is set when the path's normal method or the StateSet is new (stamp:
+// the epoch it is set for).
 void updateNormalMethod(DeformationPath& entry, osg::StateSet& stateSet, unsigned int& stamp)
 {
     const unsigned int epoch = normalMethodEpoch();
     if (stamp == epoch)
         return;
     stamp = epoch;
-    if (entry.normalMethodStamp != epoch)
-    {
-        entry.normalMethodStamp = epoch;
-        entry.normalMethod = int(resolveNormalMethod(entry.path));
-    }
-    setDefineValue(stateSet, "OSGTRILINEAR_NORMAL_METHOD", entry.normalMethod);
-}
-
-} // namespace
-
-namespace
-{
-
-/** Whether a StateSet pushed in pushedFrame may be changed in frame: no draw reads it any more
- *  (with a draw thread, the draw of the frame before may still be running). */
-bool writable(unsigned int pushedFrame, unsigned int frame)
-{
-    return pushedFrame == ~0u || (frame > pushedFrame && frame - pushedFrame >= 2);
+    setDefineValue(stateSet, "OSGTRILINEAR_NORMAL_METHOD", entry.normalMethod());
 }
 
 unsigned int frameNumberOf(const osgUtil::CullVisitor& cv)
@@ -98,31 +81,25 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv,
                                  const FrameMark& frame)
 {
-    DeformationPath::View& view = entry.views[viewKey(cv)];
-    view.lastSeen = frame;
+    DeformationPath::View& view = entry.view(viewKey(cv), frame);
     const unsigned int number = frameNumberOf(cv);
     // Drawables right below this node evaluate the identity inner stage when nested paths
     // exist below it too: the define then does not change between them and the nested ones,
     // so the draw does not select a program variant per object.
-    const bool nested =
-        entry.nestedFrame != ~0u && cv.getFrameStamp() && number - entry.nestedFrame <= 1;
-    entry.innerDefineOnOuter = nested;
+    const bool nested = cv.getFrameStamp() && entry.nestedBelow(number);
+    entry.setInnerDefineOnOuter(nested);
     const unsigned int epoch = normalMethodEpoch();
     const osgUtil::StateGraph* reaching = cv.getCurrentStateGraph();
     const LightingState lighting = resolveLighting(reaching);
 
-    DeformationPath::View::Slot* v = &view.slots[view.current];
+    DeformationPath::ViewSlot* v = &view.slots.current();
     const bool upToDate = v->stateSet && v->outerGeneration == outer.getGeneration() &&
                           nested == v->hasNested && v->normalMethodStamp == epoch &&
                           v->lightingSet && lighting == v->lighting &&
                           ProgramBinding::isBound(*v->stateSet, v->program, reaching, mode);
     if (!upToDate)
     {
-        if (v->stateSet && !writable(v->pushedFrame, number))
-        {
-            view.current ^= 1u;
-            v = &view.slots[view.current];
-        }
+        v = &view.slots.toChange(number);
         if (!v->stateSet)
         {
             v->stateSet = newDynamicStateSet();
@@ -164,7 +141,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
                             outer.getPointOrigin().z);
     setIfChanged(*v->outerModelView,
                  osg::Matrixf(osg::Matrixd::translate(origin) * *cv.getModelViewMatrix()));
-    v->pushedFrame = number;
+    view.slots.pushed(number);
     return v->stateSet.get();
 }
 
@@ -176,8 +153,8 @@ namespace
 template <typename Own, typename Outer>
 int inheritedDefine(const DeformationPath& entry, Own own, Outer outer)
 {
-    const DeformationPath* p = entry.parent.get();
-    for (; p && p->parent; p = p->parent.get())
+    const DeformationPath* p = entry.parent().get();
+    for (; p && p->isNested(); p = p->parent().get())
         if (own(*p))
             return own(*p);
     return p ? outer(*p) : 0;
@@ -203,16 +180,16 @@ namespace
 // The inner stage into a nested StateSet: the cuboid's uniform, or the grid's texture.
 void bindInnerStage(DeformationPath& entry, osg::StateSet& ss)
 {
-    if (entry.kind == DeformationPath::INNER_CUBOID)
+    if (entry.kind() == DeformationPath::INNER_CUBOID)
     {
         ss.removeTextureAttribute(getInnerGridTextureUnit(), osg::StateAttribute::TEXTURE);
         ss.removeUniform("osgTrilinear_innerGrid");
-        ss.addUniform(entry.cuboid.get());
+        ss.addUniform(entry.cuboid());
     }
-    else if (entry.kind == DeformationPath::INNER_GRID)
+    else if (entry.kind() == DeformationPath::INNER_GRID)
     {
         ss.removeUniform(InnerCuboidUniform);
-        entry.innerTexture->addTo(ss, getInnerGridTextureUnit());
+        entry.innerTexture()->addTo(ss, getInnerGridTextureUnit());
         ss.addUniform(new osg::Uniform("osgTrilinear_innerGrid", int(getInnerGridTextureUnit())));
     }
 }
@@ -224,34 +201,25 @@ osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor
     const unsigned int frame = frameNumberOf(cv);
     // A nested StateSet holds only what differs from the StateSets above it: the per-object
     // state stays one uniform, and the draw meets no define change between objects.
-    const unsigned int epoch = normalMethodEpoch();
-    if (entry.normalMethodStamp != epoch)
-    {
-        entry.normalMethodStamp = epoch;
-        entry.normalMethod = int(resolveNormalMethod(entry.path));
-    }
+    const int normalMethod = entry.normalMethod();
     // The parents' StateSets pushed above this one are their current ones of this frame.
     const int normal = inheritedDefine(
-        entry, [](const DeformationPath& p) { return p.nested[p.nestedCurrent].ownNormalDefine; },
-        [](const DeformationPath& p) { return p.normalMethod; });
-    const int ownNormal = entry.normalMethod == normal ? 0 : entry.normalMethod;
-    const int wanted = entry.kind == DeformationPath::INNER_GRID ? 2 : 1;
+        entry, [](const DeformationPath& p) { return p.nested().current().ownNormalDefine; },
+        [](const DeformationPath& p) { return p.resolvedNormalMethod(); });
+    const int ownNormal = normalMethod == normal ? 0 : normalMethod;
+    const int wanted = entry.kind() == DeformationPath::INNER_GRID ? 2 : 1;
     const int inner = inheritedDefine(
-        entry, [](const DeformationPath& p) { return p.nested[p.nestedCurrent].ownInnerDefine; },
-        [](const DeformationPath& p) { return p.innerDefineOnOuter ? 1 : 0; });
+        entry, [](const DeformationPath& p) { return p.nested().current().ownInnerDefine; },
+        [](const DeformationPath& p) { return p.innerDefineOnOuter() ? 1 : 0; });
     const int ownInner = wanted == inner ? 0 : wanted;
 
-    DeformationPath::Nested* slot = &entry.nested[entry.nestedCurrent];
-    if (!slot->stateSet || slot->boundInnerVersion != entry.innerVersion ||
+    DeformationPath::Nested* slot = &entry.nested().current();
+    if (!slot->stateSet || slot->boundInnerVersion != entry.innerVersion() ||
         slot->ownNormalDefine != ownNormal || slot->ownInnerDefine != ownInner)
     {
         // A change: written into the current StateSet only when no draw may still read it (it
         // was not pushed in this frame or the one before), else into the other of the pair.
-        if (slot->stateSet && !writable(slot->pushedFrame, frame))
-        {
-            entry.nestedCurrent ^= 1u;
-            slot = &entry.nested[entry.nestedCurrent];
-        }
+        slot = &entry.nested().toChange(frame);
         if (!slot->stateSet)
         {
             slot->stateSet = newDynamicStateSet();
@@ -259,15 +227,15 @@ osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor
             slot->boundInnerVersion = ~0u;
         }
         osg::StateSet& ss = *slot->stateSet;
-        if (slot->boundInnerVersion != entry.innerVersion)
+        if (slot->boundInnerVersion != entry.innerVersion())
         {
             bindInnerStage(entry, ss);
-            slot->boundInnerVersion = entry.innerVersion;
+            slot->boundInnerVersion = entry.innerVersion();
         }
         setOwnDefine(ss, "OSGTRILINEAR_NORMAL_METHOD", ownNormal, slot->ownNormalDefine);
         setOwnDefine(ss, InnerDefine, ownInner, slot->ownInnerDefine);
     }
-    slot->pushedFrame = frame;
+    entry.nested().pushed(frame);
     return slot->stateSet.get();
 }
 

@@ -18,7 +18,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv,
                                  const FrameMark& frame);
 
-/** The StateSet of a nested path for this frame (of its pair, see DeformationPath::nested): its
+/** The StateSet of a nested path for this frame (of its pair, see PushedPair): its
  *  inner stage (bound again when the path's innerVersion moved on; everything else is inherited
  *  from the outermost path's StateSet). */
 osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv);
@@ -31,8 +31,7 @@ namespace osgTrilinear
 /** The normal method of the nearest deformation node on the path (from its end) that sets one. */
 DeformationNode::NormalMethod resolveNormalMethod(const osg::NodePath& path);
 
-/** Grows whenever a deformation node's normal method changes: paths resolve theirs again. */
-unsigned int normalMethodEpoch();
+/** Makes paths resolve their normal methods again (normalMethodEpoch()). */
 void bumpNormalMethodEpoch();
 
 } // namespace osgTrilinear
