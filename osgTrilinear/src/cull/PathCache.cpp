@@ -289,13 +289,11 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     const bool hasPrevious = known != r.counters.end() && known->second.frame < frame.frame;
     const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
                         hasPrevious, getPathGraceFrames()};
-    // Sweeps a cache the registry still holds (false: it holds it no more).
+    // Sweeps a cache the registry still holds.
     auto visit = [&](PathCache* cache)
     {
-        if (!r.holds(cache))
-            return false;
-        cache->sweep(keep, dropped);
-        return true;
+        if (r.holds(cache))
+            cache->sweep(keep, dropped);
     };
     auto sweepAll = [&](PathRegistry::Counter& c)
     {
@@ -326,27 +324,30 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
                 visit(cache);
             // Reached in the frame before that, and not since: first missed; then filed by the
             // frame they fall due in.
+            // (A cache whose paths are gone has nothing due.)
             auto file = [&](PathCache* cache)
             {
-                if (cache->_paths.empty())
-                    return;
                 const unsigned int due = cache->nextDue(keep);
                 if (due != ~0u)
                     c.due[due].push_back(
                         PathRegistry::Filed{cache, cache->touchedFrame(frame.counter)});
             };
+            // (Held caches only: a cache released since is not read.)
+            auto sweepAndFile = [&](PathCache* cache)
+            {
+                cache->sweep(keep, dropped);
+                file(cache);
+            };
             for (PathCache* cache : c.reachedBefore)
-                if (r.holds(cache) && cache->touchedFrame(frame.counter) == c.reachedBeforeFrame &&
-                    visit(cache))
-                    file(cache);
+                if (r.holds(cache) && cache->touchedFrame(frame.counter) == c.reachedBeforeFrame)
+                    sweepAndFile(cache);
             while (!c.due.empty() && c.due.begin()->first <= previous)
             {
                 std::vector<PathRegistry::Filed> bucket = std::move(c.due.begin()->second);
                 c.due.erase(c.due.begin());
                 for (const PathRegistry::Filed& f : bucket)
-                    if (r.holds(f.cache) && f.cache->touchedFrame(frame.counter) == f.reached &&
-                        visit(f.cache))
-                        file(f.cache);
+                    if (r.holds(f.cache) && f.cache->touchedFrame(frame.counter) == f.reached)
+                        sweepAndFile(f.cache);
             }
             c.reachedBefore.swap(c.reached);
             c.reached.clear();
