@@ -27,7 +27,8 @@ target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear
 # Frame and cull times of the nodekit on the headless renderer (plain C++ timing loop); run it in
 # Release and read the markdown table it prints.
 add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp
-    render/FrameExperiment.cpp render/CullExperiment.cpp)
+    render/FrameExperiment.cpp render/CullExperiment.cpp render/HelixScene.cpp
+    render/TwoCamerasExperiment.cpp)
 target_include_directories(osgtrilinear_bench_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
 target_link_libraries(osgtrilinear_bench_render PRIVATE osgtrilinear_bench_support
     osgTrilinear::Headless osgTrilinear::Attachment)

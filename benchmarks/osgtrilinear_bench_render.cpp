@@ -10,8 +10,11 @@
 //    linear TrilinearTransform, non-linear TrilinearTransform) below one global non-linear
 //    DeformationGrid, against plain MatrixTransforms; taken from osgViewer's camera stats
 //    ("Cull traversal time taken"), with the composition time per object.
+// 3. --two-cameras: the cull of the non-linear row of 2 by two cameras on two threads
+//    (CullThreadPerCameraDrawThreadPerContext) against one camera.
 //
-// The experiments are in render/ (FrameExperiment.cpp, CullExperiment.cpp), what the benchmarks
+// The experiments are in render/ (FrameExperiment.cpp, CullExperiment.cpp,
+// TwoCamerasExperiment.cpp; the helix scene of 2 and 3 in HelixScene.cpp), what the benchmarks
 // share in common/. Not a test: run it in Release. --quick (a few frames, small scenes) is what the
 // smoke test runs.
 #include "RenderBenchmark.h"
@@ -32,7 +35,8 @@ int main(int argc, char** argv)
     renderbench::Config cfg;
     benchsupport::CommandLine line(
         argc, argv,
-        "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only] [--rounds N]\n"
+        "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only | --two-cameras]\n"
+        "  [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
         "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]\n"
         "  [--variant KEY] [--warmup N]   (frame part: only that variant, e.g. under callgrind)\n"
@@ -58,6 +62,12 @@ int main(int argc, char** argv)
             {
                 cfg.runFrame = a == "--frame-only";
                 cfg.runCull = a == "--cull-only";
+                return true;
+            }
+            if (a == "--two-cameras")
+            {
+                cfg.runFrame = cfg.runCull = false;
+                cfg.runTwoCameras = true;
                 return true;
             }
             if (a == "--rounds")
@@ -109,6 +119,8 @@ int main(int argc, char** argv)
         ok = renderbench::runFrameBenchmark(cfg) && ok;
     if (cfg.runCull)
         ok = renderbench::runCullBenchmark(cfg) && ok;
+    if (cfg.runTwoCameras)
+        ok = renderbench::runTwoCamerasBenchmark(cfg) && ok;
     if (!ok)
     {
         std::fprintf(stderr, "error: some frames were not drawn\n");

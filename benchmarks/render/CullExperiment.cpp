@@ -4,22 +4,19 @@
 // StateSet holding one uniform each), with the composition time per object.
 #include "RenderBenchmark.h"
 
+#include "HelixScene.h"
+
 #include "BenchSupport.h"
 #include "FrameTiming.h"
 
-#include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
-#include <osgTrilinear/TrilinearTransform>
-#include <osgTrilinear/math/Deformations>
 
-#include <osg/MatrixTransform>
 #include <osg/Switch>
 
 #include <valgrind/callgrind.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -30,20 +27,6 @@ namespace
 {
 
 using namespace benchsupport;
-namespace m = osgTrilinear::math;
-
-const double HelixRadius = 15.0, HelixHeight = 30.0, Turns = 10.0, SphereRadius = 0.5;
-
-// The variants: child i of the switch is variant i.
-enum VariantIndex
-{
-    PlainM = 0,
-    PlainMU = 1,
-    GridM = 2,
-    GridL = 3,
-    GridN = 4,
-    VariantCount = 5
-};
 
 std::vector<Variant> cullVariants()
 {
@@ -61,138 +44,6 @@ std::vector<Variant> cullVariants()
         variants[i].description = table[i][1];
     }
     return variants;
-}
-
-struct HelixScene
-{
-    osg::ref_ptr<osg::Geometry> sphere;
-    std::vector<osg::Vec3d> centres;
-    osg::ref_ptr<osg::Group> plain; ///< variant M, also the scene the view homes on
-    osg::ref_ptr<osg::Switch> sw;
-    std::vector<osg::ref_ptr<osgTrilinear::TrilinearTransform>> nonLinearNodes; ///< of GN
-
-    /** perObjectUniform: each MatrixTransform gets a StateSet with a vec3[10] uniform of its
-     *  own (what an application does for per-object parameters in plain OSG). */
-    void addMatrixHelix(osg::Group* g, bool perObjectUniform = false) const
-    {
-        const double r = SphereRadius;
-        for (const osg::Vec3d& c : centres)
-        {
-            osg::ref_ptr<osg::MatrixTransform> mt =
-                new osg::MatrixTransform(osg::Matrixd::scale(r, r, r) * osg::Matrixd::translate(c));
-            if (perObjectUniform)
-            {
-                osg::ref_ptr<osg::Uniform> u =
-                    new osg::Uniform(osg::Uniform::FLOAT_VEC3, "bench_objectParameters", 10);
-                for (unsigned int i = 0; i < 10; ++i)
-                    u->setElement(i, osg::Vec3f(c) * float(i));
-                mt->getOrCreateStateSet()->addUniform(u.get());
-            }
-            mt->addChild(sphere.get());
-            g->addChild(mt.get());
-        }
-    }
-
-    // Each sphere under a TrilinearTransform on its bounding cube; non-linear: corner 7 moved
-    // by 0.1 of the sphere radius.
-    void addTrilinearHelix(osg::Group* g, bool nonLinear)
-    {
-        const osg::BoundingBoxd unitBox(-1, -1, -1, 1, 1, 1);
-        const double r = SphereRadius;
-        for (const osg::Vec3d& c : centres)
-        {
-            osg::ref_ptr<osgTrilinear::TrilinearTransform> tt =
-                new osgTrilinear::TrilinearTransform;
-            tt->setDomain(unitBox);
-            for (unsigned int k = 0; k < 8; ++k)
-            {
-                osg::Vec3d corner = c + unitBox.corner(k) * r;
-                if (nonLinear && k == 7)
-                    corner += osg::Vec3d(0.1, 0.1, 0.1) * r; // a little non-linear
-                tt->setCorner(k, corner);
-            }
-            tt->addChild(sphere.get());
-            g->addChild(tt.get());
-            if (nonLinear)
-                nonLinearNodes.push_back(tt);
-        }
-    }
-};
-
-// A small lit program that reads the per-object uniform (variant MU).
-osg::ref_ptr<osg::Program> makePerObjectProgram()
-{
-    osg::ref_ptr<osg::Program> program = new osg::Program;
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, R"(#version 120
-uniform vec3 bench_objectParameters[10];
-varying vec4 colour;
-void main()
-{
-    vec3 n = normalize(gl_NormalMatrix * gl_Normal);
-    float d = max(dot(n, normalize(gl_LightSource[0].position.xyz)), 0.0);
-    colour = gl_FrontMaterial.ambient * 0.2 + gl_FrontMaterial.diffuse * d +
-             vec4(bench_objectParameters[9] * 1e-6, 0.0);
-    gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
-}
-)"));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, R"(#version 120
-varying vec4 colour;
-void main() { gl_FragColor = colour; }
-)"));
-    return program;
-}
-
-HelixScene buildHelix(const Config& cfg)
-{
-    HelixScene scene;
-    const int count = cfg.helixCount;
-    scene.sphere = makeSphere(cfg.helixRings, cfg.helixSegments);
-    for (int i = 0; i < count; ++i)
-    {
-        const double t = count > 1 ? double(i) / double(count - 1) : 0.0;
-        const double a = 2.0 * osg::PI * Turns * t;
-        scene.centres.push_back(osg::Vec3d(HelixRadius * std::cos(a), HelixRadius * std::sin(a),
-                                           HelixHeight * (t - 0.5)));
-    }
-    // The global non-linear grid over the helix: a twist of 90 degrees about z, 8x8x8 cells.
-    const double r = SphereRadius;
-    const m::Box helixBox(
-        m::Vec3(-HelixRadius - 2 * r, -HelixRadius - 2 * r, -0.5 * HelixHeight - 2 * r),
-        m::Vec3(HelixRadius + 2 * r, HelixRadius + 2 * r, 0.5 * HelixHeight + 2 * r));
-    m::Grid global;
-    m::Grid::sample(m::IVec3(8), helixBox, m::twist(helixBox, m::Axis::Z, 0.5 * osg::PI), global);
-    auto globalGrid = [&]()
-    {
-        osg::ref_ptr<osgTrilinear::DeformationGrid> d = new osgTrilinear::DeformationGrid;
-        d->setGrid(global);
-        return d;
-    };
-
-    scene.plain = new osg::Group;
-    scene.addMatrixHelix(scene.plain.get());
-    osg::ref_ptr<osg::Group> perObject = new osg::Group;
-    perObject->getOrCreateStateSet()->setAttributeAndModes(makePerObjectProgram().get());
-    scene.addMatrixHelix(perObject.get(), true);
-    osg::ref_ptr<osgTrilinear::DeformationGrid> gridMatrix = globalGrid();
-    scene.addMatrixHelix(gridMatrix.get());
-    osg::ref_ptr<osgTrilinear::DeformationGrid> gridLinear = globalGrid();
-    scene.addTrilinearHelix(gridLinear.get(), false);
-    osg::ref_ptr<osgTrilinear::DeformationGrid> gridNonLinear = globalGrid();
-    scene.addTrilinearHelix(gridNonLinear.get(), true);
-    if (gridLinear->getNumChildren() > 0 &&
-        !static_cast<osgTrilinear::DeformationNode*>(gridLinear->getChild(0))->isLinear())
-        std::fprintf(stderr, "warning: the 'linear' TrilinearTransforms are not linear\n");
-    if (!scene.nonLinearNodes.empty() && scene.nonLinearNodes[0]->isLinear())
-        std::fprintf(stderr, "warning: the 'non-linear' TrilinearTransforms are linear\n");
-
-    scene.sw = new osg::Switch;
-    scene.sw->getOrCreateStateSet()->setAttributeAndModes(makeMaterial().get());
-    scene.sw->addChild(scene.plain.get());
-    scene.sw->addChild(perObject.get());
-    scene.sw->addChild(gridMatrix.get());
-    scene.sw->addChild(gridLinear.get());
-    scene.sw->addChild(gridNonLinear.get());
-    return scene;
 }
 
 // What the measurement found besides the variants' samples.

@@ -1,5 +1,6 @@
-// The two experiments of osgtrilinear_bench_render (see its main file): the frame time of a lit
-// scene (FrameExperiment.cpp) and the cull time of a helix of small spheres (CullExperiment.cpp).
+// The experiments of osgtrilinear_bench_render (see its main file): the frame time of a lit
+// scene (FrameExperiment.cpp), the cull time of a helix of small spheres (CullExperiment.cpp) and
+// that of two cameras culling the helix on two threads (TwoCamerasExperiment.cpp).
 #pragma once
 
 #include <string>
@@ -12,6 +13,7 @@ struct Config
     bool quick = false;
     bool runFrame = true;
     bool runCull = true;
+    bool runTwoCameras = false;
     // Part 1: a grid of gridX x gridZ spheres of rings x segments.
     int gridX = 4, gridZ = 4;
     int rings = 96, segments = 100;
@@ -32,5 +34,9 @@ bool runFrameBenchmark(const Config& cfg);
 
 /** Part 2: prints its tables; false when a frame was not drawn or the setup failed. */
 bool runCullBenchmark(const Config& cfg);
+
+/** Part 3 (--two-cameras): prints its tables; false when a frame was not drawn, the setup failed
+ *  or the viewer does not cull per camera. */
+bool runTwoCamerasBenchmark(const Config& cfg);
 
 } // namespace renderbench

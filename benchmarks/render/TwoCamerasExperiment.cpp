@@ -1,0 +1,176 @@
+// Part 3 of osgtrilinear_bench_render (--two-cameras): the cull of row GN of part 2 (non-linear
+// TrilinearTransforms below the global grid) by two cameras culled on two threads at once
+// (CullThreadPerCameraDrawThreadPerContext, a slave camera on the master's context) against one
+// camera (the same viewer, the slave's cull mask 0: it culls nothing), in interleaved rounds.
+// Culls that wait for each other (one lock for every deformation's cull step) show as a span of
+// the two culls near the sum of their times instead of near one of them.
+#include "RenderBenchmark.h"
+
+#include "HelixScene.h"
+
+#include "BenchSupport.h"
+#include "FrameTiming.h"
+
+#include <osgTrilinear/Headless>
+
+#include <osg/Stats>
+#include <osg/Viewport>
+
+#include <OpenThreads/Thread>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace renderbench
+{
+
+namespace
+{
+
+using namespace benchsupport;
+
+// One camera's cull in one frame, as osgViewer's Renderer records it (seconds).
+struct CameraCull
+{
+    double begin = 0.0, end = 0.0, taken = 0.0;
+    bool ok = false;
+};
+
+CameraCull cullOf(osg::Camera& camera, unsigned int frame)
+{
+    CameraCull c;
+    osg::Stats* stats = camera.getStats();
+    c.ok = stats && stats->getAttribute(frame, "Cull traversal begin time", c.begin) &&
+           stats->getAttribute(frame, "Cull traversal end time", c.end) &&
+           stats->getAttribute(frame, "Cull traversal time taken", c.taken);
+    return c;
+}
+
+struct Row
+{
+    const char* key;
+    const char* description;
+    bool twoCameras;
+    std::vector<double> master, slave, span, frame; ///< ms per timed frame
+    unsigned int compositions = 0;
+};
+
+// A second camera on the master's context, drawn after it over the whole viewport with a view
+// turned a little about the line of sight (both see the whole helix), clearing depth only; the
+// capture (and the frame's wait for the draw) moves to it.
+osg::Camera* addSlave(osgTrilinear::HeadlessViewer& viewer)
+{
+    osg::Camera* master = viewer.getCamera();
+    osg::ref_ptr<osg::Camera> slave = new osg::Camera;
+    slave->setGraphicsContext(master->getGraphicsContext());
+    slave->setViewport(new osg::Viewport(*master->getViewport()));
+    slave->setClearMask(GL_DEPTH_BUFFER_BIT);
+    slave->setDrawBuffer(master->getDrawBuffer());
+    slave->setReadBuffer(master->getReadBuffer());
+    slave->setRenderOrder(osg::Camera::POST_RENDER);
+    slave->setFinalDrawCallback(master->getFinalDrawCallback());
+    master->setFinalDrawCallback(nullptr);
+    viewer.getViewer()->addSlave(slave.get(), osg::Matrixd(),
+                                 osg::Matrixd::rotate(0.2, 0.0, 0.0, 1.0), true);
+    // (After addSlave(), which gives the camera stats of its own.)
+    if (!slave->getStats())
+        slave->setStats(new osg::Stats("slave camera"));
+    slave->getStats()->collectStats("rendering", true);
+    // The threads are set up again, so that the slave gets a cull thread of its own.
+    viewer.getViewer()->stopThreading();
+    viewer.getViewer()->startThreading();
+    return slave.get();
+}
+
+bool timeRow(osgTrilinear::HeadlessViewer& viewer, osg::Camera& slave, Row& row, int frames)
+{
+    osg::Camera& master = *viewer.getCamera();
+    slave.setCullMask(row.twoCameras ? master.getCullMask() : 0u);
+    // (The first frame after a switch makes the slave's per-view state anew.)
+    bool ok = renderTimed(viewer).ok;
+    for (int i = 0; i < frames; ++i)
+    {
+        const FrameSample s = renderTimed(viewer);
+        const unsigned int frame = viewer.getViewer()->getFrameStamp()->getFrameNumber();
+        const CameraCull m = cullOf(master, frame);
+        const CameraCull c = cullOf(slave, frame);
+        ok = ok && s.ok && m.ok && c.ok;
+        row.master.push_back(1000.0 * m.taken);
+        row.slave.push_back(1000.0 * c.taken);
+        row.span.push_back(1000.0 * (std::max(m.end, c.end) - std::min(m.begin, c.begin)));
+        row.frame.push_back(s.wallMs);
+        row.compositions += s.compositions;
+    }
+    return ok;
+}
+
+} // namespace
+
+bool runTwoCamerasBenchmark(const Config& cfg)
+{
+    HelixScene scene = buildHelix(cfg);
+    scene.sw->setSingleChildOn(GridN);
+    osgTrilinear::RenderOptions options;
+    options.width = cfg.cullWidth;
+    options.height = cfg.cullHeight;
+    options.captureColor = false;
+    options.threadingModel = osgViewer::ViewerBase::CullThreadPerCameraDrawThreadPerContext;
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
+    if (!viewer->valid())
+    {
+        std::fprintf(stderr, "error: no headless context\n");
+        return false;
+    }
+    enableStats(*viewer);
+    viewer->setSceneData(scene.plain.get());
+    viewer->setViewMatrix(viewer->getCamera()->getViewMatrix());
+    osg::Camera* slave = addSlave(*viewer);
+    viewer->setSceneData(scene.sw.get());
+
+    Row rows[2] = {{"1", "one camera (the slave's cull mask 0)", false, {}, {}, {}, {}},
+                   {"2", "two cameras, each culled on its own thread", true, {}, {}, {}, {}}};
+    bool ok = renderTimed(*viewer).ok && renderTimed(*viewer).ok; // programs, compositions
+    for (int round = 0; round < cfg.cullRounds; ++round)
+        for (int k = 0; k < 2; ++k)
+            ok = timeRow(*viewer, *slave, rows[(k + round) % 2], cfg.cullFramesPerRound) && ok;
+    const bool threaded = viewer->getViewer()->getThreadingModel() ==
+                          osgViewer::ViewerBase::CullThreadPerCameraDrawThreadPerContext;
+    releaseDefaultPrograms(*viewer);
+
+    std::printf("## 3. Two cameras culled on two threads\n\n");
+    std::printf(
+        "Scene: row GN of part 2 (%d non-linear TrilinearTransforms below the global grid). "
+        "Viewport %dx%d, %s, a slave camera on the master's context turned 0.2 rad about "
+        "the line of sight; %d processors. Cull = each camera's \"Cull traversal time "
+        "taken\"; span = from the first camera's cull begin to the last one's end. %d "
+        "rounds x %d frames per row, interleaved, after a first frame per row.\n\n",
+        cfg.helixCount, cfg.cullWidth, cfg.cullHeight,
+        threaded ? "CullThreadPerCameraDrawThreadPerContext" : "NOT threaded per camera",
+        OpenThreads::GetNumberOfProcessors(), cfg.cullRounds, cfg.cullFramesPerRound);
+    std::printf("| row | what | median cull ms, master | median cull ms, slave | median span ms | "
+                "p10-p90 span ms | span / (1) | median frame ms |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
+    const double one = median(rows[0].span);
+    for (const Row& r : rows)
+    {
+        const double span = median(r.span);
+        std::printf("| %s | %s | %.3f | %.3f | %.3f | %.3f-%.3f | %.2f | %.2f |\n", r.key,
+                    r.description, median(r.master), median(r.slave), span, percentile(r.span, 0.1),
+                    percentile(r.span, 0.9), one > 0.0 ? span / one : 0.0, median(r.frame));
+    }
+    const double both = median(rows[1].master) + median(rows[1].slave);
+    std::printf("\n| two-camera figure | value | note |\n|---|---:|---|\n");
+    std::printf("| span of two cameras / one camera | %.2f | 1: the culls overlap fully, 2: one "
+                "waits for the other |\n",
+                one > 0.0 ? median(rows[1].span) / one : 0.0);
+    std::printf("| span of two cameras / their summed culls | %.2f | 0.5: fully parallel, 1: "
+                "serialised |\n",
+                both > 0.0 ? median(rows[1].span) / both : 0.0);
+    std::printf("| compositions during the timed frames | %u | 0 expected |\n\n",
+                rows[0].compositions + rows[1].compositions);
+    return ok && threaded;
+}
+
+} // namespace renderbench
