@@ -27,17 +27,41 @@ namespace
 {
 
 // The non-linear deformations entered by the cull visitors of this thread, innermost last.
+// What a nested step needs of the steps above comes from here, not from their paths' mutable
+// state, which other threads' steps on those paths may be changing.
 struct Active
 {
     const osgUtil::CullVisitor* cv;
     std::shared_ptr<DeformationPath> path;
+    DeformationPath* outermost;        ///< the outermost path of this traversal (held by it)
+    PathDefines defines;               ///< what its StateSet leaves in effect below
     DeformedSpace space;               ///< where the frames below land in eye space
     bool placed;                       ///< the subgraph holds LODs, billboards or AutoTransforms
     FrameMark frame;                   ///< frameMarkOf(cv) when it was entered
     const osgUtil::RenderStage* stage; ///< the render stage it was entered in
 };
+
+// What the cull steps of one thread share: the active deformations, and the caches they reached
+// anew, filed with the registry when the thread's outermost step ends.
+struct CullThread
+{
+    std::vector<Active> active;
+    ReachedCaches reached;
+};
 // (Read once per cull step: each access of a thread_local in a shared library is a call.)
-thread_local std::vector<Active> t_active;
+thread_local CullThread t_cull;
+
+// Files what the steps reached when the outermost step of the thread ends (after every lock).
+struct FileReached
+{
+    explicit FileReached(ReachedCaches* reached) : _reached(reached) {}
+    ~FileReached()
+    {
+        if (_reached && !_reached->empty())
+            PathCache::file(*_reached);
+    }
+    ReachedCaches* _reached;
+};
 
 const Active* activeEntry(const std::vector<Active>& active, const osgUtil::CullVisitor* cv)
 {
@@ -93,44 +117,55 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
 {
     // (Programs and the GPU path are checked by the outermost deformation, for its whole
     // subgraph.)
-    std::vector<Active>& actives = t_active;
+    CullThread& thread = t_cull;
+    std::vector<Active>& actives = thread.active;
     const Active* above = activeEntry(actives, &cv);
+    const FileReached filing(above ? nullptr : &thread.reached);
     if (!above && ((!gpu && !usesGpuPath(cv)) || _programs.needsCpu(cv)))
     {
-        cullOnCpu(node, cv);
+        cullOnCpu(node, cv, thread.reached);
         return;
     }
     std::shared_ptr<DeformationPath> entry;
     osg::StateSet* stateSet = nullptr;
-    PathCache::Entries dropped; // released after the lock
+    PathDefines defines;
+    PathCache::Entries dropped; // released after the locks
     bool placedBelow = false;
     // Below an active deformation of the same render stage the frame is the one it found (and
     // began).
     const bool frameBegun = above && above->stage == cv.getRenderStage();
     const FrameMark frame = frameBegun ? above->frame : frameMarkOf(cv);
+    if (!frameBegun)
+        PathCache::beginFrame(frame, dropped);
     {
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        if (!frameBegun)
-            PathCache::beginFrame(frame, dropped);
-        entry = enterPath(node, cv, frame, above ? above->path : nullptr);
+        // The node's own lock: another camera's cull thread may be culling this node too (its
+        // paths, the watch, the same nested StateSet).
+        const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
+        entry = enterPath(node, cv, frame, above ? above->path : nullptr,
+                          above ? above->outermost : nullptr, thread.reached, dropped);
         if (!entry)
             return; // no valid stage to draw with (warned)
-        stateSet = entry->isNested()
-                       ? nestedStateSet(*entry, cv)
-                       : outermostStateSet(*entry, *_outer, node.getEvaluationMode(), cv, frame);
-        // Under the lock: another camera's cull thread may be updating the watch, or marking
-        // the same nested StateSet.
+        stateSet = entry->isNested() ? nestedStateSet(*entry, cv, above->defines, defines)
+                                     : outermostStateSet(*entry, *_outer, node.getEvaluationMode(),
+                                                         cv, frame, defines);
         placedBelow = _subgraphState.hasPlacedNodes();
         if (entry->isNested())
             markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
+        _paths.stepDone();
     }
     const DeformedCulling culling(node, cv, !entry->isNested());
     // (Held by the model-view stack until this step returns.)
     const osg::RefMatrix& modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->isNested() ? above : nullptr; // (entry's parent is above's path)
     const bool placed = parent ? parent->placed : placedBelow;
-    const Active active{&cv,    entry, spaceBelow(node, *entry, cv, placed, parent),
-                        placed, frame, cv.getRenderStage()};
+    const Active active{&cv,
+                        entry,
+                        parent ? parent->outermost : entry.get(),
+                        defines,
+                        spaceBelow(node, *entry, cv, placed, parent),
+                        placed,
+                        frame,
+                        cv.getRenderStage()};
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
     // placement below does not handle), the eye point the domain origin.
@@ -159,17 +194,19 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         deformDepths(depthSorted, cv, *programRoot, active.space);
     cv.popModelViewMatrix();
     cv.popStateSet();
-    if (!programsAdapted)
-        cullOnCpu(node, cv); // a program below cannot be adapted: this frame's leaves were removed
+    if (!programsAdapted) // a program below cannot be adapted: this frame's leaves were removed
+        cullOnCpu(node, cv, thread.reached);
 }
 
 std::shared_ptr<DeformationPath>
 DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark,
-                            const std::shared_ptr<DeformationPath>& parent)
+                            const std::shared_ptr<DeformationPath>& parent,
+                            DeformationPath* outermost, ReachedCaches& reached,
+                            PathCache::Entries& dropped)
 {
     const unsigned int frame = frameNumber(cv);
     checkFold(node);
-    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), mark);
+    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), mark, reached);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
     const bool moved = entry->placeAt(node.getGrid().domain().center());
@@ -178,21 +215,25 @@ DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, con
         // Outermost: the node's own grid is the outer stage, shared by all paths below.
         prepareSubgraph(node);
         updateOuterStage(node);
-        entry->becomeOutermost(moved);
+        if (std::shared_ptr<DeformationPath> previous = entry->becomeOutermost(moved))
+            dropped.push_back(std::move(previous));
         return entry;
     }
     // Nested: below another non-linear deformation the model-view matrix holds only the linear
     // transforms between the two, then the parent's translation to its domain origin.
-    for (DeformationPath* p = parent.get(); p; p = p->parent().get())
-        if (!p->isNested())
-            p->noteNestedBelow(frame);
+    // (The parent's and the outermost path's stages are read without their locks: a path's
+    // stage changes only in the first step of a frame that reaches it, and this thread's step
+    // on the parent took the parent's lock after that; see PathCache.)
+    outermost->noteNestedBelow(frame);
     const math::Vec3& po = parent->domainOrigin();
     osg::Matrixd between = *cv.getModelViewMatrix();
     between.postMultTranslate(osg::Vec3d(po.x, po.y, po.z));
     if (entry->innerStageStale(parent, node.getRevision(), between))
     {
-        entry->setInnerInputs(parent, node.getRevision(), between);
-        composeInnerStage(node, *entry);
+        if (std::shared_ptr<DeformationPath> previous =
+                entry->setInnerInputs(parent, node.getRevision(), between))
+            dropped.push_back(std::move(previous));
+        composeInnerStage(node, *entry, outermost->domainOrigin());
     }
     return entry->kind() == DeformationPath::NO_INNER ? nullptr : entry;
 }
@@ -228,24 +269,28 @@ void DeformationCache::updateOuterStage(const DeformationNode& node)
     _outerRevision = node.getGridRevision();
 }
 
-void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv)
+void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv,
+                                 ReachedCaches& reached)
 {
     // Everything below is deformed into this node's parent space by the exact nested
     // evaluation; the copy is culled and drawn as plain geometry.
     const std::size_t signature = subgraphSignature(node);
     osg::ref_ptr<osg::Node> baked;
-    PathCache::Entries dropped; // released after the lock
+    osg::ref_ptr<osg::Node> previous; // released after the lock (it may hold deformation nodes)
+    PathCache::Entries dropped;       // released after the locks
+    const FrameMark frame = frameMarkOf(cv);
+    PathCache::beginFrame(frame, dropped);
     {
-        const FrameMark frame = frameMarkOf(cv);
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
-        PathCache::beginFrame(frame, dropped);
-        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
+        const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
+        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame, reached);
         if (!entry->bakedFor(signature))
         {
-            entry->setBaked(bakeChildren(node, resolveNormalMethod(cv.getNodePath())), signature);
+            previous = entry->setBaked(bakeChildren(node, resolveNormalMethod(cv.getNodePath())),
+                                       signature);
             counters::countComposition();
         }
         baked = entry->baked();
+        _paths.stepDone();
     }
     baked->accept(cv);
 }
@@ -257,7 +302,7 @@ void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVis
 
 void DeformationCache::dirtySubgraphState()
 {
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+    const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
     _subgraphState.invalidate();
 }
 
@@ -270,7 +315,7 @@ void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
 {
     resizeDerivedPrograms(maxSize);
     resizeDefaultPrograms(maxSize);
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+    const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->resizeGLObjectBuffers(maxSize);
     _paths.forEach([maxSize](DeformationPath& p) { p.resizeGLObjectBuffers(maxSize); });
@@ -283,7 +328,7 @@ void DeformationCache::releaseGLObjects(osg::State* state) const
     // The programs are shared and outlive the paths (whose StateSets may be gone already).
     releaseDerivedPrograms(state);
     releaseDefaultPrograms(state);
-    OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+    const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
     if (_outer && _outer->valid())
         _outer->getTexture()->releaseGLObjects(state);
     _paths.forEach([state](const DeformationPath& p) { p.releaseGLObjects(state); });

@@ -40,17 +40,22 @@ public:
 private:
     /** The path being culled, its inner stage composed again if its inputs changed; null when
      *  no valid stage exists. parent: the path of the non-linear deformation being culled above
-     *  (null: this one is outermost). Called with the cache lock held. */
+     *  (null: this one is outermost), outermost: the outermost one of the traversal. A cache
+     *  reached anew goes into reached, paths let go into dropped. Called with the node's lock
+     *  held (_paths.mutex()). */
     std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv,
                                                const FrameMark& frame,
-                                               const std::shared_ptr<DeformationPath>& parent);
+                                               const std::shared_ptr<DeformationPath>& parent,
+                                               DeformationPath* outermost, ReachedCaches& reached,
+                                               PathCache::Entries& dropped);
     void updateOuterStage(const DeformationNode& node);
     /** Looks for a fold once per revision of the node's grid (lock held). */
     void checkFold(const DeformationNode& node);
     void prepareSubgraph(DeformationNode& node);
-    void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv);
+    void cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv, ReachedCaches& reached);
 
     ProgramBinding _programs; ///< application programs: derived programs, CPU fallback
+    /** The node's paths; its lock (mutex()) guards them and the members below. */
     PathCache _paths;
     /** The node's own grid: the outer stage of every path on which it is outermost (made when
      *  the node is first outermost on a path). */

@@ -21,27 +21,30 @@ void DeformationPath::moveTo(const math::Vec3& origin)
     _toLocalOrigin = new osg::RefMatrix(osg::Matrixd::translate(-origin.x, -origin.y, -origin.z));
 }
 
-void DeformationPath::becomeOutermost(bool moved)
+std::shared_ptr<DeformationPath> DeformationPath::becomeOutermost(bool moved)
 {
     if (!_parent && _composedOnce && !moved)
-        return;
-    _parent.reset();
+        return nullptr;
     _kind = NO_INNER;
     _nested = PushedPair<Nested>();
     _composedOnce = true;
     ++_innerVersion;
+    return std::move(_parent);
 }
 
-void DeformationPath::setInnerInputs(const std::shared_ptr<DeformationPath>& parent,
-                                     unsigned int ownRevision, const osg::Matrixd& between)
+std::shared_ptr<DeformationPath>
+DeformationPath::setInnerInputs(const std::shared_ptr<DeformationPath>& parent,
+                                unsigned int ownRevision, const osg::Matrixd& between)
 {
     if (!_parent)
         _views.clear();
+    std::shared_ptr<DeformationPath> previous = std::move(_parent);
     _parent = parent;
     _parentInnerVersion = parent->_innerVersion;
     _ownRevision = ownRevision;
     _between = between;
     _composedOnce = true;
+    return previous;
 }
 
 void DeformationPath::setInnerStage(math::Grid&& inner, double error, bool capped)

@@ -15,6 +15,7 @@
 #include <osg/StateSet>
 #include <osg/Uniform>
 
+#include <atomic>
 #include <map>
 #include <memory>
 
@@ -186,8 +187,9 @@ public:
 
     /** The path as an outermost one: a parent, an inner stage and the nested StateSets go when it
      *  had a parent, was never made or moved (the paths below then compose again: their inner
-     *  stages are relative to its origin). */
-    void becomeOutermost(bool moved);
+     *  stages are relative to its origin). Returns the parent it had, to be released once the
+     *  lock is given back. */
+    std::shared_ptr<DeformationPath> becomeOutermost(bool moved);
     /** Whether the inner stage was composed from other inputs than these. */
     bool innerStageStale(const std::shared_ptr<DeformationPath>& parent, unsigned int ownRevision,
                          const osg::Matrixd& between) const
@@ -197,9 +199,11 @@ public:
     }
     /** Records the inputs the inner stage is composed from next (setInnerStage(); a failed
      *  composition keeps the last valid stage). A path that was outermost drops its per-view
-     *  StateSets (they were of the other kind). */
-    void setInnerInputs(const std::shared_ptr<DeformationPath>& parent, unsigned int ownRevision,
-                        const osg::Matrixd& between);
+     *  StateSets (they were of the other kind). Returns the parent it had, to be released once
+     *  the lock is given back. */
+    std::shared_ptr<DeformationPath> setInnerInputs(const std::shared_ptr<DeformationPath>& parent,
+                                                    unsigned int ownRevision,
+                                                    const osg::Matrixd& between);
     /** A newly composed inner stage (its kind by its resolution); innerVersion() grows. The GPU
      *  form is written next: innerCuboid() or innerGridTexture(). */
     void setInnerStage(math::Grid&& inner, double error, bool capped);
@@ -235,19 +239,21 @@ public:
             resolveNormalMethod();
         return _normalMethod;
     }
-    /** The normal method as last resolved (normalMethod()). */
-    int resolvedNormalMethod() const { return _normalMethod; }
 
-    /** Outermost paths: a nested path below was culled in frame (a frame number). */
-    void noteNestedBelow(unsigned int frame) { _nestedFrame = frame; }
+    /** Outermost paths: a nested path below was culled in frame (a frame number). Called by
+     *  the nested paths' cull steps, without this path's lock (written only when it changes:
+     *  the steps of every nested path below read it). */
+    void noteNestedBelow(unsigned int frame)
+    {
+        if (_nestedFrame.load(std::memory_order_relaxed) != frame)
+            _nestedFrame.store(frame, std::memory_order_relaxed);
+    }
     /** Outermost paths: whether a nested path below was culled in frame or the one before. */
     bool nestedBelow(unsigned int frame) const
     {
-        return _nestedFrame != ~0u && frame - _nestedFrame <= 1;
+        const unsigned int nested = _nestedFrame.load(std::memory_order_relaxed);
+        return nested != ~0u && frame - nested <= 1;
     }
-    /** Outermost paths: the inner-stage define (1) is set on its StateSets (nested paths below). */
-    bool innerDefineOnOuter() const { return _innerDefineOnOuter; }
-    void setInnerDefineOnOuter(bool set) { _innerDefineOnOuter = set; }
 
     // When a cull last reached the path, and the check of its nodes in the graph for that
     // sighting (a hidden path is checked when it is first missed, then every eighth frame).
@@ -271,10 +277,13 @@ public:
     // baked for.
     osg::Node* baked() const { return _baked.get(); }
     bool bakedFor(std::size_t signature) const { return _baked && _bakedSignature == signature; }
-    void setBaked(osg::ref_ptr<osg::Node> baked, std::size_t signature)
+    /** Returns the copy it had, to be released once the lock is given back (it may hold
+     *  deformation nodes). */
+    osg::ref_ptr<osg::Node> setBaked(osg::ref_ptr<osg::Node> baked, std::size_t signature)
     {
-        _baked = std::move(baked);
+        _baked.swap(baked);
         _bakedSignature = signature;
+        return baked;
     }
 
     /** Of the GL objects it holds (textures, StateSets, the CPU copy). */
@@ -312,9 +321,8 @@ private:
     std::map<const void*, View> _views; ///< by viewKey()
 
     int _normalMethod = 0;
-    unsigned int _normalMethodStamp = ~0u; ///< the epoch _normalMethod was resolved in
-    bool _innerDefineOnOuter = false;
-    unsigned int _nestedFrame = ~0u; ///< the frame a nested path below was last culled in
+    unsigned int _normalMethodStamp = ~0u;       ///< the epoch _normalMethod was resolved in
+    std::atomic<unsigned int> _nestedFrame{~0u}; ///< a nested path below was last culled in
 
     FrameMark _lastSeen;
     FrameMark _graphCheckedFor;

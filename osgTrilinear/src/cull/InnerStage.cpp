@@ -61,7 +61,8 @@ osg::Uniform* identityInnerCuboid()
     return identity.get();
 }
 
-bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
+bool composeInnerStage(const DeformationNode& node, DeformationPath& entry,
+                       const math::Vec3& pointOrigin)
 {
     // The linear transforms between the two deformations compose exactly with this grid.
     math::Grid local;
@@ -111,21 +112,12 @@ bool composeInnerStage(const DeformationNode& node, DeformationPath& entry)
     }
     entry.setInnerStage(std::move(result.grid), result.error, result.capped);
     counters::countComposition(entry.error(), entry.capped());
-    const math::Vec3& pointOrigin = outermostOf(entry).domainOrigin();
     if (entry.kind() == DeformationPath::INNER_CUBOID)
         setCuboid(entry.innerCuboid(newCuboidUniform), entry.inner(), entry.domainOrigin(),
                   pointOrigin);
     else
         entry.innerGridTexture().update(entry.inner(), false, entry.domainOrigin(), pointOrigin);
     return true;
-}
-
-const DeformationPath& outermostOf(const DeformationPath& entry)
-{
-    const DeformationPath* p = &entry;
-    while (p->isNested())
-        p = p->parent().get();
-    return *p;
 }
 
 } // namespace osgTrilinear

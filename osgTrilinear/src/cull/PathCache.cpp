@@ -82,6 +82,8 @@ PathRegistry& registry()
     return *r;
 }
 
+using Lock = OpenThreads::ScopedLock<OpenThreads::Mutex>;
+
 } // namespace
 
 // What a sweep keeps: for the viewer starting a frame, what it reached in its frame before (and
@@ -170,11 +172,6 @@ struct KeepRule
     static const unsigned int GraphCheckFrames = 8;
 };
 
-OpenThreads::Mutex& pathCacheMutex()
-{
-    return Registry::instance().cullMutex();
-}
-
 FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
 {
     FrameMark m;
@@ -215,47 +212,82 @@ PathCache::~PathCache()
 {
     decltype(_paths) paths;
     {
-        OpenThreads::ScopedLock<OpenThreads::Mutex> lock(pathCacheMutex());
+        const Lock scheduleLock(Registry::instance().cullMutex());
         registry().caches.erase(this);
+        const Lock lock(_mutex);
         paths.swap(_paths);
         _last.reset();
     }
-    // (The paths are released here, without the lock.)
+    // (The paths are released here, without the locks.)
 }
 
-std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame)
+std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame,
+                                                 ReachedCaches& reached)
 {
-    touch(frame);
+    const bool newlyReached = touch(frame);
     if (_last && _last->nodePath() == path)
     {
         _last->markSeen(frame);
+        if (newlyReached)
+            reached.add(frame.counter, this);
         return _last;
     }
     std::shared_ptr<DeformationPath>& p = _paths[path];
     if (!p)
     {
         if (_paths.size() == 1)
-            registry().caches.insert(this);
+            reached.madePaths.push_back(this);
         p = std::make_shared<DeformationPath>(path);
     }
+    if (newlyReached)
+        reached.add(frame.counter, this);
     p->markSeen(frame);
     _last = p;
     return p;
 }
 
-void PathCache::touch(const FrameMark& frame)
+bool PathCache::touch(const FrameMark& frame)
 {
     for (FrameMark& t : _touched)
         if (t.counter == frame.counter)
         {
             if (t.frame == frame.frame)
-                return;
+                return false;
             t.frame = frame.frame;
-            registry().counters[frame.counter].reached.push_back(this);
-            return;
+            return true;
         }
     _touched.push_back(frame);
-    registry().counters[frame.counter].reached.push_back(this);
+    return true;
+}
+
+void PathCache::file(ReachedCaches& reached)
+{
+    PathRegistry& r = registry();
+    {
+        const Lock lock(Registry::instance().cullMutex());
+        if (!reached.caches.empty())
+        {
+            PathRegistry::Counter& counter = r.counters[reached.counter];
+            for (PathCache* c : reached.caches)
+                c->_filed = FrameMark{reached.counter, counter.frame};
+            // (Most often the first list of the frame: taken over, its buffer given back.)
+            std::vector<PathCache*>& list = counter.reached;
+            if (list.empty())
+                list.swap(reached.caches);
+            else
+                list.insert(list.end(), reached.caches.begin(), reached.caches.end());
+        }
+        for (const auto& c : reached.ofOthers)
+        {
+            PathRegistry::Counter& counter = r.counters[c.first];
+            c.second->_filed = FrameMark{c.first, counter.frame};
+            counter.reached.push_back(c.second);
+        }
+        r.caches.insert(reached.madePaths.begin(), reached.madePaths.end());
+    }
+    reached.caches.clear();
+    reached.ofOthers.clear();
+    reached.madePaths.clear();
 }
 
 unsigned int PathCache::touchedFrame(const void* counter) const
@@ -281,6 +313,7 @@ unsigned int PathCache::nextDue(const KeepRule& keep) const
 void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
 {
     PathRegistry& r = registry();
+    const Lock scheduleLock(Registry::instance().cullMutex());
     auto known = r.counters.find(frame.counter);
     if (known != r.counters.end() && known->second.frame == frame.frame)
         return;
@@ -292,8 +325,10 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     // Sweeps a cache the registry still holds.
     auto visit = [&](PathCache* cache)
     {
-        if (r.holds(cache))
-            cache->sweep(keep, dropped);
+        if (!r.holds(cache))
+            return;
+        const Lock lock(cache->_mutex);
+        cache->sweep(keep, dropped);
     };
     auto sweepAll = [&](PathRegistry::Counter& c)
     {
@@ -319,35 +354,39 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
         {
             const unsigned int previous = c.frame;
             // Reached in the frame before: per-view state of views that did not reach them, and
-            // their other paths.
+            // their other paths (nothing goes of a quiet cache, see updateQuiet()).
             for (PathCache* cache : c.reached)
-                visit(cache);
+                if (r.holds(cache) && !cache->_quiet.load(std::memory_order_relaxed))
+                {
+                    const Lock lock(cache->_mutex);
+                    cache->sweep(keep, dropped);
+                }
             // Reached in the frame before that, and not since: first missed; then filed by the
-            // frame they fall due in.
-            // (A cache whose paths are gone has nothing due.)
-            auto file = [&](PathCache* cache)
+            // frame they fall due in (a cache whose paths are gone has nothing due). Caches the
+            // registry holds only: a cache released since is not read.
+            auto sweepMissed = [&](PathCache* cache, unsigned int reached)
             {
+                if (!r.holds(cache))
+                    return;
+                if (cache->_filed.counter == frame.counter && cache->_filed.frame != reached)
+                    return; // reached since (filed with that frame): no need of its lock
+                const Lock lock(cache->_mutex);
+                const unsigned int touched = cache->touchedFrame(frame.counter);
+                if (touched != reached)
+                    return; // reached since: filed with that frame
+                cache->sweep(keep, dropped);
                 const unsigned int due = cache->nextDue(keep);
                 if (due != ~0u)
-                    c.due[due].push_back(
-                        PathRegistry::Filed{cache, cache->touchedFrame(frame.counter)});
-            };
-            // (Held caches only: a cache released since is not read.)
-            auto sweepAndFile = [&](PathCache* cache)
-            {
-                cache->sweep(keep, dropped);
-                file(cache);
+                    c.due[due].push_back(PathRegistry::Filed{cache, touched});
             };
             for (PathCache* cache : c.reachedBefore)
-                if (r.holds(cache) && cache->touchedFrame(frame.counter) == c.reachedBeforeFrame)
-                    sweepAndFile(cache);
+                sweepMissed(cache, c.reachedBeforeFrame);
             while (!c.due.empty() && c.due.begin()->first <= previous)
             {
                 std::vector<PathRegistry::Filed> bucket = std::move(c.due.begin()->second);
                 c.due.erase(c.due.begin());
                 for (const PathRegistry::Filed& f : bucket)
-                    if (r.holds(f.cache) && f.cache->touchedFrame(frame.counter) == f.reached)
-                        sweepAndFile(f.cache);
+                    sweepMissed(f.cache, f.reached);
             }
             c.reachedBefore.swap(c.reached);
             c.reached.clear();
@@ -397,6 +436,8 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
     }
     if (_paths.empty())
         registry().caches.erase(this);
+    else
+        updateQuiet();
     // Viewers that were forgotten are forgotten here too.
     if (_touched.size() > 1)
         _touched.erase(std::remove_if(_touched.begin(), _touched.end(),

@@ -8,6 +8,7 @@
 
 #include <OpenThreads/Mutex>
 
+#include <atomic>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -37,15 +38,34 @@ FrameMark frameMarkOf(osgUtil::CullVisitor& cv);
  *  state of a view is not dropped and made again at every frame.) */
 const void* viewKey(const osgUtil::CullVisitor& cv);
 
-/** The lock of every deformation cache (and of the registry of path caches): cull threads of
- *  several cameras may meet on the same path (its parent entries belong to other nodes).
- *  Registry::cullMutex(). */
-OpenThreads::Mutex& pathCacheMutex();
-
 struct KeepRule;
+class PathCache;
+
+/** The caches a thread's cull steps reached for the first time in a frame of their viewer, and
+ *  those in which they made the first path: what the registry is told at the end of the
+ *  thread's outermost cull step (PathCache::file()), so that no step takes the registry's lock
+ *  under its own. */
+struct ReachedCaches
+{
+    const void* counter = nullptr; ///< the viewer of caches
+    std::vector<PathCache*> caches;
+    std::vector<std::pair<const void*, PathCache*>> ofOthers; ///< of other viewers (rare)
+    std::vector<PathCache*> madePaths;
+
+    void add(const void* viewer, PathCache* cache)
+    {
+        if (caches.empty())
+            counter = viewer;
+        if (viewer == counter)
+            caches.push_back(cache);
+        else
+            ofOthers.emplace_back(viewer, cache);
+    }
+    bool empty() const { return caches.empty() && ofOthers.empty() && madePaths.empty(); }
+};
 
 /**
- * The paths of one node, found by their node path.
+ * The paths of one node, found by their node path, and the node's cull lock.
  *
  * A path that no cull traversal reached in a frame keeps its state for the grace period
  * (getPathGraceFrames()); its per-view state, and a path whose nodes left the graph, go when
@@ -56,8 +76,22 @@ struct KeepRule;
  * due, never what all cached paths do. Frames are those of the viewer that last reached a path
  * (frameMarkOf()): viewers that count their frames each on their own do not drop each other's
  * paths, and what a viewer that stopped drawing reached goes after a few frames of the others.
- * Every member is called with pathCacheMutex() held, the destructor excepted (it takes the
- * lock).
+ *
+ * Locks (docs/ARCHITECTURE.md, "Threads and locks"): each cache has its own (mutex()), held by the
+ * node's cull step while it finds and updates its path (the node's own state with it, see
+ * DeformationCache) and by the sweep while it looks at the cache; culls of different nodes do
+ * not wait for each other. The registry and the schedule have one lock (Registry::cullMutex()),
+ * held briefly: by beginFrame() (the sweep: it takes each cache's lock in turn under it) and by
+ * file(). The order is the registry's lock, then one cache's: a cull step never holds two cache
+ * locks, nor takes the registry's under its own (what it reached is filed after), and nothing
+ * is released under either lock (paths, CPU copies and parents that go are handed out to be
+ * released after), since a node deleted there would take them again. Only the release and
+ * resize of GL objects (DeformationCache) take the locks of the nodes in a CPU copy, under the
+ * lock of the node that holds the copy. A nested path's step reads its parent's stage (origin,
+ * inner stage, version) without the parent's lock: a path's stage changes only in the first
+ * cull step of a frame that reaches it (the graph changes between frames), and the thread's own
+ * step on the parent took the parent's lock after that. find() and forEach() are called with
+ * mutex() held; the static members and the destructor take the locks they need.
  */
 class PathCache
 {
@@ -69,8 +103,15 @@ public:
     PathCache(const PathCache&) = delete;
     PathCache& operator=(const PathCache&) = delete;
 
-    /** The entry of a path, made on first use; marks it seen in this frame. */
-    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const FrameMark& frame);
+    /** The node's cull lock (of this cache and of the node's cull state). */
+    OpenThreads::Mutex& mutex() const { return _mutex; }
+
+    /** The entry of a path, made on first use; marks it seen in this frame. A cache reached
+     *  anew in the frame is noted in reached, for file(). */
+    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const FrameMark& frame,
+                                          ReachedCaches& reached);
+    /** At the end of a cull step on the cache (mutex() held). */
+    void stepDone() { updateQuiet(); }
 
     template <typename F> void forEach(F f) const
     {
@@ -78,13 +119,16 @@ public:
             f(*p.second);
     }
 
-    std::size_t size() const { return _paths.size(); }
-
-    /** Called by every cull step before find(): when frame is a new frame of its viewer, drops
-     *  (into dropped, to be released once the lock is given back: releasing a path can delete
-     *  nodes) every path and per-view state that this viewer reached last, but not in its frame
-     *  before. */
+    /** Called by every cull step that begins a traversal of deformations, before find() and
+     *  without a cache lock: when frame is a new frame of its viewer, drops (into dropped, to
+     *  be released after: releasing a path can delete nodes) every path and per-view state that
+     *  this viewer reached last, but not in its frame before. Culls of the viewer's other
+     *  cameras wait here until the sweep is done. */
     static void beginFrame(const FrameMark& frame, Entries& dropped);
+
+    /** Files with the registry what the thread's cull steps reached (then cleared); called
+     *  without a cache lock, before the thread's cull of the frame ends. */
+    static void file(ReachedCaches& reached);
 
 private:
     struct PathHash
@@ -94,20 +138,36 @@ private:
 
     friend struct PathRegistry;
 
+    // (With mutex() held.)
     void sweep(const KeepRule& keep, Entries& dropped);
-    /** Marks the cache reached in frame (filed with its viewer once per frame). */
-    void touch(const FrameMark& frame);
+    /** Marks the cache reached in frame; whether it was not yet in that frame. */
+    bool touch(const FrameMark& frame);
     /** The frame (of the viewer) this cache was last reached in by it, ~0u: never. */
     unsigned int touchedFrame(const void* counter) const;
     /** The earliest frame of the viewer keep sweeps for at whose start a hidden path of the
      *  cache falls due (a graph check or the end of its grace), ~0u: none. */
     unsigned int nextDue(const KeepRule& keep) const;
 
+    /** After a step or a sweep (mutex() held): whether the cache holds one path with no
+     *  per-view state, of which a sweep in the frame after it was reached drops nothing; read
+     *  by the sweep without the lock, so that it passes most caches over. */
+    void updateQuiet()
+    {
+        const bool quiet = _paths.size() == 1 && !_paths.begin()->second->hasViews();
+        if (_quiet.load(std::memory_order_relaxed) != quiet)
+            _quiet.store(quiet, std::memory_order_relaxed);
+    }
+
+    mutable OpenThreads::Mutex _mutex;
+    std::atomic<bool> _quiet{false};
     std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
     /** The path found last: most nodes are reached by one path, found again without a hash. */
     std::shared_ptr<DeformationPath> _last;
     /** The frame each viewer last reached the cache in (most caches know one viewer). */
     std::vector<FrameMark> _touched;
+    /** The frame of a viewer the cache was last filed as reached in (file()): guarded by the
+     *  registry's lock, so that the sweep tells a cache reached since without taking its lock. */
+    FrameMark _filed;
 };
 
 } // namespace osgTrilinear

@@ -79,7 +79,7 @@ unsigned int frameNumberOf(const osgUtil::CullVisitor& cv)
 
 osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& outer,
                                  DeformationNode::EvaluationMode mode, osgUtil::CullVisitor& cv,
-                                 const FrameMark& frame)
+                                 const FrameMark& frame, PathDefines& below)
 {
     DeformationPath::View& view = entry.view(viewKey(cv), frame);
     const unsigned int number = frameNumberOf(cv);
@@ -87,7 +87,7 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
     // exist below it too: the define then does not change between them and the nested ones,
     // so the draw does not select a program variant per object.
     const bool nested = cv.getFrameStamp() && entry.nestedBelow(number);
-    entry.setInnerDefineOnOuter(nested);
+    below.inner = nested ? 1 : 0;
     const unsigned int epoch = normalMethodEpoch();
     const osgUtil::StateGraph* reaching = cv.getCurrentStateGraph();
     const LightingState lighting = resolveLighting(reaching);
@@ -142,23 +142,12 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
     setIfChanged(*v->outerModelView,
                  osg::Matrixf(osg::Matrixd::translate(origin) * *cv.getModelViewMatrix()));
     view.slots.pushed(number);
+    below.normalMethod = entry.normalMethod();
     return v->stateSet.get();
 }
 
 namespace
 {
-
-// The value a define has where a nested path's StateSet is pushed: that of the nearest nested
-// ancestor that sets its own, else the outermost path's (0: not set).
-template <typename Own, typename Outer>
-int inheritedDefine(const DeformationPath& entry, Own own, Outer outer)
-{
-    const DeformationPath* p = entry.parent().get();
-    for (; p && p->isNested(); p = p->parent().get())
-        if (own(*p))
-            return own(*p);
-    return p ? outer(*p) : 0;
-}
 
 // Sets (value != 0) or removes a define, when what is set differs.
 void setOwnDefine(osg::StateSet& ss, const char* name, int value, int& current)
@@ -196,22 +185,18 @@ void bindInnerStage(DeformationPath& entry, osg::StateSet& ss)
 
 } // namespace
 
-osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv)
+osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv,
+                              const PathDefines& above, PathDefines& below)
 {
     const unsigned int frame = frameNumberOf(cv);
     // A nested StateSet holds only what differs from the StateSets above it: the per-object
     // state stays one uniform, and the draw meets no define change between objects.
-    const int normalMethod = entry.normalMethod();
-    // The parents' StateSets pushed above this one are their current ones of this frame.
-    const int normal = inheritedDefine(
-        entry, [](const DeformationPath& p) { return p.nested().current().ownNormalDefine; },
-        [](const DeformationPath& p) { return p.resolvedNormalMethod(); });
-    const int ownNormal = normalMethod == normal ? 0 : normalMethod;
-    const int wanted = entry.kind() == DeformationPath::INNER_GRID ? 2 : 1;
-    const int inner = inheritedDefine(
-        entry, [](const DeformationPath& p) { return p.nested().current().ownInnerDefine; },
-        [](const DeformationPath& p) { return p.innerDefineOnOuter() ? 1 : 0; });
-    const int ownInner = wanted == inner ? 0 : wanted;
+    // What this path sets of its own is what differs from above; either way, below it the
+    // defines have its values.
+    below.normalMethod = entry.normalMethod();
+    below.inner = entry.kind() == DeformationPath::INNER_GRID ? 2 : 1;
+    const int ownNormal = below.normalMethod == above.normalMethod ? 0 : below.normalMethod;
+    const int ownInner = below.inner == above.inner ? 0 : below.inner;
 
     DeformationPath::Nested* slot = &entry.nested().current();
     if (!slot->stateSet || slot->boundInnerVersion != entry.innerVersion() ||
