@@ -1,9 +1,11 @@
 // Part 3 of osgtrilinear_bench_render (--two-cameras): the cull of row GN of part 2 (non-linear
 // TrilinearTransforms below the global grid) by two cameras culled on two threads at once
 // (CullThreadPerCameraDrawThreadPerContext, a slave camera on the master's context) against one
-// camera (the same viewer, the slave's cull mask 0: it culls nothing), in interleaved rounds.
+// camera (the same viewer, the slave's cull mask 0: it culls nothing), in interleaved rounds;
+// row M of part 2 (plain MatrixTransforms, no lock of the nodekit) the same way, as the control.
 // Culls that wait for each other (one lock for every deformation's cull step) show as a span of
-// the two culls near the sum of their times instead of near one of them.
+// the two culls nearer the sum of their times than the control's; what the machine costs (two
+// cores shared with the draw threads and whatever else runs) shows in the control too.
 #include "RenderBenchmark.h"
 
 #include "HelixScene.h"
@@ -52,6 +54,7 @@ struct Row
 {
     const char* key;
     const char* description;
+    unsigned int variant; ///< child of the helix's switch
     bool twoCameras;
     std::vector<double> master, slave, span, frame; ///< ms per timed frame
     unsigned int compositions = 0;
@@ -84,9 +87,11 @@ osg::Camera* addSlave(osgTrilinear::HeadlessViewer& viewer)
     return slave.get();
 }
 
-bool timeRow(osgTrilinear::HeadlessViewer& viewer, osg::Camera& slave, Row& row, int frames)
+bool timeRow(osgTrilinear::HeadlessViewer& viewer, osg::Switch& sw, osg::Camera& slave, Row& row,
+             int frames)
 {
     osg::Camera& master = *viewer.getCamera();
+    sw.setSingleChildOn(row.variant);
     slave.setCullMask(row.twoCameras ? master.getCullMask() : 0u);
     // (The first frame after a switch makes the slave's per-view state anew.)
     bool ok = renderTimed(viewer).ok;
@@ -111,7 +116,6 @@ bool timeRow(osgTrilinear::HeadlessViewer& viewer, osg::Camera& slave, Row& row,
 bool runTwoCamerasBenchmark(const Config& cfg)
 {
     HelixScene scene = buildHelix(cfg);
-    scene.sw->setSingleChildOn(GridN);
     osgTrilinear::RenderOptions options;
     options.width = cfg.cullWidth;
     options.height = cfg.cullHeight;
@@ -129,47 +133,69 @@ bool runTwoCamerasBenchmark(const Config& cfg)
     osg::Camera* slave = addSlave(*viewer);
     viewer->setSceneData(scene.sw.get());
 
-    Row rows[2] = {{"1", "one camera (the slave's cull mask 0)", false, {}, {}, {}, {}},
-                   {"2", "two cameras, each culled on its own thread", true, {}, {}, {}, {}}};
-    bool ok = renderTimed(*viewer).ok && renderTimed(*viewer).ok; // programs, compositions
+    const int RowCount = 4;
+    Row rows[RowCount] = {
+        {"M1", "(M) plain MatrixTransforms, one camera (the slave's cull mask 0)", PlainM, false},
+        {"M2", "(M) plain MatrixTransforms, two cameras, each culled on its own thread", PlainM,
+         true},
+        {"GN1", "(GN) non-linear TrilinearTransforms, one camera", GridN, false},
+        {"GN2", "(GN) non-linear TrilinearTransforms, two cameras", GridN, true}};
+    bool ok = true;
+    for (unsigned int v : {unsigned(PlainM), unsigned(GridN)})
+    {
+        // (The programs are made and the inner stages composed in the first frames.)
+        scene.sw->setSingleChildOn(v);
+        ok = renderTimed(*viewer).ok && renderTimed(*viewer).ok && ok;
+    }
     for (int round = 0; round < cfg.cullRounds; ++round)
-        for (int k = 0; k < 2; ++k)
-            ok = timeRow(*viewer, *slave, rows[(k + round) % 2], cfg.cullFramesPerRound) && ok;
+        for (int k = 0; k < RowCount; ++k)
+            ok = timeRow(*viewer, *scene.sw, *slave, rows[(k + round) % RowCount],
+                         cfg.cullFramesPerRound) &&
+                 ok;
     const bool threaded = viewer->getViewer()->getThreadingModel() ==
                           osgViewer::ViewerBase::CullThreadPerCameraDrawThreadPerContext;
     releaseDefaultPrograms(*viewer);
 
     std::printf("## 3. Two cameras culled on two threads\n\n");
-    std::printf(
-        "Scene: row GN of part 2 (%d non-linear TrilinearTransforms below the global grid). "
-        "Viewport %dx%d, %s, a slave camera on the master's context turned 0.2 rad about "
-        "the line of sight; %d processors. Cull = each camera's \"Cull traversal time "
-        "taken\"; span = from the first camera's cull begin to the last one's end. %d "
-        "rounds x %d frames per row, interleaved, after a first frame per row.\n\n",
-        cfg.helixCount, cfg.cullWidth, cfg.cullHeight,
-        threaded ? "CullThreadPerCameraDrawThreadPerContext" : "NOT threaded per camera",
-        OpenThreads::GetNumberOfProcessors(), cfg.cullRounds, cfg.cullFramesPerRound);
+    std::printf("Scene: rows M and GN of part 2 (%d spheres). Viewport %dx%d, %s, a slave camera "
+                "on the master's context turned 0.2 rad about "
+                "the line of sight; %d processors. Cull = each camera's \"Cull traversal time "
+                "taken\"; span = from the first camera's cull begin to the last one's end. %d "
+                "rounds x %d frames per row, interleaved, after a first frame per row.\n\n",
+                cfg.helixCount, cfg.cullWidth, cfg.cullHeight,
+                threaded ? "CullThreadPerCameraDrawThreadPerContext" : "NOT threaded per camera",
+                OpenThreads::GetNumberOfProcessors(), cfg.cullRounds, cfg.cullFramesPerRound);
     std::printf("| row | what | median cull ms, master | median cull ms, slave | median span ms | "
                 "p10-p90 span ms | span / (1) | median frame ms |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
-    const double one = median(rows[0].span);
     for (const Row& r : rows)
     {
         const double span = median(r.span);
+        const double one = median(rows[r.variant == PlainM ? 0 : 2].span);
         std::printf("| %s | %s | %.3f | %.3f | %.3f | %.3f-%.3f | %.2f | %.2f |\n", r.key,
                     r.description, median(r.master), median(r.slave), span, percentile(r.span, 0.1),
                     percentile(r.span, 0.9), one > 0.0 ? span / one : 0.0, median(r.frame));
     }
-    const double both = median(rows[1].master) + median(rows[1].slave);
+    auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 0.0; };
+    const double m = ratio(median(rows[1].span), median(rows[0].span));
+    const double gn = ratio(median(rows[3].span), median(rows[2].span));
     std::printf("\n| two-camera figure | value | note |\n|---|---:|---|\n");
-    std::printf("| span of two cameras / one camera | %.2f | 1: the culls overlap fully, 2: one "
-                "waits for the other |\n",
-                one > 0.0 ? median(rows[1].span) / one : 0.0);
-    std::printf("| span of two cameras / their summed culls | %.2f | 0.5: fully parallel, 1: "
+    std::printf("| (GN2)/(GN1) span of two cameras / one camera | %.2f | 1: the culls overlap "
+                "fully, 2: one waits for the other |\n",
+                gn);
+    std::printf("| (M2)/(M1), the same for plain OSG | %.2f | what the machine gives two cull "
+                "threads |\n",
+                m);
+    std::printf("| ((GN2)/(GN1)) / ((M2)/(M1)) | %.2f | 1: the deformations' culls wait for "
+                "each other no more than plain OSG's |\n",
+                ratio(gn, m));
+    std::printf("| (GN2) span / its two summed culls | %.2f | 0.5: fully parallel, 1: "
                 "serialised |\n",
-                both > 0.0 ? median(rows[1].span) / both : 0.0);
-    std::printf("| compositions during the timed frames | %u | 0 expected |\n\n",
-                rows[0].compositions + rows[1].compositions);
+                ratio(median(rows[3].span), median(rows[3].master) + median(rows[3].slave)));
+    unsigned int compositions = 0;
+    for (const Row& r : rows)
+        compositions += r.compositions;
+    std::printf("| compositions during the timed frames | %u | 0 expected |\n\n", compositions);
     return ok && threaded;
 }
 
