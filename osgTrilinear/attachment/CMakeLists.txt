@@ -1,15 +1,18 @@
-# Attachments (osgTrilinear::Attachment): anchors on deforming hosts (osgAnimation's rigs and
-# morphs included) drive DeformationGrids. A library of its own: it needs osgAnimation.
+# Attachments (osgTrilinear::UpdateAttachment, and the Attachment node that holds one): anchors
+# on deforming hosts (osgAnimation's rigs and morphs included) drive DeformationGrids. A library
+# of its own: it needs osgAnimation.
 set(OSGTRILINEAR_ATTACHMENT_HEADERS
     include/osgTrilinear/AttachmentExport
     include/osgTrilinear/Anchor
     include/osgTrilinear/AttachmentHost
+    include/osgTrilinear/UpdateAttachment
     include/osgTrilinear/Attachment
     include/osgTrilinear/AnchorPlacement
 )
 set(OSGTRILINEAR_ATTACHMENT_SOURCES
     src/Anchor.cpp
     src/AttachmentHost.cpp
+    src/UpdateAttachment.cpp
     src/Attachment.cpp
     src/AnchorPlacement.cpp
 )
