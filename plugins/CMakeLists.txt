@@ -13,11 +13,15 @@ set(OSGTRILINEAR_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/${OSGTRILINEAR_OSG_PL
 add_library(osgTrilinearSerializers OBJECT
     serializers/osgTrilinear/SerializerUtil.h
     serializers/osgTrilinear/AnchorValues.h
+    serializers/osgTrilinear/AttachmentProperties.h
     serializers/osgTrilinear/DeformationNode.cpp
     serializers/osgTrilinear/TrilinearTransform.cpp
     serializers/osgTrilinear/DeformationGrid.cpp
     serializers/osgTrilinear/Anchor.cpp
+    serializers/osgTrilinear/AnchorArray.cpp
     serializers/osgTrilinear/Attachment.cpp
+    serializers/osgTrilinear/UpdateAttachment.cpp
+    serializers/osgTrilinear/LateHostCheck.cpp
     serializers/osgTrilinear/UpdateLattice.cpp
     serializers/osgTrilinear/PlayingAnimationManager.cpp
     serializers/osgTrilinear/LibraryWrapper.cpp

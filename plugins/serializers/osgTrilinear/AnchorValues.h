@@ -1,6 +1,7 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The values of an Anchor as plain numbers (internal): the readers and writers that the Anchor
-// wrapper's properties and the Attachment's inline anchor array share.
+// wrapper's properties and the attachments' inline anchor array share (Anchor.cpp), and that
+// array itself (AnchorArray.cpp).
 #pragma once
 
 #include <osgTrilinear/Anchor>
@@ -9,6 +10,7 @@
 #include <osgDB/OutputStream>
 
 #include <string>
+#include <vector>
 
 namespace osgTrilinear
 {
@@ -27,6 +29,17 @@ bool readBarycentric(osgDB::InputStream& is, const std::string& where, osg::Vec3
  *  weights of the tangent point. */
 bool readAnchorValues(osgDB::InputStream& is, const std::string& where, Anchor& anchor);
 void writeAnchorValues(osgDB::OutputStream& os, const Anchor& anchor);
+
+/** An attachment's anchor array, inline or (files written before) nested Anchor objects: the
+ *  counts checked against math::Grid's caps before anything is allocated. */
+bool readAnchorArray(osgDB::InputStream& is, const std::string& where, unsigned int& columns,
+                     unsigned int& rows, std::vector<osg::ref_ptr<Anchor>>& anchors);
+/** The inline form. */
+void writeAnchorArray(osgDB::OutputStream& os, unsigned int columns, unsigned int rows,
+                      const std::vector<osg::ref_ptr<Anchor>>& anchors);
+
+/** A double that is finite and within +-math::MaxCoordinate; false with the read failed else. */
+bool readFiniteDouble(osgDB::InputStream& is, const std::string& where, double& d);
 
 } // namespace serializers
 } // namespace osgTrilinear

@@ -10,6 +10,8 @@ USE_SERIALIZER_WRAPPER(osgTrilinear_TrilinearTransform)
 USE_SERIALIZER_WRAPPER(osgTrilinear_DeformationGrid)
 USE_SERIALIZER_WRAPPER(osgTrilinear_Anchor)
 USE_SERIALIZER_WRAPPER(osgTrilinear_Attachment)
+USE_SERIALIZER_WRAPPER(osgTrilinear_UpdateAttachment)
+USE_SERIALIZER_WRAPPER(osgTrilinear_LateHostCheck)
 USE_SERIALIZER_WRAPPER(osgTrilinear_UpdateLattice)
 USE_SERIALIZER_WRAPPER(osgTrilinear_PlayingAnimationManager)
 
