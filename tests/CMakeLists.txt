@@ -38,6 +38,7 @@ add_executable(osgTrilinearAttachmentTest
     attachment/AttachmentTestUtil.h
     attachment/AnchorTest.cpp
     attachment/AttachmentTest.cpp
+    attachment/UpdateAttachmentTest.cpp
     attachment/RigHostTest.cpp
     attachment/PlacementTest.cpp
 )

@@ -68,28 +68,8 @@ osg::Vec3d vertex(const osg::Geometry& g, unsigned int i)
 // The control points the issue defines, from reference frames of the host's current vertices.
 std::vector<osg::Vec3d> expectedPoints(const PlaneScene& s)
 {
-    std::vector<AnchorFrame> frames;
-    for (const auto& a : s.anchors)
-        frames.push_back(referenceFrame(
-            vertex(*s.host, a->getVertex(0)), vertex(*s.host, a->getVertex(1)),
-            vertex(*s.host, a->getVertex(2)), a->getPosition(), a->getTangentPoint()));
-    std::vector<osg::Vec3d> pts;
     const Attachment& at = *s.attachment;
-    for (int k = 0; k <= 1; ++k)
-        for (int j = 0; j <= 1; ++j)
-            for (std::size_t i = 0; i < frames.size(); ++i)
-                pts.push_back(frames[i].origin + frames[i].bitangent * ((j - 0.5) * at.getWidth()) +
-                              frames[i].normal * (at.getOffset() + k * at.getThickness()));
-    return pts;
-}
-
-double maxDistance(const std::vector<osg::Vec3d>& a, const std::vector<osg::Vec3d>& b)
-{
-    EXPECT_EQ(a.size(), b.size());
-    double worst = 0.0;
-    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
-        worst = std::max(worst, (a[i] - b[i]).length());
-    return worst;
+    return stripPoints(*s.host, s.anchors, at.getWidth(), at.getOffset(), at.getThickness());
 }
 
 } // namespace
@@ -338,24 +318,36 @@ TEST(AttachmentTest, CubicInterpolationDrivesASmoothGridThroughTheAnchors)
     EXPECT_LE(maxDistance(s.attachment->getControlPoints(), expectedPoints(s)), 1e-12);
 }
 
-TEST(AttachmentTest, TheGridBelongsToTheAnchorsAndTheAnchorsSayWhatTheyHold)
+TEST(AttachmentTest, GridEditsAreOverwrittenAtTheNextRefreshAndTheAnchorsSayWhatTheyHold)
 {
+    // The grid setters are a DeformationGrid's (no longer refused): they change the grid, and the
+    // driver writes the anchors' grid back at its next refresh, the host unchanged.
     PlaneScene s = makePlaneScene(false);
     ASSERT_TRUE(s.attachment->refresh());
     const osg::Vec3i res = s.attachment->getResolution();
     const std::vector<osg::Vec3d> points = s.attachment->getControlPoints();
+    EXPECT_FALSE(s.attachment->refresh()); // nothing changed
     NotifyCapture capture;
     s.attachment->setResolution(7, 7, 7);
-    s.attachment->setResolution(osg::Vec3i(2, 2, 2));
-    s.attachment->setControlPoint(0, 0, 0, osg::Vec3d(9, 9, 9));
-    s.attachment->setControlPoints(std::vector<osg::Vec3d>(points.size(), osg::Vec3d()));
-    s.attachment->resetToIdentity();
-    osgTrilinear::math::Grid identity;
-    s.attachment->setGrid(identity);
+    EXPECT_EQ(s.attachment->getResolution(), osg::Vec3i(7, 7, 7));
+    ASSERT_TRUE(s.attachment->refresh());
     EXPECT_EQ(s.attachment->getResolution(), res);
     EXPECT_EQ(s.attachment->getControlPoints(), points);
-    EXPECT_NE(capture.text.find("takes its grid from its anchors"), std::string::npos);
-    // The anchors set the resolution and refresh still writes the points.
+    s.attachment->setControlPoint(0, 0, 0, osg::Vec3d(9, 9, 9));
+    EXPECT_EQ(s.attachment->getControlPoint(0, 0, 0), osg::Vec3d(9, 9, 9));
+    update(s.root.get(), 1, 0.0); // the update traversal refreshes too
+    EXPECT_EQ(s.attachment->getControlPoints(), points);
+    osgTrilinear::DeformationGrid& asGrid = *s.attachment;
+    asGrid.resetToIdentity();
+    ASSERT_TRUE(s.attachment->refresh());
+    EXPECT_EQ(s.attachment->getControlPoints(), points);
+    osgTrilinear::math::Grid identity;
+    s.attachment->setGrid(identity);
+    ASSERT_TRUE(s.attachment->refresh());
+    EXPECT_EQ(s.attachment->getResolution(), res);
+    EXPECT_EQ(s.attachment->getControlPoints(), points);
+    EXPECT_TRUE(capture.text.empty()) << capture.text;
+    // A property of the driver still rebuilds the grid.
     s.attachment->setThickness(0.5);
     ASSERT_TRUE(s.attachment->refresh());
     EXPECT_NE(s.attachment->getControlPoints(), points);

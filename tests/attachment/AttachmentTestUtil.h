@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -140,6 +141,40 @@ inline osgTrilinear::AnchorFrame referenceFrame(const osg::Vec3d& p0, const osg:
     f.tangent.normalize();
     f.bitangent = f.normal ^ f.tangent;
     return f;
+}
+
+/** The control points of a strip of anchors on a plain host (the issue's definition, from
+ *  referenceFrame() of the host's current vertex array): per anchor i, the two layers k along the
+ *  normal (offset + k * thickness) and the two sides j across the bitangent ((j - 1/2) * width),
+ *  x fastest. */
+inline std::vector<osg::Vec3d>
+stripPoints(const osg::Geometry& host,
+            const std::vector<osg::ref_ptr<osgTrilinear::Anchor>>& anchors, double width,
+            double offset, double thickness)
+{
+    const auto& v = *static_cast<const osg::Vec3Array*>(host.getVertexArray());
+    std::vector<osgTrilinear::AnchorFrame> frames;
+    for (const auto& a : anchors)
+        frames.push_back(
+            referenceFrame(osg::Vec3d(v[a->getVertex(0)]), osg::Vec3d(v[a->getVertex(1)]),
+                           osg::Vec3d(v[a->getVertex(2)]), a->getPosition(), a->getTangentPoint()));
+    std::vector<osg::Vec3d> pts;
+    for (int k = 0; k <= 1; ++k)
+        for (int j = 0; j <= 1; ++j)
+            for (const osgTrilinear::AnchorFrame& f : frames)
+                pts.push_back(f.origin + f.bitangent * ((j - 0.5) * width) +
+                              f.normal * (offset + k * thickness));
+    return pts;
+}
+
+/** The largest distance between two point lists of the same size. */
+inline double maxDistance(const std::vector<osg::Vec3d>& a, const std::vector<osg::Vec3d>& b)
+{
+    EXPECT_EQ(a.size(), b.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+        worst = std::max(worst, (a[i] - b[i]).length());
+    return worst;
 }
 
 } // namespace attachtest

@@ -299,10 +299,12 @@ void UpdateAttachment::checkLateHost(const DeformationGrid& grid) const
 
 void UpdateAttachment::addLateHostCheck(DeformationGrid& grid)
 {
-    // One check per grid: one read from a file (no driver yet) is taken over.
+    // One check per grid: one read from a file (no driver yet) or copied with the grid (its
+    // driver drives another grid) is taken over.
     for (osg::Callback* cb = grid.getCullCallback(); cb; cb = cb->getNestedCallback())
         if (LateHostCheck* check = dynamic_cast<LateHostCheck*>(cb))
-            if (!check->getDriver() || check->getDriver() == this)
+            if (!check->getDriver() || check->getDriver() == this ||
+                check->getDriver()->getGrid() != &grid)
             {
                 check->setDriver(this);
                 return;
