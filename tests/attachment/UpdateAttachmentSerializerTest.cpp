@@ -1,0 +1,241 @@
+/* osgTrilinear - trilinear deformations for OpenSceneGraph. */
+// A plain DeformationGrid driven by an UpdateAttachment through the serializer plugin (.osgt,
+// .osgb, .osgx): the driver read back as the grid's update callback with every property, the host
+// shared with the scene, the late-host check taken over rather than doubled, and the grid rebuilt
+// equal to the original; the committed Attachment files of today's format refresh to the grid the
+// anchors define (frames written out from the read host's vertices); bad driver files fail with a
+// message.
+#include "AttachmentTestUtil.h"
+
+#include <osgTrilinear/Attachment>
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/UpdateAttachment>
+
+#include <osg/Geode>
+#include <osgDB/ReadFile>
+#include <osgDB/Registry>
+#include <osgDB/WriteFile>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+using osgTrilinear::Anchor;
+using osgTrilinear::AnchorFrame;
+using osgTrilinear::Attachment;
+using osgTrilinear::DeformationGrid;
+using osgTrilinear::LateHostCheck;
+using osgTrilinear::UpdateAttachment;
+using namespace attachtest;
+
+namespace
+{
+
+// A 3 x 2 patch on a plane host, driven; the host after the grid or before it.
+osg::ref_ptr<osg::Group> makeDrivenScene(bool hostFirst)
+{
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    osg::ref_ptr<osg::Geometry> host = makePlane(8, 4);
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(host.get());
+    osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
+    driver->setName("driver");
+    driver->setHost(host.get());
+    std::vector<osg::ref_ptr<Anchor>> anchors;
+    for (unsigned int n = 0; n < 6; ++n)
+    {
+        const unsigned int v = 10 + n;
+        anchors.push_back(new Anchor(v, v + 1, v + 10, osg::Vec3d(0.1234567890123, 1.0 / 3.0, 0.5),
+                                     osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0)));
+    }
+    driver->setAnchors(3, 2, anchors);
+    driver->setThickness(-0.3333333333333333);
+    driver->setOffset(0.0123456789012345);
+    driver->setWidth(0.7);
+    driver->setFollowHostTransforms(false);
+    osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
+    grid->setName("driven");
+    grid->setDomain(osg::BoundingBoxd(-1.0, -2.0, -3.0, 1.0, 2.0, 3.0));
+    grid->setUpdateCallback(driver.get());
+    if (hostFirst)
+        root->addChild(geode.get());
+    root->addChild(grid.get());
+    if (!hostFirst)
+        root->addChild(geode.get());
+    return root;
+}
+
+template <class T> T* childOf(osg::Node* root)
+{
+    osg::Group* g = root ? root->asGroup() : nullptr;
+    for (unsigned int i = 0; g && i < g->getNumChildren(); ++i)
+        if (auto* c = dynamic_cast<T*>(g->getChild(i)))
+            return c;
+    return nullptr;
+}
+
+osg::Geometry* geometryOf(osg::Node* root)
+{
+    osg::Geode* geode = childOf<osg::Geode>(root);
+    return geode ? geode->getDrawable(0)->asGeometry() : nullptr;
+}
+
+std::vector<const LateHostCheck*> lateHostChecks(const osg::Node& node)
+{
+    std::vector<const LateHostCheck*> checks;
+    for (const osg::Callback* cb = node.getCullCallback(); cb; cb = cb->getNestedCallback())
+        if (auto* c = dynamic_cast<const LateHostCheck*>(cb))
+            checks.push_back(c);
+    return checks;
+}
+
+std::string readWhole(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+} // namespace
+
+TEST(UpdateAttachmentSerializerTest, ADrivenGridRoundTripsWithItsDriverAndItsCheck)
+{
+    for (const char* ext : {"osgt", "osgb", "osgx"})
+        for (bool hostFirst : {true, false})
+        {
+            osg::ref_ptr<osg::Group> scene = makeDrivenScene(hostFirst);
+            DeformationGrid* grid = childOf<DeformationGrid>(scene.get());
+            auto* driver = dynamic_cast<UpdateAttachment*>(grid->getUpdateCallback());
+            update(scene.get(), 1, 0.0); // the first refresh adds the late-host check
+            ASSERT_EQ(lateHostChecks(*grid).size(), 1u);
+            const std::string path =
+                std::string("driven_roundtrip_") + (hostFirst ? "hostfirst." : "hostlast.") + ext;
+            ASSERT_TRUE(osgDB::writeNodeFile(*scene, path)) << path;
+            osg::ref_ptr<osg::Node> read = osgDB::readRefNodeFile(path);
+            std::remove(path.c_str());
+            ASSERT_TRUE(read.valid()) << path;
+            DeformationGrid* g = childOf<DeformationGrid>(read.get());
+            ASSERT_NE(g, nullptr) << path;
+            EXPECT_EQ(dynamic_cast<Attachment*>(g), nullptr) << path;
+            EXPECT_EQ(g->getName(), "driven");
+            EXPECT_EQ(g->getDomain(), grid->getDomain()) << path;
+            auto* d = dynamic_cast<UpdateAttachment*>(g->getUpdateCallback());
+            ASSERT_NE(d, nullptr) << path << ": no UpdateAttachment read (wrapper missing?)";
+            EXPECT_EQ(d->getName(), "driver");
+            EXPECT_EQ(d->getHost(), geometryOf(read.get())) << path << ": the host is not shared";
+            ASSERT_NE(d->getHost(), nullptr) << path;
+            EXPECT_EQ(d->getNumColumns(), 3u);
+            EXPECT_EQ(d->getNumRows(), 2u);
+            ASSERT_EQ(d->getAnchors().size(), driver->getAnchors().size());
+            for (std::size_t n = 0; n < d->getAnchors().size(); ++n)
+            {
+                const Anchor &x = *driver->getAnchors()[n], &y = *d->getAnchors()[n];
+                for (unsigned int v = 0; v < 3; ++v)
+                    EXPECT_EQ(x.getVertex(v), y.getVertex(v)) << path;
+                EXPECT_EQ(x.getPosition(), y.getPosition()) << path;
+                EXPECT_EQ(x.getTangentPoint(), y.getTangentPoint()) << path;
+            }
+            EXPECT_EQ(d->getThickness(), driver->getThickness()) << path;
+            EXPECT_EQ(d->getOffset(), driver->getOffset()) << path;
+            EXPECT_EQ(d->getWidth(), driver->getWidth()) << path;
+            EXPECT_EQ(d->getFollowHostTransforms(), driver->getFollowHostTransforms()) << path;
+            // The check was read (it has no driver yet) and is taken over at the first update.
+            ASSERT_EQ(lateHostChecks(*g).size(), 1u) << path;
+            EXPECT_EQ(lateHostChecks(*g)[0]->getDriver(), nullptr) << path;
+            update(read.get(), 1, 0.0);
+            ASSERT_EQ(lateHostChecks(*g).size(), 1u) << path;
+            EXPECT_EQ(lateHostChecks(*g)[0]->getDriver(), d) << path;
+            EXPECT_EQ(d->getGrid(), g) << path;
+            EXPECT_EQ(d->getRebuildCount(), 1u) << path;
+            const std::vector<osg::Vec3d> pa = grid->getControlPoints(), pb = g->getControlPoints();
+            ASSERT_EQ(pa.size(), pb.size()) << path;
+            EXPECT_LE(maxDistance(pa, pb), 1e-12) << path;
+        }
+}
+
+TEST(UpdateAttachmentSerializerTest, CommittedAttachmentSamplesRefreshToTheAnchorsGrid)
+{
+    // The samples of AttachmentSerializerTest.CommittedSamplesOfBothAnchorFormsRead (written
+    // before the driver, with the identity grid in them): read and updated, the grid is the one
+    // their anchors define, from frames written out here on the read host's vertices: a 3 x 2
+    // patch, so point (i, j, k) = origin + (offset + k * thickness) * normal of anchor i + 3 j,
+    // offset 0.0123456789012345, thickness -1/3 (the sample's values).
+    for (const char* form : {"nested", "inline"})
+        for (const char* ext : {"osgt", "osgb", "osgx"})
+        {
+            const std::string path = std::string(OSGTRILINEAR_TEST_DATA_DIR) +
+                                     "/plugins/v0/attachment-" + form + "." + ext;
+            osg::ref_ptr<osg::Node> read = osgDB::readRefNodeFile(path);
+            ASSERT_TRUE(read.valid()) << path;
+            Attachment* a = childOf<Attachment>(read.get());
+            ASSERT_NE(a, nullptr) << path;
+            ASSERT_NE(a->getHost(), nullptr) << path;
+            EXPECT_EQ(a->getUpdateCallback(), nullptr) << path; // the driver is the node's own
+            update(read.get(), 1, 0.0);
+            ASSERT_EQ(a->getRebuildCount(), 1u) << path;
+            const auto& v = *static_cast<const osg::Vec3Array*>(a->getHost()->getVertexArray());
+            std::vector<osg::Vec3d> expected;
+            for (int k = 0; k <= 1; ++k)
+                for (unsigned int n = 0; n < 6; ++n)
+                {
+                    const AnchorFrame f =
+                        referenceFrame(osg::Vec3d(v[n]), osg::Vec3d(v[n + 1]), osg::Vec3d(v[n + 6]),
+                                       osg::Vec3d(0.125 * n, 1.0 / 3.0, 0.5),
+                                       osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0 + n));
+                    expected.push_back(f.origin +
+                                       f.normal * (0.0123456789012345 - k * (1.0 / 3.0)));
+                }
+            EXPECT_EQ(a->getResolution(), osg::Vec3i(2, 1, 1)) << path;
+            EXPECT_LE(maxDistance(a->getControlPoints(), expected), 1e-12) << path;
+        }
+}
+
+TEST(UpdateAttachmentSerializerTest, BadDriverFilesFailWithAMessage)
+{
+    osg::ref_ptr<osg::Group> scene = makeDrivenScene(true);
+    ASSERT_TRUE(osgDB::writeNodeFile(*scene, "driven_valid.osgt"));
+    const std::string valid = readWhole("driven_valid.osgt");
+    std::remove("driven_valid.osgt");
+    ASSERT_NE(valid.find("osgTrilinear::UpdateAttachment"), std::string::npos);
+    const auto replaced = [&](const std::string& from, const std::string& to)
+    {
+        const std::size_t at = valid.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return at == std::string::npos ? valid
+                                       : valid.substr(0, at) + to + valid.substr(at + from.size());
+    };
+    struct Bad
+    {
+        const char* name;
+        std::string text;
+        const char* expected;
+    };
+    const std::vector<Bad> bad = {
+        {"thickness-zero", replaced("Thickness -0.3", "Thickness 0 -0.3"),
+         "UpdateAttachment::Thickness: zero thickness"},
+        {"width-negative", replaced("Width 0.", "Width -0."),
+         "UpdateAttachment::Width: the width must be positive"},
+        {"offset-inf", replaced("Offset 0.0123", "Offset inf 0.0123"),
+         "UpdateAttachment::Offset: a value is not finite"},
+        {"anchors-huge", replaced("Anchors INLINE 3 2", "Anchors INLINE 3 4000000000"),
+         "UpdateAttachment::Anchors: 3 x 4000000000 anchors: each side must be in"},
+        {"anchors-more-than-written", replaced("Anchors INLINE 3 2", "Anchors INLINE 3 3"),
+         "UpdateAttachment::Anchors: anchor 6: '}' is not a vertex index"},
+        {"anchor-zero-sum", replaced("10 11 20 0.1", "10 11 20 0 0 0 0.1"),
+         "barycentric coordinates sum to zero"},
+    };
+    for (const Bad& b : bad)
+    {
+        const std::string path = std::string("driven_bad_") + b.name + ".osgt";
+        std::ofstream(path, std::ios::binary) << b.text;
+        NotifyCapture capture;
+        osgDB::ReaderWriter::ReadResult rr =
+            osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
+        std::remove(path.c_str());
+        EXPECT_FALSE(rr.validNode()) << b.name << " read as a scene";
+        EXPECT_TRUE(capture.text.find(b.expected) != std::string::npos ||
+                    rr.message().find(b.expected) != std::string::npos)
+            << b.name << ": expected '" << b.expected << "' in\n"
+            << capture.text << "\nread result: " << rr.message();
+    }
+}
