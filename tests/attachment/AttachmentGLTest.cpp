@@ -5,8 +5,10 @@
 #include "AttachmentTestUtil.h"
 
 #include <osgTrilinear/Attachment>
+#include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
+#include <osgTrilinear/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
 
 #include <support/VertexReadback.h>
@@ -160,15 +162,15 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
 namespace
 {
 
-// The waving plane and a strip on it, the attachment placed after (or before) the host.
+// The waving plane and a strip on it, the attachment placed after (or before) the host: an
+// Attachment, or a plain DeformationGrid driven by an UpdateAttachment.
 struct OrderScene
 {
     osg::ref_ptr<osg::Group> root = new osg::Group;
     osg::ref_ptr<osg::Geometry> host = makePlane();
     osg::ref_ptr<WaveCallback> wave = new WaveCallback;
-    osg::ref_ptr<Attachment> attachment = new Attachment;
 
-    explicit OrderScene(bool attachmentFirst)
+    OrderScene(bool attachmentFirst, bool plainGrid)
     {
         host->setUpdateCallback(wave.get());
         osg::ref_ptr<osg::Geode> hostGeode = new osg::Geode;
@@ -180,13 +182,27 @@ struct OrderScene
             anchors.push_back(
                 new Anchor(a, a + 1, a + 18, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
         }
-        attachment->setName("strip");
-        attachment->setHost(host.get());
-        attachment->setAnchors(anchors);
+        osg::ref_ptr<DeformationGrid> grid;
+        if (plainGrid)
+        {
+            osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
+            driver->setHost(host.get());
+            driver->setAnchors(anchors);
+            grid = new DeformationGrid;
+            grid->setUpdateCallback(driver.get());
+        }
+        else
+        {
+            osg::ref_ptr<Attachment> attachment = new Attachment;
+            attachment->setHost(host.get());
+            attachment->setAnchors(anchors);
+            grid = attachment;
+        }
+        grid->setName("strip");
         osg::ref_ptr<osg::Geode> content = new osg::Geode;
         content->addDrawable(makePlane(4, 2).get());
-        attachment->addChild(content.get());
-        osg::Node* first = attachment.get();
+        grid->addChild(content.get());
+        osg::Node* first = grid.get();
         osg::Node* second = hostGeode.get();
         if (!attachmentFirst)
             std::swap(first, second);
@@ -195,9 +211,9 @@ struct OrderScene
     }
 };
 
-unsigned int lateWarnings(bool attachmentFirst)
+unsigned int lateWarnings(bool attachmentFirst, bool plainGrid)
 {
-    OrderScene scene(attachmentFirst);
+    OrderScene scene(attachmentFirst, plainGrid);
     RenderOptions o;
     o.width = 32;
     o.height = 32;
@@ -222,6 +238,13 @@ unsigned int lateWarnings(bool attachmentFirst)
 
 TEST(AttachmentGLTest, AnAttachmentBeforeItsHostWarnsOnceThatItFollowsAFrameLate)
 {
-    EXPECT_EQ(lateWarnings(false), 0u);
-    EXPECT_EQ(lateWarnings(true), 1u);
+    EXPECT_EQ(lateWarnings(false, false), 0u);
+    EXPECT_EQ(lateWarnings(true, false), 1u);
+}
+
+TEST(AttachmentGLTest, APlainGridDrivenBeforeItsHostWarnsOnceThatItFollowsAFrameLate)
+{
+    // The driver's LateHostCheck (a cull callback it adds at its first update) gives the warning.
+    EXPECT_EQ(lateWarnings(false, true), 0u);
+    EXPECT_EQ(lateWarnings(true, true), 1u);
 }
