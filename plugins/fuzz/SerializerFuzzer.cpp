@@ -19,6 +19,9 @@
 // object (osgDB readObject) with its own three properties free, and its frame is computed on a
 // fixed triangle. The nested osgTrilinear::Anchor objects of older attachment files are not
 // admitted: they are read by OSG's readObject (class names, block sizes, osg::Object fields).
+// An UpdateAttachment (the driver of a plain grid, a node callback) has the Attachment's
+// properties and the same kind of template, read as an object: it is set as the update
+// callback of a plain grid beside its read host and updated once.
 // An UpdateLattice (a node callback: its osg::Callback fields are OSG's) is read as an object with
 // its poses free (names, counts, points), and blended into a fixed 2 x 1 x 1 grid, its weights
 // set by name.
@@ -33,9 +36,11 @@
 #include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/UpdateAttachment>
 #include <osgTrilinear/UpdateLattice>
 
 #include <osg/FrameStamp>
+#include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/NodeVisitor>
 #include <osg/Notify>
@@ -51,6 +56,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace
@@ -212,10 +218,11 @@ osg::ref_ptr<osg::Geometry> makeHost()
 }
 
 // A 2 x 2 anchor array on the host (anchor n on the quad n's first triangle); first vertex
-// `v0` of anchor 0 (so that two of them differ first there).
-osg::ref_ptr<osgTrilinear::Attachment> makeAttachment(osg::Geometry* host, unsigned int v0)
+// `v0` of anchor 0 (so that two of them differ first there). T: an Attachment or its driver
+// alone, an UpdateAttachment (the same accessors).
+template <class T> osg::ref_ptr<T> makeDriven(osg::Geometry* host, unsigned int v0)
 {
-    osg::ref_ptr<osgTrilinear::Attachment> a = new osgTrilinear::Attachment;
+    osg::ref_ptr<T> a = new T;
     a->setHost(host);
     std::vector<osg::ref_ptr<osgTrilinear::Anchor>> anchors;
     for (unsigned int n = 0; n < 4; ++n)
@@ -231,14 +238,17 @@ osg::ref_ptr<osgTrilinear::Attachment> makeAttachment(osg::Geometry* host, unsig
 
 std::vector<std::pair<std::string, std::string>> templateSeeds; // file name, bytes
 
-void addAttachmentTemplates()
+// An Attachment (a node) or an UpdateAttachment (an object: the driver of a plain grid), named
+// `name` in the seeds' file names.
+template <class T> void addAttachmentTemplates(const std::string& className, const char* name)
 {
+    const bool object = !std::is_base_of<osg::Node, T>::value;
     osg::ref_ptr<osg::Geometry> host = makeHost();
-    osg::ref_ptr<osgTrilinear::Attachment> a = makeAttachment(host.get(), 0),
-                                           b = makeAttachment(host.get(), 1);
+    osg::ref_ptr<T> a = makeDriven<T>(host.get(), 0), b = makeDriven<T>(host.get(), 1);
     const std::string ab = write(*a, writing.binary.get()), bb = write(*b, writing.binary.get());
     Template t;
-    t.sizeAt = blockSizeAt(ab, "osgTrilinear::Attachment");
+    t.object = object;
+    t.sizeAt = blockSizeAt(ab, className);
     // The first difference is anchor 0's first vertex, after the column and row counts.
     t.propertiesAt = firstDifference(ab, bb, t.sizeAt + 8) - 8;
     const std::string inlineMarker(4, '\xff');
@@ -247,26 +257,26 @@ void addAttachmentTemplates()
     if (t.propertiesAt < 4 || ab.compare(t.propertiesAt - 4, 4, inlineMarker) != 0 ||
         at.find(marker) == std::string::npos)
     {
-        std::fprintf(stderr, "the attachment template has no inline anchor array\n");
+        std::fprintf(stderr, "the %s template has no inline anchor array\n", name);
         std::abort();
     }
     t.prefix = ab.substr(0, t.propertiesAt);
     binaryTemplates.push_back(t);
     Template ta;
+    ta.object = object;
     ta.propertiesAt = at.find(marker) + marker.size();
     ta.prefix = at.substr(0, ta.propertiesAt);
     asciiTemplates.push_back(ta);
     // Seeds: the template itself and one with every optional property written.
-    templateSeeds.emplace_back(writing.seedPrefix + "attachment.osgb", ab);
-    templateSeeds.emplace_back(writing.seedPrefix + "attachment.osgt", at);
+    const std::string seed = writing.seedPrefix + name;
+    templateSeeds.emplace_back(seed + ".osgb", ab);
+    templateSeeds.emplace_back(seed + ".osgt", at);
     a->setThickness(-0.5);
     a->setOffset(0.25);
     a->setWidth(2.0);
     a->setFollowHostTransforms(false);
-    templateSeeds.emplace_back(writing.seedPrefix + "attachment-properties.osgb",
-                               write(*a, writing.binary.get()));
-    templateSeeds.emplace_back(writing.seedPrefix + "attachment-properties.osgt",
-                               write(*a, writing.ascii.get()));
+    templateSeeds.emplace_back(seed + "-properties.osgb", write(*a, writing.binary.get()));
+    templateSeeds.emplace_back(seed + "-properties.osgt", write(*a, writing.ascii.get()));
 }
 
 void addAnchorTemplates()
@@ -389,6 +399,17 @@ void exercise(const osgTrilinear::Anchor& a)
         std::abort(); // the reader let weights through that the frame cannot take
 }
 
+// One update traversal, as a viewer's first frame: attachments build their grids there.
+void runUpdate(osg::Node& node)
+{
+    osg::ref_ptr<osgUtil::UpdateVisitor> update = new osgUtil::UpdateVisitor;
+    osg::ref_ptr<osg::FrameStamp> stamp = new osg::FrameStamp;
+    stamp->setFrameNumber(1);
+    update->setFrameStamp(stamp.get());
+    update->setTraversalNumber(1);
+    node.accept(*update);
+}
+
 // Poses read: blended into the fixed grid at half weight each, and applied by an update.
 void exercise(osgTrilinear::UpdateLattice& lattice)
 {
@@ -401,10 +422,29 @@ void exercise(osgTrilinear::UpdateLattice& lattice)
             if (!finite(p))
                 std::abort(); // the reader let poses through whose blend is not finite
     grid->setUpdateCallback(&lattice);
-    osg::ref_ptr<osgUtil::UpdateVisitor> update = new osgUtil::UpdateVisitor;
-    grid->accept(*update);
+    runUpdate(*grid);
     Exercise e;
     grid->accept(e);
+    grid->setUpdateCallback(nullptr);
+}
+
+// A driver read: the update callback of a plain grid beside its read host, updated once (anchor
+// frames, the grid rebuilt through the grid's setters).
+void exercise(osgTrilinear::UpdateAttachment& driver)
+{
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    if (osg::Geometry* host = driver.getHost())
+    {
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(host);
+        root->addChild(geode.get());
+    }
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid;
+    grid->setUpdateCallback(&driver);
+    root->addChild(grid.get());
+    runUpdate(*root);
+    Exercise e;
+    root->accept(e);
     grid->setUpdateCallback(nullptr);
 }
 
@@ -435,7 +475,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
         writeVersion(version);
         addTemplates(g1.get(), g2.get());
         addTemplates(t1.get(), t2.get());
-        addAttachmentTemplates();
+        addAttachmentTemplates<osgTrilinear::Attachment>("osgTrilinear::Attachment", "attachment");
+        addAttachmentTemplates<osgTrilinear::UpdateAttachment>("osgTrilinear::UpdateAttachment",
+                                                               "driver");
         addAnchorTemplates();
         addLatticeTemplates();
     }
@@ -459,18 +501,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             exercise(*a);
         else if (auto* l = dynamic_cast<osgTrilinear::UpdateLattice*>(rr.getObject()))
             exercise(*l);
+        else if (auto* d = dynamic_cast<osgTrilinear::UpdateAttachment*>(rr.getObject()))
+            exercise(*d);
         return 0;
     }
     osgDB::ReaderWriter::ReadResult rr = reader->readNode(in, options);
     if (osg::Node* node = rr.getNode())
     {
-        // An update traversal first: an attachment builds its grid from its anchors there.
-        osg::ref_ptr<osgUtil::UpdateVisitor> update = new osgUtil::UpdateVisitor;
-        osg::ref_ptr<osg::FrameStamp> stamp = new osg::FrameStamp;
-        stamp->setFrameNumber(1);
-        update->setFrameStamp(stamp.get());
-        update->setTraversalNumber(1);
-        node->accept(*update);
+        runUpdate(*node);
         node->getBound();
         Exercise exercise;
         node->accept(exercise);
