@@ -67,6 +67,7 @@ target_link_libraries(osgTrilinearOracleSupport PUBLIC
 add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
     headless/RepeatedRenderGLTest.cpp
+    headless/ReplacedGeometryGLTest.cpp
 )
 target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
@@ -284,9 +285,3 @@ add_executable(osgTrilinearRandomGLTest random/DifferentialGLTest.cpp)
 target_link_libraries(osgTrilinearRandomGLTest PRIVATE osgTrilinearRandomSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearRandomGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
-# Its failing cases the nodekit does not pass yet: apart, and left out of CI (-LE known-failure).
-add_executable(osgTrilinearRandomKnownFailureGLTest random/DifferentialKnownFailureGLTest.cpp)
-target_link_libraries(osgTrilinearRandomKnownFailureGLTest PRIVATE
-    osgTrilinearRandomSupport GTest::gtest_main)
-gtest_discover_tests(osgTrilinearRandomKnownFailureGLTest DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}" LABELS known-failure)

@@ -34,7 +34,8 @@ struct PickScene
     osg::ref_ptr<HeadlessViewer> viewer;
     osg::ref_ptr<osg::Image> image;
 
-    PickScene()
+    /** directChild: the geometry is the grid's child itself (no Geode), as OSG 3.6 allows. */
+    explicit PickScene(bool directChild = false)
     {
         // A bend that also moves the sphere well away from its rest pose.
         namespace m = osgTrilinear::math;
@@ -45,9 +46,14 @@ struct PickScene
         EXPECT_TRUE(m::Grid::sample(m::IVec3(8, 8, 8), box, f, g).ok());
         grid->setGrid(g);
         EXPECT_FALSE(grid->isLinear());
-        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-        geode->addDrawable(geometry.get());
-        grid->addChild(geode.get());
+        if (directChild)
+            grid->addChild(geometry.get());
+        else
+        {
+            osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+            geode->addDrawable(geometry.get());
+            grid->addChild(geode.get());
+        }
 
         RenderOptions o;
         o.width = 200;
@@ -207,4 +213,30 @@ TEST(PickingGLTest, PolytopeIntersectorHitsTheDeformedObject)
     for (const auto& hit : atDeformed->getIntersections())
         EXPECT_EQ(hit.drawable.get(), scene.geometry.get());
     EXPECT_FALSE(pick(osg::Vec3d(0, 0, 0))->containsIntersections());
+}
+
+TEST(PickingGLTest, HitsOnAGeometryThatIsTheDeformationsChildReportIt)
+{
+    PickScene scene(true);
+    ASSERT_TRUE(scene.image);
+    // Every 7th pixel of the drawn interior: each hit reports the application's geometry and
+    // its path (not the picking copy's), the point on its deformed triangle.
+    int hits = 0;
+    for (int y = 3; y < scene.image->t(); y += 7)
+        for (int x = 3; x < scene.image->s(); x += 7)
+        {
+            if (testsupport::pixelAt(*scene.image, x, y) == Background)
+                continue;
+            osgUtil::LineSegmentIntersector::Intersections found;
+            if (!scene.viewer->getViewer()->computeIntersections(
+                    scene.viewer->getCamera(), osgUtil::Intersector::WINDOW, float(x) + 0.5f,
+                    float(y) + 0.5f, found))
+                continue;
+            ++hits;
+            const osgUtil::LineSegmentIntersector::Intersection& hit = *found.begin();
+            EXPECT_EQ(hit.drawable.get(), scene.geometry.get());
+            ASSERT_FALSE(hit.nodePath.empty());
+            EXPECT_EQ(hit.nodePath.back(), scene.geometry.get());
+        }
+    EXPECT_GT(hits, 20);
 }

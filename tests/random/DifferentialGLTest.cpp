@@ -284,6 +284,29 @@ TEST(DifferentialGLTest, Seed1PagedChildBelowAGridOnTheCpuPath)
     EXPECT_GT(r.pagedPaths, 0u);
 }
 
+// Seed 341 (the first long run with attachments): BentTrilinearTransform (linear) and an
+// Attachment over one shared sphere, a DeformationGrid over another; at frame 1 the grid's point
+// moves and the attachment's host is posed, so both CPU-path copies are baked again in one cull.
+// The CPU picture's draw crashed inside llvmpipe (OSMesa and EGL alike), reading 0x3cc, the
+// normals' offset in the 81-vertex square's buffer object. OSG 3.6's VertexArrayState skips
+// setting an array whose address and modified count equal those of the array it set last: the
+// first copy's old arrays were freed, the second copy's new arrays took their addresses, and the
+// second copy was drawn through the freed arrays' pointers into a deleted buffer object (a GL
+// trace showed its vertex and normal pointers never set). The CPU path's copies now set every
+// array at their first draw (cpu/CpuDeformation.cpp, FirstDrawSetsArrays). The bare viewers
+// (HeadlessViewer's own resync at each frame's draw taken away, as in an application's viewer)
+// crash without it; the run with HeadlessViewer's resync checks that one as well.
+TEST(DifferentialGLTest, Seed341TwoCpuCopiesBakedAgainInOneCull)
+{
+    for (const bool bare : {true, false})
+    {
+        const RunResult r = runScenario(generateScenario(341), -1, true, bare);
+        EXPECT_FALSE(r.failed) << (bare ? "bare viewers: " : "") << explain(r);
+        EXPECT_GT(r.frames, 1u);
+        EXPECT_GT(r.attachedPaths, 0u);
+    }
+}
+
 // Seed 9 then seed 10, each in new viewers (contexts 0, 1, 2 again). Seed 9 removes its only
 // deformation from the graph at frame 1 and its viewers close with no deformation in their
 // graphs. DeformationNode::releaseGLObjects was the only place that released the nodekit's

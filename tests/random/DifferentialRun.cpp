@@ -159,7 +159,7 @@ bool matches(const OracleDifference& d, const OracleRender& a, const OracleRende
     return d.coveredOne <= flips && d.meanColour * d.coveredBoth <= t.meanColour * both;
 }
 
-void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& r)
+void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, bool bareViewers, RunResult& r)
 {
     const OracleView view = differentialView();
     const OracleThresholds limits = differentialThresholds();
@@ -197,7 +197,11 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& 
     gpu->setSceneData(frame.around(gpuGraph.root(), gpuGraph.hosts()).get());
     cpu->setSceneData(frame.around(cpuGraph.root(), cpuGraph.hosts()).get());
     for (osgTrilinear::HeadlessViewer* v : {gpu.get(), cpu.get()})
+    {
         v->getCamera()->setCullMask(~HostMask);
+        if (bareViewers)
+            v->getCamera()->setInitialDrawCallback(nullptr);
+    }
     for (int f = 0; f < s.frames; ++f)
     {
         for (const Op& op : s.ops)
@@ -254,11 +258,11 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, RunResult& 
 
 } // namespace
 
-RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd)
+RunResult runScenario(const Scenario& s, int oracleOnly, bool releaseAtEnd, bool bareViewers)
 {
     RunResult r;
     osgTrilinear::resetDeformationStatistics();
-    runFrames(s, oracleOnly, releaseAtEnd, r);
+    runFrames(s, oracleOnly, releaseAtEnd, bareViewers, r);
     const osgTrilinear::DeformationStatistics st = osgTrilinear::getDeformationStatistics();
     r.compositions = st.compositions;
     r.cappedCompositions = st.cappedCompositions;

@@ -41,8 +41,11 @@ testsupport::OracleView differentialView();
 
 /** Runs the scenario; oracleOnly, when given, is run on the oracle's copy of the graph but not
  *  on the rendered one (to show that an ignored edit fails). releaseAtEnd releases the GL
- *  objects of every node made before the viewers close (see DifferentialRun.cpp). */
-RunResult runScenario(const Scenario& s, int oracleOnly = -1, bool releaseAtEnd = true);
+ *  objects of every node made before the viewers close (see DifferentialRun.cpp). bareViewers
+ *  takes the initial draw callback of the GPU and CPU pictures' viewers away (HeadlessViewer's
+ *  array resync at each frame's draw), so that they draw as an application's own viewer does. */
+RunResult runScenario(const Scenario& s, int oracleOnly = -1, bool releaseAtEnd = true,
+                      bool bareViewers = false);
 
 /** Removes operations from a failing scenario while it still fails (at most maxRuns reruns). */
 Scenario shrinkScenario(const Scenario& failing, int maxRuns = 400);

@@ -5,6 +5,7 @@
 #include <osg/NodeVisitor>
 #include <osg/Notify>
 #include <osg/Texture>
+#include <osg/VertexArrayState>
 #include <osgDB/DatabasePager>
 #include <osgDB/Registry>
 
@@ -31,6 +32,31 @@ public:
                     if (osg::Texture* texture = entry.second.first->asTexture())
                         texture->setUnRefImageDataAfterApply(false);
         traverse(node);
+    }
+};
+
+/**
+ * Makes the draw bind every buffer object again at the start of a frame's draw.
+ *
+ * OSG 3.6's Geometry::compileGLObjects() (run by the viewer's compile after setSceneData(), and by
+ * compile operations) binds the buffers it uploads and then binds buffer 0 with plain GL calls,
+ * while the context's VertexArrayState keeps the buffer object it bound last as current. When the
+ * frame then draws first from that same buffer object (an orphaned GL buffer object handed to a
+ * new geometry by the compile, or the same geometry drawn again), the bind is skipped and the
+ * arrays are read from client memory at the buffer offsets: a crash in the driver. Forgetting the
+ * current buffer objects costs one bind per frame.
+ */
+class ForgetBoundBuffers : public osg::Camera::DrawCallback
+{
+public:
+    void operator()(osg::RenderInfo& renderInfo) const override
+    {
+        if (osg::State* state = renderInfo.getState())
+            if (osg::VertexArrayState* arrays = state->getCurrentVertexArrayState())
+            {
+                state->disableAllVertexArrays();
+                arrays->resetBufferObjectPointers();
+            }
     }
 };
 
@@ -160,6 +186,7 @@ HeadlessViewer::HeadlessViewer(const RenderOptions& options) : _options(options)
 
     _capture = new CaptureCallback;
     camera->setFinalDrawCallback(_capture.get());
+    camera->addInitialDrawCallback(new ForgetBoundBuffers);
 
     _viewer->realize();
     _valid = _context->isRealized();

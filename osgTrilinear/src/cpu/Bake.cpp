@@ -236,7 +236,7 @@ osg::ref_ptr<osg::Node> bakeNode(const osg::Node& node, const PointMap& map,
         return g;
     }
     if (const osg::Drawable* drawable = node.asDrawable())
-        return bakeDrawable(*drawable, map, normals);
+        return origin(bakeDrawable(*drawable, map, normals).get(), *drawable, normals);
     return const_cast<osg::Node*>(&node);
 }
 

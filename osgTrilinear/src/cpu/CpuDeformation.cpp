@@ -7,8 +7,11 @@
 #include "cpu/SubgraphSignature.h"
 
 #include <osg/GLExtensions>
+#include <osg/Geometry>
 #include <osg/MatrixTransform>
 #include <osg/Notify>
+#include <osg/VertexArrayState>
+#include <osg/buffered_value>
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>
 #include <osgUtil/LineSegmentIntersector>
@@ -46,6 +49,38 @@ bool usesGpuPath(const osgUtil::CullVisitor& cv)
 namespace
 {
 
+/** Draws a baked geometry (through the callback it had, if any); at its first draw in a context
+ *  the state's vertex arrays are disabled and its buffer objects forgotten, so that every array
+ *  of the geometry is set. */
+class FirstDrawSetsArrays : public osg::Drawable::DrawCallback
+{
+public:
+    explicit FirstDrawSetsArrays(const osg::Drawable::DrawCallback* next) : _next(next) {}
+
+    void drawImplementation(osg::RenderInfo& renderInfo,
+                            const osg::Drawable* drawable) const override
+    {
+        osg::State* state = renderInfo.getState();
+        // Sized for every context at construction: a context's draw thread writes its own slot.
+        int& drawn = _drawn[state->getContextID()];
+        if (!drawn)
+        {
+            drawn = 1;
+            state->disableAllVertexArrays();
+            if (osg::VertexArrayState* arrays = state->getCurrentVertexArrayState())
+                arrays->resetBufferObjectPointers();
+        }
+        if (_next.valid())
+            _next->drawImplementation(renderInfo, drawable);
+        else
+            drawable->drawImplementation(renderInfo);
+    }
+
+private:
+    osg::ref_ptr<const osg::Drawable::DrawCallback> _next;
+    mutable osg::buffered_value<int> _drawn;
+};
+
 osg::ref_ptr<osg::Group> bakeRelative(const DeformationNode& node,
                                       DeformationNode::NormalMethod method, BakeOrigins* origins,
                                       const osg::Vec3d& origin)
@@ -78,6 +113,18 @@ osg::ref_ptr<osg::Node> bakeChildren(DeformationNode& node, DeformationNode::Nor
         (*origins)[group.get()] = nullptr;
     }
     return placed;
+}
+
+osg::ref_ptr<osg::Node> bakeChildrenForDrawing(DeformationNode& node,
+                                               DeformationNode::NormalMethod method)
+{
+    BakeOrigins made;
+    osg::ref_ptr<osg::Node> baked = bakeChildren(node, method, &made);
+    for (const auto& entry : made)
+        if (entry.second && entry.first != entry.second)
+            if (osg::Geometry* g = const_cast<osg::Node*>(entry.first)->asGeometry())
+                g->setDrawCallback(new FirstDrawSetsArrays(g->getDrawCallback()));
+    return baked;
 }
 
 namespace

@@ -28,6 +28,15 @@ bool usesGpuPath(const osgUtil::CullVisitor& cv);
 osg::ref_ptr<osg::Node> bakeChildren(DeformationNode& node, DeformationNode::NormalMethod method,
                                      BakeOrigins* origins = nullptr);
 
+/** The copy the CPU path draws: bakeChildren() with each baked geometry drawn through a
+ *  callback that, at its first draw in a context, makes the state set every vertex array again.
+ *  (OSG 3.6's VertexArrayState skips setting an array whose address and modified count equal
+ *  those of the array it set last. The copies are replaced during the cull, so a new copy's array
+ *  can take the address of a freed one; drawn through the freed array's pointers, into a deleted
+ *  buffer object, it crashes the driver.) */
+osg::ref_ptr<osg::Node> bakeChildrenForDrawing(DeformationNode& node,
+                                               DeformationNode::NormalMethod method);
+
 /** Picking: intersects the visitor with a baked copy and reports hits on the originals. */
 class PickingCopy
 {

@@ -267,7 +267,7 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
         std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame);
         if (!entry->baked || entry->bakedSignature != signature)
         {
-            entry->baked = bakeChildren(node, resolveNormalMethod(cv.getNodePath()));
+            entry->baked = bakeChildrenForDrawing(node, resolveNormalMethod(cv.getNodePath()));
             entry->bakedSignature = signature;
             counters::countComposition();
         }
