@@ -1,13 +1,18 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The paper's Figure 8 in spirit: an animated, skinned figure (built here with osgAnimation, or
 // the first RigGeometry of an osgAnimation model file) with a chain of spheres attached along
-// its back by an osgTrilinear::Attachment. Without a display (or with --headless <folder>) five
-// animation frames go to PNGs; with a display the viewer opens.
+// its back by anchors on the skinned mesh: the built-in figure's is an osgTrilinear::Attachment
+// (FigureScene.h, which the tests share), a model file's a plain DeformationGrid driven by an
+// osgTrilinear::UpdateAttachment, the way new code does it. Without a display (or with
+// --headless <folder>) five animation frames go to PNGs; with a display the viewer opens.
 //
 //   osgtrilinear_attach [--headless <folder>] [--size WxH] [model.osgt]
 #include "FigureScene.h"
 
 #include "../common/ExampleSupport.h"
+
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/UpdateAttachment>
 
 #include <osg/ComputeBoundsVisitor>
 #include <osgAnimation/AnimationManagerBase>
@@ -82,13 +87,16 @@ osg::ref_ptr<osg::Group> sceneFromFile(const std::string& file)
     const std::vector<osg::Vec3d> back = {
         osg::Vec3d(b.center().x(), b.yMin() - 0.1 * h, b.zMin() + 0.2 * h),
         osg::Vec3d(b.center().x(), b.yMin() - 0.1 * h, b.zMax() - 0.2 * h)};
-    osg::ref_ptr<osgTrilinear::Attachment> a = new osgTrilinear::Attachment;
-    a->setHost(find.rig.get());
-    a->setAnchors(osgTrilinear::placement::alongPolyline(*find.rig, back, 8));
+    // A plain grid driven by the anchors (its update callback).
+    osg::ref_ptr<osgTrilinear::UpdateAttachment> driver = new osgTrilinear::UpdateAttachment;
+    driver->setHost(find.rig.get());
+    driver->setAnchors(osgTrilinear::placement::alongPolyline(*find.rig, back, 8));
     const int spheres = 8;
     const double length = 0.6 * h, w = length / spheres;
-    a->setThickness(w);
-    a->setWidth(w);
+    driver->setThickness(w);
+    driver->setWidth(w);
+    osg::ref_ptr<osgTrilinear::DeformationGrid> a = new osgTrilinear::DeformationGrid;
+    a->setUpdateCallback(driver.get());
     a->setDomain(osg::BoundingBoxd(0.0, -0.5 * w, 0.0, length, 0.5 * w, w));
     a->addChild(figure::makeChain(spheres, length).get());
     osg::ref_ptr<osg::Group> root = new osg::Group;

@@ -194,8 +194,8 @@ TEST(StagedEvaluationGLTest, EveryDeformationClassTakesTheSinglePushCullStep)
     {
         // One of each class, non-linear, nested in each other with a matrix in between.
         osg::ref_ptr<osg::Group> grid = outerGrid();
-        // No host: its grid is set directly, through the DeformationGrid interface (an
-        // Attachment refuses grid edits of its own; no refresh overwrites them without a host).
+        // No host: its grid is set directly, through the DeformationGrid interface (no refresh
+        // overwrites the edits without a host).
         osg::ref_ptr<Attachment> attachment = new Attachment;
         DeformationGrid& asGrid = *attachment;
         asGrid.setResolution(2, 1, 1);
