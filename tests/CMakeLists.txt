@@ -150,7 +150,7 @@ gtest_discover_tests(osgTrilinearAttachmentGLTest DISCOVERY_TIMEOUT 60
 # Attachments and anchors through the serializer plugin (found with OSG_LIBRARY_PATH).
 if(OSGTRILINEAR_BUILD_PLUGINS)
     add_executable(osgTrilinearAttachmentSerializerTest attachment/AttachmentSerializerTest.cpp
-        attachment/UpdateAttachmentSerializerTest.cpp)
+        attachment/AttachmentSerializerTestUtil.h attachment/UpdateAttachmentSerializerTest.cpp)
     target_link_libraries(osgTrilinearAttachmentSerializerTest PRIVATE
         osgTrilinear::Attachment GTest::gtest_main)
     target_compile_definitions(osgTrilinearAttachmentSerializerTest PRIVATE

@@ -2,7 +2,7 @@
 // Attachments and anchors through the serializer plugin (.osgt, .osgb, .osgx): every property
 // read back, the host shared with the scene (one object, referenced by its unique ID), and the
 // grid rebuilt from the read anchors equal to the original.
-#include "AttachmentTestUtil.h"
+#include "AttachmentSerializerTestUtil.h"
 
 #include <osgTrilinear/Attachment>
 
@@ -34,14 +34,7 @@ osg::ref_ptr<osg::Group> makeScene(bool hostFirst)
     osg::ref_ptr<Attachment> a = new Attachment;
     a->setName("patch");
     a->setHost(host.get());
-    std::vector<osg::ref_ptr<Anchor>> anchors;
-    for (unsigned int n = 0; n < 6; ++n)
-    {
-        const unsigned int v = 10 + n;
-        anchors.push_back(new Anchor(v, v + 1, v + 10, osg::Vec3d(0.1234567890123, 1.0 / 3.0, 0.5),
-                                     osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0)));
-    }
-    a->setAnchors(3, 2, anchors);
+    a->setAnchors(3, 2, patchAnchors());
     a->setThickness(-0.3333333333333333);
     a->setOffset(0.0123456789012345);
     a->setWidth(0.7);
@@ -62,20 +55,7 @@ osg::ref_ptr<osg::Group> makeScene(bool hostFirst)
 
 Attachment* attachmentOf(osg::Node* root)
 {
-    osg::Group* g = root ? root->asGroup() : nullptr;
-    for (unsigned int i = 0; g && i < g->getNumChildren(); ++i)
-        if (auto* a = dynamic_cast<Attachment*>(g->getChild(i)))
-            return a;
-    return nullptr;
-}
-
-osg::Geometry* geometryOf(osg::Node* root)
-{
-    osg::Group* g = root->asGroup();
-    for (unsigned int i = 0; i < g->getNumChildren(); ++i)
-        if (osg::Geode* geode = g->getChild(i)->asGeode())
-            return geode->getDrawable(0)->asGeometry();
-    return nullptr;
+    return childOf<Attachment>(root);
 }
 
 } // namespace
@@ -154,17 +134,6 @@ TEST(AttachmentSerializerTest, DefaultsAreNotWrittenAndReadBack)
 namespace
 {
 
-std::string readWhole(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void writeWhole(const std::string& path, const std::string& text)
-{
-    std::ofstream(path, std::ios::binary) << text;
-}
-
 // Replaces the first line of text that starts (after indentation) with key by replacement.
 std::string withLine(const std::string& text, const std::string& key, const std::string& line)
 {
@@ -184,12 +153,6 @@ std::string withLine(const std::string& text, const std::string& key, const std:
     EXPECT_TRUE(done) << "no line starting with " << key;
     return out;
 }
-
-struct Warnings : public osg::NotifyHandler
-{
-    void notify(osg::NotifySeverity, const char* message) override { text += message; }
-    std::string text;
-};
 
 } // namespace
 
@@ -265,56 +228,36 @@ TEST(AttachmentSerializerTest, BadAttachmentAndAnchorFilesFailWithAMessage)
     ASSERT_TRUE(osgDB::readRefNodeFile("attachment_valid.osgt").valid());
     std::remove("attachment_valid.osgt");
 
-    struct Bad
-    {
-        const char* name;
-        std::string text;
-        const char* expected;
-    };
-    const std::vector<Bad> bad = {
-        {"thickness-zero", withLine(valid, "Thickness ", "Thickness 0"), "zero thickness"},
-        {"width-negative", withLine(valid, "Width ", "Width -1"), "width must be positive"},
-        {"offset-nan", withLine(valid, "Offset ", "Offset nan"), "not finite"},
-        {"anchors-zero-columns", withLine(valid, "Anchors ", "Anchors INLINE 0 2 {"),
-         "each side must be in"},
-        {"anchors-huge", withLine(valid, "Anchors ", "Anchors INLINE 4000000000 4000000000 {"),
-         "each side must be in"},
-        {"anchors-more-than-written", withLine(valid, "Anchors ", "Anchors INLINE 3 3 {"),
-         "anchor 6: '}' is not a vertex index"},
-        {"anchors-row-word", withLine(valid, "Anchors ", "Anchors INLINE 3 two {"),
-         "'two' is not a row count"},
-        {"anchors-negative-columns", withLine(valid, "Anchors ", "Anchors INLINE -3 2 {"),
-         "'-3' is not a column count"},
-        {"anchors-marker-unknown", withLine(valid, "Anchors ", "Anchors INLIN 3 2 {"),
-         "'INLIN' is neither INLINE nor a column count"},
-        {"anchor-vertex-word", withLine(valid, "10 11 20 ", "10 eleven 20 0.2 0.3 0.5 0 0.5 0.5"),
-         "'eleven' is not a vertex index"},
-        {"anchor-position-zero-sum", withLine(valid, "10 11 20 ", "10 11 20 0 0 0 0 0.5 0.5"),
-         "barycentric coordinates sum to zero"},
-        {"anchor-position-relative-zero-sum",
-         withLine(valid, "10 11 20 ", "10 11 20 1e20 -1e20 1 0 0.5 0.5"),
-         "barycentric coordinates sum to zero"},
-        {"anchor-tangent-inf", withLine(valid, "10 11 20 ", "10 11 20 0.2 0.3 0.5 inf 0 1"),
-         "anchor 0 (tangent point): a value is not finite"},
-        {"anchor-position-huge", withLine(valid, "10 11 20 ", "10 11 20 1e31 0.3 0.5 0 0.5 0.5"),
-         "beyond +-1e30"},
-        {"truncated", valid.substr(0, valid.find("12 13 22 ")), "Failed"},
-    };
-    for (const Bad& b : bad)
-    {
-        const std::string path = std::string("attachment_bad_") + b.name + ".osgt";
-        writeWhole(path, b.text);
-        osg::ref_ptr<Warnings> warnings = new Warnings;
-        osg::ref_ptr<osg::NotifyHandler> previous = osg::getNotifyHandler();
-        osg::setNotifyHandler(warnings.get());
-        osgDB::ReaderWriter::ReadResult rr =
-            osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
-        osg::setNotifyHandler(previous.get());
-        EXPECT_FALSE(rr.validNode()) << b.name << " read as a scene";
-        EXPECT_TRUE(warnings->text.find(b.expected) != std::string::npos ||
-                    rr.message().find(b.expected) != std::string::npos)
-            << b.name << ": expected '" << b.expected << "' in\n"
-            << warnings->text << "\nread result: " << rr.message();
-        std::remove(path.c_str());
-    }
+    expectReadsFail(
+        "attachment_bad_",
+        {
+            {"thickness-zero", withLine(valid, "Thickness ", "Thickness 0"), "zero thickness"},
+            {"width-negative", withLine(valid, "Width ", "Width -1"), "width must be positive"},
+            {"offset-nan", withLine(valid, "Offset ", "Offset nan"), "not finite"},
+            {"anchors-zero-columns", withLine(valid, "Anchors ", "Anchors INLINE 0 2 {"),
+             "each side must be in"},
+            {"anchors-huge", withLine(valid, "Anchors ", "Anchors INLINE 4000000000 4000000000 {"),
+             "each side must be in"},
+            {"anchors-more-than-written", withLine(valid, "Anchors ", "Anchors INLINE 3 3 {"),
+             "anchor 6: '}' is not a vertex index"},
+            {"anchors-row-word", withLine(valid, "Anchors ", "Anchors INLINE 3 two {"),
+             "'two' is not a row count"},
+            {"anchors-negative-columns", withLine(valid, "Anchors ", "Anchors INLINE -3 2 {"),
+             "'-3' is not a column count"},
+            {"anchors-marker-unknown", withLine(valid, "Anchors ", "Anchors INLIN 3 2 {"),
+             "'INLIN' is neither INLINE nor a column count"},
+            {"anchor-vertex-word",
+             withLine(valid, "10 11 20 ", "10 eleven 20 0.2 0.3 0.5 0 0.5 0.5"),
+             "'eleven' is not a vertex index"},
+            {"anchor-position-zero-sum", withLine(valid, "10 11 20 ", "10 11 20 0 0 0 0 0.5 0.5"),
+             "barycentric coordinates sum to zero"},
+            {"anchor-position-relative-zero-sum",
+             withLine(valid, "10 11 20 ", "10 11 20 1e20 -1e20 1 0 0.5 0.5"),
+             "barycentric coordinates sum to zero"},
+            {"anchor-tangent-inf", withLine(valid, "10 11 20 ", "10 11 20 0.2 0.3 0.5 inf 0 1"),
+             "anchor 0 (tangent point): a value is not finite"},
+            {"anchor-position-huge",
+             withLine(valid, "10 11 20 ", "10 11 20 1e31 0.3 0.5 0 0.5 0.5"), "beyond +-1e30"},
+            {"truncated", valid.substr(0, valid.find("12 13 22 ")), "Failed"},
+        });
 }

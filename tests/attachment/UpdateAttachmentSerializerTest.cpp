@@ -5,7 +5,7 @@
 // equal to the original; the committed Attachment files of today's format refresh to the grid the
 // anchors define (frames written out from the read host's vertices); bad driver files fail with a
 // message.
-#include "AttachmentTestUtil.h"
+#include "AttachmentSerializerTestUtil.h"
 
 #include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
@@ -42,14 +42,7 @@ osg::ref_ptr<osg::Group> makeDrivenScene(bool hostFirst)
     osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
     driver->setName("driver");
     driver->setHost(host.get());
-    std::vector<osg::ref_ptr<Anchor>> anchors;
-    for (unsigned int n = 0; n < 6; ++n)
-    {
-        const unsigned int v = 10 + n;
-        anchors.push_back(new Anchor(v, v + 1, v + 10, osg::Vec3d(0.1234567890123, 1.0 / 3.0, 0.5),
-                                     osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0)));
-    }
-    driver->setAnchors(3, 2, anchors);
+    driver->setAnchors(3, 2, patchAnchors());
     driver->setThickness(-0.3333333333333333);
     driver->setOffset(0.0123456789012345);
     driver->setWidth(0.7);
@@ -66,21 +59,6 @@ osg::ref_ptr<osg::Group> makeDrivenScene(bool hostFirst)
     return root;
 }
 
-template <class T> T* childOf(osg::Node* root)
-{
-    osg::Group* g = root ? root->asGroup() : nullptr;
-    for (unsigned int i = 0; g && i < g->getNumChildren(); ++i)
-        if (auto* c = dynamic_cast<T*>(g->getChild(i)))
-            return c;
-    return nullptr;
-}
-
-osg::Geometry* geometryOf(osg::Node* root)
-{
-    osg::Geode* geode = childOf<osg::Geode>(root);
-    return geode ? geode->getDrawable(0)->asGeometry() : nullptr;
-}
-
 std::vector<const LateHostCheck*> lateHostChecks(const osg::Node& node)
 {
     std::vector<const LateHostCheck*> checks;
@@ -88,12 +66,6 @@ std::vector<const LateHostCheck*> lateHostChecks(const osg::Node& node)
         if (auto* c = dynamic_cast<const LateHostCheck*>(cb))
             checks.push_back(c);
     return checks;
-}
-
-std::string readWhole(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 } // namespace
@@ -204,38 +176,20 @@ TEST(UpdateAttachmentSerializerTest, BadDriverFilesFailWithAMessage)
         return at == std::string::npos ? valid
                                        : valid.substr(0, at) + to + valid.substr(at + from.size());
     };
-    struct Bad
-    {
-        const char* name;
-        std::string text;
-        const char* expected;
-    };
-    const std::vector<Bad> bad = {
-        {"thickness-zero", replaced("Thickness -0.3", "Thickness 0 -0.3"),
-         "UpdateAttachment::Thickness: zero thickness"},
-        {"width-negative", replaced("Width 0.", "Width -0."),
-         "UpdateAttachment::Width: the width must be positive"},
-        {"offset-inf", replaced("Offset 0.0123", "Offset inf 0.0123"),
-         "UpdateAttachment::Offset: a value is not finite"},
-        {"anchors-huge", replaced("Anchors INLINE 3 2", "Anchors INLINE 3 4000000000"),
-         "UpdateAttachment::Anchors: 3 x 4000000000 anchors: each side must be in"},
-        {"anchors-more-than-written", replaced("Anchors INLINE 3 2", "Anchors INLINE 3 3"),
-         "UpdateAttachment::Anchors: anchor 6: '}' is not a vertex index"},
-        {"anchor-zero-sum", replaced("10 11 20 0.1", "10 11 20 0 0 0 0.1"),
-         "barycentric coordinates sum to zero"},
-    };
-    for (const Bad& b : bad)
-    {
-        const std::string path = std::string("driven_bad_") + b.name + ".osgt";
-        std::ofstream(path, std::ios::binary) << b.text;
-        NotifyCapture capture;
-        osgDB::ReaderWriter::ReadResult rr =
-            osgDB::Registry::instance()->readNode(path, osgDB::Registry::instance()->getOptions());
-        std::remove(path.c_str());
-        EXPECT_FALSE(rr.validNode()) << b.name << " read as a scene";
-        EXPECT_TRUE(capture.text.find(b.expected) != std::string::npos ||
-                    rr.message().find(b.expected) != std::string::npos)
-            << b.name << ": expected '" << b.expected << "' in\n"
-            << capture.text << "\nread result: " << rr.message();
-    }
+    expectReadsFail(
+        "driven_bad_",
+        {
+            {"thickness-zero", replaced("Thickness -0.3", "Thickness 0 -0.3"),
+             "UpdateAttachment::Thickness: zero thickness"},
+            {"width-negative", replaced("Width 0.", "Width -0."),
+             "UpdateAttachment::Width: the width must be positive"},
+            {"offset-inf", replaced("Offset 0.0123", "Offset inf 0.0123"),
+             "UpdateAttachment::Offset: a value is not finite"},
+            {"anchors-huge", replaced("Anchors INLINE 3 2", "Anchors INLINE 3 4000000000"),
+             "UpdateAttachment::Anchors: 3 x 4000000000 anchors: each side must be in"},
+            {"anchors-more-than-written", replaced("Anchors INLINE 3 2", "Anchors INLINE 3 3"),
+             "UpdateAttachment::Anchors: anchor 6: '}' is not a vertex index"},
+            {"anchor-zero-sum", replaced("10 11 20 0.1", "10 11 20 0 0 0 0.1"),
+             "barycentric coordinates sum to zero"},
+        });
 }
