@@ -72,11 +72,12 @@ double readbackError(const osgTrilinear::math::Grid& grid, const osg::Vec3Array&
     return worst;
 }
 
-} // namespace
-
-TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
+// The waving plane, animated; a strip of 6 anchors along y = 1 drives the grid: an Attachment's,
+// or a plain DeformationGrid's through an UpdateAttachment (whose late-host check is a cull
+// callback of the grid). The largest read-back error over 3 frames; moved: how far the attached
+// content moved.
+double readbackWorst(bool plainGrid, double& moved)
 {
-    // The waving plane, animated; a strip of 6 anchors along y = 1 drives the grid.
     osg::ref_ptr<osg::Group> root = new osg::Group;
     osg::ref_ptr<osg::Geometry> host = makePlane();
     osg::ref_ptr<WaveCallback> wave = new WaveCallback;
@@ -92,11 +93,26 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
         anchors.push_back(
             new Anchor(a, a + 1, a + n + 2, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
     }
-    osg::ref_ptr<Attachment> attachment = new Attachment;
-    attachment->setHost(host.get());
-    attachment->setAnchors(anchors);
-    attachment->setThickness(0.3);
-    attachment->setWidth(0.4);
+    osg::ref_ptr<DeformationGrid> attachment;
+    if (plainGrid)
+    {
+        osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
+        driver->setHost(host.get());
+        driver->setAnchors(anchors);
+        driver->setThickness(0.3);
+        driver->setWidth(0.4);
+        attachment = new DeformationGrid;
+        attachment->setUpdateCallback(driver.get());
+    }
+    else
+    {
+        osg::ref_ptr<Attachment> a = new Attachment;
+        a->setHost(host.get());
+        a->setAnchors(anchors);
+        a->setThickness(0.3);
+        a->setWidth(0.4);
+        attachment = a;
+    }
     const osg::BoundingBoxd domain(0.0, -0.2, 0.0, 3.0, 0.2, 0.3);
     attachment->setDomain(domain);
 
@@ -113,10 +129,13 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
     o.width = 16;
     o.height = 16;
     osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
-    ASSERT_TRUE(viewer->valid());
+    EXPECT_TRUE(viewer->valid());
+    if (!viewer->valid())
+        return 1e30;
     viewer->setSceneData(root.get());
 
-    double worst = 0.0, moved = 0.0;
+    double worst = 0.0;
+    moved = 0.0;
     std::vector<osg::Vec3d> first;
     for (int frame = 0; frame < 3; ++frame)
     {
@@ -125,7 +144,7 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
         // The exact reference: the control points from this frame's vertices.
         namespace m = osgTrilinear::math;
         m::Grid grid;
-        ASSERT_TRUE(m::Grid::create(m::IVec3(5, 1, 1),
+        EXPECT_TRUE(m::Grid::create(m::IVec3(5, 1, 1),
                                     m::Box(m::Vec3(domain.xMin(), domain.yMin(), domain.zMin()),
                                            m::Vec3(domain.xMax(), domain.yMax(), domain.zMax())),
                                     grid)
@@ -141,7 +160,7 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
                 {
                     const osg::Vec3d p =
                         f.origin + f.bitangent * ((j - 0.5) * 0.4) + f.normal * (k * 0.3);
-                    ASSERT_TRUE(grid.setPoint(q, j, k, m::Vec3(p.x(), p.y(), p.z())).ok());
+                    EXPECT_TRUE(grid.setPoint(q, j, k, m::Vec3(p.x(), p.y(), p.z())).ok());
                 }
         }
         std::vector<osg::Vec3d> got;
@@ -152,11 +171,22 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
             for (int i = 0; i < Size * Size; ++i)
                 moved = std::max(moved, (got[i] - first[i]).length());
     }
-    std::printf("attachment read-back: max position error %.3g over 3 frames (attached content "
+    std::printf("%s read-back: max position error %.3g over 3 frames (attached content "
                 "moved up to %.3g)\n",
-                worst, moved);
-    EXPECT_GT(moved, 0.05); // the host moves, the attachment with it
-    EXPECT_LE(worst, 5e-6);
+                plainGrid ? "driven grid" : "attachment", worst, moved);
+    return worst;
+}
+
+} // namespace
+
+TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
+{
+    for (bool plainGrid : {false, true})
+    {
+        double moved = 0.0;
+        EXPECT_LE(readbackWorst(plainGrid, moved), 5e-6) << plainGrid;
+        EXPECT_GT(moved, 0.05) << plainGrid; // the host moves, the attachment with it
+    }
 }
 
 namespace
