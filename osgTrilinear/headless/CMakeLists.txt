@@ -54,7 +54,8 @@ target_include_directories(osgTrilinearHeadless SYSTEM PUBLIC
     "$<BUILD_INTERFACE:${OPENSCENEGRAPH_INCLUDE_DIRS}>")
 target_include_directories(osgTrilinearHeadless SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(osgTrilinearHeadless PUBLIC osgTrilinearGL
-    "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>" PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})
+    "$<BUILD_INTERFACE:${OSGVIEWER_LIBRARIES};${OSGGA_LIBRARIES};${OSG_LIBRARIES};${OSGUTIL_LIBRARIES};${OSGDB_LIBRARIES};${OPENTHREADS_LIBRARIES}>"
+    PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})
 if(gl_trampolines)
     # (in the installed package, the imported osgTrilinear::GL stands for the build's target)
     target_link_options(osgTrilinearHeadless INTERFACE

@@ -50,7 +50,7 @@ endif()
 run("build" ${CMAKE_COMMAND} --build ${project_build})
 
 # The executables must run against the installed libraries, not the build tree's.
-foreach(name osgtrilinear_install_math osgtrilinear_install_headless)
+foreach(name osgtrilinear_install_math osgtrilinear_install_headless osgtrilinear_install_parts)
     file(GLOB other ${project_build}/${name} ${project_build}/*/${name})
     run("run ${name}" ${other})
 endforeach()

@@ -22,3 +22,21 @@ target_link_libraries(osgtrilinear_install_math PRIVATE osgTrilinear::math)
 add_executable(osgtrilinear_install_headless headless.cpp)
 target_link_libraries(osgtrilinear_install_headless PRIVATE osgTrilinear::Headless
     osgTrilinear::osgTrilinear)
+
+# The lattice and attachment libraries through their own targets.
+add_executable(osgtrilinear_install_parts parts.cpp)
+target_link_libraries(osgtrilinear_install_parts PRIVATE osgTrilinear::Lattice
+    osgTrilinear::Attachment)
+
+# Each target brings the OpenSceneGraph libraries its library uses, not every one found: the
+# nodes osg, osgUtil and osgDB (and OpenThreads), never osgViewer, osgGA or osgAnimation.
+get_target_property(core_links osgTrilinear::osgTrilinear INTERFACE_LINK_LIBRARIES)
+foreach(lib osgViewer osgGA osgAnimation)
+    if(core_links MATCHES "lib${lib}[.]")
+        message(FATAL_ERROR "osgTrilinear::osgTrilinear links ${lib}: ${core_links}")
+    endif()
+endforeach()
+get_target_property(attachment_links osgTrilinear::Attachment INTERFACE_LINK_LIBRARIES)
+if(NOT attachment_links MATCHES "libosgAnimation[.]")
+    message(FATAL_ERROR "osgTrilinear::Attachment does not bring osgAnimation: ${attachment_links}")
+endif()
