@@ -1,5 +1,5 @@
-// Application programs below a non-linear deformation: the vertex-shader rewrite that makes a
-// program written for plain OpenSceneGraph deform, and the cache of the derived programs
+// Application programs below a non-linear deformation: the cache of the programs derived from
+// them with their vertex shaders rewritten (state/ShaderRewrite.h), and the shared shaders
 // (internal; the public entry is getDeformingProgram() in <osgTrilinear/Shaders>).
 #pragma once
 
@@ -12,25 +12,6 @@
 namespace osgTrilinear
 {
 
-/** The result of rewriting one vertex shader's source. */
-struct ShaderRewrite
-{
-    bool ok = false;
-    std::string source;       ///< the rewritten source (valid when ok)
-    std::string reason;       ///< why it cannot be adapted (when !ok)
-    bool definesMain = false; ///< the shader holds main()
-    bool transforms = false;  ///< it uses a model-view(-projection) matrix or ftransform()
-};
-
-/**
- * Rewrites a vertex shader written for plain OpenSceneGraph so that, where the define
- * OSGTRILINEAR_DEFORM is set, its model-view, projection, model-view-projection and normal
- * matrices (gl_ and osg_ names) and ftransform() are the deformation's local affine map at the
- * vertex; elsewhere the text means what it meant. main() is renamed and called twice by a new
- * main() (see shaders/osgTrilinear_adapter.glsl). gl_Vertex is left alone.
- */
-ShaderRewrite rewriteVertexShader(const std::string& source, const std::string& name);
-
 /**
  * The program to draw an application's program with below a non-linear deformation: the program
  * itself when its vertex shaders call the nodekit's functions, a derived program (cached per
@@ -40,10 +21,6 @@ ShaderRewrite rewriteVertexShader(const std::string& source, const std::string& 
  */
 osg::Program* deformingProgram(const osg::Program& program, DeformationNode::EvaluationMode mode,
                                std::string* reason);
-
-/** True when one of the program's vertex shaders calls or is one of the nodekit's functions
- *  (addDeformationShaders(), the default program, a derived program). */
-bool isDeformationAware(const osg::Program& program);
 
 /** Releases (or resizes) the GL objects of every derived program and of the shaders they share:
  *  derived programs live beyond the scene that used them, and a context created later under the

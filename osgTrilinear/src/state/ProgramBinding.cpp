@@ -4,6 +4,7 @@
 
 #include "Fnv1a.h"
 #include "state/ProgramAdapter.h"
+#include "state/ShaderRewrite.h"
 
 #include <osgTrilinear/Shaders>
 
