@@ -304,13 +304,21 @@ void printCullFigures(const Config& cfg, const HelixScene& scene,
     std::printf("| composition per object, first frame ((GN) first - steady) / %d | %.2f us | %u "
                 "compositions |\n",
                 count, perObjectFirst, variants[GridN].first.compositions);
+    const double firstOverMatrices =
+        (variants[GridN].first.cullMs - variants[0].first.cullMs) / double(count) * 1000.0;
+    std::printf("| first frame per object against the matrices' first frame ((GN) first - (M) "
+                "first) / %d | %.2f us | goal <= 20 us: %s |\n",
+                count, firstOverMatrices, firstOverMatrices <= 20.0 ? "met" : "NOT met");
     std::printf("| recomposition per object, all %zu changed ((GN) frame - steady) / %d | %.2f us "
                 "| median of %zu frames, %.2f ms cull, %u compositions per frame |\n",
                 scene.nonLinearNodes.size(), count, perObjectRecompose, run.recomposeCull.size(),
                 median(run.recomposeCull), run.recompositions);
-    std::printf("| compositions during the %d steady frames of all rows | %u | 0 expected |\n\n",
+    // The rounds interleave the variants (a Switch), so each row comes back after the others'
+    // frames with its paths hidden: these are the comebacks.
+    std::printf("| compositions during the %d steady frames of all rows, each row hidden during "
+                "the other rows' frames between its rounds | %u | goal 0 on comeback: %s |\n\n",
                 cfg.cullRounds * (cfg.cullFramesPerRound + 1) * int(variants.size()),
-                run.steady.compositions);
+                run.steady.compositions, run.steady.compositions == 0 ? "met" : "NOT met");
     for (const Variant& v : variants)
         if (v.countsDiffer)
             std::printf("WARNING: the drawable count of %s varied between frames\n", v.key.c_str());
