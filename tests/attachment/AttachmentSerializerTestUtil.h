@@ -32,6 +32,27 @@ inline std::vector<osg::ref_ptr<osgTrilinear::Anchor>> patchAnchors()
     return anchors;
 }
 
+/** The grid of a 3 x 2 patch of anchors on a host (frames written out by referenceFrame() from
+ *  the host's vertex array): point (i, j, k) = origin + (offset + k * thickness) * normal of
+ *  anchor i + 3 j, x fastest. */
+inline std::vector<osg::Vec3d>
+patchPoints(const osg::Geometry& host,
+            const std::vector<osg::ref_ptr<osgTrilinear::Anchor>>& anchors, double offset,
+            double thickness)
+{
+    const auto& v = *static_cast<const osg::Vec3Array*>(host.getVertexArray());
+    std::vector<osg::Vec3d> points;
+    for (int k = 0; k <= 1; ++k)
+        for (const osg::ref_ptr<osgTrilinear::Anchor>& a : anchors)
+        {
+            const osgTrilinear::AnchorFrame f = referenceFrame(
+                osg::Vec3d(v[a->getVertex(0)]), osg::Vec3d(v[a->getVertex(1)]),
+                osg::Vec3d(v[a->getVertex(2)]), a->getPosition(), a->getTangentPoint());
+            points.push_back(f.origin + f.normal * (offset + k * thickness));
+        }
+    return points;
+}
+
 /** The first child of root (a group) that is a T, or null. */
 template <class T> T* childOf(osg::Node* root)
 {

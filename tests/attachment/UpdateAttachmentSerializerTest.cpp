@@ -2,9 +2,9 @@
 // A plain DeformationGrid driven by an UpdateAttachment through the serializer plugin (.osgt,
 // .osgb, .osgx): the driver read back as the grid's update callback with every property, the host
 // shared with the scene, the late-host check taken over rather than doubled, and the grid rebuilt
-// equal to the original; the committed Attachment files of today's format refresh to the grid the
-// anchors define (frames written out from the read host's vertices); bad driver files fail with a
-// message.
+// equal to the original; the committed Attachment files written before the driver and the
+// committed driven-grid files refresh to the grid the anchors define (frames written out from the
+// read host's vertices); bad driver files fail with a message.
 #include "AttachmentSerializerTestUtil.h"
 
 #include <osgTrilinear/Attachment>
@@ -128,10 +128,9 @@ TEST(UpdateAttachmentSerializerTest, ADrivenGridRoundTripsWithItsDriverAndItsChe
 TEST(UpdateAttachmentSerializerTest, CommittedAttachmentSamplesRefreshToTheAnchorsGrid)
 {
     // The samples of AttachmentSerializerTest.CommittedSamplesOfBothAnchorFormsRead (written
-    // before the driver, with the identity grid in them): read and updated, the grid is the one
-    // their anchors define, from frames written out here on the read host's vertices: a 3 x 2
-    // patch, so point (i, j, k) = origin + (offset + k * thickness) * normal of anchor i + 3 j,
-    // offset 0.0123456789012345, thickness -1/3 (the sample's values).
+    // before the driver, with the identity grid in them; that test checks the anchors read):
+    // read and updated, the grid is the one their anchors define on the read host, offset
+    // 0.0123456789012345 and thickness -1/3 (the sample's values).
     for (const char* form : {"nested", "inline"})
         for (const char* ext : {"osgt", "osgb", "osgx"})
         {
@@ -142,24 +141,69 @@ TEST(UpdateAttachmentSerializerTest, CommittedAttachmentSamplesRefreshToTheAncho
             Attachment* a = childOf<Attachment>(read.get());
             ASSERT_NE(a, nullptr) << path;
             ASSERT_NE(a->getHost(), nullptr) << path;
+            ASSERT_EQ(a->getAnchors().size(), 6u) << path;
             EXPECT_EQ(a->getUpdateCallback(), nullptr) << path; // the driver is the node's own
             update(read.get(), 1, 0.0);
             ASSERT_EQ(a->getRebuildCount(), 1u) << path;
-            const auto& v = *static_cast<const osg::Vec3Array*>(a->getHost()->getVertexArray());
-            std::vector<osg::Vec3d> expected;
-            for (int k = 0; k <= 1; ++k)
-                for (unsigned int n = 0; n < 6; ++n)
-                {
-                    const AnchorFrame f =
-                        referenceFrame(osg::Vec3d(v[n]), osg::Vec3d(v[n + 1]), osg::Vec3d(v[n + 6]),
-                                       osg::Vec3d(0.125 * n, 1.0 / 3.0, 0.5),
-                                       osg::Vec3d(0.0, 2.0 / 7.0, 5.0 / 7.0 + n));
-                    expected.push_back(f.origin +
-                                       f.normal * (0.0123456789012345 - k * (1.0 / 3.0)));
-                }
             EXPECT_EQ(a->getResolution(), osg::Vec3i(2, 1, 1)) << path;
-            EXPECT_LE(maxDistance(a->getControlPoints(), expected), 1e-12) << path;
+            EXPECT_LE(
+                maxDistance(a->getControlPoints(), patchPoints(*a->getHost(), a->getAnchors(),
+                                                               0.0123456789012345, -1.0 / 3.0)),
+                1e-12)
+                << path;
         }
+}
+
+TEST(UpdateAttachmentSerializerTest, CommittedDrivenGridSamplesReadAndRefreshAsWritten)
+{
+    // tests/data/plugins/v1/driven-grid.* hold the host makePlane(8, 4) in a Geode, then a
+    // DeformationGrid "driven" (domain -1 -2 -3 to 1 2 3) driven by an UpdateAttachment "driver"
+    // of patchAnchors() (3 x 2), thickness -1/3, offset 0.0123456789012345, width 0.7, host
+    // transforms not followed, written after one update: with its LateHostCheck and the grid of
+    // that refresh.
+    for (const char* ext : {"osgt", "osgb", "osgx"})
+    {
+        const std::string path =
+            std::string(OSGTRILINEAR_TEST_DATA_DIR) + "/plugins/v1/driven-grid." + ext;
+        osg::ref_ptr<osg::Node> read = osgDB::readRefNodeFile(path);
+        ASSERT_TRUE(read.valid()) << path;
+        DeformationGrid* g = childOf<DeformationGrid>(read.get());
+        ASSERT_NE(g, nullptr) << path;
+        EXPECT_EQ(g->getName(), "driven");
+        EXPECT_EQ(g->getDomain(), osg::BoundingBoxd(-1.0, -2.0, -3.0, 1.0, 2.0, 3.0)) << path;
+        auto* d = dynamic_cast<UpdateAttachment*>(g->getUpdateCallback());
+        ASSERT_NE(d, nullptr) << path;
+        EXPECT_EQ(d->getName(), "driver");
+        ASSERT_NE(d->getHost(), nullptr) << path;
+        EXPECT_EQ(d->getHost(), geometryOf(read.get())) << path;
+        const std::vector<osg::ref_ptr<Anchor>> expected = patchAnchors();
+        ASSERT_EQ(d->getNumColumns(), 3u) << path;
+        ASSERT_EQ(d->getNumRows(), 2u) << path;
+        for (std::size_t n = 0; n < expected.size(); ++n)
+        {
+            for (unsigned int v = 0; v < 3; ++v)
+                EXPECT_EQ(d->getAnchors()[n]->getVertex(v), expected[n]->getVertex(v)) << path;
+            EXPECT_EQ(d->getAnchors()[n]->getPosition(), expected[n]->getPosition()) << path;
+            EXPECT_EQ(d->getAnchors()[n]->getTangentPoint(), expected[n]->getTangentPoint())
+                << path;
+        }
+        EXPECT_EQ(d->getThickness(), -0.3333333333333333) << path;
+        EXPECT_EQ(d->getOffset(), 0.0123456789012345) << path;
+        EXPECT_EQ(d->getWidth(), 0.7) << path;
+        EXPECT_FALSE(d->getFollowHostTransforms()) << path;
+        ASSERT_EQ(lateHostChecks(*g).size(), 1u) << path;
+        // The grid as written, and as refreshed now: both the anchors' grid.
+        const std::vector<osg::Vec3d> written = g->getControlPoints();
+        const std::vector<osg::Vec3d> oracle =
+            patchPoints(*d->getHost(), expected, 0.0123456789012345, -1.0 / 3.0);
+        EXPECT_LE(maxDistance(written, oracle), 1e-12) << path;
+        update(read.get(), 1, 0.0);
+        EXPECT_EQ(d->getRebuildCount(), 1u) << path;
+        EXPECT_EQ(g->getResolution(), osg::Vec3i(2, 1, 1)) << path;
+        EXPECT_EQ(g->getControlPoints(), written) << path;
+        ASSERT_EQ(lateHostChecks(*g).size(), 1u) << path;
+        EXPECT_EQ(lateHostChecks(*g)[0]->getDriver(), d) << path;
+    }
 }
 
 TEST(UpdateAttachmentSerializerTest, BadDriverFilesFailWithAMessage)
