@@ -21,7 +21,8 @@ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build build-fuzz --target osgTrilinearSerializerFuzzer
 mkdir -p build-fuzz/corpus build-fuzz/artifacts build-fuzz/template-seeds
 export OSGTRILINEAR_FUZZ_TEMPLATE_SEEDS=build-fuzz/template-seeds
-inputs=(build-fuzz/corpus build-fuzz/template-seeds tests/data/plugins/v0 tests/data/plugins/bad)
+inputs=(build-fuzz/corpus build-fuzz/template-seeds tests/data/plugins/v0 tests/data/plugins/v1
+    tests/data/plugins/bad)
 if [ -d "$seeds" ]; then
     inputs+=("$seeds")
 else
