@@ -72,6 +72,35 @@ double readbackError(const osgTrilinear::math::Grid& grid, const osg::Vec3Array&
     return worst;
 }
 
+// A grid on anchors of host, thickness and width set: a plain DeformationGrid driven by an
+// UpdateAttachment, or an Attachment.
+template <class T>
+void setUp(T& driver, osg::Geometry* host, const std::vector<osg::ref_ptr<Anchor>>& anchors,
+           double thickness, double width)
+{
+    driver.setHost(host);
+    driver.setAnchors(anchors);
+    driver.setThickness(thickness);
+    driver.setWidth(width);
+}
+
+osg::ref_ptr<DeformationGrid> makeAttached(bool plainGrid, osg::Geometry* host,
+                                           const std::vector<osg::ref_ptr<Anchor>>& anchors,
+                                           double thickness, double width)
+{
+    if (!plainGrid)
+    {
+        osg::ref_ptr<Attachment> attachment = new Attachment;
+        setUp(*attachment, host, anchors, thickness, width);
+        return attachment;
+    }
+    osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
+    setUp(*driver, host, anchors, thickness, width);
+    osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
+    grid->setUpdateCallback(driver.get());
+    return grid;
+}
+
 // The waving plane, animated; a strip of 6 anchors along y = 1 drives the grid: an Attachment's,
 // or a plain DeformationGrid's through an UpdateAttachment (whose late-host check is a cull
 // callback of the grid). The largest read-back error over 3 frames; moved: how far the attached
@@ -93,26 +122,8 @@ double readbackWorst(bool plainGrid, double& moved)
         anchors.push_back(
             new Anchor(a, a + 1, a + n + 2, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
     }
-    osg::ref_ptr<DeformationGrid> attachment;
-    if (plainGrid)
-    {
-        osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
-        driver->setHost(host.get());
-        driver->setAnchors(anchors);
-        driver->setThickness(0.3);
-        driver->setWidth(0.4);
-        attachment = new DeformationGrid;
-        attachment->setUpdateCallback(driver.get());
-    }
-    else
-    {
-        osg::ref_ptr<Attachment> a = new Attachment;
-        a->setHost(host.get());
-        a->setAnchors(anchors);
-        a->setThickness(0.3);
-        a->setWidth(0.4);
-        attachment = a;
-    }
+    osg::ref_ptr<DeformationGrid> attachment =
+        makeAttached(plainGrid, host.get(), anchors, 0.3, 0.4);
     const osg::BoundingBoxd domain(0.0, -0.2, 0.0, 3.0, 0.2, 0.3);
     attachment->setDomain(domain);
 
@@ -212,22 +223,7 @@ struct OrderScene
             anchors.push_back(
                 new Anchor(a, a + 1, a + 18, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
         }
-        osg::ref_ptr<DeformationGrid> grid;
-        if (plainGrid)
-        {
-            osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
-            driver->setHost(host.get());
-            driver->setAnchors(anchors);
-            grid = new DeformationGrid;
-            grid->setUpdateCallback(driver.get());
-        }
-        else
-        {
-            osg::ref_ptr<Attachment> attachment = new Attachment;
-            attachment->setHost(host.get());
-            attachment->setAnchors(anchors);
-            grid = attachment;
-        }
+        osg::ref_ptr<DeformationGrid> grid = makeAttached(plainGrid, host.get(), anchors, 1.0, 1.0);
         grid->setName("strip");
         osg::ref_ptr<osg::Geode> content = new osg::Geode;
         content->addDrawable(makePlane(4, 2).get());
