@@ -38,6 +38,7 @@ add_executable(osgTrilinearAttachmentTest
     attachment/AttachmentTestUtil.h
     attachment/AnchorTest.cpp
     attachment/AttachmentTest.cpp
+    attachment/UpdateAttachmentTest.cpp
     attachment/RigHostTest.cpp
     attachment/PlacementTest.cpp
 )
@@ -67,6 +68,7 @@ target_link_libraries(osgTrilinearOracleSupport PUBLIC
 add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
     headless/RepeatedRenderGLTest.cpp
+    headless/ReplacedGeometryGLTest.cpp
 )
 target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
@@ -147,7 +149,8 @@ gtest_discover_tests(osgTrilinearAttachmentGLTest DISCOVERY_TIMEOUT 60
 
 # Attachments and anchors through the serializer plugin (found with OSG_LIBRARY_PATH).
 if(OSGTRILINEAR_BUILD_PLUGINS)
-    add_executable(osgTrilinearAttachmentSerializerTest attachment/AttachmentSerializerTest.cpp)
+    add_executable(osgTrilinearAttachmentSerializerTest attachment/AttachmentSerializerTest.cpp
+        attachment/AttachmentSerializerTestUtil.h attachment/UpdateAttachmentSerializerTest.cpp)
     target_link_libraries(osgTrilinearAttachmentSerializerTest PRIVATE
         osgTrilinear::Attachment GTest::gtest_main)
     target_compile_definitions(osgTrilinearAttachmentSerializerTest PRIVATE
@@ -284,9 +287,3 @@ add_executable(osgTrilinearRandomGLTest random/DifferentialGLTest.cpp)
 target_link_libraries(osgTrilinearRandomGLTest PRIVATE osgTrilinearRandomSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearRandomGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
-# Its failing cases the nodekit does not pass yet: apart, and left out of CI (-LE known-failure).
-add_executable(osgTrilinearRandomKnownFailureGLTest random/DifferentialKnownFailureGLTest.cpp)
-target_link_libraries(osgTrilinearRandomKnownFailureGLTest PRIVATE
-    osgTrilinearRandomSupport GTest::gtest_main)
-gtest_discover_tests(osgTrilinearRandomKnownFailureGLTest DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}" LABELS known-failure)

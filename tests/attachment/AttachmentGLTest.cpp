@@ -5,8 +5,10 @@
 #include "AttachmentTestUtil.h"
 
 #include <osgTrilinear/Attachment>
+#include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
+#include <osgTrilinear/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
 
 #include <support/VertexReadback.h>
@@ -70,11 +72,41 @@ double readbackError(const osgTrilinear::math::Grid& grid, const osg::Vec3Array&
     return worst;
 }
 
-} // namespace
-
-TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
+// A grid on anchors of host, thickness and width set: a plain DeformationGrid driven by an
+// UpdateAttachment, or an Attachment.
+template <class T>
+void setUp(T& driver, osg::Geometry* host, const std::vector<osg::ref_ptr<Anchor>>& anchors,
+           double thickness, double width)
 {
-    // The waving plane, animated; a strip of 6 anchors along y = 1 drives the grid.
+    driver.setHost(host);
+    driver.setAnchors(anchors);
+    driver.setThickness(thickness);
+    driver.setWidth(width);
+}
+
+osg::ref_ptr<DeformationGrid> makeAttached(bool plainGrid, osg::Geometry* host,
+                                           const std::vector<osg::ref_ptr<Anchor>>& anchors,
+                                           double thickness, double width)
+{
+    if (!plainGrid)
+    {
+        osg::ref_ptr<Attachment> attachment = new Attachment;
+        setUp(*attachment, host, anchors, thickness, width);
+        return attachment;
+    }
+    osg::ref_ptr<UpdateAttachment> driver = new UpdateAttachment;
+    setUp(*driver, host, anchors, thickness, width);
+    osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
+    grid->setUpdateCallback(driver.get());
+    return grid;
+}
+
+// The waving plane, animated; a strip of 6 anchors along y = 1 drives the grid: an Attachment's,
+// or a plain DeformationGrid's through an UpdateAttachment (whose late-host check is a cull
+// callback of the grid). The largest read-back error over 3 frames; moved: how far the attached
+// content moved.
+double readbackWorst(bool plainGrid, double& moved)
+{
     osg::ref_ptr<osg::Group> root = new osg::Group;
     osg::ref_ptr<osg::Geometry> host = makePlane();
     osg::ref_ptr<WaveCallback> wave = new WaveCallback;
@@ -90,11 +122,8 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
         anchors.push_back(
             new Anchor(a, a + 1, a + n + 2, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
     }
-    osg::ref_ptr<Attachment> attachment = new Attachment;
-    attachment->setHost(host.get());
-    attachment->setAnchors(anchors);
-    attachment->setThickness(0.3);
-    attachment->setWidth(0.4);
+    osg::ref_ptr<DeformationGrid> attachment =
+        makeAttached(plainGrid, host.get(), anchors, 0.3, 0.4);
     const osg::BoundingBoxd domain(0.0, -0.2, 0.0, 3.0, 0.2, 0.3);
     attachment->setDomain(domain);
 
@@ -111,10 +140,13 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
     o.width = 16;
     o.height = 16;
     osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
-    ASSERT_TRUE(viewer->valid());
+    EXPECT_TRUE(viewer->valid());
+    if (!viewer->valid())
+        return 1e30;
     viewer->setSceneData(root.get());
 
-    double worst = 0.0, moved = 0.0;
+    double worst = 0.0;
+    moved = 0.0;
     std::vector<osg::Vec3d> first;
     for (int frame = 0; frame < 3; ++frame)
     {
@@ -123,7 +155,7 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
         // The exact reference: the control points from this frame's vertices.
         namespace m = osgTrilinear::math;
         m::Grid grid;
-        ASSERT_TRUE(m::Grid::create(m::IVec3(5, 1, 1),
+        EXPECT_TRUE(m::Grid::create(m::IVec3(5, 1, 1),
                                     m::Box(m::Vec3(domain.xMin(), domain.yMin(), domain.zMin()),
                                            m::Vec3(domain.xMax(), domain.yMax(), domain.zMax())),
                                     grid)
@@ -139,7 +171,7 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
                 {
                     const osg::Vec3d p =
                         f.origin + f.bitangent * ((j - 0.5) * 0.4) + f.normal * (k * 0.3);
-                    ASSERT_TRUE(grid.setPoint(q, j, k, m::Vec3(p.x(), p.y(), p.z())).ok());
+                    EXPECT_TRUE(grid.setPoint(q, j, k, m::Vec3(p.x(), p.y(), p.z())).ok());
                 }
         }
         std::vector<osg::Vec3d> got;
@@ -150,25 +182,36 @@ TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
             for (int i = 0; i < Size * Size; ++i)
                 moved = std::max(moved, (got[i] - first[i]).length());
     }
-    std::printf("attachment read-back: max position error %.3g over 3 frames (attached content "
+    std::printf("%s read-back: max position error %.3g over 3 frames (attached content "
                 "moved up to %.3g)\n",
-                worst, moved);
-    EXPECT_GT(moved, 0.05); // the host moves, the attachment with it
-    EXPECT_LE(worst, 5e-6);
+                plainGrid ? "driven grid" : "attachment", worst, moved);
+    return worst;
+}
+
+} // namespace
+
+TEST(AttachmentGLTest, DeformedPositionsMatchTheExactEvaluationFromTheAnchors)
+{
+    for (bool plainGrid : {false, true})
+    {
+        double moved = 0.0;
+        EXPECT_LE(readbackWorst(plainGrid, moved), 5e-6) << plainGrid;
+        EXPECT_GT(moved, 0.05) << plainGrid; // the host moves, the attachment with it
+    }
 }
 
 namespace
 {
 
-// The waving plane and a strip on it, the attachment placed after (or before) the host.
+// The waving plane and a strip on it, the attachment placed after (or before) the host: an
+// Attachment, or a plain DeformationGrid driven by an UpdateAttachment.
 struct OrderScene
 {
     osg::ref_ptr<osg::Group> root = new osg::Group;
     osg::ref_ptr<osg::Geometry> host = makePlane();
     osg::ref_ptr<WaveCallback> wave = new WaveCallback;
-    osg::ref_ptr<Attachment> attachment = new Attachment;
 
-    explicit OrderScene(bool attachmentFirst)
+    OrderScene(bool attachmentFirst, bool plainGrid)
     {
         host->setUpdateCallback(wave.get());
         osg::ref_ptr<osg::Geode> hostGeode = new osg::Geode;
@@ -180,13 +223,12 @@ struct OrderScene
             anchors.push_back(
                 new Anchor(a, a + 1, a + 18, osg::Vec3d(0.6, 0.3, 0.1), osg::Vec3d(0.1, 0.8, 0.1)));
         }
-        attachment->setName("strip");
-        attachment->setHost(host.get());
-        attachment->setAnchors(anchors);
+        osg::ref_ptr<DeformationGrid> grid = makeAttached(plainGrid, host.get(), anchors, 1.0, 1.0);
+        grid->setName("strip");
         osg::ref_ptr<osg::Geode> content = new osg::Geode;
         content->addDrawable(makePlane(4, 2).get());
-        attachment->addChild(content.get());
-        osg::Node* first = attachment.get();
+        grid->addChild(content.get());
+        osg::Node* first = grid.get();
         osg::Node* second = hostGeode.get();
         if (!attachmentFirst)
             std::swap(first, second);
@@ -195,9 +237,9 @@ struct OrderScene
     }
 };
 
-unsigned int lateWarnings(bool attachmentFirst)
+unsigned int lateWarnings(bool attachmentFirst, bool plainGrid)
 {
-    OrderScene scene(attachmentFirst);
+    OrderScene scene(attachmentFirst, plainGrid);
     RenderOptions o;
     o.width = 32;
     o.height = 32;
@@ -222,6 +264,13 @@ unsigned int lateWarnings(bool attachmentFirst)
 
 TEST(AttachmentGLTest, AnAttachmentBeforeItsHostWarnsOnceThatItFollowsAFrameLate)
 {
-    EXPECT_EQ(lateWarnings(false), 0u);
-    EXPECT_EQ(lateWarnings(true), 1u);
+    EXPECT_EQ(lateWarnings(false, false), 0u);
+    EXPECT_EQ(lateWarnings(true, false), 1u);
+}
+
+TEST(AttachmentGLTest, APlainGridDrivenBeforeItsHostWarnsOnceThatItFollowsAFrameLate)
+{
+    // The driver's LateHostCheck (a cull callback it adds at its first update) gives the warning.
+    EXPECT_EQ(lateWarnings(false, true), 0u);
+    EXPECT_EQ(lateWarnings(true, true), 1u);
 }

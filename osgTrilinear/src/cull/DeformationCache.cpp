@@ -285,8 +285,8 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
         std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame, reached);
         if (!entry->bakedFor(signature))
         {
-            previous = entry->setBaked(bakeChildren(node, resolveNormalMethod(cv.getNodePath())),
-                                       signature);
+            previous = entry->setBaked(
+                bakeChildrenForDrawing(node, resolveNormalMethod(cv.getNodePath())), signature);
             counters::countComposition();
         }
         baked = entry->baked();
