@@ -184,20 +184,10 @@ void printCullFigures(const Config& cfg, const HelixScene& scene,
 bool runCullBenchmark(const Config& cfg)
 {
     HelixScene scene = buildHelix(cfg);
-    osgTrilinear::RenderOptions options;
-    options.width = cfg.cullWidth;
-    options.height = cfg.cullHeight;
-    options.captureColor = false;
-    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
-    if (!viewer->valid())
-    {
-        std::fprintf(stderr, "error: no headless context\n");
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
+        makeHelixViewer(cfg, scene, osgViewer::ViewerBase::SingleThreaded);
+    if (!viewer)
         return false;
-    }
-    enableStats(*viewer);
-    // Home on the undeformed helix (the twist keeps it in the same cylinder).
-    viewer->setSceneData(scene.plain.get());
-    viewer->setViewMatrix(viewer->getCamera()->getViewMatrix());
     viewer->setSceneData(scene.sw.get());
 
     std::vector<Variant> variants = cullVariants();

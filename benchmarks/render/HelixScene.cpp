@@ -1,6 +1,7 @@
 #include "HelixScene.h"
 
 #include "BenchSupport.h"
+#include "FrameTiming.h"
 
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/math/Deformations>
@@ -94,6 +95,27 @@ HelixScene buildHelix(const Config& cfg)
     scene.sw->addChild(gridLinear.get());
     scene.sw->addChild(gridNonLinear.get());
     return scene;
+}
+
+osg::ref_ptr<osgTrilinear::HeadlessViewer>
+makeHelixViewer(const Config& cfg, const HelixScene& scene,
+                osgViewer::ViewerBase::ThreadingModel model)
+{
+    osgTrilinear::RenderOptions options;
+    options.width = cfg.cullWidth;
+    options.height = cfg.cullHeight;
+    options.captureColor = false;
+    options.threadingModel = model;
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
+    if (!viewer->valid())
+    {
+        std::fprintf(stderr, "error: no headless context\n");
+        return nullptr;
+    }
+    enableStats(*viewer);
+    viewer->setSceneData(scene.plain.get());
+    viewer->setViewMatrix(viewer->getCamera()->getViewMatrix());
+    return viewer;
 }
 
 } // namespace renderbench

@@ -4,6 +4,7 @@
 
 #include "RenderBenchmark.h"
 
+#include <osgTrilinear/Headless>
 #include <osgTrilinear/TrilinearTransform>
 
 #include <osg/Geometry>
@@ -87,5 +88,13 @@ struct HelixScene
 /** The helix of cfg.helixCount spheres in every variant, below the global twist grid where the
  *  variant says so. */
 HelixScene buildHelix(const Config& cfg);
+
+/** A headless viewer of the cull experiments (cfg's cull size, no read-back, camera stats on) in
+ *  a threading model, its view homed on the undeformed helix (the twist keeps it in the same
+ *  cylinder) and kept; null (said) when no context could be made. Its scene is then the
+ *  caller's. */
+osg::ref_ptr<osgTrilinear::HeadlessViewer>
+makeHelixViewer(const Config& cfg, const HelixScene& scene,
+                osgViewer::ViewerBase::ThreadingModel model);
 
 } // namespace renderbench

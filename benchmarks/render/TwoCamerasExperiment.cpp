@@ -16,7 +16,6 @@
 #include <osgTrilinear/Headless>
 
 #include <osg/Stats>
-#include <osg/Viewport>
 
 #include <OpenThreads/Thread>
 
@@ -60,31 +59,15 @@ struct Row
     unsigned int compositions = 0;
 };
 
-// A second camera on the master's context, drawn after it over the whole viewport with a view
-// turned a little about the line of sight (both see the whole helix), clearing depth only; the
-// capture (and the frame's wait for the draw) moves to it.
+// A second camera on the master's context with a view turned a little about the line of sight
+// (both see the whole helix), its cull timed as the master's.
 osg::Camera* addSlave(osgTrilinear::HeadlessViewer& viewer)
 {
-    osg::Camera* master = viewer.getCamera();
-    osg::ref_ptr<osg::Camera> slave = new osg::Camera;
-    slave->setGraphicsContext(master->getGraphicsContext());
-    slave->setViewport(new osg::Viewport(*master->getViewport()));
-    slave->setClearMask(GL_DEPTH_BUFFER_BIT);
-    slave->setDrawBuffer(master->getDrawBuffer());
-    slave->setReadBuffer(master->getReadBuffer());
-    slave->setRenderOrder(osg::Camera::POST_RENDER);
-    slave->setFinalDrawCallback(master->getFinalDrawCallback());
-    master->setFinalDrawCallback(nullptr);
-    viewer.getViewer()->addSlave(slave.get(), osg::Matrixd(),
-                                 osg::Matrixd::rotate(0.2, 0.0, 0.0, 1.0), true);
-    // (After addSlave(), which gives the camera stats of its own.)
+    osg::Camera* slave = viewer.addSlaveCamera(osg::Matrixd::rotate(0.2, 0.0, 0.0, 1.0));
     if (!slave->getStats())
         slave->setStats(new osg::Stats("slave camera"));
     slave->getStats()->collectStats("rendering", true);
-    // The threads are set up again, so that the slave gets a cull thread of its own.
-    viewer.getViewer()->stopThreading();
-    viewer.getViewer()->startThreading();
-    return slave.get();
+    return slave;
 }
 
 bool timeRow(osgTrilinear::HeadlessViewer& viewer, osg::Switch& sw, osg::Camera& slave, Row& row,
@@ -116,30 +99,24 @@ bool timeRow(osgTrilinear::HeadlessViewer& viewer, osg::Switch& sw, osg::Camera&
 bool runTwoCamerasBenchmark(const Config& cfg)
 {
     HelixScene scene = buildHelix(cfg);
-    osgTrilinear::RenderOptions options;
-    options.width = cfg.cullWidth;
-    options.height = cfg.cullHeight;
-    options.captureColor = false;
-    options.threadingModel = osgViewer::ViewerBase::CullThreadPerCameraDrawThreadPerContext;
-    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
-    if (!viewer->valid())
-    {
-        std::fprintf(stderr, "error: no headless context\n");
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
+        makeHelixViewer(cfg, scene, osgViewer::ViewerBase::CullThreadPerCameraDrawThreadPerContext);
+    if (!viewer)
         return false;
-    }
-    enableStats(*viewer);
-    viewer->setSceneData(scene.plain.get());
-    viewer->setViewMatrix(viewer->getCamera()->getViewMatrix());
     osg::Camera* slave = addSlave(*viewer);
     viewer->setSceneData(scene.sw.get());
 
     const int RowCount = 4;
-    Row rows[RowCount] = {
-        {"M1", "(M) plain MatrixTransforms, one camera (the slave's cull mask 0)", PlainM, false},
-        {"M2", "(M) plain MatrixTransforms, two cameras, each culled on its own thread", PlainM,
-         true},
-        {"GN1", "(GN) non-linear TrilinearTransforms, one camera", GridN, false},
-        {"GN2", "(GN) non-linear TrilinearTransforms, two cameras", GridN, true}};
+    const std::vector<double> none;
+    Row rows[RowCount] = {{"M1", "(M) plain MatrixTransforms, one camera (the slave's cull mask 0)",
+                           PlainM, false, none, none, none, none},
+                          {"M2",
+                           "(M) plain MatrixTransforms, two cameras, each culled on its own thread",
+                           PlainM, true, none, none, none, none},
+                          {"GN1", "(GN) non-linear TrilinearTransforms, one camera", GridN, false,
+                           none, none, none, none},
+                          {"GN2", "(GN) non-linear TrilinearTransforms, two cameras", GridN, true,
+                           none, none, none, none}};
     bool ok = true;
     for (unsigned int v : {unsigned(PlainM), unsigned(GridN)})
     {

@@ -135,22 +135,8 @@ osg::ref_ptr<HeadlessViewer> makeViewer(ViewerBase::ThreadingModel model, osg::N
     osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options(model));
     if (!viewer->valid())
         return viewer;
-    osg::Camera* master = viewer->getCamera();
-    osg::ref_ptr<osg::Camera> slave = new osg::Camera;
-    slave->setGraphicsContext(master->getGraphicsContext());
-    slave->setViewport(new osg::Viewport(*master->getViewport()));
-    slave->setClearMask(GL_DEPTH_BUFFER_BIT);
-    slave->setDrawBuffer(master->getDrawBuffer());
-    slave->setReadBuffer(master->getReadBuffer());
-    slave->setRenderOrder(osg::Camera::POST_RENDER);
-    slave->setFinalDrawCallback(master->getFinalDrawCallback());
-    master->setFinalDrawCallback(nullptr);
-    viewer->getViewer()->addSlave(
-        slave.get(), osg::Matrixd(),
-        osg::Matrixd::rotate(0.6, 0.0, 0.0, 1.0) * osg::Matrixd::translate(-0.7, 0.4, 0.0), true);
-    // The threads are set up again, so that the slave has a cull thread of its own too.
-    viewer->getViewer()->stopThreading();
-    viewer->getViewer()->startThreading();
+    viewer->addSlaveCamera(osg::Matrixd::rotate(0.6, 0.0, 0.0, 1.0) *
+                           osg::Matrixd::translate(-0.7, 0.4, 0.0));
     viewer->setSceneData(scene);
     return viewer;
 }

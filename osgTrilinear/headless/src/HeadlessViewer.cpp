@@ -6,6 +6,7 @@
 #include <osg/Notify>
 #include <osg/Texture>
 #include <osg/VertexArrayState>
+#include <osg/Viewport>
 #include <osgDB/DatabasePager>
 #include <osgDB/Registry>
 
@@ -217,6 +218,26 @@ void HeadlessViewer::setSceneData(osg::Node* node)
         pager->setUnrefImageDataAfterApplyPolicy(true, false);
     if (!_options.viewMatrix)
         home();
+}
+
+osg::Camera* HeadlessViewer::addSlaveCamera(const osg::Matrixd& viewOffset)
+{
+    if (!_valid)
+        return nullptr;
+    osg::Camera* master = getCamera();
+    osg::ref_ptr<osg::Camera> slave = new osg::Camera;
+    slave->setGraphicsContext(master->getGraphicsContext());
+    slave->setViewport(new osg::Viewport(*master->getViewport()));
+    slave->setClearMask(GL_DEPTH_BUFFER_BIT);
+    slave->setDrawBuffer(master->getDrawBuffer());
+    slave->setReadBuffer(master->getReadBuffer());
+    slave->setRenderOrder(osg::Camera::POST_RENDER);
+    slave->setFinalDrawCallback(_capture.get());
+    master->setFinalDrawCallback(nullptr);
+    _viewer->addSlave(slave.get(), osg::Matrixd(), viewOffset, true);
+    _viewer->stopThreading();
+    _viewer->startThreading();
+    return slave.get();
 }
 
 void HeadlessViewer::setViewMatrix(const osg::Matrixd& view)
