@@ -144,7 +144,10 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         entry = enterPath(node, cv, frame, above ? above->path : nullptr,
                           above ? above->outermost : nullptr, thread.reached, dropped);
         if (!entry)
+        {
+            _paths.stepDone();
             return; // no valid stage to draw with (warned)
+        }
         stateSet = entry->isNested() ? nestedStateSet(*entry, cv, above->defines, defines)
                                      : outermostStateSet(*entry, *_outer, node.getEvaluationMode(),
                                                          cv, frame, defines);
