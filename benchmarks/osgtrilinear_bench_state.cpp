@@ -1,5 +1,5 @@
 // The per-frame cost of following the fixed-function state below a deformation: the signature
-// of a subgraph's StateSets that DeformationCache takes at every cull of an outermost
+// of a subgraph's StateSets that NonLinearImplementation takes at every cull of an outermost
 // deformation (FixedFunctionState.cpp, compiled in), against mirroring the defines again, for
 // subgraphs of N nodes each with a StateSet (GL_LIGHTING, a Material, a texture and a TexGen on
 // unit 0, GL_NORMALIZE) and a Geometry without a colour array.

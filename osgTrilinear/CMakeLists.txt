@@ -63,7 +63,7 @@ set(OSGTRILINEAR_SOURCES
     src/nodes/PluginFolder.cpp
     src/nodes/SaveCheck.cpp
     # cull/: the cull step of non-linear deformations, one responsibility per file.
-    src/cull/DeformationCache.cpp
+    src/cull/NonLinearImplementation.cpp
     src/cull/PathCache.cpp
     src/cull/DeformationPath.cpp
     src/cull/InnerStage.cpp
@@ -79,7 +79,7 @@ set(OSGTRILINEAR_SOURCES
     # state/: the programs and the fixed-function state the deformed content draws with.
     src/state/Shaders.cpp
     src/state/FixedFunctionState.cpp
-    src/state/LightingState.cpp
+    src/state/ReachingState.cpp
     src/state/ProgramAdapter.cpp
     src/state/ProgramBinding.cpp
     src/state/ShaderRewrite.cpp

@@ -7,8 +7,8 @@
 
 #include "cull/Counters.h"
 #include "cull/GridTexture.h"
-#include "state/LightingState.h"
 #include "state/ProgramBinding.h"
+#include "state/ReachingState.h"
 
 #include <osg/Matrixd>
 #include <osg/Node>
@@ -82,8 +82,8 @@ private:
  *
  * A path is evaluated in at most two stages. The outer stage is the outermost non-linear
  * deformation on the path: its own grid, shared by every path below it (one texture per node,
- * see DeformationCache), carried to eye space by the model-view matrix at that node. The inner
- * stage maps this node's local space into the outermost deformation's local space: nothing on
+ * see NonLinearImplementation), carried to eye space by the model-view matrix at that node. The
+ * inner stage maps this node's local space into the outermost deformation's local space: nothing on
  * an outermost path, the linear transforms between and this node's grid otherwise, composed with
  * the inner stages of the non-linear deformations between (exact for one of them: a cuboid is
  * then eight points in a uniform; an error-bounded composition for more).
@@ -115,7 +115,7 @@ public:
     };
 
     /** An outermost path's StateSet for one view: the model-view matrix at the deformation, the
-     *  outer stage and the lighting state reaching it. */
+     *  outer stage and the fixed-function state reaching it. */
     struct ViewSlot
     {
         osg::ref_ptr<osg::StateSet> stateSet;
@@ -123,8 +123,8 @@ public:
         unsigned int outerGeneration = 0;     ///< the outer texture object that is set
         bool hasNested = false;               ///< the define of nested paths below is set
         unsigned int normalMethodStamp = ~0u; ///< the epoch its normal-method define is for
-        LightingState lighting;               ///< the lighting defines that are set
-        bool lightingSet = false;
+        ReachingState reaching;               ///< the fixed-function defines that are set
+        bool reachingSet = false;
         ProgramSlot program;            ///< the program it carries
         unsigned int pushedFrame = ~0u; ///< the frame it was last pushed in
     };

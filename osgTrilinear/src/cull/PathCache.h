@@ -79,15 +79,15 @@ struct ReachedCaches
  *
  * Locks (docs/ARCHITECTURE.md, "Threads and locks"): each cache has its own (mutex()), held by the
  * node's cull step while it finds and updates its path (the node's own state with it, see
- * DeformationCache) and by the sweep while it looks at the cache; culls of different nodes do
- * not wait for each other. The registry and the schedule have one lock (Registry::cullMutex()),
+ * NonLinearImplementation) and by the sweep while it looks at the cache; culls of different nodes
+ * do not wait for each other. The registry and the schedule have one lock (Registry::cullMutex()),
  * held briefly: by beginFrame() (the sweep: it takes each cache's lock in turn under it) and by
  * file(). The order is the registry's lock, then one cache's: a cull step never holds two cache
  * locks, nor takes the registry's under its own (what it reached is filed after), and nothing
  * is released under either lock (paths, CPU copies and parents that go are handed out to be
  * released after), since a node deleted there would take them again. Only the release and
- * resize of GL objects (DeformationCache) take the locks of the nodes in a CPU copy, under the
- * lock of the node that holds the copy. A nested path's step reads its parent's stage (origin,
+ * resize of GL objects (NonLinearImplementation) take the locks of the nodes in a CPU copy, under
+ * the lock of the node that holds the copy. A nested path's step reads its parent's stage (origin,
  * inner stage, version) without the parent's lock: a path's stage changes only in the first
  * cull step of a frame that reaches it (the graph changes between frames), and the thread's own
  * step on the parent took the parent's lock after that. find() and forEach() are called with

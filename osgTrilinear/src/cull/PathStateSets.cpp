@@ -3,7 +3,7 @@
 #include <osgTrilinear/Shaders>
 
 #include "cull/InnerStage.h"
-#include "state/LightingState.h"
+#include "state/ReachingState.h"
 
 #include <osgUtil/CullVisitor>
 
@@ -90,12 +90,12 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
     below.inner = nested ? 1 : 0;
     const unsigned int epoch = normalMethodEpoch();
     const osgUtil::StateGraph* reaching = cv.getCurrentStateGraph();
-    const LightingState lighting = resolveLighting(reaching);
+    const ReachingState reachingState = resolveReachingState(reaching);
 
     DeformationPath::ViewSlot* v = &view.slots.current();
     const bool upToDate = v->stateSet && v->outerGeneration == outer.getGeneration() &&
                           nested == v->hasNested && v->normalMethodStamp == epoch &&
-                          v->lightingSet && lighting == v->lighting &&
+                          v->reachingSet && reachingState == v->reaching &&
                           ProgramBinding::isBound(*v->stateSet, v->program, reaching, mode);
     if (!upToDate)
     {
@@ -126,11 +126,11 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
             v->hasNested = nested;
         }
         updateNormalMethod(entry, ss, v->normalMethodStamp);
-        if (!v->lightingSet || !(lighting == v->lighting))
+        if (!v->reachingSet || !(reachingState == v->reaching))
         {
-            applyLightingDefines(ss, lighting);
-            v->lighting = lighting;
-            v->lightingSet = true;
+            applyReachingStateDefines(ss, reachingState);
+            v->reaching = reachingState;
+            v->reachingSet = true;
         }
         // The default program, the application's own or one derived from it.
         ProgramBinding::bind(ss, v->program, reaching, mode, cv.getState());

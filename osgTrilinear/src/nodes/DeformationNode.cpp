@@ -3,7 +3,7 @@
 #include <osgTrilinear/Convert>
 #include <osgTrilinear/math/Bounds>
 
-#include "cull/DeformationCache.h"
+#include "cull/NonLinearImplementation.h"
 #include "cull/PathStateSets.h"
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -21,7 +21,7 @@ namespace osgTrilinear
 
 using namespace convert;
 
-DeformationNode::DeformationNode() : _cache(std::make_shared<DeformationCache>())
+DeformationNode::DeformationNode() : _nonLinear(std::make_shared<NonLinearImplementation>())
 {
     assignGrid(math::Grid());
 }
@@ -30,7 +30,7 @@ DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp&
     : osg::Transform(node, copyop), _grid(node._grid), _evaluationMode(node._evaluationMode),
       _normalMethod(node._normalMethod), _compositionTolerance(node._compositionTolerance),
       _maxCompositionResolution(node._maxCompositionResolution), _revision(node._revision),
-      _gridRevision(node._gridRevision), _cache(std::make_shared<DeformationCache>())
+      _gridRevision(node._gridRevision), _nonLinear(std::make_shared<NonLinearImplementation>())
 {
 }
 
@@ -376,10 +376,10 @@ void DeformationNode::accept(osg::NodeVisitor& nv)
     osgUtil::CullVisitor* cv = nv.getVisitorType() == osg::NodeVisitor::CULL_VISITOR && !isLinear()
                                    ? nv.asCullVisitor()
                                    : nullptr;
-    if (cv && _cache->usesGpu(*cv))
+    if (cv && _nonLinear->usesGpu(*cv))
     {
         // What CullVisitor::apply(osg::Transform&) does, less its model-view push: the
-        // deformation pushes the one its subgraph needs (DeformationCache::cull).
+        // deformation pushes the one its subgraph needs (NonLinearImplementation::cull).
         if (!cv->isCulled(*this))
         {
             cv->pushCurrentMask();
@@ -388,7 +388,7 @@ void DeformationNode::accept(osg::NodeVisitor& nv)
             if (osg::Callback* callback = getCullCallback())
                 callback->run(this, cv);
             else
-                _cache->cull(*this, *cv, true);
+                _nonLinear->cull(*this, *cv, true);
             if (getStateSet())
                 cv->popStateSet();
             cv->popCurrentMask();
@@ -405,7 +405,7 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
     {
         if (osgUtil::CullVisitor* cv = nv.asCullVisitor())
         {
-            _cache->cull(*this, *cv);
+            _nonLinear->cull(*this, *cv);
             return;
         }
     }
@@ -414,7 +414,7 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
         // Picking meets the deformed geometry (a CPU-deformed copy of the subgraph).
         if (osgUtil::IntersectionVisitor* iv = dynamic_cast<osgUtil::IntersectionVisitor*>(&nv))
         {
-            _cache->intersect(*this, *iv);
+            _nonLinear->intersect(*this, *iv);
             return;
         }
     }
@@ -423,19 +423,19 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
 
 void DeformationNode::dirtySubgraphState()
 {
-    _cache->dirtySubgraphState();
+    _nonLinear->dirtySubgraphState();
 }
 
 void DeformationNode::resizeGLObjectBuffers(unsigned int maxSize)
 {
     osg::Transform::resizeGLObjectBuffers(maxSize);
-    _cache->resizeGLObjectBuffers(maxSize);
+    _nonLinear->resizeGLObjectBuffers(maxSize);
 }
 
 void DeformationNode::releaseGLObjects(osg::State* state) const
 {
     osg::Transform::releaseGLObjects(state);
-    _cache->releaseGLObjects(state);
+    _nonLinear->releaseGLObjects(state);
 }
 
 } // namespace osgTrilinear

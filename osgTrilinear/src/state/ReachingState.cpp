@@ -1,4 +1,4 @@
-#include "state/LightingState.h"
+#include "state/ReachingState.h"
 
 #include <algorithm>
 #include <string>
@@ -20,7 +20,7 @@ bool overrides(unsigned int current, unsigned int incoming)
 
 } // namespace
 
-LightingState resolveLighting(const osgUtil::StateGraph* sg)
+ReachingState resolveReachingState(const osgUtil::StateGraph* sg)
 {
     thread_local std::vector<const osg::StateSet*> chain;
     chain.clear();
@@ -29,7 +29,7 @@ LightingState resolveLighting(const osgUtil::StateGraph* sg)
             chain.push_back(sg->_stateset);
     std::reverse(chain.begin(), chain.end());
 
-    LightingState l;
+    ReachingState l;
     unsigned int programValue = osg::StateAttribute::OFF;
     for (const osg::StateSet* ss : chain)
     {
@@ -58,9 +58,9 @@ void setDefineValue(osg::StateSet& ss, const char* name, int value, unsigned int
         ss.setDefine(name, osg::StateAttribute::OFF | flags);
 }
 
-void applyLightingDefines(osg::StateSet& ss, const LightingState& lighting)
+void applyReachingStateDefines(osg::StateSet& ss, const ReachingState& state)
 {
-    writeFixedFunctionDefines(ss, lighting.defines);
+    writeFixedFunctionDefines(ss, state.defines);
 }
 
 } // namespace osgTrilinear

@@ -1,5 +1,7 @@
-// What a non-linear deformation node keeps for the cull traversal: its paths, its grid on the
-// GPU, and the CPU copies for contexts without the GPU path and for picking (internal).
+// What a deformation node does while it is not linear (internal): its cull step (the GPU path,
+// or the CPU path's deformed copy), its picking, and the GL objects it holds for them: paths,
+// its grid on the GPU, the CPU copies. DeformationNode hands these over when its grid is not
+// affine (an affine node culls and picks as a matrix).
 #pragma once
 
 #include <osgTrilinear/DeformationNode>
@@ -21,7 +23,7 @@ class IntersectionVisitor;
 namespace osgTrilinear
 {
 
-class DeformationCache
+class NonLinearImplementation
 {
 public:
     /** The node's cull step: pushes the path's StateSet and an identity model-view matrix, and

@@ -1,4 +1,4 @@
-#include "cull/DeformationCache.h"
+#include "cull/NonLinearImplementation.h"
 
 #include <osgTrilinear/Convert>
 
@@ -11,8 +11,8 @@
 #include "cull/InnerStage.h"
 #include "cull/PathStateSets.h"
 #include "cull/PositionalState.h"
-#include "state/LightingState.h"
 #include "state/ProgramAdapter.h"
+#include "state/ReachingState.h"
 
 #include <osgUtil/CullVisitor>
 #include <osgUtil/IntersectionVisitor>
@@ -113,7 +113,7 @@ unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 
 } // namespace
 
-void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
+void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& cv, bool gpu)
 {
     // (Programs and the GPU path are checked by the outermost deformation, for its whole
     // subgraph.)
@@ -201,11 +201,10 @@ void DeformationCache::cull(DeformationNode& node, osgUtil::CullVisitor& cv, boo
         cullOnCpu(node, cv, thread.reached);
 }
 
-std::shared_ptr<DeformationPath>
-DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark,
-                            const std::shared_ptr<DeformationPath>& parent,
-                            DeformationPath* outermost, ReachedCaches& reached,
-                            PathCache::Entries& dropped)
+std::shared_ptr<DeformationPath> NonLinearImplementation::enterPath(
+    DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark,
+    const std::shared_ptr<DeformationPath>& parent, DeformationPath* outermost,
+    ReachedCaches& reached, PathCache::Entries& dropped)
 {
     const unsigned int frame = frameNumber(cv);
     checkFold(node);
@@ -241,7 +240,7 @@ DeformationCache::enterPath(DeformationNode& node, osgUtil::CullVisitor& cv, con
     return entry->kind() == DeformationPath::NO_INNER ? nullptr : entry;
 }
 
-void DeformationCache::checkFold(const DeformationNode& node)
+void NonLinearImplementation::checkFold(const DeformationNode& node)
 {
     if (_foldRevision == node.getGridRevision())
         return;
@@ -260,7 +259,7 @@ void DeformationCache::checkFold(const DeformationNode& node)
              << std::endl;
 }
 
-void DeformationCache::updateOuterStage(const DeformationNode& node)
+void NonLinearImplementation::updateOuterStage(const DeformationNode& node)
 {
     if (_outer && _outerRevision == node.getGridRevision())
         return;
@@ -272,8 +271,8 @@ void DeformationCache::updateOuterStage(const DeformationNode& node)
     _outerRevision = node.getGridRevision();
 }
 
-void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv,
-                                 ReachedCaches& reached)
+void NonLinearImplementation::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv,
+                                        ReachedCaches& reached)
 {
     // Everything below is deformed into this node's parent space by the exact nested
     // evaluation; the copy is culled and drawn as plain geometry.
@@ -298,23 +297,23 @@ void DeformationCache::cullOnCpu(DeformationNode& node, osgUtil::CullVisitor& cv
     baked->accept(cv);
 }
 
-void DeformationCache::intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv)
+void NonLinearImplementation::intersect(DeformationNode& node, osgUtil::IntersectionVisitor& iv)
 {
     _picking.intersect(node, iv);
 }
 
-void DeformationCache::dirtySubgraphState()
+void NonLinearImplementation::dirtySubgraphState()
 {
     const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
     _subgraphState.invalidate();
 }
 
-void DeformationCache::prepareSubgraph(DeformationNode& node)
+void NonLinearImplementation::prepareSubgraph(DeformationNode& node)
 {
     _subgraphState.update(node);
 }
 
-void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
+void NonLinearImplementation::resizeGLObjectBuffers(unsigned int maxSize)
 {
     resizeDerivedPrograms(maxSize);
     resizeDefaultPrograms(maxSize);
@@ -324,7 +323,7 @@ void DeformationCache::resizeGLObjectBuffers(unsigned int maxSize)
     _paths.forEach([maxSize](DeformationPath& p) { p.resizeGLObjectBuffers(maxSize); });
 }
 
-void DeformationCache::releaseGLObjects(osg::State* state) const
+void NonLinearImplementation::releaseGLObjects(osg::State* state) const
 {
     // The StateSets pushed in cull carry the default program and the grid textures: release
     // them with the node, or a context created later under the same ID would meet stale names.
