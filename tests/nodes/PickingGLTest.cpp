@@ -69,6 +69,18 @@ struct PickScene
         image = viewer->renderFrame().color;
     }
 
+    // The nearest hit of the ray through pixel (x, y)'s centre; false when it hits nothing.
+    bool pick(int x, int y, osgUtil::LineSegmentIntersector::Intersection& hit) const
+    {
+        osgUtil::LineSegmentIntersector::Intersections found;
+        if (!viewer->getViewer()->computeIntersections(viewer->getCamera(),
+                                                       osgUtil::Intersector::WINDOW,
+                                                       float(x) + 0.5f, float(y) + 0.5f, found))
+            return false;
+        hit = *found.begin();
+        return true;
+    }
+
     // Where a world point lands in the window (pixel centre coordinates).
     osg::Vec2d project(const osg::Vec3d& p) const
     {
@@ -106,13 +118,10 @@ TEST(PickingGLTest, RaysThroughTheDeformedObjectHitItWhereItIsDrawn)
             if (!interior)
                 continue;
             ++tried;
-            osgUtil::LineSegmentIntersector::Intersections found;
-            if (!scene.viewer->getViewer()->computeIntersections(
-                    scene.viewer->getCamera(), osgUtil::Intersector::WINDOW, float(x) + 0.5f,
-                    float(y) + 0.5f, found))
+            osgUtil::LineSegmentIntersector::Intersection hit;
+            if (!scene.pick(x, y, hit))
                 continue;
             ++hits;
-            const osgUtil::LineSegmentIntersector::Intersection& hit = *found.begin();
             EXPECT_EQ(hit.drawable.get(), scene.geometry.get());
             ASSERT_EQ(hit.indexList.size(), 3u);
             // The world point lies on the deformed triangle: its corners deformed exactly.
@@ -227,13 +236,10 @@ TEST(PickingGLTest, HitsOnAGeometryThatIsTheDeformationsChildReportIt)
         {
             if (testsupport::pixelAt(*scene.image, x, y) == Background)
                 continue;
-            osgUtil::LineSegmentIntersector::Intersections found;
-            if (!scene.viewer->getViewer()->computeIntersections(
-                    scene.viewer->getCamera(), osgUtil::Intersector::WINDOW, float(x) + 0.5f,
-                    float(y) + 0.5f, found))
+            osgUtil::LineSegmentIntersector::Intersection hit;
+            if (!scene.pick(x, y, hit))
                 continue;
             ++hits;
-            const osgUtil::LineSegmentIntersector::Intersection& hit = *found.begin();
             EXPECT_EQ(hit.drawable.get(), scene.geometry.get());
             ASSERT_FALSE(hit.nodePath.empty());
             EXPECT_EQ(hit.nodePath.back(), scene.geometry.get());
