@@ -50,10 +50,18 @@ public:
             ::operator delete(p);
     }
 
+    /** Gives the blocks kept for reuse back to the allocator (once the arrays are gone). */
+    static void releaseAll()
+    {
+        for (void* p : freed())
+            ::operator delete(p);
+        freed().clear();
+    }
+
 private:
     static std::vector<void*>& freed()
     {
-        static std::vector<void*> blocks; // kept for the process: a test's few arrays
+        static std::vector<void*> blocks;
         return blocks;
     }
 };
@@ -154,4 +162,10 @@ TEST(ReplacedGeometryGLTest, GeometryReplacedInEveryCullDrawsItsOwnArrays)
         EXPECT_EQ(pixelAt(*c.color, 32, 16), osg::Vec4ub(0, 0, 0, 255)) << "frame " << frame;
     }
     EXPECT_GE(scene->replaced, 2u + 2u * 12u);
+    // The viewer and the scene go first: their arrays return to the pools, then the pools'
+    // blocks to the allocator.
+    viewer = nullptr;
+    scene = nullptr;
+    Recycled<osg::Vec3Array>::releaseAll();
+    Recycled<osg::Vec4Array>::releaseAll();
 }
