@@ -14,8 +14,8 @@ int main()
     osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid;
     osg::ref_ptr<osgTrilinear::LatticeCage> cage = new osgTrilinear::LatticeCage(grid.get());
     osg::ref_ptr<osgTrilinear::Anchor> anchor = new osgTrilinear::Anchor;
-    const bool ok = cage->getDeformation() == grid.get() &&
-                    std::string(anchor->className()) == "Anchor";
+    const bool ok =
+        cage->getDeformation() == grid.get() && std::string(anchor->className()) == "Anchor";
     std::printf("%s: the lattice and attachment libraries link on their own\n",
                 ok ? "OK" : "FAILED");
     return ok ? 0 : 1;
