@@ -82,6 +82,7 @@ set(OSGTRILINEAR_SOURCES
     src/state/ReachingState.cpp
     src/state/ProgramAdapter.cpp
     src/state/ProgramBinding.cpp
+    src/state/ProgramVariant.cpp
     src/state/ShaderRewrite.cpp
     # cpu/: the CPU paths (picking, bake, the fallback of contexts without the GPU path).
     src/cpu/Bake.cpp

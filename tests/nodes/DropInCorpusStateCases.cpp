@@ -383,6 +383,42 @@ void addMaterialCases(Corpus& c)
             s.root->getOrCreateStateSet()->setAttributeAndModes(lm.get());
             return s;
         });
+    add(c, "PartsAlternateOverallAndPerVertexColor",
+        [](bool on)
+        {
+            // A model of parts, a Geode each below its own MatrixTransform as loaders write
+            // them. On: every other part has one colour for the whole drawable, so the state of
+            // consecutive leaves of one draw differs by that drawable's own StateSet (the
+            // nodekit's constant-colour define, pushed and popped between them). Off: every
+            // part has its colour per vertex.
+            OracleScene s;
+            s.root = new osg::Group;
+            s.parent = s.root;
+            osg::ref_ptr<osg::Group> model = new osg::Group;
+            for (int i = 0; i < 6; ++i)
+            {
+                osg::ref_ptr<osg::Geometry> g =
+                    makeLatLongSphere(0.55f, 32, 16, 0.0, osg::PI, false);
+                const bool overall = on && i % 2 == 0;
+                osg::ref_ptr<osg::Vec4Array> colors = new osg::Vec4Array;
+                colors->resize(overall ? 1 : g->getVertexArray()->getNumElements(),
+                               osg::Vec4(0.8f, 0.8f, 0.8f, 1.0f));
+                g->setColorArray(colors.get(),
+                                 overall ? osg::Array::BIND_OVERALL : osg::Array::BIND_PER_VERTEX);
+                osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+                geode->addDrawable(g.get());
+                osg::ref_ptr<osg::MatrixTransform> part = new osg::MatrixTransform(
+                    osg::Matrixd::translate((i % 3 - 1) * 1.2, 0.0, (i / 3) * 1.2 - 0.6));
+                part->addChild(geode.get());
+                model->addChild(part.get());
+            }
+            osg::ref_ptr<osg::LightModel> lm = new osg::LightModel;
+            lm->setAmbientIntensity(osg::Vec4(0.6f, 0.6f, 0.6f, 1));
+            s.root->getOrCreateStateSet()->setAttributeAndModes(lm.get());
+            s.model = model;
+            s.root->addChild(model.get());
+            return s;
+        });
 }
 
 } // namespace dropincorpus

@@ -1,5 +1,6 @@
 #include "state/ProgramAdapter.h"
 
+#include "state/ProgramVariant.h"
 #include "state/ShaderRewrite.h"
 
 #include "Registry.h"
@@ -84,7 +85,11 @@ public:
 
     void apply(osg::State& state) const override
     {
+        if (isCurrentVariant(*this, state))
+            return;
+        markDefinesCurrent(state);
         osg::Program::apply(state);
+        definesApplied(state);
         // Not linked: OSG left no program object applied (the GPU path has GLSL).
         if (!state.getLastAppliedProgramObject() && getNumShaders() > 0)
             _failed = true;

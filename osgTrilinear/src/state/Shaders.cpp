@@ -4,6 +4,7 @@
 
 #include "EmbeddedShaders.h"
 #include "state/ProgramAdapter.h"
+#include "state/ProgramVariant.h"
 
 #include <osg/ContextData>
 #include <osg/GLObjects>
@@ -135,8 +136,12 @@ public:
 
     void apply(osg::State& state) const override
     {
+        if (isCurrentVariant(*this, state))
+            return; // (registered at the first apply in this context)
         osg::get<SharedProgramRelease>(state.getContextID());
+        markDefinesCurrent(state);
         osg::Program::apply(state);
+        definesApplied(state);
     }
 
 protected:
