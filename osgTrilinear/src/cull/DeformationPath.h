@@ -16,6 +16,7 @@
 #include <osg/Uniform>
 
 #include <atomic>
+#include <cstring>
 #include <map>
 #include <memory>
 
@@ -190,12 +191,18 @@ public:
      *  stages are relative to its origin). Returns the parent it had, to be released once the
      *  lock is given back. */
     std::shared_ptr<DeformationPath> becomeOutermost(bool moved);
+    /** Whether two matrices are the same bit for bit (per object and frame: osg::Matrixd's
+     *  operator== compares element by element). */
+    static bool sameBits(const osg::Matrixd& a, const osg::Matrixd& b)
+    {
+        return std::memcmp(a.ptr(), b.ptr(), sizeof(osg::Matrixd::value_type) * 16) == 0;
+    }
     /** Whether the inner stage was composed from other inputs than these. */
     bool innerStageStale(const std::shared_ptr<DeformationPath>& parent, unsigned int ownRevision,
                          const osg::Matrixd& between) const
     {
         return !_composedOnce || _parent != parent || _ownRevision != ownRevision ||
-               _parentInnerVersion != parent->_innerVersion || _between != between;
+               _parentInnerVersion != parent->_innerVersion || !sameBits(_between, between);
     }
     /** Records the inputs the inner stage is composed from next (setInnerStage(); a failed
      *  composition keeps the last valid stage). A path that was outermost drops its per-view

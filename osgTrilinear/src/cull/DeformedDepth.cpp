@@ -85,10 +85,8 @@ DepthSortMark markDepthSorted(osgUtil::CullVisitor& cv)
 
 void markNestedStateSet(osg::StateSet& stateSet, const std::shared_ptr<DeformationPath>& path)
 {
-    // A nested StateSet belongs to one path for its whole life (DeformationPath::nested()): once
-    // marked, it stays marked for that path.
-    if (!stateSet.getUserData())
-        stateSet.setUserData(new NestedMark(path));
+    // A nested StateSet belongs to one path for its whole life (DeformationPath::nested()).
+    stateSet.setUserData(new NestedMark(path));
 }
 
 void deformDepths(const DepthSortMark& mark, osgUtil::CullVisitor& cv,

@@ -148,12 +148,10 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
             _paths.stepDone();
             return; // no valid stage to draw with (warned)
         }
-        stateSet = entry->isNested() ? nestedStateSet(*entry, cv, above->defines, defines)
+        stateSet = entry->isNested() ? nestedStateSet(entry, cv, above->defines, defines)
                                      : outermostStateSet(*entry, *_outer, node.getEvaluationMode(),
                                                          cv, frame, defines);
         placedBelow = _subgraphState.hasPlacedNodes();
-        if (entry->isNested())
-            markNestedStateSet(*stateSet, entry); // for the depths of the leaves below
         _paths.stepDone();
     }
     const DeformedCulling culling(node, cv, !entry->isNested());

@@ -2,6 +2,7 @@
 
 #include <osgTrilinear/Shaders>
 
+#include "cull/DeformedDepth.h"
 #include "cull/InnerStage.h"
 #include "state/ReachingState.h"
 
@@ -185,9 +186,11 @@ void bindInnerStage(DeformationPath& entry, osg::StateSet& ss)
 
 } // namespace
 
-osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv,
-                              const PathDefines& above, PathDefines& below)
+osg::StateSet* nestedStateSet(const std::shared_ptr<DeformationPath>& path,
+                              const osgUtil::CullVisitor& cv, const PathDefines& above,
+                              PathDefines& below)
 {
+    DeformationPath& entry = *path;
     const unsigned int frame = frameNumberOf(cv);
     // A nested StateSet holds only what differs from the StateSets above it: the per-object
     // state stays one uniform, and the draw meets no define change between objects.
@@ -208,6 +211,7 @@ osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor
         if (!slot->stateSet)
         {
             slot->stateSet = newDynamicStateSet();
+            markNestedStateSet(*slot->stateSet, path); // (for the depths of the leaves below)
             slot->ownInnerDefine = slot->ownNormalDefine = 0;
             slot->boundInnerVersion = ~0u;
         }

@@ -31,9 +31,11 @@ osg::StateSet* outermostStateSet(DeformationPath& entry, const GridTexture& oute
 /** The StateSet of a nested path for this frame (of its pair, see PushedPair): its inner stage
  *  (bound again when the path's innerVersion moved on) and the defines that differ from above,
  *  those of the StateSet pushed above it (everything else is inherited from the outermost
- *  path's StateSet). below: the defines it leaves in effect. */
-osg::StateSet* nestedStateSet(DeformationPath& entry, const osgUtil::CullVisitor& cv,
-                              const PathDefines& above, PathDefines& below);
+ *  path's StateSet). below: the defines it leaves in effect. A StateSet is marked with its path
+ *  when it is made (markNestedStateSet()). */
+osg::StateSet* nestedStateSet(const std::shared_ptr<DeformationPath>& path,
+                              const osgUtil::CullVisitor& cv, const PathDefines& above,
+                              PathDefines& below);
 
 } // namespace osgTrilinear
 
