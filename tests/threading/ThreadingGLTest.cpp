@@ -13,11 +13,13 @@
 
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/Headless>
+#include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
 
 #include "support/ImageCompare.h"
 #include "support/TestScenes.h"
 
+#include <osg/AutoTransform>
 #include <osg/Geode>
 #include <osg/MatrixTransform>
 
@@ -200,6 +202,66 @@ INSTANTIATE_TEST_SUITE_P(Models, ThreadingModelGLTest,
                                  return std::string("CullThreadPerCameraDrawThreadPerContext");
                              }
                          });
+
+namespace
+{
+
+// A nested deformation below an osg::AutoTransform that turns to the screen: between the two
+// deformations the matrix differs per camera, so that the nested path's inner stage does too.
+osg::ref_ptr<osg::Group> screenFacingScene(bool facing)
+{
+    Scene scene;
+    scene.inner->setCorner(7, osg::Vec3d(0.9, 0.5, 0.8));
+    osg::ref_ptr<osg::AutoTransform> turn = new osg::AutoTransform;
+    turn->setAutoRotateMode(facing ? osg::AutoTransform::ROTATE_TO_SCREEN
+                                   : osg::AutoTransform::NO_ROTATION);
+    turn->setPosition(osg::Vec3d(0.6, 0.0, 0.0));
+    osg::ref_ptr<osg::Node> inner = scene.inner;
+    osg::Group* shift = scene.outer->getChild(1)->asGroup();
+    shift->removeChild(inner.get());
+    scene.outer->removeChild(shift);
+    scene.outer->addChild(turn.get());
+    turn->addChild(inner.get());
+    return scene.root;
+}
+
+// The picture after a few frames; compositions: those of the frames after the first ones (each
+// view's inner stage is composed once, not again at each cull).
+osg::ref_ptr<osg::Image> screenFacingPicture(ViewerBase::ThreadingModel model, bool facing,
+                                             unsigned int* compositions = nullptr)
+{
+    osg::ref_ptr<osg::Group> root = screenFacingScene(facing);
+    osg::ref_ptr<HeadlessViewer> viewer = makeViewer(model, root.get());
+    if (!viewer->valid())
+        return nullptr;
+    for (int n = 0; n < 3; ++n)
+        viewer->getViewer()->frame();
+    viewer->renderFrame(); // (the draws of the frames before are done)
+    osgTrilinear::resetDeformationStatistics();
+    for (int n = 0; n < 3; ++n)
+        viewer->getViewer()->frame();
+    osg::ref_ptr<osg::Image> picture = viewer->renderFrame().color;
+    if (compositions)
+        *compositions = osgTrilinear::getDeformationStatistics().compositions;
+    return picture;
+}
+
+} // namespace
+
+TEST_P(ThreadingModelGLTest, AnAutoTransformBetweenTwoDeformationsFollowsEachCamera)
+{
+    osg::ref_ptr<osg::Image> expected = screenFacingPicture(ViewerBase::SingleThreaded, true);
+    unsigned int compositions = ~0u;
+    osg::ref_ptr<osg::Image> actual = screenFacingPicture(GetParam(), true, &compositions);
+    ASSERT_TRUE(expected && actual);
+    EXPECT_EQ(compositions, 0u) << "the inner stage is composed again while nothing changes";
+    EXPECT_TRUE(testsupport::imagesMatch(*expected, *actual, 1, 0.0,
+                                         "threading_facing" + std::to_string(int(GetParam()))));
+    // The turn to each camera is visible: without it the picture differs.
+    osg::ref_ptr<osg::Image> unturned = screenFacingPicture(ViewerBase::SingleThreaded, false);
+    ASSERT_TRUE(unturned);
+    EXPECT_GT(testsupport::compareImages(*unturned, *expected, 8).pixelsOverThreshold, 20u);
+}
 
 namespace
 {

@@ -5,7 +5,8 @@
 namespace osgTrilinear
 {
 
-DeformationPath::DeformationPath(const osg::NodePath& path) : _path(path)
+DeformationPath::DeformationPath(const osg::NodePath& path, const void* cullView)
+    : _path(path), _cullView(cullView)
 {
     counters::countPaths(1);
 }

@@ -145,12 +145,16 @@ public:
         } counted;
     };
 
-    explicit DeformationPath(const osg::NodePath& path);
+    /** A path from the scene root (for every view, or, nested below a node placed during cull,
+     *  for the view of cullView only: see PathCache::find()). */
+    DeformationPath(const osg::NodePath& path, const void* cullView);
     ~DeformationPath();
     DeformationPath(const DeformationPath&) = delete;
     DeformationPath& operator=(const DeformationPath&) = delete;
 
     const osg::NodePath& nodePath() const { return _path; }
+    /** The view (viewKey()) the path is kept for; nullptr: every view. */
+    const void* cullView() const { return _cullView; }
 
     // Where the node's local space is taken from on the GPU: its domain's centre (drawables
     // below see their model-view matrix followed by a translation by -domainOrigin(), computed
@@ -304,6 +308,7 @@ private:
     void resolveNormalMethod();
 
     osg::NodePath _path;
+    const void* _cullView;
 
     math::Vec3 _domainOrigin{0.0};
     osg::ref_ptr<osg::RefMatrix> _toLocalOrigin;

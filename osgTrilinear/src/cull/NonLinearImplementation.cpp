@@ -142,7 +142,8 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         // paths, the watch, the same nested StateSet).
         const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
         entry = enterPath(node, cv, frame, above ? above->path : nullptr,
-                          above ? above->outermost : nullptr, thread.reached, dropped);
+                          above ? above->outermost : nullptr, above && above->placed,
+                          thread.reached, dropped);
         if (!entry)
         {
             _paths.stepDone();
@@ -201,12 +202,13 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
 
 std::shared_ptr<DeformationPath> NonLinearImplementation::enterPath(
     DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark,
-    const std::shared_ptr<DeformationPath>& parent, DeformationPath* outermost,
+    const std::shared_ptr<DeformationPath>& parent, DeformationPath* outermost, bool placed,
     ReachedCaches& reached, PathCache::Entries& dropped)
 {
     const unsigned int frame = frameNumber(cv);
     checkFold(node);
-    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), mark, reached);
+    std::shared_ptr<DeformationPath> entry =
+        _paths.find(cv.getNodePath(), parent && placed ? viewKey(cv) : nullptr, mark, reached);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
     const bool moved = entry->placeAt(node.getGrid().domain().center());
@@ -282,7 +284,8 @@ void NonLinearImplementation::cullOnCpu(DeformationNode& node, osgUtil::CullVisi
     PathCache::beginFrame(frame, dropped);
     {
         const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
-        std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), frame, reached);
+        std::shared_ptr<DeformationPath> entry =
+            _paths.find(cv.getNodePath(), nullptr, frame, reached);
         if (!entry->bakedFor(signature))
         {
             previous = entry->setBaked(

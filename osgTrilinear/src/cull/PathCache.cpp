@@ -200,11 +200,12 @@ const void* viewKey(const osgUtil::CullVisitor& cv)
                               : static_cast<const void*>(&cv);
 }
 
-std::size_t PathCache::PathHash::operator()(const osg::NodePath& path) const
+std::size_t PathCache::PathHash::operator()(const PathKey& key) const
 {
     Fnv1a h;
-    for (const osg::Node* n : path)
+    for (const osg::Node* n : key.path)
         h.mix(n);
+    h.mix(key.cullView);
     return std::size_t(h.value ^ (h.value >> 29));
 }
 
@@ -221,23 +222,23 @@ PathCache::~PathCache()
     // (The paths are released here, without the locks.)
 }
 
-std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const FrameMark& frame,
-                                                 ReachedCaches& reached)
+std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, const void* cullView,
+                                                 const FrameMark& frame, ReachedCaches& reached)
 {
     const bool newlyReached = touch(frame);
-    if (_last && _last->nodePath() == path)
+    if (_last && _last->cullView() == cullView && _last->nodePath() == path)
     {
         _last->markSeen(frame);
         if (newlyReached)
             reached.add(frame.counter, this);
         return _last;
     }
-    std::shared_ptr<DeformationPath>& p = _paths[path];
+    std::shared_ptr<DeformationPath>& p = _paths[PathKey{path, cullView}];
     if (!p)
     {
         if (_paths.size() == 1)
             reached.madePaths.push_back(this);
-        p = std::make_shared<DeformationPath>(path);
+        p = std::make_shared<DeformationPath>(path, cullView);
     }
     if (newlyReached)
         reached.add(frame.counter, this);

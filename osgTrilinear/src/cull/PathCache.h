@@ -107,9 +107,14 @@ public:
     OpenThreads::Mutex& mutex() const { return _mutex; }
 
     /** The entry of a path, made on first use; marks it seen in this frame. A cache reached
-     *  anew in the frame is noted in reached, for file(). */
-    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const FrameMark& frame,
-                                          ReachedCaches& reached);
+     *  anew in the frame is noted in reached, for file(). cullView: nullptr for a path every
+     *  view shares, else the view (viewKey()) the entry is for. A nested path below a node
+     *  placed during cull (an AutoTransform, a Billboard) has per-view inputs (the matrix
+     *  between it and its parent turns to each camera), so each view keeps its own inner stage
+     *  and StateSets: composed once per view, not once per cull, and never written while
+     *  another view's draw reads it. */
+    std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const void* cullView,
+                                          const FrameMark& frame, ReachedCaches& reached);
     /** At the end of a cull step on the cache (mutex() held). */
     void stepDone() { updateQuiet(); }
 
@@ -131,9 +136,15 @@ public:
     static void file(ReachedCaches& reached);
 
 private:
+    struct PathKey
+    {
+        osg::NodePath path;
+        const void* cullView;
+        bool operator==(const PathKey& k) const { return cullView == k.cullView && path == k.path; }
+    };
     struct PathHash
     {
-        std::size_t operator()(const osg::NodePath& path) const;
+        std::size_t operator()(const PathKey& key) const;
     };
 
     friend struct PathRegistry;
@@ -160,7 +171,7 @@ private:
 
     mutable OpenThreads::Mutex _mutex;
     std::atomic<bool> _quiet{false};
-    std::unordered_map<osg::NodePath, std::shared_ptr<DeformationPath>, PathHash> _paths;
+    std::unordered_map<PathKey, std::shared_ptr<DeformationPath>, PathHash> _paths;
     /** The path found last: most nodes are reached by one path, found again without a hash. */
     std::shared_ptr<DeformationPath> _last;
     /** The frame each viewer last reached the cache in (most caches know one viewer). */
