@@ -12,6 +12,7 @@
 #include <osg/MatrixTransform>
 #include <osg/ShapeDrawable>
 #include <osg/Texture2D>
+#include <osgUtil/CullVisitor>
 
 #include <string>
 #include <vector>
@@ -171,6 +172,54 @@ TEST(AppProgramDisplacementGLTest, DisplacedVerticesAreDeformedWhereTheShaderPut
         plainScene(baked(*grid, displaced.get()).get(), program.get(), false);
     reference->getOrCreateStateSet()->addUniform(new osg::Uniform("displacement", osg::Vec3()));
     expectMatch(render(reference.get()).get(), deformed.get(), "displacement");
+}
+
+namespace
+{
+
+// Pushes a StateSet of its own around the traversal of its node, as nodekits' cull callbacks
+// and effects do (the StateSet is in no node of the graph).
+class PushStateSet : public osg::NodeCallback
+{
+public:
+    explicit PushStateSet(osg::StateSet* stateSet) : _stateSet(stateSet) {}
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        osgUtil::CullVisitor* cv = nv->asCullVisitor();
+        if (cv)
+            cv->pushStateSet(_stateSet.get());
+        traverse(node, nv);
+        if (cv)
+            cv->popStateSet();
+    }
+
+private:
+    osg::ref_ptr<osg::StateSet> _stateSet;
+};
+
+} // namespace
+
+// A program that reaches the cull only through a cull callback below the deformation: drawn
+// with the program derived from it, as when it is on a StateSet of the graph.
+TEST(AppProgramCullCallbackGLTest, ProgramPushedByACullCallbackIsDerived)
+{
+    osg::ref_ptr<osg::Program> program = userProgram(Variant::Ftransform);
+    osg::ref_ptr<DeformationGrid> grid = bentGrid();
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->getOrCreateStateSet()->addUniform(new osg::Uniform("stripes", false));
+    osg::ref_ptr<osg::Group> group = new osg::Group;
+    osg::ref_ptr<osg::StateSet> pushed = new osg::StateSet;
+    pushed->setAttribute(program.get());
+    group->setCullCallback(new PushStateSet(pushed.get()));
+    group->addChild(makeContent().get());
+    grid->addChild(group.get());
+    root->addChild(grid.get());
+    osg::ref_ptr<osg::Image> deformed = render(root.get());
+
+    osg::ref_ptr<osg::Node> bake = baked(*grid, makeContent().get());
+    ASSERT_TRUE(bake.valid());
+    expectMatch(render(plainScene(bake.get(), program.get(), false)).get(), deformed.get(),
+                "cull_callback_bent");
 }
 
 // Changes to the application's StateSet below the deformation (a uniform replaced, the program

@@ -131,6 +131,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     PathDefines defines;
     PathCache::Entries dropped; // released after the locks
     bool placedBelow = false;
+    bool programsBelow = true;
     // Below an active deformation of the same render stage the frame is the one it found (and
     // began).
     const bool frameBegun = above && above->stage == cv.getRenderStage();
@@ -153,6 +154,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
                                      : outermostStateSet(*entry, *_outer, node.getEvaluationMode(),
                                                          cv, frame, defines);
         placedBelow = _subgraphState.hasPlacedNodes();
+        programsBelow = _subgraphState.mayHoldPrograms();
         _paths.stepDone();
     }
     const DeformedCulling culling(node, cv, !entry->isNested());
@@ -189,8 +191,10 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     }
     if (programRoot)
         defineTexGenNodeModes(cv, programRoot->_parent, *stateSet);
+    // (The walk of the state graph below looks for what the subgraph's StateSets held at the
+    // watch's walk this frame; where nothing could be there, it is passed over.)
     const bool programsAdapted =
-        !programRoot ||
+        !programRoot || !programsBelow ||
         _programs.endSubgraph(*programRoot, node.getEvaluationMode(), cv.getState());
     if (programRoot && programsAdapted)
         deformDepths(depthSorted, cv, *programRoot, active.space);

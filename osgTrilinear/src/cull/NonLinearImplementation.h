@@ -65,8 +65,10 @@ private:
     std::unique_ptr<GridTexture> _outer;
     unsigned int _outerRevision = ~0u;
     unsigned int _foldRevision = ~0u;
-    bool _foldReported = false;        ///< a fold of this node was reported (once per node)
-    SubgraphStateWatch _subgraphState; ///< the defines mirrored from the StateSets below
+    bool _foldReported = false; ///< a fold of this node was reported (once per node)
+    /** The defines mirrored from the StateSets below (and whether _programs has anything to
+     *  look at after the subgraph's cull). */
+    SubgraphStateWatch _subgraphState{&ProgramBinding::concerns};
     PickingCopy _picking;
 };
 

@@ -275,6 +275,19 @@ bool hasConstantColor(const osg::Geometry& g)
 
 const char* const ConstantColorDefine = "OSGTRILINEAR_CONSTANT_COLOR";
 
+// Whether nodes of a class may push StateSets during cull that are not in the graph: a camera
+// (a render stage of its own) or a node class of another library than osg's and the nodekit's
+// (an osgFX effect's passes, osgShadow's scene, osgSim's light points). osg::OcclusionQueryNode
+// pushes its query's state.
+bool classMayPushStateSets(const osg::Node& node)
+{
+    const char* library = node.libraryName();
+    if (std::strcmp(library, "osgTrilinear") == 0)
+        return false;
+    return std::strcmp(library, "osg") != 0 || node.asCamera() ||
+           std::strcmp(node.className(), "OcclusionQueryNode") == 0;
+}
+
 class FixedFunctionSignatureVisitor : public osg::NodeVisitor
 {
 public:
@@ -290,9 +303,23 @@ public:
         if (const osg::Geometry* g = node.asGeometry())
             mix(std::size_t(hasConstantColor(*g)));
         if (const osg::StateSet* ss = node.getStateSet())
+        {
             mixStateSet(*ss);
+            if (concerns && !programs && ss != _lastStateSet)
+            {
+                _lastStateSet = ss; // (shared StateSets come again and again)
+                programs = concerns(*ss);
+            }
+        }
+        if (concerns && !programs)
+            programs = mayPushStateSets(node);
         traverse(node);
     }
+
+    // A StateSet below passes concerns, or a node may push StateSets of its own (noted when
+    // concerns is given).
+    SubgraphStateWatch::StateSetTest concerns = nullptr;
+    bool programs = false;
 
     // Nodes placed from the model-view matrix during cull (noted on the way, at no cost).
     bool placed = false;
@@ -313,6 +340,30 @@ public:
     }
 
 private:
+    // A cull callback, or a class that may (classMayPushStateSets(), known per class); drawables
+    // draw with the StateSet they carry.
+    bool mayPushStateSets(const osg::Node& node)
+    {
+        if (node.getCullCallback())
+            return true;
+        if (node.asDrawable())
+            return false;
+        const char* name = node.className();
+        const char* library = node.libraryName();
+        if (name != _lastClass || library != _lastLibrary)
+        {
+            _lastClass = name;
+            _lastLibrary = library;
+            _lastClassPushes = classMayPushStateSets(node);
+        }
+        return _lastClassPushes;
+    }
+
+    const osg::StateSet* _lastStateSet = nullptr;
+    const char* _lastClass = nullptr;
+    const char* _lastLibrary = nullptr;
+    bool _lastClassPushes = false;
+
     void mixModes(const osg::StateSet::ModeList& modes)
     {
         for (const auto& m : modes)
@@ -435,9 +486,11 @@ namespace
 
 // The signature of a group's children, each hashed on its own, by one visitor (this runs at
 // every cull of an outermost deformation: no visitor made, no node path grown per child).
-std::size_t childrenSignature(osg::Group& node, bool& placed)
+std::size_t childrenSignature(osg::Group& node, SubgraphStateWatch::StateSetTest concerns,
+                              bool& placed, bool& programs)
 {
     FixedFunctionSignatureVisitor visitor;
+    visitor.concerns = concerns;
     std::size_t signature = node.getNumChildren();
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
     {
@@ -446,6 +499,7 @@ std::size_t childrenSignature(osg::Group& node, bool& placed)
         signature = signature * 31 + std::size_t(visitor.hash.value);
     }
     placed = visitor.placed;
+    programs = visitor.programs;
     return signature;
 }
 
@@ -453,15 +507,15 @@ std::size_t childrenSignature(osg::Group& node, bool& placed)
 
 bool SubgraphStateWatch::update(osg::Group& node)
 {
-    std::size_t signature = childrenSignature(node, _placed);
+    std::size_t signature = childrenSignature(node, _concerns, _placed, _programs);
     if (_valid && signature == _signature)
         return false;
     MirrorVisitor mirror;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         node.getChild(i)->accept(mirror);
     // Again after mirroring: the modes it may set are part of the signature.
-    bool placed = false;
-    signature = childrenSignature(node, placed);
+    bool placed = false, programs = false;
+    signature = childrenSignature(node, _concerns, placed, programs);
     _signature = signature;
     _valid = true;
     return true;

@@ -87,6 +87,12 @@ std::size_t fixedFunctionStateSignature(osg::Node& subgraph, bool& placed);
 class SubgraphStateWatch
 {
 public:
+    using StateSetTest = bool (*)(const osg::StateSet&);
+
+    /** concerns: what mayHoldPrograms() looks for in the subgraph's StateSets (none: it stays
+     *  true). */
+    explicit SubgraphStateWatch(StateSetTest concerns = nullptr) : _concerns(concerns) {}
+
     /** Mirrors the children's state when it changed since the last call (or after invalidate());
      *  returns whether it did. */
     bool update(osg::Group& deformationNode);
@@ -98,10 +104,20 @@ public:
      *  matrix during cull (LOD, Billboard, AutoTransform). */
     bool hasPlacedNodes() const { return _placed; }
 
+    /** Whether the state graph the subgraph's cull makes may hold a StateSet that passes the
+     *  concerns test (ProgramBinding::concerns(): what its walk after the cull looks for), as
+     *  of the last update(): a StateSet of the subgraph passes it, or a node may push StateSets
+     *  of its own during cull (a cull callback, an osg::Camera, a node class of another library
+     *  than osg's and the nodekit's, e.g. an osgFX effect's passes). False: the walk would find
+     *  nothing. */
+    bool mayHoldPrograms() const { return _programs || !_concerns; }
+
 private:
+    StateSetTest _concerns;
     std::size_t _signature = 0;
     bool _valid = false;
     bool _placed = false;
+    bool _programs = true;
 };
 
 } // namespace osgTrilinear

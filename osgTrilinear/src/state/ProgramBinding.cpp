@@ -172,6 +172,11 @@ void clearLeaves(osgUtil::StateGraph& sg)
 
 } // namespace
 
+bool ProgramBinding::concerns(const osg::StateSet& stateSet)
+{
+    return stateSet.getAttribute(osg::StateAttribute::PROGRAM) || gridUnitTexture(stateSet);
+}
+
 bool ProgramBinding::needsCpu(osgUtil::CullVisitor& cv)
 {
     {

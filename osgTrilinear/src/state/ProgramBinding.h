@@ -65,6 +65,10 @@ public:
     /** Before the subgraph is culled below root (the deformation's state graph node). */
     void beginSubgraph(osgUtil::StateGraph& root);
 
+    /** Whether endSubgraph() has anything to look at below a StateSet of the subgraph: an
+     *  application program, or a texture on a unit of the deformation's grids. */
+    static bool concerns(const osg::StateSet& stateSet);
+
     /** After: substitutes the derived programs; false when a program cannot be adapted, with the
      *  subgraph's render leaves of this frame removed (draw it on the CPU instead). */
     bool endSubgraph(osgUtil::StateGraph& root, DeformationNode::EvaluationMode mode,
