@@ -14,6 +14,7 @@
 #include <osg/TexGen>
 #include <osg/Transform>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -304,12 +305,20 @@ public:
             mix(std::size_t(hasConstantColor(*g)));
         if (const osg::StateSet* ss = node.getStateSet())
         {
-            mixStateSet(*ss);
-            if (concerns && !programs && ss != _lastStateSet)
+            // A shared StateSet comes again and again (one geometry below many transforms):
+            // hashed once for as long as it comes in a row.
+            if (ss != _lastStateSet)
             {
-                _lastStateSet = ss; // (shared StateSets come again and again)
-                programs = concerns(*ss);
+                _lastStateSet = ss;
+                const Fnv1a outer = hash;
+                hash = Fnv1a();
+                mixStateSet(*ss);
+                _lastStateSetHash = hash.value;
+                hash = outer;
+                if (concerns && !programs)
+                    programs = concerns(*ss);
             }
+            hash.mix(_lastStateSetHash);
         }
         if (concerns && !programs)
             programs = mayPushStateSets(node);
@@ -360,6 +369,7 @@ private:
     }
 
     const osg::StateSet* _lastStateSet = nullptr;
+    std::uint64_t _lastStateSetHash = 0;
     const char* _lastClass = nullptr;
     const char* _lastLibrary = nullptr;
     bool _lastClassPushes = false;
