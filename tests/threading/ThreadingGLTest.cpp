@@ -21,6 +21,7 @@
 
 #include <osg/AutoTransform>
 #include <osg/Geode>
+#include <osg/LOD>
 #include <osg/MatrixTransform>
 
 #include <gtest/gtest.h>
@@ -208,21 +209,53 @@ namespace
 
 // A nested deformation below an osg::AutoTransform that turns to the screen: between the two
 // deformations the matrix differs per camera, so that the nested path's inner stage does too.
-osg::ref_ptr<osg::Group> screenFacingScene(bool facing)
+// With an osg::LOD in its place (between: a group that follows no camera) the paths are shared.
+osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false)
 {
     Scene scene;
     scene.inner->setCorner(7, osg::Vec3d(0.9, 0.5, 0.8));
-    osg::ref_ptr<osg::AutoTransform> turn = new osg::AutoTransform;
-    turn->setAutoRotateMode(facing ? osg::AutoTransform::ROTATE_TO_SCREEN
-                                   : osg::AutoTransform::NO_ROTATION);
-    turn->setPosition(osg::Vec3d(0.6, 0.0, 0.0));
+    osg::ref_ptr<osg::Group> between;
+    if (lod)
+    {
+        osg::ref_ptr<osg::LOD> range = new osg::LOD;
+        range->setRange(0, 0.0f, 1e6f);
+        between = range;
+    }
+    else
+    {
+        osg::ref_ptr<osg::AutoTransform> turn = new osg::AutoTransform;
+        turn->setAutoRotateMode(facing ? osg::AutoTransform::ROTATE_TO_SCREEN
+                                       : osg::AutoTransform::NO_ROTATION);
+        turn->setPosition(osg::Vec3d(0.6, 0.0, 0.0));
+        between = turn;
+    }
     osg::ref_ptr<osg::Node> inner = scene.inner;
     osg::Group* shift = scene.outer->getChild(1)->asGroup();
     shift->removeChild(inner.get());
     scene.outer->removeChild(shift);
-    scene.outer->addChild(turn.get());
-    turn->addChild(inner.get());
+    scene.outer->addChild(between.get());
+    between->addChild(inner.get());
     return scene.root;
+}
+
+// The paths the nodekit keeps for screenFacingScene(true, lod) while a viewer with one or two
+// cameras draws it (the scene and its paths go before the next count).
+unsigned int pathsKept(bool lod, bool twoCameras)
+{
+    const unsigned int before = osgTrilinear::getDeformationStatistics().cachedPaths;
+    osg::ref_ptr<osg::Group> scene = screenFacingScene(true, lod);
+    osg::ref_ptr<HeadlessViewer> viewer;
+    if (twoCameras)
+        viewer = makeViewer(ViewerBase::SingleThreaded, scene.get());
+    else
+        viewer = new HeadlessViewer(options(ViewerBase::SingleThreaded));
+    if (!viewer->valid())
+        return 0;
+    if (!twoCameras)
+        viewer->setSceneData(scene.get());
+    for (int n = 0; n < 3; ++n)
+        viewer->renderFrame();
+    return osgTrilinear::getDeformationStatistics().cachedPaths - before;
 }
 
 // The picture after a few frames; compositions: those of the frames after the first ones (each
@@ -261,6 +294,18 @@ TEST_P(ThreadingModelGLTest, AnAutoTransformBetweenTwoDeformationsFollowsEachCam
     osg::ref_ptr<osg::Image> unturned = screenFacingPicture(ViewerBase::SingleThreaded, false);
     ASSERT_TRUE(unturned);
     EXPECT_GT(testsupport::compareImages(*unturned, *expected, 8).pixelsOverThreshold, 20u);
+}
+
+// Per view only where the matrix between follows the camera: below the AutoTransform the second
+// camera keeps a nested path of its own, below an LOD the cameras share it.
+TEST(ThreadingGLTest, NestedPathsArePerViewOnlyBelowTransformsThatFollowTheCamera)
+{
+    const unsigned int turningOne = pathsKept(false, false);
+    EXPECT_GT(turningOne, 0u);
+    EXPECT_EQ(pathsKept(false, true), turningOne + 1);
+    const unsigned int lodOne = pathsKept(true, false);
+    EXPECT_GT(lodOne, 0u);
+    EXPECT_EQ(pathsKept(true, true), lodOne);
 }
 
 namespace

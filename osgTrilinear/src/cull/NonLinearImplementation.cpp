@@ -33,11 +33,12 @@ struct Active
 {
     const osgUtil::CullVisitor* cv;
     std::shared_ptr<DeformationPath> path;
-    DeformationPath* outermost;        ///< the outermost path of this traversal (held by it)
-    PathDefines defines;               ///< what its StateSet leaves in effect below
-    DeformedSpace space;               ///< where the frames below land in eye space
-    bool placed;                       ///< the subgraph holds LODs, billboards or AutoTransforms
-    FrameMark frame;                   ///< frameMarkOf(cv) when it was entered
+    DeformationPath* outermost; ///< the outermost path of this traversal (held by it)
+    PathDefines defines;        ///< what its StateSet leaves in effect below
+    DeformedSpace space;        ///< where the frames below land in eye space
+    bool placed;                ///< the subgraph holds LODs, billboards or AutoTransforms
+    bool perView;    ///< the subgraph holds transforms that follow the camera (paths per view)
+    FrameMark frame; ///< frameMarkOf(cv) when it was entered
     const osgUtil::RenderStage* stage; ///< the render stage it was entered in
 };
 
@@ -131,6 +132,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     PathDefines defines;
     PathCache::Entries dropped; // released after the locks
     bool placedBelow = false;
+    bool turningBelow = false;
     bool programsBelow = true;
     // Below an active deformation of the same render stage the frame is the one it found (and
     // began).
@@ -143,7 +145,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         // paths, the watch, the same nested StateSet).
         const OpenThreads::ScopedLock<OpenThreads::Mutex> lock(_paths.mutex());
         entry = enterPath(node, cv, frame, above ? above->path : nullptr,
-                          above ? above->outermost : nullptr, above && above->placed,
+                          above ? above->outermost : nullptr, above && above->perView,
                           thread.reached, dropped);
         if (!entry)
         {
@@ -154,6 +156,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
                                      : outermostStateSet(*entry, *_outer, node.getEvaluationMode(),
                                                          cv, frame, defines);
         placedBelow = _subgraphState.hasPlacedNodes();
+        turningBelow = _subgraphState.hasViewDependentTransforms();
         programsBelow = _subgraphState.mayHoldPrograms();
         _paths.stepDone();
     }
@@ -162,12 +165,14 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     const osg::RefMatrix& modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->isNested() ? above : nullptr; // (entry's parent is above's path)
     const bool placed = parent ? parent->placed : placedBelow;
+    const bool perView = parent ? parent->perView : turningBelow;
     const Active active{&cv,
                         entry,
                         parent ? parent->outermost : entry.get(),
                         defines,
                         spaceBelow(node, *entry, cv, placed, parent),
                         placed,
+                        perView,
                         frame,
                         cv.getRenderStage()};
     cv.pushStateSet(stateSet);
@@ -206,13 +211,13 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
 
 std::shared_ptr<DeformationPath> NonLinearImplementation::enterPath(
     DeformationNode& node, osgUtil::CullVisitor& cv, const FrameMark& mark,
-    const std::shared_ptr<DeformationPath>& parent, DeformationPath* outermost, bool placed,
+    const std::shared_ptr<DeformationPath>& parent, DeformationPath* outermost, bool perView,
     ReachedCaches& reached, PathCache::Entries& dropped)
 {
     const unsigned int frame = frameNumber(cv);
     checkFold(node);
     std::shared_ptr<DeformationPath> entry =
-        _paths.find(cv.getNodePath(), parent && placed ? viewKey(cv) : nullptr, mark, reached);
+        _paths.find(cv.getNodePath(), parent && perView ? viewKey(cv) : nullptr, mark, reached);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
     const bool moved = entry->placeAt(node.getGrid().domain().center());

@@ -42,14 +42,14 @@ public:
 private:
     /** The path being culled, its inner stage composed again if its inputs changed; null when
      *  no valid stage exists. parent: the path of the non-linear deformation being culled above
-     *  (null: this one is outermost), outermost: the outermost one of the traversal; placed:
-     *  the outermost one's subgraph holds nodes placed during cull (a nested path is then kept
-     *  per view, PathCache::find()). A cache reached anew goes into reached, paths let go into
-     *  dropped. Called with the node's lock held (_paths.mutex()). */
+     *  (null: this one is outermost), outermost: the outermost one of the traversal; perView:
+     *  the outermost one's subgraph holds a transform that follows the camera (a nested path is
+     *  then kept per view, PathCache::find()). A cache reached anew goes into reached, paths let
+     *  go into dropped. Called with the node's lock held (_paths.mutex()). */
     std::shared_ptr<DeformationPath> enterPath(DeformationNode& node, osgUtil::CullVisitor& cv,
                                                const FrameMark& frame,
                                                const std::shared_ptr<DeformationPath>& parent,
-                                               DeformationPath* outermost, bool placed,
+                                               DeformationPath* outermost, bool perView,
                                                ReachedCaches& reached, PathCache::Entries& dropped);
     void updateOuterStage(const DeformationNode& node);
     /** Looks for a fold once per revision of the node's grid (lock held). */

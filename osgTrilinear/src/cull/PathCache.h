@@ -108,11 +108,12 @@ public:
 
     /** The entry of a path, made on first use; marks it seen in this frame. A cache reached
      *  anew in the frame is noted in reached, for file(). cullView: nullptr for a path every
-     *  view shares, else the view (viewKey()) the entry is for. A nested path below a node
-     *  placed during cull (an AutoTransform, a Billboard) has per-view inputs (the matrix
-     *  between it and its parent turns to each camera), so each view keeps its own inner stage
-     *  and StateSets: composed once per view, not once per cull, and never written while
-     *  another view's draw reads it. */
+     *  view shares, else the view (viewKey()) the entry is for. A nested path below a transform
+     *  that follows the camera (an osg::AutoTransform turning to the screen) has per-view inputs
+     *  (the matrix between it and its parent differs per camera), so each view keeps its own
+     *  inner stage and StateSets: composed once per view, not once per cull, and never written
+     *  while another view's draw reads it. (An LOD only chooses children: paths below it stay
+     *  shared.) */
     std::shared_ptr<DeformationPath> find(const osg::NodePath& path, const void* cullView,
                                           const FrameMark& frame, ReachedCaches& reached);
     /** At the end of a cull step on the cache (mutex() held). */

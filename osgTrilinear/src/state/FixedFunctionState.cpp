@@ -289,6 +289,15 @@ bool classMayPushStateSets(const osg::Node& node)
            std::strcmp(node.className(), "OcclusionQueryNode") == 0;
 }
 
+// Whether a transform's matrix may depend on the cull visitor's camera: osg's transforms other
+// than AutoTransform and the nodekit's do not; another library's may (they compute it in
+// computeLocalToWorldMatrix() from the visitor they are given).
+bool mayFollowTheCamera(const osg::Transform& node)
+{
+    const char* library = node.libraryName();
+    return std::strcmp(library, "osg") != 0 && std::strcmp(library, "osgTrilinear") != 0;
+}
+
 class FixedFunctionSignatureVisitor : public osg::NodeVisitor
 {
 public:
@@ -344,9 +353,14 @@ public:
     }
     void apply(osg::Transform& node) override
     {
-        placed = placed || node.asAutoTransform() != nullptr;
+        const bool autoTransform = node.asAutoTransform() != nullptr;
+        placed = placed || autoTransform;
+        turning = turning || autoTransform || mayFollowTheCamera(node);
         apply(static_cast<osg::Node&>(node));
     }
+
+    // A transform whose matrix follows the camera (noted on the way).
+    bool turning = false;
 
 private:
     // A cull callback, or a class that may (classMayPushStateSets(), known per class); drawables
@@ -497,7 +511,7 @@ namespace
 // The signature of a group's children, each hashed on its own, by one visitor (this runs at
 // every cull of an outermost deformation: no visitor made, no node path grown per child).
 std::size_t childrenSignature(osg::Group& node, SubgraphStateWatch::StateSetTest concerns,
-                              bool& placed, bool& programs)
+                              bool& placed, bool& turning, bool& programs)
 {
     FixedFunctionSignatureVisitor visitor;
     visitor.concerns = concerns;
@@ -509,6 +523,7 @@ std::size_t childrenSignature(osg::Group& node, SubgraphStateWatch::StateSetTest
         signature = signature * 31 + std::size_t(visitor.hash.value);
     }
     placed = visitor.placed;
+    turning = visitor.turning;
     programs = visitor.programs;
     return signature;
 }
@@ -517,15 +532,15 @@ std::size_t childrenSignature(osg::Group& node, SubgraphStateWatch::StateSetTest
 
 bool SubgraphStateWatch::update(osg::Group& node)
 {
-    std::size_t signature = childrenSignature(node, _concerns, _placed, _programs);
+    std::size_t signature = childrenSignature(node, _concerns, _placed, _turning, _programs);
     if (_valid && signature == _signature)
         return false;
     MirrorVisitor mirror;
     for (unsigned int i = 0; i < node.getNumChildren(); ++i)
         node.getChild(i)->accept(mirror);
     // Again after mirroring: the modes it may set are part of the signature.
-    bool placed = false, programs = false;
-    signature = childrenSignature(node, _concerns, placed, programs);
+    bool placed = false, turning = false, programs = false;
+    signature = childrenSignature(node, _concerns, placed, turning, programs);
     _signature = signature;
     _valid = true;
     return true;

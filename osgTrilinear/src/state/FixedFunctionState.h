@@ -104,6 +104,12 @@ public:
      *  matrix during cull (LOD, Billboard, AutoTransform). */
     bool hasPlacedNodes() const { return _placed; }
 
+    /** Whether the subgraph held, at the last update(), a transform whose matrix follows the
+     *  camera (an osg::AutoTransform, or a transform class of another library than osg's and
+     *  the nodekit's, whose matrix may): below one, a nested deformation's inputs differ per
+     *  view. */
+    bool hasViewDependentTransforms() const { return _turning; }
+
     /** Whether the state graph the subgraph's cull makes may hold a StateSet that passes the
      *  concerns test (ProgramBinding::concerns(): what its walk after the cull looks for), as
      *  of the last update(): a StateSet of the subgraph passes it, or a node may push StateSets
@@ -117,6 +123,7 @@ private:
     std::size_t _signature = 0;
     bool _valid = false;
     bool _placed = false;
+    bool _turning = false;
     bool _programs = true;
 };
 
