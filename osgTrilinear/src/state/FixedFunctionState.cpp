@@ -355,7 +355,7 @@ public:
     {
         const bool autoTransform = node.asAutoTransform() != nullptr;
         placed = placed || autoTransform;
-        turning = turning || autoTransform || mayFollowTheCamera(node);
+        turning = turning || autoTransform || classOf(node).mayFollowTheCamera;
         apply(static_cast<osg::Node&>(node));
     }
 
@@ -371,22 +371,35 @@ private:
             return true;
         if (node.asDrawable())
             return false;
+        return classOf(node).mayPushStateSets;
+    }
+
+    // What a node's class may do, known once for as long as nodes of one class come in a row.
+    struct ClassFacts
+    {
+        const char* name = nullptr;
+        const char* library = nullptr;
+        bool mayPushStateSets = false;
+        bool mayFollowTheCamera = false; ///< (of transforms)
+    };
+    const ClassFacts& classOf(const osg::Node& node)
+    {
         const char* name = node.className();
         const char* library = node.libraryName();
-        if (name != _lastClass || library != _lastLibrary)
+        if (name != _class.name || library != _class.library)
         {
-            _lastClass = name;
-            _lastLibrary = library;
-            _lastClassPushes = classMayPushStateSets(node);
+            _class.name = name;
+            _class.library = library;
+            _class.mayPushStateSets = classMayPushStateSets(node);
+            const osg::Transform* t = node.asTransform();
+            _class.mayFollowTheCamera = t && mayFollowTheCamera(*t);
         }
-        return _lastClassPushes;
+        return _class;
     }
 
     const osg::StateSet* _lastStateSet = nullptr;
     std::uint64_t _lastStateSetHash = 0;
-    const char* _lastClass = nullptr;
-    const char* _lastLibrary = nullptr;
-    bool _lastClassPushes = false;
+    ClassFacts _class;
 
     void mixModes(const osg::StateSet::ModeList& modes)
     {
