@@ -145,8 +145,8 @@ public:
         } counted;
     };
 
-    /** A path from the scene root (for every view, or, nested below a node placed during cull,
-     *  for the view of cullView only: see PathCache::find()). */
+    /** A path from the scene root (for every view, or, nested below a transform that follows
+     *  the camera, for the view of cullView only: see PathCache::find()). */
     DeformationPath(const osg::NodePath& path, const void* cullView);
     ~DeformationPath();
     DeformationPath(const DeformationPath&) = delete;

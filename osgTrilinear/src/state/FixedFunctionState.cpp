@@ -276,28 +276,6 @@ bool hasConstantColor(const osg::Geometry& g)
 
 const char* const ConstantColorDefine = "OSGTRILINEAR_CONSTANT_COLOR";
 
-// Whether nodes of a class may push StateSets during cull that are not in the graph: a camera
-// (a render stage of its own) or a node class of another library than osg's and the nodekit's
-// (an osgFX effect's passes, osgShadow's scene, osgSim's light points). osg::OcclusionQueryNode
-// pushes its query's state.
-bool classMayPushStateSets(const osg::Node& node)
-{
-    const char* library = node.libraryName();
-    if (std::strcmp(library, "osgTrilinear") == 0)
-        return false;
-    return std::strcmp(library, "osg") != 0 || node.asCamera() ||
-           std::strcmp(node.className(), "OcclusionQueryNode") == 0;
-}
-
-// Whether a transform's matrix may depend on the cull visitor's camera: osg's transforms other
-// than AutoTransform and the nodekit's do not; another library's may (they compute it in
-// computeLocalToWorldMatrix() from the visitor they are given).
-bool mayFollowTheCamera(const osg::Transform& node)
-{
-    const char* library = node.libraryName();
-    return std::strcmp(library, "osg") != 0 && std::strcmp(library, "osgTrilinear") != 0;
-}
-
 class FixedFunctionSignatureVisitor : public osg::NodeVisitor
 {
 public:
@@ -363,8 +341,8 @@ public:
     bool turning = false;
 
 private:
-    // A cull callback, or a class that may (classMayPushStateSets(), known per class); drawables
-    // draw with the StateSet they carry.
+    // A cull callback, or a class that may (known per class, classOf()); drawables draw with the
+    // StateSet they carry.
     bool mayPushStateSets(const osg::Node& node)
     {
         if (node.getCullCallback())
@@ -390,9 +368,17 @@ private:
         {
             _class.name = name;
             _class.library = library;
-            _class.mayPushStateSets = classMayPushStateSets(node);
-            const osg::Transform* t = node.asTransform();
-            _class.mayFollowTheCamera = t && mayFollowTheCamera(*t);
+            // osg's classes and the nodekit's are known. Another library's may push StateSets
+            // of their own during cull (an osgFX effect's passes, osgShadow's scene, osgSim's
+            // light points), and its transforms may compute their matrix from the cull
+            // visitor's camera. Of osg's, a camera makes a render stage of its own and
+            // osg::OcclusionQueryNode pushes its query's state.
+            const bool osgClass = std::strcmp(library, "osg") == 0;
+            const bool known = osgClass || std::strcmp(library, "osgTrilinear") == 0;
+            _class.mayPushStateSets =
+                !known ||
+                (osgClass && (node.asCamera() || std::strcmp(name, "OcclusionQueryNode") == 0));
+            _class.mayFollowTheCamera = !known && node.asTransform();
         }
         return _class;
     }

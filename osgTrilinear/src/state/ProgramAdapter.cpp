@@ -87,9 +87,7 @@ public:
     {
         if (isCurrentVariant(*this, state))
             return;
-        markDefinesCurrent(state);
-        osg::Program::apply(state);
-        definesApplied(state);
+        applyVariant(*this, state);
         // Not linked: OSG left no program object applied (the GPU path has GLSL).
         if (!state.getLastAppliedProgramObject() && getNumShaders() > 0)
             _failed = true;

@@ -70,18 +70,16 @@ bool isCurrentVariant(const osg::Program& program, osg::State& state)
     return true;
 }
 
-void markDefinesCurrent(osg::State& state)
+void applyVariant(const osg::Program& program, osg::State& state)
 {
     osg::State::DefineMap& defines = state.getDefineMap();
-    if (!defines.changed)
-        return;
-    defines.updateCurrentDefines();
-    defines.changed = false;
-}
-
-void definesApplied(osg::State& state)
-{
-    for (auto& entry : state.getDefineMap().map)
+    if (defines.changed)
+    {
+        defines.updateCurrentDefines();
+        defines.changed = false;
+    }
+    program.osg::Program::apply(state);
+    for (auto& entry : defines.map)
         entry.second.changed = false;
 }
 

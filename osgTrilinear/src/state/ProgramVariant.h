@@ -23,16 +23,14 @@ namespace osgTrilinear
  *
  * The check reads the per-define marks a push or pop sets when it changes a define
  * (State::DefineStack::changed, which OSG itself never reads) and clears them: a marked define
- * the program imports must have the value the applied variant was built with. Call
- * definesApplied() after applying the program, so that the marks count from its variant.
+ * the program imports must have the value the applied variant was built with. Where it is not
+ * the current variant, apply it with applyVariant(), so that the marks count from there.
  */
 bool isCurrentVariant(const osg::Program& program, osg::State& state);
 
-/** Brings the State's current defines up to date and clears its changed mark (before a program
- *  is applied: a later push or pop that changes a define marks it again). */
-void markDefinesCurrent(osg::State& state);
-
-/** Clears the per-define marks isCurrentVariant() reads (after a program was applied). */
-void definesApplied(osg::State& state);
+/** Applies program as osg::Program::apply() does, with the State's current defines brought up to
+ *  date and its changed mark cleared first (a later push or pop that changes a define marks it
+ *  again), and the per-define marks isCurrentVariant() reads cleared after. */
+void applyVariant(const osg::Program& program, osg::State& state);
 
 } // namespace osgTrilinear

@@ -139,9 +139,7 @@ public:
         if (isCurrentVariant(*this, state))
             return; // (registered at the first apply in this context)
         osg::get<SharedProgramRelease>(state.getContextID());
-        markDefinesCurrent(state);
-        osg::Program::apply(state);
-        definesApplied(state);
+        applyVariant(*this, state);
     }
 
 protected:
