@@ -60,6 +60,7 @@ set(OSGTRILINEAR_SOURCES
     src/nodes/DeformationNode.cpp
     src/nodes/TrilinearTransform.cpp
     src/nodes/DeformationGrid.cpp
+    src/nodes/DeformedBounds.cpp
     src/nodes/PluginFolder.cpp
     src/nodes/SaveCheck.cpp
     # cull/: the cull step of non-linear deformations, one responsibility per file.

@@ -208,6 +208,16 @@ target_link_libraries(osgTrilinearShadowGLTest PRIVATE
 gtest_discover_tests(osgTrilinearShadowGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
+# Every shadow technique of osgShadow, lights and deformations far beyond the undeformed box,
+# against the bake drawn through the same technique (one test per technique).
+add_executable(osgTrilinearShadowTechniquesGLTest nodes/ShadowTechniquesGLTest.cpp)
+target_include_directories(osgTrilinearShadowTechniquesGLTest SYSTEM PRIVATE
+    ${OSGSHADOW_INCLUDE_DIR})
+target_link_libraries(osgTrilinearShadowTechniquesGLTest PRIVATE
+    osgTrilinearOracleSupport ${OSGSHADOW_LIBRARY} GTest::gtest_main)
+gtest_discover_tests(osgTrilinearShadowTechniquesGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
 # Churn: the per-path state under graphs that change every frame, paged content.
 add_executable(osgTrilinearChurnGLTest
     churn/ChurnTestUtil.h

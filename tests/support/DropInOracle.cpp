@@ -23,7 +23,7 @@ osgTrilinear::RenderOptions oracleRenderOptions(const OracleView& view)
     o.width = view.width;
     o.height = view.height;
     o.clearColor = view.background;
-    o.computeNearFar = false;
+    o.computeNearFar = view.computeNearFar;
     o.zNear = view.zNear;
     o.zFar = view.zFar;
     o.headlight = view.headlight;

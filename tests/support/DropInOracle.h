@@ -35,6 +35,9 @@ struct OracleView
     double zNear = 0.5;
     double zFar = 50.0;
     bool headlight = true;
+    /** Near and far fitted to the scene by the cull (osgViewer's default) instead of the two
+     *  above. */
+    bool computeNearFar = false;
     osg::Vec4 background = osg::Vec4(0.2f, 0.2f, 0.4f, 1.0f);
     /** Frames rendered; the last is compared (the first cull may not know the GL version). */
     unsigned int frames = 3;

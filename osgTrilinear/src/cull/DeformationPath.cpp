@@ -1,5 +1,7 @@
 #include "cull/DeformationPath.h"
 
+#include <cstring>
+
 #include "cull/PathStateSets.h"
 
 namespace osgTrilinear
@@ -9,6 +11,11 @@ DeformationPath::DeformationPath(const osg::NodePath& path, const void* cullView
     : _path(path), _cullView(cullView)
 {
     counters::countPaths(1);
+    // (By name: the nodekit does not link osgShadow.)
+    for (const osg::Node* n : path)
+        if (std::strcmp(n->libraryName(), "osgShadow") == 0 &&
+            std::strcmp(n->className(), "ShadowedScene") == 0)
+            _belowShadowedScene = true;
 }
 
 DeformationPath::~DeformationPath()

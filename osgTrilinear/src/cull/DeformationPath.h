@@ -153,6 +153,9 @@ public:
     DeformationPath& operator=(const DeformationPath&) = delete;
 
     const osg::NodePath& nodePath() const { return _path; }
+    /** Whether an osgShadow::ShadowedScene is on the path: its technique may frame its shadow
+     *  cameras from the render leaves' boxes (DeformedBoundsLeaf). */
+    bool belowShadowedScene() const { return _belowShadowedScene; }
     /** The view (viewKey()) the path is kept for; nullptr: every view. */
     const void* cullView() const { return _cullView; }
 
@@ -309,6 +312,7 @@ private:
 
     osg::NodePath _path;
     const void* _cullView;
+    bool _belowShadowedScene = false;
 
     math::Vec3 _domainOrigin{0.0};
     osg::ref_ptr<osg::RefMatrix> _toLocalOrigin;

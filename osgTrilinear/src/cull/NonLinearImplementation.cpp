@@ -134,6 +134,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     bool placedBelow = false;
     bool turningBelow = false;
     bool programsBelow = true;
+    osg::ref_ptr<osg::Drawable> boundsLeaf;
     // Below an active deformation of the same render stage the frame is the one it found (and
     // began).
     const bool frameBegun = above && above->stage == cv.getRenderStage();
@@ -155,6 +156,12 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         stateSet = entry->isNested() ? nestedStateSet(entry, cv, above->defines, defines)
                                      : outermostStateSet(*entry, *_outer, node.getEvaluationMode(),
                                                          cv, frame, defines);
+        if (!entry->isNested() && entry->belowShadowedScene())
+        {
+            node.getBound();
+            if (node.getDeformedBox().valid())
+                boundsLeaf = _boundsLeaf.drawableFor(node.getDeformedBox());
+        }
         placedBelow = _subgraphState.hasPlacedNodes();
         turningBelow = _subgraphState.hasViewDependentTransforms();
         programsBelow = _subgraphState.mayHoldPrograms();
@@ -205,6 +212,8 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         deformDepths(depthSorted, cv, *programRoot, active.space);
     cv.popModelViewMatrix();
     cv.popStateSet();
+    if (boundsLeaf) // where a shadow technique reading the leaves' boxes finds the content
+        cv.addDrawableAndDepth(boundsLeaf.get(), const_cast<osg::RefMatrix*>(&modelView), 0.0f);
     if (!programsAdapted) // a program below cannot be adapted: this frame's leaves were removed
         cullOnCpu(node, cv, thread.reached);
 }

@@ -9,6 +9,7 @@
 #include "cpu/CpuDeformation.h"
 #include "cull/GridTexture.h"
 #include "cull/PathCache.h"
+#include "nodes/DeformedBounds.h"
 #include "state/FixedFunctionState.h"
 #include "state/ProgramBinding.h"
 
@@ -70,6 +71,8 @@ private:
      *  look at after the subgraph's cull). */
     SubgraphStateWatch _subgraphState{&ProgramBinding::concerns};
     PickingCopy _picking;
+    /** The render leaf of the deformed box below a ShadowedScene (outermost paths). */
+    DeformedBoundsLeaf _boundsLeaf;
 };
 
 } // namespace osgTrilinear

@@ -5,6 +5,7 @@
 
 #include "cull/NonLinearImplementation.h"
 #include "cull/PathStateSets.h"
+#include "nodes/DeformedBounds.h"
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <OpenThreads/ScopedLock>
@@ -417,6 +418,13 @@ void DeformationNode::traverse(osg::NodeVisitor& nv)
             _nonLinear->intersect(*this, *iv);
             return;
         }
+    }
+    if (!isLinear() && readsDrawableBounds(nv))
+    {
+        // Shadow cameras and fits of the view frame the deformed boxes, not the undeformed ones
+        // under an identity matrix.
+        visitDeformedBounds(*this, nv);
+        return;
     }
     osg::Transform::traverse(nv);
 }
