@@ -54,7 +54,8 @@ target_include_directories(osgTrilinearTestSupport SYSTEM PUBLIC ${OPENSCENEGRAP
 target_link_libraries(osgTrilinearTestSupport PUBLIC ${OPENSCENEGRAPH_LIBRARIES} GTest::gtest)
 
 # Meshes, textures and deformation nodes the tests share (the nodekit, no GL context).
-add_library(osgTrilinearSceneSupport STATIC support/TestScenes.cpp support/TestScenes.h)
+add_library(osgTrilinearSceneSupport STATIC support/TestScenes.cpp support/TestScenes.h
+    support/FarDeformations.cpp support/FarDeformations.h)
 target_include_directories(osgTrilinearSceneSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osgTrilinearSceneSupport PUBLIC osgTrilinear::osgTrilinear)
 
@@ -216,6 +217,18 @@ target_include_directories(osgTrilinearShadowTechniquesGLTest SYSTEM PRIVATE
 target_link_libraries(osgTrilinearShadowTechniquesGLTest PRIVATE
     osgTrilinearOracleSupport ${OSGSHADOW_LIBRARY} GTest::gtest_main)
 gtest_discover_tests(osgTrilinearShadowTechniquesGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
+# Everything OSG frames from bounds (near/far, small features, ComputeBoundsVisitor, occlusion
+# queries, clip planes, RTT cameras, osgSim's overlay and impostor, osgFX) against the bake.
+find_package(osgSim REQUIRED)
+find_package(osgFX REQUIRED)
+add_executable(osgTrilinearFramedFromBoundsGLTest nodes/FramedFromBoundsGLTest.cpp)
+target_include_directories(osgTrilinearFramedFromBoundsGLTest SYSTEM PRIVATE
+    ${OSGSIM_INCLUDE_DIR} ${OSGFX_INCLUDE_DIR})
+target_link_libraries(osgTrilinearFramedFromBoundsGLTest PRIVATE
+    osgTrilinearOracleSupport ${OSGSIM_LIBRARY} ${OSGFX_LIBRARY} GTest::gtest_main)
+gtest_discover_tests(osgTrilinearFramedFromBoundsGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 
 # Churn: the per-path state under graphs that change every frame, paged content.

@@ -8,11 +8,13 @@
 // than any lit floor pixel can be (the lit floor takes diffuse light at no more than 40 degrees
 // from its normal).
 #include <support/DropInOracle.h>
+#include <support/FarDeformations.h>
 #include <support/TestScenes.h>
 
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Statistics>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/Geode>
@@ -104,6 +106,9 @@ std::vector<Technique> techniques()
              ParallelSplitShadowMap* p = new ParallelSplitShadowMap(nullptr, 2);
              p->setTextureResolution(ShadowMapSize);
              p->setUserLight(light);
+             // Its shader scales a shadowed fragment by 1 - y and a lit one by 1 + x (default
+             // 0.1, 0.3: a shadow at 0.7 of the light, too faint for the classifier's threshold).
+             p->setAmbientBias(osg::Vec2(0.0f, 0.75f));
              return p;
          }},
         {"ShadowTexture", [](ShadowSettings&, osg::Light*) { return new ShadowTexture; }},
@@ -120,70 +125,6 @@ enum class Light
 const char* lightName(Light l)
 {
     return l == Light::Directional ? "directional" : l == Light::Positional ? "positional" : "spot";
-}
-
-// The bar: 10 x 1 x 1 along x, 100 segments, 0.5 above the floor (z = 0).
-const osg::BoundingBox BarBox(-5.0f, -0.5f, 0.5f, 5.0f, 0.5f, 1.5f);
-
-m::Box domainOf(const osg::BoundingBox& b)
-{
-    return m::Box(m::Vec3(b.xMin(), b.yMin(), b.zMin()), m::Vec3(b.xMax(), b.yMax(), b.zMax()));
-}
-
-// Bends the bar's x extent upwards into an arc of angle (radians): it rises far above its box.
-m::Function bendUp(double angle)
-{
-    const double length = BarBox.xMax() - BarBox.xMin();
-    const double radius = length / angle;
-    const double zc = BarBox.center().z();
-    const double x0 = BarBox.xMin();
-    return [=](const m::Vec3& p)
-    {
-        const double a = (p.x - x0) / radius;
-        const double r = radius - (p.z - zc);
-        return m::Vec3(x0 + r * std::sin(a), p.y, zc + radius - r * std::cos(a));
-    };
-}
-
-// Winds the bar three quarters round the z axis at radius 3, rising by 3 and turning about its
-// own axis by 90 degrees on the way.
-m::Vec3 helix(const m::Vec3& p)
-{
-    const double t = (p.x - BarBox.xMin()) / (BarBox.xMax() - BarBox.xMin());
-    const double a = 1.5 * osg::PI * t, twist = 0.5 * osg::PI * t;
-    const double y = p.y, z = p.z - BarBox.center().z();
-    const double ty = y * std::cos(twist) - z * std::sin(twist);
-    const double tz = y * std::sin(twist) + z * std::cos(twist);
-    const double r = 3.0 + ty;
-    return m::Vec3(r * std::cos(a), r * std::sin(a), BarBox.center().z() + 3.0 * t + tz);
-}
-
-// Lifts the bar by 2.5 (two and a half times its height) and sags its ends up by 1 more.
-m::Vec3 lift(const m::Vec3& p)
-{
-    const double u = p.x / 5.0;
-    return m::Vec3(p.x, p.y, p.z + 2.5 + u * u);
-}
-
-// Twists the bar by 90 degrees about its axis along its length.
-m::Vec3 twist(const m::Vec3& p)
-{
-    const double t = (p.x - BarBox.xMin()) / (BarBox.xMax() - BarBox.xMin());
-    const double a = 0.5 * osg::PI * t;
-    const double y = p.y, z = p.z - BarBox.center().z();
-    return m::Vec3(p.x, y * std::cos(a) - z * std::sin(a),
-                   BarBox.center().z() + y * std::sin(a) + z * std::cos(a));
-}
-
-osg::ref_ptr<osgTrilinear::DeformationGrid>
-sampledGrid(const m::IVec3& cells, const m::Function& f,
-            m::Interpolation kind = m::Interpolation::Trilinear)
-{
-    m::Grid grid;
-    EXPECT_TRUE(m::Grid::sample(cells, domainOf(BarBox), f, kind, grid).ok());
-    osg::ref_ptr<osgTrilinear::DeformationGrid> node = new osgTrilinear::DeformationGrid;
-    node->setGrid(grid);
-    return node;
 }
 
 struct Deformation
@@ -240,57 +181,6 @@ std::vector<Deformation> deformations()
 // ---------------------------------------------------------------------------------------------
 // The scene.
 
-osg::ref_ptr<osg::Geometry> makeBar()
-{
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-    osg::ref_ptr<osg::Vec3Array> n = new osg::Vec3Array;
-    const int segments = 100;
-    // Four long sides, each a strip of quads along x, then the two ends.
-    const osg::Vec3 normals[4] = {osg::Vec3(0, -1, 0), osg::Vec3(0, 0, 1), osg::Vec3(0, 1, 0),
-                                  osg::Vec3(0, 0, -1)};
-    const osg::Vec2 corners[5] = {osg::Vec2(-0.5f, 0.5f), osg::Vec2(-0.5f, 1.5f),
-                                  osg::Vec2(0.5f, 1.5f), osg::Vec2(0.5f, 0.5f),
-                                  osg::Vec2(-0.5f, 0.5f)};
-    osg::ref_ptr<osg::DrawElementsUInt> e = new osg::DrawElementsUInt(GL_TRIANGLES);
-    for (int side = 0; side < 4; ++side)
-    {
-        const unsigned int base = v->size();
-        for (int i = 0; i <= segments; ++i)
-        {
-            const float x = BarBox.xMin() + (BarBox.xMax() - BarBox.xMin()) * i / segments;
-            for (int c = 0; c < 2; ++c)
-            {
-                const osg::Vec2 yz = corners[side + c];
-                v->push_back(osg::Vec3(x, yz.x(), yz.y()));
-                n->push_back(normals[side]);
-            }
-        }
-        for (int i = 0; i < segments; ++i)
-        {
-            const unsigned int a = base + 2 * i, b = a + 1, c = a + 2, d = a + 3;
-            for (unsigned int idx : {a, c, b, b, c, d})
-                e->push_back(idx);
-        }
-    }
-    for (int end = 0; end < 2; ++end)
-    {
-        const unsigned int base = v->size();
-        const float x = end == 0 ? BarBox.xMin() : BarBox.xMax();
-        for (int c = 0; c < 4; ++c)
-        {
-            v->push_back(osg::Vec3(x, corners[c].x(), corners[c].y()));
-            n->push_back(osg::Vec3(end == 0 ? -1.0f : 1.0f, 0, 0));
-        }
-        for (unsigned int idx : {0u, 1u, 2u, 0u, 2u, 3u})
-            e->push_back(base + idx);
-    }
-    g->setVertexArray(v.get());
-    g->setNormalArray(n.get(), osg::Array::BIND_PER_VERTEX);
-    g->addPrimitiveSet(e.get());
-    return g;
-}
-
 osg::ref_ptr<osg::Material> material(const osg::Vec4& ambient, const osg::Vec4& diffuse)
 {
     osg::ref_ptr<osg::Material> mat = new osg::Material;
@@ -315,6 +205,9 @@ osg::ref_ptr<osg::LightSource> makeLight(Light kind)
         osg::Vec3 towards(0.30f, -0.30f, 1.0f);
         towards.normalize();
         l->setPosition(osg::Vec4(towards, 0.0f));
+        // (Ignored by the fixed pipeline for a directional light; ParallelSplitShadowMap casts
+        // along the light's direction.)
+        l->setDirection(-towards);
     }
     else
     {
@@ -466,6 +359,7 @@ struct Outcome
     bool rendered = false;
     double gpuShadow = 0.0, bakeShadow = 0.0, noShadow = 0.0;
     Differing differ;
+    bool gpuPathTaken = false;
     OracleRender gpu, bake;
 };
 
@@ -503,7 +397,9 @@ Outcome runCase(const Case& c)
         { grid->setGrid(animatedGrid(i, view.frames)->getGrid()); };
     }
     osgTrilinear::setCpuDeformationForced(c.deformation->cpu);
+    const unsigned int uploads = osgTrilinear::getDeformationStatistics().uploads;
     o.gpu = renderOracleView(deformed.root.get(), view);
+    o.gpuPathTaken = osgTrilinear::getDeformationStatistics().uploads > uploads;
     osgTrilinear::setCpuDeformationForced(false);
     if (!o.bake.valid() || !o.gpu.valid() || !none.valid())
         return o;
@@ -533,6 +429,7 @@ void checkCase(const Case& c)
     const Outcome o = runCase(c);
     const std::string name = caseName(c);
     ASSERT_TRUE(o.rendered) << name;
+    EXPECT_EQ(o.gpuPathTaken, !c.deformation->cpu) << name;
     const bool shadowed = bakeShadowed(o);
     const double ratio = o.bakeShadow > 0.0 ? o.gpuShadow / o.bakeShadow : 0.0;
     std::printf("[ shadow ] %-36s %-12s %-18s shadowed GPU %.4f bake %.4f (none %.4f) ratio %.3f "

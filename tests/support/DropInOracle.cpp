@@ -40,6 +40,8 @@ OracleRender renderOracleView(osg::Node* root, const OracleView& view)
     if (!viewer->valid())
         return r;
     viewer->setSceneData(root);
+    if (view.setup)
+        view.setup(*viewer);
     const std::vector<osgTrilinear::FrameCapture> captures =
         viewer->renderFrames(view.frames,
                              [&view](unsigned int i, osgTrilinear::HeadlessViewer&)

@@ -41,6 +41,9 @@ struct OracleView
     osg::Vec4 background = osg::Vec4(0.2f, 0.2f, 0.4f, 1.0f);
     /** Frames rendered; the last is compared (the first cull may not know the GL version). */
     unsigned int frames = 3;
+    /** Called once the viewer is made, before the first frame (its camera's settings, slave
+     *  cameras). */
+    std::function<void(osgTrilinear::HeadlessViewer&)> setup;
     /** Called before frame i, e.g. to change state after the first frames. */
     std::function<void(unsigned int)> beforeFrame;
 };
