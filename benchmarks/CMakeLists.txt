@@ -30,11 +30,13 @@ add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp
     render/FrameExperiment.cpp render/CullExperiment.cpp render/HelixScene.cpp
     render/TwoCamerasExperiment.cpp)
 target_include_directories(osgtrilinear_bench_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
+find_package(osgShadow REQUIRED)
+target_include_directories(osgtrilinear_bench_render SYSTEM PRIVATE ${OSGSHADOW_INCLUDE_DIR})
 target_link_libraries(osgtrilinear_bench_render PRIVATE osgtrilinear_bench_support
-    osgTrilinear::Headless osgTrilinear::Attachment)
+    osgTrilinear::Headless osgTrilinear::Attachment ${OSGSHADOW_LIBRARY})
 if(OSGTRILINEAR_BUILD_TESTS)
     # Only that it runs: a few frames of small scenes, exit status 0.
-    add_test(NAME RenderBenchmarkSmoke COMMAND osgtrilinear_bench_render --quick)
+    add_test(NAME RenderBenchmarkSmoke COMMAND osgtrilinear_bench_render --quick --shadowed)
     set_tests_properties(RenderBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark
         ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
 endif()

@@ -9,7 +9,8 @@
 // 2. Cull time of a helix of small spheres, each under its own transform (MatrixTransform,
 //    linear TrilinearTransform, non-linear TrilinearTransform) below one global non-linear
 //    DeformationGrid, against plain MatrixTransforms; taken from osgViewer's camera stats
-//    ("Cull traversal time taken"), with the composition time per object.
+//    ("Cull traversal time taken"), with the composition time per object. --shadowed: the same
+//    again in a ViewDependentShadowMap scene lit by a directional sun.
 // 3. --two-cameras: the cull of the non-linear row of 2 by two cameras on two threads
 //    (CullThreadPerCameraDrawThreadPerContext) against one camera.
 //
@@ -38,7 +39,7 @@ int main(int argc, char** argv)
         "usage: osgtrilinear_bench_render [--quick] [--frame-only | --cull-only | --two-cameras]\n"
         "  [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
-        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES]\n"
+        "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES] [--shadowed]\n"
         "  [--variant KEY] [--warmup N]   (frame part: only that variant, e.g. under callgrind)\n"
         "  [--profile M|MU|GM|GL|GN]   (cull part: steady frames of one variant for\n"
         "                               valgrind --tool=callgrind --instr-atstart=no)");
@@ -62,6 +63,11 @@ int main(int argc, char** argv)
             {
                 cfg.runFrame = a == "--frame-only";
                 cfg.runCull = a == "--cull-only";
+                return true;
+            }
+            if (a == "--shadowed")
+            {
+                cfg.shadowed = true;
                 return true;
             }
             if (a == "--two-cameras")

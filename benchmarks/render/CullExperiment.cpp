@@ -12,7 +12,10 @@
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 
+#include <osg/LightSource>
 #include <osg/Switch>
+#include <osgShadow/ShadowedScene>
+#include <osgShadow/ViewDependentShadowMap>
 
 #include <valgrind/callgrind.h>
 
@@ -179,6 +182,24 @@ void printCullFigures(const Config& cfg, const HelixScene& scene,
                         variants[i].drawables, variants[0].drawables);
 }
 
+// The helix's Switch in a ShadowedScene with a ViewDependentShadowMap, lit by a directional sun
+// on light 1 (the shadows follow that light only, not the viewer's headlight).
+osg::ref_ptr<osg::Group> shadowedScene(osg::Node* content)
+{
+    osg::ref_ptr<osg::LightSource> sun = new osg::LightSource;
+    sun->getLight()->setLightNum(1);
+    sun->getLight()->setPosition(osg::Vec4(0.3f, -0.3f, 1.0f, 0.0f));
+    osg::ref_ptr<osgShadow::ShadowedScene> shadowed = new osgShadow::ShadowedScene;
+    shadowed->getShadowSettings()->setLightNum(1);
+    shadowed->setShadowTechnique(new osgShadow::ViewDependentShadowMap);
+    shadowed->addChild(content);
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->addChild(sun.get());
+    sun->setStateSetModes(*root->getOrCreateStateSet(), osg::StateAttribute::ON);
+    root->addChild(shadowed.get());
+    return root;
+}
+
 } // namespace
 
 bool runCullBenchmark(const Config& cfg)
@@ -192,10 +213,30 @@ bool runCullBenchmark(const Config& cfg)
 
     std::vector<Variant> variants = cullVariants();
     const CullRun run = measureCull(cfg, *viewer, scene, variants);
-    releaseDefaultPrograms(*viewer);
     printCullTable(cfg, scene, variants);
     printCullFigures(cfg, scene, variants, run);
-    return run.ok;
+    bool ok = run.ok;
+    if (cfg.shadowed)
+    {
+        viewer->setSceneData(shadowedScene(scene.sw.get()).get());
+        std::vector<Variant> shadowedVariants = cullVariants();
+        const CullRun shadowedRun = measureCull(cfg, *viewer, scene, shadowedVariants);
+        std::printf("## 2b. The same in a ShadowedScene (ViewDependentShadowMap, a directional "
+                    "sun; the cull holds the shadow camera's)\n\n");
+        printCullTable(cfg, scene, shadowedVariants);
+        printCullFigures(cfg, scene, shadowedVariants, shadowedRun);
+        std::printf("| shadowed / unshadowed cull, same run | value |\n|---|---:|\n");
+        for (std::size_t v = 0; v < variants.size(); ++v)
+        {
+            const double plain = median(variants[v].cull);
+            std::printf("| %s | %.2f |\n", variants[v].key.c_str(),
+                        plain > 0.0 ? median(shadowedVariants[v].cull) / plain : 0.0);
+        }
+        std::printf("\n");
+        ok = shadowedRun.ok && ok;
+    }
+    releaseDefaultPrograms(*viewer);
+    return ok;
 }
 
 } // namespace renderbench

@@ -25,6 +25,9 @@ struct Config
     int helixRings = 6, helixSegments = 8;
     int cullWidth = 320, cullHeight = 240;
     int cullRounds = 5, cullFramesPerRound = 10;
+    /** --shadowed: the cull part again with the helix in an osgShadow::ShadowedScene
+     *  (ViewDependentShadowMap, a directional sun), as applications draw a sunlit scene. */
+    bool shadowed = false;
     /** The cull variant whose steady frames callgrind instruments (--profile KEY). */
     std::string profileVariant;
 };

@@ -39,4 +39,33 @@ DeformedCulling::~DeformedCulling()
     _cv->getProjectionCullingStack().back().setCullingMask(_savedMask);
 }
 
+DeformedStateFrustums::DeformedStateFrustums(DeformationNode& node, osgUtil::CullVisitor& cv,
+                                             bool outermost)
+{
+    osg::CullingSet& current = cv.getCurrentCullingSet();
+    if (!outermost || current.getStateFrustumList().empty())
+        return;
+    _cv = &cv;
+    const osg::BoundingSphere& bound = node.getBound();
+    for (osg::CullingSet::StateFrustumPair& sf : current.getStateFrustumList())
+        if (sf.first.valid() && sf.second.contains(bound))
+        {
+            cv.pushStateSet(sf.first.get());
+            ++_pushed;
+        }
+    // (Swapped out and back: their polytopes' mask stacks stay as the visitor left them.)
+    _current.swap(current.getStateFrustumList());
+    _projection.swap(cv.getProjectionCullingStack().back().getStateFrustumList());
+}
+
+DeformedStateFrustums::~DeformedStateFrustums()
+{
+    if (!_cv)
+        return;
+    _cv->getCurrentCullingSet().getStateFrustumList().swap(_current);
+    _cv->getProjectionCullingStack().back().getStateFrustumList().swap(_projection);
+    for (unsigned int i = 0; i < _pushed; ++i)
+        _cv->popStateSet();
+}
+
 } // namespace osgTrilinear

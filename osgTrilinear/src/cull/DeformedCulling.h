@@ -34,4 +34,26 @@ private:
     int _savedNearFarMode = 0;
 };
 
+/**
+ * While it lives, below an outermost deformation on the GPU path: the StateSets that the cull
+ * visitor applies to the drawables inside a state frustum (osg::CullingSet's state frustums:
+ * osgSim::OverlayNode's overlay texture and its texture generation) are pushed above the node's
+ * own when its deformed bound meets their frustum, and taken out of the culling sets below, where
+ * the visitor would test the drawables' undeformed boxes (and the nodekit, which mirrors the state
+ * above a deformation into its program, would not see them). Restores both on destruction.
+ */
+class DeformedStateFrustums
+{
+public:
+    DeformedStateFrustums(DeformationNode& node, osgUtil::CullVisitor& cv, bool outermost);
+    ~DeformedStateFrustums();
+    DeformedStateFrustums(const DeformedStateFrustums&) = delete;
+    DeformedStateFrustums& operator=(const DeformedStateFrustums&) = delete;
+
+private:
+    osgUtil::CullVisitor* _cv = nullptr;
+    osg::CullingSet::StateFrustumList _current, _projection;
+    unsigned int _pushed = 0;
+};
+
 } // namespace osgTrilinear

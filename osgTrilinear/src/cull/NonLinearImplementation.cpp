@@ -127,6 +127,8 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         cullOnCpu(node, cv, thread.reached);
         return;
     }
+    // (Before the path's StateSet is resolved: what they push is state above the deformation.)
+    const DeformedStateFrustums stateFrustums(node, cv, !above);
     std::shared_ptr<DeformationPath> entry;
     osg::StateSet* stateSet = nullptr;
     PathDefines defines;

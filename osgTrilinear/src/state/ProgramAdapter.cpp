@@ -307,9 +307,11 @@ void warnProgramOnCpu(const osg::Object& object, const std::string& reason)
     if (!Registry::instance().firstNotice(&object, "on the CPU: " + reason))
         return;
     OSG_WARN << "osgTrilinear: the "
-             << (dynamic_cast<const osg::Program*>(&object) ? "program" : "StateSet") << " \""
-             << object.getName() << "\" cannot be adapted to a non-linear deformation (" << reason
-             << "); its subgraph is deformed on the CPU" << std::endl;
+             << (dynamic_cast<const osg::Program*>(&object)                     ? "program"
+                 : dynamic_cast<const osg::StateAttribute*>(&object) != nullptr ? "vertex program"
+                                                                                : "StateSet")
+             << " \"" << object.getName() << "\" cannot be adapted to a non-linear deformation ("
+             << reason << "); its subgraph is deformed on the CPU" << std::endl;
 }
 
 } // namespace osgTrilinear

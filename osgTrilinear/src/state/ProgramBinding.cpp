@@ -25,14 +25,28 @@ namespace
 
 const unsigned int OverrideBits = osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED;
 
-// The program the state graph's StateSets apply (OVERRIDE and PROTECTED as osg::State does).
-const osg::StateSet::RefAttributePair* reachingProgram(const osgUtil::StateGraph* sg)
+// An ARB vertex program (osg::VertexProgram: osgFX's AnisotropicLighting, BumpMapping's ARB
+// technique) replaces the vertex stage; a GLSL program bound with it wins, so the deformation
+// cannot run beside it and the subgraph is deformed on the CPU.
+const osg::StateAttribute* arbVertexProgram(const osg::StateSet& ss)
+{
+    return ss.getAttribute(osg::StateAttribute::VERTEXPROGRAM);
+}
+
+// The program the state graph's StateSets apply (OVERRIDE and PROTECTED as osg::State does);
+// with vertexProgram, also the first ARB vertex program up the graph (nullptr where none).
+const osg::StateSet::RefAttributePair*
+reachingProgram(const osgUtil::StateGraph* sg, const osg::StateAttribute** vertexProgram = nullptr)
 {
     thread_local std::vector<const osg::StateSet*> chain;
     chain.clear();
     for (; sg; sg = sg->_parent)
-        if (sg->getStateSet())
-            chain.push_back(sg->getStateSet());
+        if (const osg::StateSet* ss = sg->getStateSet())
+        {
+            chain.push_back(ss);
+            if (vertexProgram && !*vertexProgram)
+                *vertexProgram = arbVertexProgram(*ss);
+        }
     const osg::StateSet::RefAttributePair* result = nullptr;
     for (auto it = chain.rbegin(); it != chain.rend(); ++it)
         if (const osg::StateSet::RefAttributePair* p =
@@ -42,6 +56,10 @@ const osg::StateSet::RefAttributePair* reachingProgram(const osgUtil::StateGraph
                 result = p;
     return result && result->first.valid() ? result : nullptr;
 }
+
+const char* const ArbVertexProgramReason =
+    "an ARB vertex program (osg::VertexProgram) takes the vertex stage, which a GLSL deformation "
+    "cannot share";
 
 const osg::Program* asProgram(const osg::StateSet::RefAttributePair* p)
 {
@@ -158,9 +176,10 @@ const osg::StateAttribute* gridUnitTexture(const osg::StateSet& ss)
     return nullptr;
 }
 
-const osg::StateAttribute* blockingAttribute(const osg::StateSet& ss, bool texture)
+const osg::StateAttribute* blockingAttribute(const osg::StateSet& ss, bool texture,
+                                             osg::StateAttribute::Type type)
 {
-    return texture ? gridUnitTexture(ss) : ss.getAttribute(osg::StateAttribute::PROGRAM);
+    return texture ? gridUnitTexture(ss) : ss.getAttribute(type);
 }
 
 void clearLeaves(osgUtil::StateGraph& sg)
@@ -174,7 +193,8 @@ void clearLeaves(osgUtil::StateGraph& sg)
 
 bool ProgramBinding::concerns(const osg::StateSet& stateSet)
 {
-    return stateSet.getAttribute(osg::StateAttribute::PROGRAM) || gridUnitTexture(stateSet);
+    return stateSet.getAttribute(osg::StateAttribute::PROGRAM) || gridUnitTexture(stateSet) ||
+           arbVertexProgram(stateSet);
 }
 
 bool ProgramBinding::needsCpu(osgUtil::CullVisitor& cv)
@@ -187,14 +207,21 @@ bool ProgramBinding::needsCpu(osgUtil::CullVisitor& cv)
                                        {
                                            osg::ref_ptr<const osg::StateSet> ss;
                                            return !b.stateSet.lock(ss) || !b.attribute.valid() ||
-                                                  blockingAttribute(*ss, b.texture) !=
+                                                  blockingAttribute(*ss, b.texture, b.type) !=
                                                       b.attribute.get();
                                        }),
                         _blocking.end());
         if (!_blocking.empty())
             return true;
     }
-    const osg::Program* program = asProgram(reachingProgram(cv.getCurrentStateGraph()));
+    const osg::StateAttribute* vertexProgram = nullptr;
+    const osg::Program* program =
+        asProgram(reachingProgram(cv.getCurrentStateGraph(), &vertexProgram));
+    if (vertexProgram)
+    {
+        warnProgramOnCpu(*vertexProgram, ArbVertexProgramReason);
+        return true;
+    }
     if (!program)
         return false;
     std::string reason;
@@ -331,6 +358,13 @@ bool ProgramBinding::endSubgraph(osgUtil::StateGraph& root, DeformationNode::Eva
             const osg::StateSet::RefAttributePair* pair =
                 original->getAttributePair(osg::StateAttribute::PROGRAM);
             const osg::Program* program = asProgram(pair);
+            if (const osg::StateAttribute* vp = arbVertexProgram(*original))
+            {
+                blocking = Blocking{original, vp, false, osg::StateAttribute::VERTEXPROGRAM};
+                named = vp;
+                reason = ArbVertexProgramReason;
+                return;
+            }
             if (const osg::StateAttribute* texture = gridUnitTexture(*original))
             {
                 blocking = Blocking{original, texture, true};

@@ -83,6 +83,8 @@ private:
         osg::observer_ptr<const osg::StateSet> stateSet;
         osg::observer_ptr<const osg::StateAttribute> attribute;
         bool texture = false;
+        /// The attribute's type where it is not a texture: a program or an ARB vertex program.
+        osg::StateAttribute::Type type = osg::StateAttribute::PROGRAM;
     };
     std::vector<Blocking> _blocking;
 };
