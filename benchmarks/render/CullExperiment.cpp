@@ -59,7 +59,7 @@ struct CullRun
 };
 
 CullRun measureCull(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, HelixScene& scene,
-                    std::vector<Variant>& variants)
+                    std::vector<Variant>& variants, bool profile)
 {
     CullRun run;
     // The first frame of each variant: everything composes then (one warm-up frame each).
@@ -74,7 +74,7 @@ CullRun measureCull(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, Hel
     // Steady frames of one variant, the only ones callgrind instruments
     // (valgrind --tool=callgrind --instr-atstart=no; a no-op otherwise).
     for (std::size_t v = 0; v < variants.size(); ++v)
-        if (variants[v].key == cfg.profileVariant)
+        if (profile && variants[v].key == cfg.profileVariant)
         {
             scene.sw->setSingleChildOn(unsigned(v));
             renderTimed(viewer);
@@ -212,7 +212,8 @@ bool runCullBenchmark(const Config& cfg)
     viewer->setSceneData(scene.sw.get());
 
     std::vector<Variant> variants = cullVariants();
-    const CullRun run = measureCull(cfg, *viewer, scene, variants);
+    // (--profile: the frames of the last scene measured, the shadowed one with --shadowed.)
+    const CullRun run = measureCull(cfg, *viewer, scene, variants, !cfg.shadowed);
     printCullTable(cfg, scene, variants);
     printCullFigures(cfg, scene, variants, run);
     bool ok = run.ok;
@@ -220,7 +221,7 @@ bool runCullBenchmark(const Config& cfg)
     {
         viewer->setSceneData(shadowedScene(scene.sw.get()).get());
         std::vector<Variant> shadowedVariants = cullVariants();
-        const CullRun shadowedRun = measureCull(cfg, *viewer, scene, shadowedVariants);
+        const CullRun shadowedRun = measureCull(cfg, *viewer, scene, shadowedVariants, true);
         std::printf("## 2b. The same in a ShadowedScene (ViewDependentShadowMap, a directional "
                     "sun; the cull holds the shadow camera's)\n\n");
         printCullTable(cfg, scene, shadowedVariants);
