@@ -302,7 +302,8 @@ add_library(osgTrilinearRandomSupport STATIC
     random/DifferentialRun.cpp
 )
 target_link_libraries(osgTrilinearRandomSupport PUBLIC osgTrilinearOracleSupport
-    osgTrilinear::Attachment GTest::gtest)
+    osgTrilinear::Attachment ${OSGSHADOW_LIBRARY} GTest::gtest)
+target_include_directories(osgTrilinearRandomSupport SYSTEM PRIVATE ${OSGSHADOW_INCLUDE_DIR})
 # The attachments' hosts: the skinned figure of the attachment example.
 target_include_directories(osgTrilinearRandomSupport PRIVATE
     ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)

@@ -7,7 +7,12 @@
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 
+#include <osg/Geode>
+#include <osg/Geometry>
 #include <osg/LightSource>
+#include <osgShadow/ShadowMap>
+#include <osgShadow/ShadowedScene>
+#include <osgShadow/ViewDependentShadowMap>
 #include <osgDB/DatabasePager>
 
 #include <chrono>
@@ -67,16 +72,52 @@ struct Frame
     }
 
     // The attachments' hosts come before the scene: their update has run when the
-    // attachments refresh.
-    osg::ref_ptr<osg::Group> around(osg::Node* scene, osg::Node* hosts = nullptr) const
+    // attachments refresh. A shadowed pass puts the scene in a ShadowedScene of its own for
+    // each picture (a technique keeps per-view state), over a floor that only receives.
+    osg::ref_ptr<osg::Group> around(osg::Node* scene, Pass pass, osg::Node* hosts = nullptr) const
     {
         osg::ref_ptr<osg::Group> top = new osg::Group;
         top->setStateSet(state.get());
         top->addChild(light.get());
         if (hosts)
             top->addChild(hosts);
-        top->addChild(scene);
+        top->addChild(pass == Pass::Plain ? scene : shadowed(scene, pass).get());
         return top;
+    }
+
+    // In a scene around() made with a shadowed pass: the ShadowedScene's content replaced.
+    static void replaceContent(osg::Node& top, osg::Node* scene)
+    {
+        osg::Group* g = top.asGroup();
+        osg::Group* ss = g ? g->getChild(g->getNumChildren() - 1)->asGroup() : nullptr;
+        if (ss && ss->getNumChildren() == 2)
+            ss->setChild(1, scene);
+    }
+
+    osg::ref_ptr<osg::Node> shadowed(osg::Node* scene, Pass pass) const
+    {
+        const unsigned int receives = 0x1, casts = 0x2;
+        osg::ref_ptr<osgShadow::ShadowedScene> ss = new osgShadow::ShadowedScene;
+        ss->setReceivesShadowTraversalMask(receives);
+        ss->setCastsShadowTraversalMask(casts);
+        ss->getShadowSettings()->setLightNum(1);
+        if (pass == Pass::ViewDependentShadowMap)
+            ss->setShadowTechnique(new osgShadow::ViewDependentShadowMap);
+        else
+        {
+            osg::ref_ptr<osgShadow::ShadowMap> sm = new osgShadow::ShadowMap;
+            sm->setLight(light.get());
+            ss->setShadowTechnique(sm.get());
+        }
+        // Below the content ball (radius 0.6 about the origin), facing the light.
+        osg::ref_ptr<osg::Geometry> floor = osg::createTexturedQuadGeometry(
+            osg::Vec3(-2.0f, -2.0f, -0.8f), osg::Vec3(4.0f, 0.0f, 0.0f), osg::Vec3(0.0f, 4.0f, 0.0f));
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(floor.get());
+        geode->setNodeMask(receives);
+        ss->addChild(geode.get());
+        ss->addChild(scene);
+        return ss;
     }
 };
 
@@ -194,14 +235,15 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, bool bareVi
                         g.second->getCamera()->getGraphicsContext()->getState());
         }
     } release{releaseAtEnd, {{&gpuGraph, gpu.get()}, {&cpuGraph, cpu.get()}}};
-    gpu->setSceneData(frame.around(gpuGraph.root(), gpuGraph.hosts()).get());
-    cpu->setSceneData(frame.around(cpuGraph.root(), cpuGraph.hosts()).get());
+    gpu->setSceneData(frame.around(gpuGraph.root(), s.pass, gpuGraph.hosts()).get());
+    cpu->setSceneData(frame.around(cpuGraph.root(), s.pass, cpuGraph.hosts()).get());
     for (osgTrilinear::HeadlessViewer* v : {gpu.get(), cpu.get()})
     {
         v->getCamera()->setCullMask(~HostMask);
         if (bareViewers)
             v->getCamera()->setInitialDrawCallback(nullptr);
     }
+    osg::ref_ptr<osg::Group> oracleTop;
     for (int f = 0; f < s.frames; ++f)
     {
         for (const Op& op : s.ops)
@@ -217,7 +259,15 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, bool bareVi
             }
         oracleGraph.updateHostsAndRefresh(unsigned(f));
         const OracleGraph oracle = buildPathOracle(oracleGraph.root(), oracleGraph.normalMethod());
-        plain->setSceneData(frame.around(oracle.root.get()).get());
+        // (A shadowed pass keeps one ShadowedScene across the frames, as the other pictures
+        // do, with the frame's oracle as its content.)
+        if (s.pass == Pass::Plain || !oracleTop)
+        {
+            oracleTop = frame.around(oracle.root.get(), s.pass);
+            plain->setSceneData(oracleTop.get());
+        }
+        else
+            Frame::replaceContent(*oracleTop, oracle.root.get());
         // The first frame of a context may cull before the GL version is known: frame 0 is
         // drawn twice and the second one compared.
         if (f == 0)
@@ -309,6 +359,7 @@ Scenario builtAtOnce(const Scenario& s, int frame)
     Scenario out;
     out.seed = s.seed;
     out.frames = 1;
+    out.pass = s.pass;
     for (Op op : s.ops)
         if (op.frame <= frame)
         {

@@ -4,6 +4,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <string>
 
 namespace randomgraph
 {
@@ -240,6 +241,10 @@ Scenario generateScenario(std::uint32_t seed)
             g.edit(f);
     }
     addHostedAndPaged(g, seed);
+    std::mt19937 passes(seed ^ 0x9e3779b9u);
+    const int pass = std::uniform_int_distribution<int>(0, 3)(passes);
+    g.s.pass =
+        pass == 2 ? Pass::ViewDependentShadowMap : pass == 3 ? Pass::ShadowMap : Pass::Plain;
     return g.s;
 }
 
@@ -249,6 +254,7 @@ Scenario keepOps(const Scenario& s, const std::vector<int>& keep)
     Scenario out;
     out.seed = s.seed;
     out.frames = s.frames;
+    out.pass = s.pass;
     for (const Op& op : s.ops)
         if (kept.count(op.id))
             out.ops.push_back(op);
@@ -321,10 +327,25 @@ const char* name(NodeKind k)
     return "?";
 }
 
+const char* name(Pass p)
+{
+    switch (p)
+    {
+    case Pass::Plain:
+        return "plain";
+    case Pass::ViewDependentShadowMap:
+        return "ViewDependentShadowMap";
+    case Pass::ShadowMap:
+        return "ShadowMap";
+    }
+    return "?";
+}
+
 std::string describe(const Scenario& s)
 {
     std::ostringstream o;
-    o << "seed " << s.seed << ", " << s.frames << " frames, " << s.ops.size() << " ops:\n";
+    o << "seed " << s.seed << ", " << s.frames << " frames, " << s.ops.size() << " ops, pass "
+      << name(s.pass) << ":\n";
     for (const Op& op : s.ops)
     {
         o << "  #" << op.id << " frame " << op.frame << " " << name(op.type);

@@ -58,17 +58,29 @@ struct Op
     std::uint32_t seed = 0;
 };
 
+/** How the three pictures of a scenario draw the graph: as it is, or below an
+ *  osgShadow::ShadowedScene over a floor, lit by the frame's directional light (the technique
+ *  of the pass: ViewDependentShadowMap or ShadowMap). */
+enum class Pass
+{
+    Plain,
+    ViewDependentShadowMap,
+    ShadowMap,
+};
+
 struct Scenario
 {
     std::uint32_t seed = 0;
     int frames = 0;
     std::vector<Op> ops;
+    Pass pass = Pass::Plain;
 };
 
 /** The scenario of a seed: 4 to 14 nodes, 3 to 8 frames of edits. Attachments and PagedLODs
  *  come from a second random stream of the seed, their operations after all others: the
  *  operations of the other kinds and their ids are those of the generator before them (the
- *  regression cases name operations by id). */
+ *  regression cases name operations by id). The pass comes from a third stream (one seed in
+ *  four shadowed by each technique) */
 Scenario generateScenario(std::uint32_t seed);
 
 /** The scenario with only the operations whose id is in keep. */
@@ -79,5 +91,6 @@ std::string describe(const Scenario& s);
 
 const char* name(OpType t);
 const char* name(NodeKind k);
+const char* name(Pass p);
 
 } // namespace randomgraph
