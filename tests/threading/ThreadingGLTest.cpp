@@ -207,15 +207,54 @@ INSTANTIATE_TEST_SUITE_P(Models, ThreadingModelGLTest,
 namespace
 {
 
+// An application's transform that turns about z to the view point, with osg's class names (no
+// META_Node, as an application's subclass often has): nothing in its class tells the nodekit
+// that its matrix follows the camera.
+class TurnToViewPoint : public osg::Transform
+{
+public:
+    TurnToViewPoint(const osg::Vec3d& position, bool follows)
+        : _position(position), _follows(follows)
+    {
+    }
+    bool computeLocalToWorldMatrix(osg::Matrix& m, osg::NodeVisitor* nv) const override
+    {
+        m.preMult(local(nv));
+        return true;
+    }
+    bool computeWorldToLocalMatrix(osg::Matrix& m, osg::NodeVisitor* nv) const override
+    {
+        m.postMult(osg::Matrix::inverse(local(nv)));
+        return true;
+    }
+
+private:
+    osg::Matrix local(osg::NodeVisitor* nv) const
+    {
+        // (The view point: below a deformation the cull visitor's eye point is its domain's
+        // centre, its view point the undeformed eye.)
+        const osg::Vec3d d = nv && _follows ? osg::Vec3d(nv->getViewPoint()) - _position
+                                            : osg::Vec3d(0.0, -1.0, 0.0);
+        // (Three times the angle: the turn shows in the pictures.)
+        return osg::Matrix::rotate(3.0 * std::atan2(d.x(), -d.y()), 0.0, 0.0, 1.0) *
+               osg::Matrix::translate(_position);
+    }
+    osg::Vec3d _position;
+    bool _follows;
+};
+
 // A nested deformation below an osg::AutoTransform that turns to the screen: between the two
 // deformations the matrix differs per camera, so that the nested path's inner stage does too.
-// With an osg::LOD in its place (between: a group that follows no camera) the paths are shared.
-osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false)
+// With an osg::LOD in its place (between: a group that follows no camera) the paths are shared;
+// with ownClass a TurnToViewPoint (facing: it follows the view point).
+osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false, bool ownClass = false)
 {
     Scene scene;
     scene.inner->setCorner(7, osg::Vec3d(0.9, 0.5, 0.8));
     osg::ref_ptr<osg::Group> between;
-    if (lod)
+    if (ownClass)
+        between = new TurnToViewPoint(osg::Vec3d(0.6, 0.0, 0.0), facing);
+    else if (lod)
     {
         osg::ref_ptr<osg::LOD> range = new osg::LOD;
         range->setRange(0, 0.0f, 1e6f);
@@ -261,9 +300,10 @@ unsigned int pathsKept(bool lod, bool twoCameras)
 // The picture after a few frames; compositions: those of the frames after the first ones (each
 // view's inner stage is composed once, not again at each cull).
 osg::ref_ptr<osg::Image> screenFacingPicture(ViewerBase::ThreadingModel model, bool facing,
-                                             unsigned int* compositions = nullptr)
+                                             unsigned int* compositions = nullptr,
+                                             bool ownClass = false)
 {
-    osg::ref_ptr<osg::Group> root = screenFacingScene(facing);
+    osg::ref_ptr<osg::Group> root = screenFacingScene(facing, false, ownClass);
     osg::ref_ptr<HeadlessViewer> viewer = makeViewer(model, root.get());
     if (!viewer->valid())
         return nullptr;
@@ -292,6 +332,32 @@ TEST_P(ThreadingModelGLTest, AnAutoTransformBetweenTwoDeformationsFollowsEachCam
                                          "threading_facing" + std::to_string(int(GetParam()))));
     // The turn to each camera is visible: without it the picture differs.
     osg::ref_ptr<osg::Image> unturned = screenFacingPicture(ViewerBase::SingleThreaded, false);
+    ASSERT_TRUE(unturned);
+    EXPECT_GT(testsupport::compareImages(*unturned, *expected, 8).pixelsOverThreshold, 20u);
+}
+
+// The same with an application's transform that turns to the view point under osg's class
+// names: the subgraph watch takes it for a fixed transform, so the cameras first share the
+// nested path. The second camera's cull found that path's stage composed in the same frame from
+// another matrix: composing it again would rewrite what the first camera's nested steps read
+// without the path's lock (its inner grid) and its draw reads (the cuboid uniform). It takes a
+// path of its own instead, and the node keeps its nested paths per view from then on. Before,
+// each camera composed the shared stage again at each cull (compositions in steady frames, the
+// pictures of the draw-thread models drawn with the other camera's stage, and under
+// ThreadSanitizer a race between CullThreadPerCameraDrawThreadPerContext's cull threads).
+TEST_P(ThreadingModelGLTest, AnApplicationTransformThatFollowsTheCameraBetweenTwoDeformations)
+{
+    osg::ref_ptr<osg::Image> expected =
+        screenFacingPicture(ViewerBase::SingleThreaded, true, nullptr, true);
+    unsigned int compositions = ~0u;
+    osg::ref_ptr<osg::Image> actual = screenFacingPicture(GetParam(), true, &compositions, true);
+    ASSERT_TRUE(expected && actual);
+    EXPECT_EQ(compositions, 0u) << "the inner stage is composed again while nothing changes";
+    EXPECT_TRUE(testsupport::imagesMatch(*expected, *actual, 1, 0.0,
+                                         "threading_own_turn" + std::to_string(int(GetParam()))));
+    // The turn to the view point is visible: without it the picture differs.
+    osg::ref_ptr<osg::Image> unturned =
+        screenFacingPicture(ViewerBase::SingleThreaded, false, nullptr, true);
     ASSERT_TRUE(unturned);
     EXPECT_GT(testsupport::compareImages(*unturned, *expected, 8).pixelsOverThreshold, 20u);
 }

@@ -269,6 +269,14 @@ public:
         return nested != ~0u && frame - nested <= 1;
     }
 
+    /** Nested paths: whether a cull step of frame checked (composed or kept) the inner stage
+     *  already; with mutex() of the node's PathCache held. */
+    bool stageCheckedIn(const FrameMark& frame) const
+    {
+        return _stageChecked.counter == frame.counter && _stageChecked.frame == frame.frame;
+    }
+    void markStageChecked(const FrameMark& frame) { _stageChecked = frame; }
+
     // When a cull last reached the path, and the check of its nodes in the graph for that
     // sighting (a hidden path is checked when it is first missed, then every eighth frame).
     const FrameMark& lastSeen() const { return _lastSeen; }
@@ -341,6 +349,7 @@ private:
     std::atomic<unsigned int> _nestedFrame{~0u}; ///< a nested path below was last culled in
 
     FrameMark _lastSeen;
+    FrameMark _stageChecked{nullptr, ~0u}; ///< the frame a step last checked the inner stage in
     FrameMark _graphCheckedFor;
     unsigned int _graphCheckedAt = 0;
 

@@ -172,7 +172,8 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     const osg::RefMatrix& modelView = *cv.getModelViewMatrix();
     const Active* parent = entry->isNested() ? above : nullptr; // (entry's parent is above's path)
     const bool placed = parent ? parent->placed : placedBelow;
-    const bool perView = parent ? parent->perView : turningBelow;
+    // (A nested path kept per view makes the paths below it per view too.)
+    const bool perView = parent ? parent->perView || entry->cullView() : turningBelow;
     const Active active{&cv,
                         entry,
                         parent ? parent->outermost : entry.get(),
@@ -225,8 +226,8 @@ std::shared_ptr<DeformationPath> NonLinearImplementation::enterPath(
 {
     const unsigned int frame = frameNumber(cv);
     checkFold(node);
-    std::shared_ptr<DeformationPath> entry =
-        _paths.find(cv.getNodePath(), parent && perView ? viewKey(cv) : nullptr, mark, reached);
+    const void* view = parent && (perView || _nestedPerView) ? viewKey(cv) : nullptr;
+    std::shared_ptr<DeformationPath> entry = _paths.find(cv.getNodePath(), view, mark, reached);
     // Drawables below see their linear transforms followed by the translation to the domain's
     // centre: small coordinates on the GPU wherever the domain lies.
     const bool moved = entry->placeAt(node.getGrid().domain().center());
@@ -242,19 +243,36 @@ std::shared_ptr<DeformationPath> NonLinearImplementation::enterPath(
     // Nested: below another non-linear deformation the model-view matrix holds only the linear
     // transforms between the two, then the parent's translation to its domain origin.
     // (The parent's and the outermost path's stages are read without their locks: a path's
-    // stage changes only in the first step of a frame that reaches it, and this thread's step
-    // on the parent took the parent's lock after that; see PathCache.)
+    // stage changes only in the first step of a frame that reaches it, which the check below
+    // keeps true, and this thread's step on the parent took the parent's lock after that; see
+    // PathCache.)
     outermost->noteNestedBelow(frame);
     const math::Vec3& po = parent->domainOrigin();
     osg::Matrixd between = *cv.getModelViewMatrix();
     between.postMultTranslate(osg::Vec3d(po.x, po.y, po.z));
     if (entry->innerStageStale(parent, node.getRevision(), between))
     {
-        if (std::shared_ptr<DeformationPath> previous =
-                entry->setInnerInputs(parent, node.getRevision(), between))
-            dropped.push_back(std::move(previous));
-        composeInnerStage(node, *entry, outermost->domainOrigin());
+        if (!view && entry->stageCheckedIn(mark))
+        {
+            // Another view's step of this frame composed or kept the shared path's stage from
+            // other inputs: the matrix between follows the camera, through a node the subgraph
+            // watch cannot tell (an application's transform under osg's class names, a cull
+            // callback that pushes a matrix). Composing it again would change what that view's
+            // nested steps read without this path's lock and what its draw reads: this view
+            // takes a path of its own, and the node keeps its nested paths per view from now on.
+            _nestedPerView = true;
+            entry = _paths.find(cv.getNodePath(), viewKey(cv), mark, reached);
+            entry->placeAt(node.getGrid().domain().center());
+        }
+        if (entry->innerStageStale(parent, node.getRevision(), between))
+        {
+            if (std::shared_ptr<DeformationPath> previous =
+                    entry->setInnerInputs(parent, node.getRevision(), between))
+                dropped.push_back(std::move(previous));
+            composeInnerStage(node, *entry, outermost->domainOrigin());
+        }
     }
+    entry->markStageChecked(mark);
     return entry->kind() == DeformationPath::NO_INNER ? nullptr : entry;
 }
 

@@ -41,8 +41,9 @@ public:
     void releaseGLObjects(osg::State* state) const;
 
 private:
-    /** The path being culled, its inner stage composed again if its inputs changed; null when
-     *  no valid stage exists. parent: the path of the non-linear deformation being culled above
+    /** The path being culled, its inner stage composed again if its inputs changed (a shared
+     *  nested path only in the first step of a frame that reaches it); null when no valid
+     *  stage exists. parent: the path of the non-linear deformation being culled above
      *  (null: this one is outermost), outermost: the outermost one of the traversal; perView:
      *  the outermost one's subgraph holds a transform that follows the camera (a nested path is
      *  then kept per view, PathCache::find()). A cache reached anew goes into reached, paths let
@@ -67,6 +68,9 @@ private:
     unsigned int _outerRevision = ~0u;
     unsigned int _foldRevision = ~0u;
     bool _foldReported = false; ///< a fold of this node was reported (once per node)
+    /** The matrix between this node and the deformation above differed between the views of
+     *  one frame on a shared path: its nested paths are kept per view (enterPath()). */
+    bool _nestedPerView = false;
     /** The defines mirrored from the StateSets below (and whether _programs has anything to
      *  look at after the subgraph's cull). */
     SubgraphStateWatch _subgraphState{&ProgramBinding::concerns};

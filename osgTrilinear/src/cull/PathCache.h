@@ -89,8 +89,9 @@ struct ReachedCaches
  * resize of GL objects (NonLinearImplementation) take the locks of the nodes in a CPU copy, under
  * the lock of the node that holds the copy. A nested path's step reads its parent's stage (origin,
  * inner stage, version) without the parent's lock: a path's stage changes only in the first
- * cull step of a frame that reaches it (the graph changes between frames), and the thread's own
- * step on the parent took the parent's lock after that. find() and forEach() are called with
+ * cull step of a frame that reaches it (the graph changes between frames; a later step of the
+ * frame that finds other inputs takes a per-view path instead, NonLinearImplementation::
+ * enterPath()), and the thread's own step on the parent took the parent's lock after that. find() and forEach() are called with
  * mutex() held; the static members and the destructor take the locks they need.
  */
 class PathCache
