@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Builds osgTrilinear (Release) and runs every test but the known failures (ctest label
-# known-failure: cases found and not fixed yet). Installs missing Debian packages first.
+# Builds osgTrilinear (Release) and runs every test. Installs missing Debian packages first.
 #   OSGTRILINEAR_BUILD_DIR   build folder (default: build)
 #   OSGTRILINEAR_CMAKE_ARGS  extra arguments for the CMake configure step
 set -euo pipefail
@@ -15,4 +14,4 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOSGTRILINEAR_BUILD_
     -DOSGTRILINEAR_BUILD_BENCHMARKS=ON -DOSGTRILINEAR_BUILD_EXAMPLES=ON \
     -DOSGTRILINEAR_BUILD_PLUGINS=ON -DOSGTRILINEAR_BUILD_APPS=ON ${OSGTRILINEAR_CMAKE_ARGS:-}
 cmake --build "$build" --parallel 2
-ctest --test-dir "$build" --output-on-failure --parallel 2 -LE known-failure
+ctest --test-dir "$build" --output-on-failure --parallel 2
