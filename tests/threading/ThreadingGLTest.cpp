@@ -246,7 +246,8 @@ private:
 // A nested deformation below an osg::AutoTransform that turns to the screen: between the two
 // deformations the matrix differs per camera, so that the nested path's inner stage does too.
 // With an osg::LOD in its place (between: a group that follows no camera) the paths are shared;
-// with ownClass a TurnToViewPoint (facing: it follows the view point).
+// with ownClass a TurnToViewPoint (facing: it follows the view point), and a third deformation
+// nested below.
 osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false, bool ownClass = false)
 {
     Scene scene;
@@ -274,6 +275,18 @@ osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false, bool o
     scene.outer->removeChild(shift);
     scene.outer->addChild(between.get());
     between->addChild(inner.get());
+    if (ownClass)
+    {
+        // A third deformation below the nested one: its steps read the nested path's stage
+        // without that path's lock.
+        osg::ref_ptr<TrilinearTransform> deeper = new TrilinearTransform;
+        deeper->setDomain(osg::BoundingBoxd(-0.5, -0.5, -0.5, 0.5, 0.5, 0.5));
+        deeper->setCorner(6, osg::Vec3d(-0.6, 0.6, 0.4));
+        osg::ref_ptr<osg::Node> geode = scene.inner->getChild(0);
+        scene.inner->removeChild(geode.get());
+        scene.inner->addChild(deeper.get());
+        deeper->addChild(geode.get());
+    }
     return scene.root;
 }
 
@@ -342,9 +355,10 @@ TEST_P(ThreadingModelGLTest, AnAutoTransformBetweenTwoDeformationsFollowsEachCam
 // another matrix: composing it again would rewrite what the first camera's nested steps read
 // without the path's lock (its inner grid) and its draw reads (the cuboid uniform). It takes a
 // path of its own instead, and the node keeps its nested paths per view from then on. Before,
-// each camera composed the shared stage again at each cull (compositions in steady frames, the
-// pictures of the draw-thread models drawn with the other camera's stage, and under
-// ThreadSanitizer a race between CullThreadPerCameraDrawThreadPerContext's cull threads).
+// each camera composed the shared stage again at each cull (16 compositions in 3 steady frames,
+// the pictures of the draw-thread models drawn with the other camera's stage, and under
+// ThreadSanitizer a race of the cull's rewrite of the shared inner grid texture with the draw
+// thread, osg::TextureObjectSet::orphan from composeInnerStage, DrawThreadPerContext).
 TEST_P(ThreadingModelGLTest, AnApplicationTransformThatFollowsTheCameraBetweenTwoDeformations)
 {
     osg::ref_ptr<osg::Image> expected =
