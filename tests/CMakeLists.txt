@@ -82,6 +82,14 @@ gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX
 gtest_discover_tests(osgTrilinearHeadlessGLTest DISCOVERY_TIMEOUT 60 TEST_SUFFIX .egl
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=egl")
 
+# The nodekit's drawables in a plain osgViewer::Viewer while geometry is freed and made (its own
+# program: it replaces the process's operator new, so that freed blocks come back first).
+add_executable(osgTrilinearPlainViewerGLTest headless/PlainViewerGLTest.cpp)
+target_link_libraries(osgTrilinearPlainViewerGLTest PRIVATE osgTrilinear::Headless
+    osgTrilinearSceneSupport osgTrilinearTestSupport GTest::gtest_main)
+gtest_discover_tests(osgTrilinearPlainViewerGLTest DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
 # A folded lattice reported once when culled (its own small program: one GL test).
 add_executable(osgTrilinearFoldReportGLTest nodes/NodeTestUtil.h nodes/FoldReportGLTest.cpp)
 target_link_libraries(osgTrilinearFoldReportGLTest PRIVATE osgTrilinear::Headless osgTrilinearSceneSupport
