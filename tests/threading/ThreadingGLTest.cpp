@@ -23,6 +23,7 @@
 #include <osg/Geode>
 #include <osg/LOD>
 #include <osg/MatrixTransform>
+#include <osgUtil/CullVisitor>
 
 #include <gtest/gtest.h>
 
@@ -243,17 +244,54 @@ private:
     bool _follows;
 };
 
+// The same turn pushed by an application's cull callback on a plain osg::Group.
+class TurnInCull : public osg::NodeCallback
+{
+public:
+    TurnInCull(const osg::Vec3d& position, bool follows) : _position(position), _follows(follows)
+    {
+    }
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        osgUtil::CullVisitor* cv = nv->asCullVisitor();
+        if (!cv)
+        {
+            traverse(node, nv);
+            return;
+        }
+        const osg::Vec3d d = _follows ? osg::Vec3d(cv->getViewPoint()) - _position
+                                      : osg::Vec3d(0.0, -1.0, 0.0);
+        osg::ref_ptr<osg::RefMatrix> m =
+            new osg::RefMatrix(osg::Matrix::rotate(3.0 * std::atan2(d.x(), -d.y()), 0.0, 0.0, 1.0) *
+                               osg::Matrix::translate(_position) * *cv->getModelViewMatrix());
+        cv->pushModelViewMatrix(m.get(), osg::Transform::RELATIVE_RF);
+        traverse(node, nv);
+        cv->popModelViewMatrix();
+    }
+
+private:
+    osg::Vec3d _position;
+    bool _follows;
+};
+
 // A nested deformation below an osg::AutoTransform that turns to the screen: between the two
 // deformations the matrix differs per camera, so that the nested path's inner stage does too.
 // With an osg::LOD in its place (between: a group that follows no camera) the paths are shared;
-// with ownClass a TurnToViewPoint (facing: it follows the view point), and a third deformation
-// nested below.
-osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false, bool ownClass = false)
+// with ownClass a TurnToViewPoint (facing: it follows the view point), or with inCull a group
+// with a TurnInCull callback, and a third deformation nested below.
+osg::ref_ptr<osg::Group> screenFacingScene(bool facing, bool lod = false, bool ownClass = false,
+                                           bool inCull = false)
 {
     Scene scene;
     scene.inner->setCorner(7, osg::Vec3d(0.9, 0.5, 0.8));
     osg::ref_ptr<osg::Group> between;
-    if (ownClass)
+    if (inCull)
+    {
+        between = new osg::Group;
+        between->setCullCallback(new TurnInCull(osg::Vec3d(0.6, 0.0, 0.0), facing));
+        ownClass = true;
+    }
+    else if (ownClass)
         between = new TurnToViewPoint(osg::Vec3d(0.6, 0.0, 0.0), facing);
     else if (lod)
     {
@@ -314,9 +352,9 @@ unsigned int pathsKept(bool lod, bool twoCameras)
 // view's inner stage is composed once, not again at each cull).
 osg::ref_ptr<osg::Image> screenFacingPicture(ViewerBase::ThreadingModel model, bool facing,
                                              unsigned int* compositions = nullptr,
-                                             bool ownClass = false)
+                                             bool ownClass = false, bool inCull = false)
 {
-    osg::ref_ptr<osg::Group> root = screenFacingScene(facing, false, ownClass);
+    osg::ref_ptr<osg::Group> root = screenFacingScene(facing, false, ownClass, inCull);
     osg::ref_ptr<HeadlessViewer> viewer = makeViewer(model, root.get());
     if (!viewer->valid())
         return nullptr;
@@ -372,6 +410,24 @@ TEST_P(ThreadingModelGLTest, AnApplicationTransformThatFollowsTheCameraBetweenTw
     // The turn to the view point is visible: without it the picture differs.
     osg::ref_ptr<osg::Image> unturned =
         screenFacingPicture(ViewerBase::SingleThreaded, false, nullptr, true);
+    ASSERT_TRUE(unturned);
+    EXPECT_GT(testsupport::compareImages(*unturned, *expected, 8).pixelsOverThreshold, 20u);
+}
+
+// The same with the turn pushed by a cull callback of a plain group.
+TEST_P(ThreadingModelGLTest, AnApplicationCullCallbackThatTurnsBetweenTwoDeformations)
+{
+    osg::ref_ptr<osg::Image> expected =
+        screenFacingPicture(ViewerBase::SingleThreaded, true, nullptr, true, true);
+    unsigned int compositions = ~0u;
+    osg::ref_ptr<osg::Image> actual =
+        screenFacingPicture(GetParam(), true, &compositions, true, true);
+    ASSERT_TRUE(expected && actual);
+    EXPECT_EQ(compositions, 0u) << "the inner stage is composed again while nothing changes";
+    EXPECT_TRUE(testsupport::imagesMatch(*expected, *actual, 1, 0.0,
+                                         "threading_cull_turn" + std::to_string(int(GetParam()))));
+    osg::ref_ptr<osg::Image> unturned =
+        screenFacingPicture(ViewerBase::SingleThreaded, false, nullptr, true, true);
     ASSERT_TRUE(unturned);
     EXPECT_GT(testsupport::compareImages(*unturned, *expected, 8).pixelsOverThreshold, 20u);
 }
