@@ -7,9 +7,12 @@
 #include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 
+#include <osg/AlphaFunc>
+#include <osg/Camera>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/LightSource>
+#include <osg/Texture2D>
 #include <osgShadow/ShadowMap>
 #include <osgShadow/ShadowedScene>
 #include <osgShadow/ViewDependentShadowMap>
@@ -72,26 +75,91 @@ struct Frame
     }
 
     // The attachments' hosts come before the scene: their update has run when the
-    // attachments refresh. A shadowed pass puts the scene in a ShadowedScene of its own for
-    // each picture (a technique keeps per-view state), over a floor that only receives.
+    // attachments refresh. Each pass other than the plain one draws the scene below nodes made
+    // for each picture (a shadow technique and an RTT camera keep per-view state):
+    // - shadowed: a ShadowedScene over a floor that only receives;
+    // - render to texture: a pre-render camera (relative to the view, with the frame's light
+    //   inside: positional state is per render stage) draws into a texture of the picture's size,
+    //   which a quad over the whole picture shows where the camera drew (alpha test: its clear
+    //   alpha is 0), so that the depth the comparison reads is still the content's coverage.
     osg::ref_ptr<osg::Group> around(osg::Node* scene, Pass pass, osg::Node* hosts = nullptr) const
     {
         osg::ref_ptr<osg::Group> top = new osg::Group;
         top->setStateSet(state.get());
-        top->addChild(light.get());
+        if (pass != Pass::RenderToTexture)
+            top->addChild(light.get());
         if (hosts)
             top->addChild(hosts);
-        top->addChild(pass == Pass::Plain ? scene : shadowed(scene, pass).get());
+        osg::ref_ptr<osg::Group> holder = new osg::Group;
+        holder->setName(HolderName);
+        holder->addChild(scene);
+        if (pass == Pass::Plain)
+            top->addChild(holder.get());
+        else if (pass == Pass::RenderToTexture)
+            addRenderToTexture(*top, holder.get());
+        else
+            top->addChild(shadowed(holder.get(), pass).get());
         return top;
     }
 
-    // In a scene around() made with a shadowed pass: the ShadowedScene's content replaced.
+    // In a scene around() made: the graph replaced.
     static void replaceContent(osg::Node& top, osg::Node* scene)
     {
-        osg::Group* g = top.asGroup();
-        osg::Group* ss = g ? g->getChild(g->getNumChildren() - 1)->asGroup() : nullptr;
-        if (ss && ss->getNumChildren() == 2)
-            ss->setChild(1, scene);
+        if (osg::Group* holder = findHolder(&top))
+            holder->setChild(0, scene);
+    }
+
+    static constexpr const char* HolderName = "differential content";
+
+    static osg::Group* findHolder(osg::Node* n)
+    {
+        osg::Group* g = n ? n->asGroup() : nullptr;
+        if (!g)
+            return nullptr;
+        if (g->getName() == HolderName)
+            return g;
+        for (unsigned int i = 0; i < g->getNumChildren(); ++i)
+            if (osg::Group* found = findHolder(g->getChild(i)))
+                return found;
+        return nullptr;
+    }
+
+    void addRenderToTexture(osg::Group& top, osg::Node* content) const
+    {
+        const OracleView view = differentialView();
+        osg::ref_ptr<osg::Texture2D> texture = new osg::Texture2D;
+        texture->setTextureSize(view.width, view.height);
+        texture->setInternalFormat(GL_RGBA);
+        texture->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
+        texture->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+        osg::ref_ptr<osg::Camera> rtt = new osg::Camera;
+        rtt->setRenderOrder(osg::Camera::PRE_RENDER);
+        rtt->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
+        rtt->setReferenceFrame(osg::Transform::RELATIVE_RF);
+        rtt->setViewport(0, 0, view.width, view.height);
+        rtt->setClearColor(osg::Vec4(0.0f, 0.0f, 0.0f, 0.0f));
+        rtt->setClearMask(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        rtt->attach(osg::Camera::COLOR_BUFFER, texture.get());
+        rtt->addChild(light.get());
+        rtt->addChild(content);
+        top.addChild(rtt.get());
+
+        osg::ref_ptr<osg::Camera> screen = new osg::Camera;
+        screen->setRenderOrder(osg::Camera::NESTED_RENDER);
+        screen->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
+        screen->setProjectionMatrixAsOrtho2D(0.0, 1.0, 0.0, 1.0);
+        screen->setViewMatrix(osg::Matrix::identity());
+        screen->setClearMask(0);
+        osg::ref_ptr<osg::Geode> quad = new osg::Geode;
+        quad->addDrawable(osg::createTexturedQuadGeometry(osg::Vec3(0.0f, 0.0f, 0.0f),
+                                                          osg::Vec3(1.0f, 0.0f, 0.0f),
+                                                          osg::Vec3(0.0f, 1.0f, 0.0f)));
+        osg::StateSet* ss = quad->getOrCreateStateSet();
+        ss->setTextureAttributeAndModes(0, texture.get(), osg::StateAttribute::ON);
+        ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::PROTECTED);
+        ss->setAttributeAndModes(new osg::AlphaFunc(osg::AlphaFunc::GREATER, 0.0f));
+        screen->addChild(quad.get());
+        top.addChild(screen.get());
     }
 
     osg::ref_ptr<osg::Node> shadowed(osg::Node* scene, Pass pass) const

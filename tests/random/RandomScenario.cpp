@@ -242,9 +242,11 @@ Scenario generateScenario(std::uint32_t seed)
     }
     addHostedAndPaged(g, seed);
     std::mt19937 passes(seed ^ 0x9e3779b9u);
-    const int pass = std::uniform_int_distribution<int>(0, 3)(passes);
-    g.s.pass =
-        pass == 2 ? Pass::ViewDependentShadowMap : pass == 3 ? Pass::ShadowMap : Pass::Plain;
+    const int pass = std::uniform_int_distribution<int>(0, 4)(passes);
+    g.s.pass = pass == 2   ? Pass::ViewDependentShadowMap
+               : pass == 3 ? Pass::ShadowMap
+               : pass == 4 ? Pass::RenderToTexture
+                           : Pass::Plain;
     return g.s;
 }
 
@@ -337,6 +339,8 @@ const char* name(Pass p)
         return "ViewDependentShadowMap";
     case Pass::ShadowMap:
         return "ShadowMap";
+    case Pass::RenderToTexture:
+        return "render to texture";
     }
     return "?";
 }

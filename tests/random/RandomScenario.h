@@ -58,14 +58,16 @@ struct Op
     std::uint32_t seed = 0;
 };
 
-/** How the three pictures of a scenario draw the graph: as it is, or below an
+/** How the three pictures of a scenario draw the graph: as it is, below an
  *  osgShadow::ShadowedScene over a floor, lit by the frame's directional light (the technique
- *  of the pass: ViewDependentShadowMap or ShadowMap). */
+ *  of the pass: ViewDependentShadowMap or ShadowMap), or by a render-to-texture camera whose
+ *  texture is shown over the whole picture. */
 enum class Pass
 {
     Plain,
     ViewDependentShadowMap,
     ShadowMap,
+    RenderToTexture,
 };
 
 struct Scenario
@@ -79,8 +81,8 @@ struct Scenario
 /** The scenario of a seed: 4 to 14 nodes, 3 to 8 frames of edits. Attachments and PagedLODs
  *  come from a second random stream of the seed, their operations after all others: the
  *  operations of the other kinds and their ids are those of the generator before them (the
- *  regression cases name operations by id). The pass comes from a third stream (one seed in
- *  four shadowed by each technique) */
+ *  regression cases name operations by id). The pass comes from a third stream: two seeds in
+ *  five plain, one in five through each shadow technique, one drawn to a texture. */
 Scenario generateScenario(std::uint32_t seed);
 
 /** The scenario with only the operations whose id is in keep. */
