@@ -39,13 +39,15 @@ DeformedCulling::~DeformedCulling()
     _cv->getProjectionCullingStack().back().setCullingMask(_savedMask);
 }
 
-DeformedStateFrustums::DeformedStateFrustums(DeformationNode& node, osgUtil::CullVisitor& cv,
-                                             bool outermost)
+bool DeformedStateFrustums::needed(osgUtil::CullVisitor& cv, bool outermost)
+{
+    return outermost && !cv.getCurrentCullingSet().getStateFrustumList().empty();
+}
+
+DeformedStateFrustums::DeformedStateFrustums(DeformationNode& node, osgUtil::CullVisitor& cv)
+    : _cv(&cv)
 {
     osg::CullingSet& current = cv.getCurrentCullingSet();
-    if (!outermost || current.getStateFrustumList().empty())
-        return;
-    _cv = &cv;
     const osg::BoundingSphere& bound = node.getBound();
     for (osg::CullingSet::StateFrustumPair& sf : current.getStateFrustumList())
         if (sf.first.valid() && sf.second.contains(bound))
@@ -60,8 +62,6 @@ DeformedStateFrustums::DeformedStateFrustums(DeformationNode& node, osgUtil::Cul
 
 DeformedStateFrustums::~DeformedStateFrustums()
 {
-    if (!_cv)
-        return;
     _cv->getCurrentCullingSet().getStateFrustumList().swap(_current);
     _cv->getProjectionCullingStack().back().getStateFrustumList().swap(_projection);
     for (unsigned int i = 0; i < _pushed; ++i)

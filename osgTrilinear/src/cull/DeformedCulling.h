@@ -45,13 +45,16 @@ private:
 class DeformedStateFrustums
 {
 public:
-    DeformedStateFrustums(DeformationNode& node, osgUtil::CullVisitor& cv, bool outermost);
+    /** Whether there are state frustums to handle for a deformation (outermost: no deformation
+     *  above it in this cull); constructed only then. */
+    static bool needed(osgUtil::CullVisitor& cv, bool outermost);
+    DeformedStateFrustums(DeformationNode& node, osgUtil::CullVisitor& cv);
     ~DeformedStateFrustums();
     DeformedStateFrustums(const DeformedStateFrustums&) = delete;
     DeformedStateFrustums& operator=(const DeformedStateFrustums&) = delete;
 
 private:
-    osgUtil::CullVisitor* _cv = nullptr;
+    osgUtil::CullVisitor* _cv;
     osg::CullingSet::StateFrustumList _current, _projection;
     unsigned int _pushed = 0;
 };

@@ -20,6 +20,8 @@
 #include <OpenThreads/Mutex>
 #include <OpenThreads/ScopedLock>
 
+#include <optional>
+
 namespace osgTrilinear
 {
 
@@ -128,7 +130,9 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         return;
     }
     // (Before the path's StateSet is resolved: what they push is state above the deformation.)
-    const DeformedStateFrustums stateFrustums(node, cv, !above);
+    std::optional<DeformedStateFrustums> stateFrustums;
+    if (DeformedStateFrustums::needed(cv, !above))
+        stateFrustums.emplace(node, cv);
     std::shared_ptr<DeformationPath> entry;
     osg::StateSet* stateSet = nullptr;
     PathDefines defines;

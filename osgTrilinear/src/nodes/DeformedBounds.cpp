@@ -8,8 +8,10 @@
 #include <osg/Drawable>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <typeinfo>
 #include <vector>
 
 namespace osgTrilinear
@@ -94,10 +96,22 @@ osg::ref_ptr<osg::Drawable> DeformedBoundsLeaf::drawableFor(const osg::BoundingB
 
 bool readsDrawableBounds(osg::NodeVisitor& nv)
 {
+    // Every visitor that walks the deformations asks, the nodekit's own state walks once per
+    // node and frame: the last class found to be neither kind is known without a cast (two
+    // failed casts cost about 300 instructions). What the casts find depends on the class alone.
+    static std::atomic<const std::type_info*> neitherKind{nullptr};
+    const std::type_info* cls = &typeid(nv);
+    if (cls == neitherKind.load(std::memory_order_relaxed))
+        return false;
     if (dynamic_cast<osg::ComputeBoundsVisitor*>(&nv))
         return true;
+    if (!dynamic_cast<osg::CullStack*>(&nv))
+    {
+        neitherKind.store(cls, std::memory_order_relaxed);
+        return false;
+    }
     return nv.getVisitorType() != osg::NodeVisitor::CULL_VISITOR &&
-           dynamic_cast<osg::CullStack*>(&nv) && !dynamic_cast<osg::CollectOccludersVisitor*>(&nv);
+           !dynamic_cast<osg::CollectOccludersVisitor*>(&nv);
 }
 
 void visitDeformedBounds(const DeformationNode& node, osg::NodeVisitor& nv)
