@@ -1,9 +1,11 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The node API in OSG's dialect (issue 15): the order of setResolution() and setDomain(), the
 // accessors that mirror the setters, the per-node composition settings, fitting a domain to a
-// subgraph.
+// subgraph; the setters' answers and the getters' warnings (issue 33).
 
+#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/LatticeCage>
 #include <osgTrilinear/TrilinearTransform>
 
 #include "NodeTestUtil.h"
@@ -11,6 +13,10 @@
 #include <osg/Geode>
 
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <limits>
+#include <string>
 
 using namespace nodetest;
 using osgTrilinear::DeformationGrid;
@@ -181,4 +187,162 @@ TEST(NodeApiTest, FitDomainToChildrenWidensFlatAxesAndRefusesEmptySubgraphs)
     EXPECT_EQ(free._max, domain._max);
     osg::ref_ptr<osg::Group> empty = new osg::Group;
     EXPECT_FALSE(osgTrilinear::computeDomain(*empty).valid());
+}
+
+// Issue 33: every setter of the edit protocol says whether it took the change (false: warned,
+// nothing changed; true: changed, nothing warned), and the getters say when an index is bad.
+TEST(NodeApiTest, GridSettersReturnWhetherTheyTookTheChange)
+{
+    const double NaN = std::numeric_limits<double>::quiet_NaN();
+    osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+    ASSERT_TRUE(g->setResolution(2, 1, 1));
+    ASSERT_TRUE(g->setDomain(osg::BoundingBoxd(0, 0, 0, 2, 1, 1)));
+    NodeState before = NodeState::of(*g);
+
+    struct Refusal
+    {
+        const char* what;
+        std::function<bool()> call;
+        const char* says;
+    };
+    const Refusal refused[] = {
+        {"resolution 0", [&] { return g->setResolution(0, 1, 1); }, "setResolution"},
+        {"resolution vector", [&] { return g->setResolution(osg::Vec3i(1, -2, 1)); },
+         "setResolution"},
+        {"point index", [&] { return g->setControlPoint(3, 0, 0, osg::Vec3d()); },
+         "setControlPoint"},
+        {"NaN point", [&] { return g->setControlPoint(1, 0, 0, osg::Vec3d(NaN, 0, 0)); },
+         "not finite"},
+        {"huge point", [&] { return g->setControlPoint(1, 0, 0, osg::Vec3d(2e30, 0, 0)); },
+         "beyond +-1e30"},
+        {"point count", [&] { return g->setControlPoints(std::vector<osg::Vec3d>(5)); },
+         "setControlPoints"},
+        {"default box", [&] { return g->setDomain(osg::BoundingBoxd()); },
+         "the domain box is empty (a default osg::BoundingBoxd, never expanded)"},
+        {"inverted box", [&] { return g->setDomain(osg::BoundingBoxd(0, 0, 0, 1, -1, 1)); },
+         "domain box is empty (min above max)"},
+        {"flat box", [&] { return g->setDomain(osg::BoundingBoxd(0, 0, 0, 1, 0, 1)); },
+         "zero extent"},
+        {"interpolation", [&] { return g->setInterpolation(DeformationGrid::Interpolation(7)); },
+         "unknown interpolation"},
+    };
+    for (const Refusal& r : refused)
+    {
+        ScopedNotifyCapture capture;
+        EXPECT_FALSE(r.call()) << r.what;
+        EXPECT_TRUE(capture->mentions(r.says)) << r.what;
+        EXPECT_TRUE(capture->mentions("node unchanged")) << r.what;
+        expectSameState(before, NodeState::of(*g));
+    }
+    {
+        // An empty box is not called huge (it holds +-FLT_MAX).
+        ScopedNotifyCapture capture;
+        g->setDomain(osg::BoundingBoxd());
+        EXPECT_FALSE(capture->mentions("beyond"));
+    }
+
+    ScopedNotifyCapture quiet;
+    EXPECT_TRUE(g->setControlPoint(1, 0, 0, osg::Vec3d(1, 0.5, 0.25)));
+    EXPECT_TRUE(g->setControlPoints(g->getControlPoints()));
+    EXPECT_TRUE(g->setResolution(osg::Vec3i(2, 2, 1)));
+    EXPECT_TRUE(g->setDomain(osg::BoundingBoxd(-1, -1, -1, 1, 1, 1)));
+    EXPECT_TRUE(g->setInterpolation(DeformationGrid::CATMULL_ROM));
+    EXPECT_TRUE(g->setInterpolation(DeformationGrid::CATMULL_ROM)); // unchanged, not refused
+    EXPECT_TRUE(quiet->messages.empty());
+}
+
+TEST(NodeApiTest, GettersOutOfRangeWarnAndSaySo)
+{
+    osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+    g->setResolution(2, 1, 1);
+    {
+        ScopedNotifyCapture capture;
+        osg::Vec3d p(7, 7, 7);
+        EXPECT_FALSE(g->getControlPoint(3, 0, 0, p));
+        EXPECT_EQ(p, osg::Vec3d(7, 7, 7)); // untouched
+        EXPECT_TRUE(capture->mentions("getControlPoint: point 3,0,0 is outside the lattice "
+                                      "(indices up to 2,1,1)"));
+        capture.clear();
+        EXPECT_EQ(g->getControlPoint(0, -1, 0), osg::Vec3d()); // the documented value
+        EXPECT_TRUE(capture->mentions("getControlPoint: point 0,-1,0 is outside the lattice"));
+    }
+    {
+        ScopedNotifyCapture capture;
+        osg::Vec3d p;
+        EXPECT_TRUE(g->getControlPoint(2, 1, 1, p));
+        EXPECT_EQ(p, osg::Vec3d(1, 1, 1));
+        EXPECT_TRUE(capture->messages.empty());
+    }
+
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    {
+        ScopedNotifyCapture capture;
+        osg::Vec3d c(7, 7, 7);
+        EXPECT_FALSE(t->getCorner(8, c));
+        EXPECT_EQ(c, osg::Vec3d(7, 7, 7));
+        EXPECT_TRUE(capture->mentions("getCorner: corner index 8 is outside 0..7"));
+        capture.clear();
+        EXPECT_EQ(t->getCorner(9), osg::Vec3d());
+        EXPECT_TRUE(capture->mentions("corner index 9 is outside 0..7"));
+        capture.clear();
+        EXPECT_TRUE(t->getCorner(7, c));
+        EXPECT_EQ(c, osg::Vec3d(1, 1, 1));
+        EXPECT_TRUE(capture->messages.empty());
+    }
+}
+
+TEST(NodeApiTest, TransformSettersReturnWhetherTheyTookTheChange)
+{
+    const double Inf = std::numeric_limits<double>::infinity();
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    const NodeState before = NodeState::of(*t);
+    osg::Vec3d corners[8];
+    t->getCorners(corners);
+    osg::Vec3d bad[8];
+    t->getCorners(bad);
+    bad[5] = osg::Vec3d(0, Inf, 0);
+    {
+        ScopedNotifyCapture capture;
+        EXPECT_FALSE(t->setCorner(8, osg::Vec3d()));
+        EXPECT_TRUE(capture->mentions("corner index 8 is outside 0..7"));
+        EXPECT_FALSE(t->setCorner(2, osg::Vec3d(0, 0, -Inf)));
+        EXPECT_TRUE(capture->mentions("corner 2 is not finite"));
+        EXPECT_FALSE(t->setCorners(bad));
+        EXPECT_TRUE(capture->mentions("corner 5 is not finite"));
+        EXPECT_FALSE(t->setDomain(osg::BoundingBoxd()));
+        EXPECT_TRUE(capture->mentions("TrilinearTransform::setDomain: the domain box is empty"));
+        EXPECT_FALSE(capture->mentions("beyond"));
+        expectSameState(before, NodeState::of(*t));
+    }
+    ScopedNotifyCapture quiet;
+    EXPECT_TRUE(t->setCorner(7, osg::Vec3d(2, 2, 2)));
+    EXPECT_TRUE(t->setCorners(corners));
+    EXPECT_TRUE(t->setDomain(osg::BoundingBoxd(0, 0, 0, 2, 2, 2)));
+    EXPECT_TRUE(quiet->messages.empty());
+}
+
+// What shares the edit protocol: the deprecated Attachment (a DeformationGrid) and the lattice
+// library's index-based osgTrilinear::setControlPoint() pass the answer on.
+TEST(NodeApiTest, AttachmentAndLatticeSetControlPointPassTheAnswerOn)
+{
+    osg::ref_ptr<osgTrilinear::Attachment> a = new osgTrilinear::Attachment;
+    {
+        ScopedNotifyCapture capture;
+        EXPECT_FALSE(a->setResolution(0, 0, 0));
+        EXPECT_FALSE(a->setDomain(osg::BoundingBoxd()));
+        EXPECT_TRUE(capture->mentions("Attachment::setDomain: the domain box is empty"));
+        EXPECT_TRUE(a->setResolution(3, 1, 1));
+    }
+    osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
+    osg::ref_ptr<TrilinearTransform> t = new TrilinearTransform;
+    ScopedNotifyCapture capture;
+    EXPECT_TRUE(osgTrilinear::setControlPoint(*g, 7, osg::Vec3d(1, 1, 2)));
+    EXPECT_EQ(g->getControlPoint(1, 1, 1), osg::Vec3d(1, 1, 2));
+    EXPECT_TRUE(osgTrilinear::setControlPoint(*t, 6, osg::Vec3d(0, 1, 2)));
+    EXPECT_TRUE(capture->messages.empty());
+    EXPECT_FALSE(osgTrilinear::setControlPoint(*g, 7, osg::Vec3d(3e30, 0, 0)));
+    EXPECT_TRUE(capture->mentions("beyond +-1e30"));
+    EXPECT_FALSE(osgTrilinear::setControlPoint(*t, 6, osg::Vec3d(0, 0, 3e30)));
+    EXPECT_FALSE(osgTrilinear::setControlPoint(*g, 8, osg::Vec3d()));
+    EXPECT_EQ(g->getControlPoint(1, 1, 1), osg::Vec3d(1, 1, 2));
 }

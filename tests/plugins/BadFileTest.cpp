@@ -71,10 +71,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"resolution-gigabytes.osgt", "more than the cap of 4194304"},
         BadFile{"resolution-gigabytes.osgb", "more than the cap of 4194304"},
         // Empty and zero-extent domains.
-        BadFile{"domain-empty.osgt", "empty or of zero extent"},
+        BadFile{"domain-empty.osgt", "domain box is empty (min above max)"},
         BadFile{"domain-zero-extent.osgt", "empty or of zero extent"},
-        BadFile{"domain-empty.osgb", "empty or of zero extent"},
-        BadFile{"transform-domain-empty.osgt", "empty or of zero extent"},
+        BadFile{"domain-empty.osgb", "domain box is empty (min above max)"},
+        BadFile{"transform-domain-empty.osgt", "domain box is empty (min above max)"},
         // An evaluation mode that does not exist.
         BadFile{"mode-unknown.osgt", "unknown mode 'FAST'"},
         BadFile{"mode-unknown.osgb", "unknown mode 7"},

@@ -101,15 +101,9 @@ bool setControlPoint(DeformationNode& node, unsigned int index, const osg::Vec3d
     const int j = int((index / unsigned(r.x + 1)) % unsigned(r.y + 1));
     const int k = int(index / unsigned((r.x + 1) * (r.y + 1)));
     if (DeformationGrid* g = dynamic_cast<DeformationGrid*>(&node))
-    {
-        g->setControlPoint(i, j, k, point);
-        return true;
-    }
+        return g->setControlPoint(i, j, k, point);
     if (TrilinearTransform* t = dynamic_cast<TrilinearTransform*>(&node))
-    {
-        t->setCorner(index, point);
-        return true;
-    }
+        return t->setCorner(index, point);
     OSG_WARN << "osgTrilinear::setControlPoint: a " << node.className()
              << " has no editable control points" << std::endl;
     return false;

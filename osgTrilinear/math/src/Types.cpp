@@ -35,6 +35,14 @@ Status Box::checkDomain() const
 {
     if (!isFinite(min) || !isFinite(max))
         return Status::error("domain box is not finite");
+    // Before the range: an empty box is often one that was never expanded (+-huge corners).
+    if (max.x < min.x || max.y < min.y || max.z < min.z)
+    {
+        std::ostringstream msg;
+        msg << "domain box is empty (min above max): min (" << min.x << ", " << min.y << ", "
+            << min.z << "), max (" << max.x << ", " << max.y << ", " << max.z << ")";
+        return Status::error(msg.str());
+    }
     if (!isInRange(min) || !isInRange(max))
         return Status::error("domain box reaches beyond +-1e30 (math::MaxCoordinate)");
     if (!(max.x > min.x && max.y > min.y && max.z > min.z))

@@ -2,6 +2,8 @@
 
 #include <osgTrilinear/Convert>
 
+#include <osg/Notify>
+
 namespace osgTrilinear
 {
 
@@ -14,9 +16,9 @@ DeformationGrid::DeformationGrid(const DeformationGrid& node, const osg::CopyOp&
 {
 }
 
-void DeformationGrid::setResolution(int nx, int ny, int nz)
+bool DeformationGrid::setResolution(int nx, int ny, int nz)
 {
-    editResolution("setResolution", math::IVec3(nx, ny, nz));
+    return editResolution("setResolution", math::IVec3(nx, ny, nz));
 }
 
 osg::Vec3i DeformationGrid::getResolution() const
@@ -25,25 +27,39 @@ osg::Vec3i DeformationGrid::getResolution() const
     return osg::Vec3i(r.x, r.y, r.z);
 }
 
-void DeformationGrid::setControlPoint(int i, int j, int k, const osg::Vec3d& point)
+bool DeformationGrid::setControlPoint(int i, int j, int k, const osg::Vec3d& point)
 {
     // O(1): the linearity is derived again only when asked for.
-    editPoint("setControlPoint", i, j, k, point);
+    return editPoint("setControlPoint", i, j, k, point);
 }
 
 osg::Vec3d DeformationGrid::getControlPoint(int i, int j, int k) const
 {
-    if (!_grid.isValidIndex(i, j, k))
-        return osg::Vec3d();
-    return toOsg(_grid.point(i, j, k));
+    osg::Vec3d point;
+    getControlPoint(i, j, k, point);
+    return point;
 }
 
-void DeformationGrid::setControlPoints(const std::vector<osg::Vec3d>& points)
+bool DeformationGrid::getControlPoint(int i, int j, int k, osg::Vec3d& point) const
+{
+    if (!_grid.isValidIndex(i, j, k))
+    {
+        const math::IVec3 r = _grid.resolution();
+        OSG_WARN << "osgTrilinear::" << className() << "::getControlPoint: point " << i << "," << j
+                 << "," << k << " is outside the lattice (indices up to " << r.x << "," << r.y
+                 << "," << r.z << ")" << std::endl;
+        return false;
+    }
+    point = toOsg(_grid.point(i, j, k));
+    return true;
+}
+
+bool DeformationGrid::setControlPoints(const std::vector<osg::Vec3d>& points)
 {
     std::vector<math::Vec3> pts(points.size());
     for (std::size_t n = 0; n < points.size(); ++n)
         pts[n] = toMath(points[n]);
-    editPoints("setControlPoints", pts);
+    return editPoints("setControlPoints", pts);
 }
 
 std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
@@ -54,9 +70,9 @@ std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
     return pts;
 }
 
-void DeformationGrid::setInterpolation(Interpolation kind)
+bool DeformationGrid::setInterpolation(Interpolation kind)
 {
-    editInterpolation("setInterpolation", math::Interpolation(int(kind)));
+    return editInterpolation("setInterpolation", math::Interpolation(int(kind)));
 }
 
 DeformationGrid::Interpolation DeformationGrid::getInterpolation() const
@@ -64,9 +80,9 @@ DeformationGrid::Interpolation DeformationGrid::getInterpolation() const
     return Interpolation(int(_grid.interpolation()));
 }
 
-void DeformationGrid::setDomain(const osg::BoundingBoxd& domain)
+bool DeformationGrid::setDomain(const osg::BoundingBoxd& domain)
 {
-    editDomain("setDomain", domain);
+    return editDomain("setDomain", domain);
 }
 
 void DeformationGrid::resetToIdentity()

@@ -104,6 +104,10 @@ bool DeformationNode::editPoints(const char* method, const std::vector<math::Vec
 
 bool DeformationNode::editDomain(const char* method, const osg::BoundingBoxd& domain)
 {
+    // A default osg::BoundingBoxd (never expanded) holds min +FLT_MAX, max -FLT_MAX: name it.
+    if (domain == osg::BoundingBoxd())
+        return report(method, math::Status::error("the domain box is empty (a default "
+                                                  "osg::BoundingBoxd, never expanded)"));
     // The identity follows the domain, so that the order of setResolution() (which resets to
     // the identity of the domain it finds) and setDomain() does not matter.
     const bool identity = _grid.isIdentity();

@@ -2,6 +2,8 @@
 
 #include <osgTrilinear/Convert>
 
+#include <osg/Notify>
+
 namespace osgTrilinear
 {
 
@@ -31,44 +33,47 @@ TrilinearTransform::TrilinearTransform(const TrilinearTransform& node, const osg
 {
 }
 
-void TrilinearTransform::setCorner(unsigned int i, const osg::Vec3d& corner)
+bool TrilinearTransform::setCorner(unsigned int i, const osg::Vec3d& corner)
 {
     if (i > 7)
-    {
-        report("setCorner",
-               math::Status::error("corner index " + std::to_string(i) + " is outside 0..7"));
-        return;
-    }
+        return report("setCorner", math::Status::error("corner index " + std::to_string(i) +
+                                                       " is outside 0..7"));
     const math::Status s = cornerStatus(i, corner);
     if (!s)
-    {
-        report("setCorner", s);
-        return;
-    }
-    editPoint("setCorner", int(i & 1), int((i >> 1) & 1), int((i >> 2) & 1), corner);
+        return report("setCorner", s);
+    return editPoint("setCorner", int(i & 1), int((i >> 1) & 1), int((i >> 2) & 1), corner);
 }
 
 osg::Vec3d TrilinearTransform::getCorner(unsigned int i) const
 {
-    if (i > 7)
-        return osg::Vec3d();
-    return toOsg(_grid.points()[i]);
+    osg::Vec3d corner;
+    getCorner(i, corner);
+    return corner;
 }
 
-void TrilinearTransform::setCorners(const osg::Vec3d corners[8])
+bool TrilinearTransform::getCorner(unsigned int i, osg::Vec3d& corner) const
+{
+    if (i > 7)
+    {
+        OSG_WARN << "osgTrilinear::" << className() << "::getCorner: corner index " << i
+                 << " is outside 0..7" << std::endl;
+        return false;
+    }
+    corner = toOsg(_grid.points()[i]);
+    return true;
+}
+
+bool TrilinearTransform::setCorners(const osg::Vec3d corners[8])
 {
     std::vector<math::Vec3> pts(8);
     for (unsigned int i = 0; i < 8; ++i)
     {
         const math::Status s = cornerStatus(i, corners[i]);
         if (!s)
-        {
-            report("setCorners", s);
-            return;
-        }
+            return report("setCorners", s);
         pts[i] = toMath(corners[i]);
     }
-    editPoints("setCorners", pts);
+    return editPoints("setCorners", pts);
 }
 
 void TrilinearTransform::getCorners(osg::Vec3d corners[8]) const
@@ -77,9 +82,9 @@ void TrilinearTransform::getCorners(osg::Vec3d corners[8]) const
         corners[i] = toOsg(_grid.points()[i]);
 }
 
-void TrilinearTransform::setDomain(const osg::BoundingBoxd& domain)
+bool TrilinearTransform::setDomain(const osg::BoundingBoxd& domain)
 {
-    editDomain("setDomain", domain);
+    return editDomain("setDomain", domain);
 }
 
 void TrilinearTransform::resetToIdentity()

@@ -52,7 +52,8 @@ bool readDomain(osgDB::InputStream& is, DeformationGrid& node)
     osg::BoundingBoxd domain;
     if (!ser::readDomain(is, "DeformationGrid::Domain", domain))
         return false;
-    node.setDomain(domain);
+    if (!node.setDomain(domain))
+        return ser::fail(is, "DeformationGrid::Domain", "the node refused the domain");
     return true;
 }
 
@@ -192,8 +193,9 @@ bool readResolution(osgDB::InputStream& is, DeformationGrid& node)
         return true;
     }
     pendingResolutions().set(is, PendingResolution());
-    node.setResolution(nx, ny, nz);
-    node.setInterpolation(DeformationGrid::Interpolation(kind));
+    if (!node.setResolution(nx, ny, nz) ||
+        !node.setInterpolation(DeformationGrid::Interpolation(kind)))
+        return ser::fail(is, "DeformationGrid::Resolution", "the node refused the resolution");
     return true;
 }
 
@@ -265,9 +267,9 @@ bool readControlPoints(osgDB::InputStream& is, DeformationGrid& node)
     }
     if (!list.close())
         return false;
-    node.setResolution(res);
-    node.setInterpolation(DeformationGrid::Interpolation(kind));
-    node.setControlPoints(points);
+    if (!node.setResolution(res) || !node.setInterpolation(DeformationGrid::Interpolation(kind)) ||
+        !node.setControlPoints(points))
+        return ser::fail(is, where, "the node refused the resolution or the points");
     return true;
 }
 

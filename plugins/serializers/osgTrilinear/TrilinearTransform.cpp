@@ -26,7 +26,9 @@ bool readDomain(osgDB::InputStream& is, TrilinearTransform& node)
     osg::BoundingBoxd domain;
     if (!ser::readDomain(is, "TrilinearTransform::Domain", domain))
         return false;
-    node.setDomain(domain); // keeps the corners, which follow
+    // (keeps the corners, which follow; the node says why it refuses)
+    if (!node.setDomain(domain))
+        return ser::fail(is, "TrilinearTransform::Domain", "the node refused the domain");
     return true;
 }
 
@@ -59,7 +61,8 @@ bool readCorners(osgDB::InputStream& is, TrilinearTransform& node)
             return false;
     if (!list.close())
         return false;
-    node.setCorners(corners);
+    if (!node.setCorners(corners))
+        return ser::fail(is, where, "the node refused the corners");
     return true;
 }
 
