@@ -69,6 +69,7 @@ add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
     headless/RepeatedRenderGLTest.cpp
     headless/ReplacedGeometryGLTest.cpp
+    headless/FrameTimeGLTest.cpp
 )
 target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
@@ -178,6 +179,16 @@ target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
+# The attachment example as a program: its headless frames differ from each other and do not
+# depend on the render speed.
+if(TARGET osgtrilinear_attach)
+    add_test(NAME AttachExampleFrames COMMAND bash
+        ${CMAKE_CURRENT_SOURCE_DIR}/examples/attach-frames.sh $<TARGET_FILE:osgtrilinear_attach>
+        ${CMAKE_CURRENT_BINARY_DIR}/attach-frames)
+    set_tests_properties(AttachExampleFrames PROPERTIES TIMEOUT 300
+        ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+endif()
 
 # Installs this build into a scratch prefix, then configures, builds and runs a tiny outside
 # project that uses find_package(osgTrilinear) and osgTrilinear::osgTrilinear.

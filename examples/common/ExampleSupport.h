@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,6 +88,8 @@ struct Variant
     std::function<void()> before;                     ///< changes to the scene before its frame
     std::string note;                                 ///< said after the file name
     const osgTrilinear::RenderOptions* own = nullptr; ///< its own viewer with these options
+    /** The frame's simulation time (seconds); unset: the viewer's clock (or frameTimeStep). */
+    std::optional<double> time;
 };
 
 /** Renders each variant into folder with one headless viewer (a variant with its own options
@@ -125,7 +128,8 @@ inline int renderVariants(const char* program, const osgTrilinear::RenderOptions
             sharedScene = v.scene;
         if (v.before)
             v.before();
-        const osgTrilinear::FrameCapture frame = viewer->renderFrame();
+        const osgTrilinear::FrameCapture frame =
+            v.time ? viewer->renderFrame(*v.time) : viewer->renderFrame();
         const std::string path = folder + "/" + v.file;
         if (!frame.drawn || !frame.color.valid() ||
             !osgTrilinear::writePNG(frame.color.get(), path))

@@ -1,11 +1,15 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // A skinned figure built with osgAnimation: a tessellated body along z, bent by a chain of bones
 // that each rotate about x (a creature bowing and swaying), and a chain of spheres attached along
-// its back by an osgTrilinear::Attachment. Shared by the example, its tests and the benchmark.
+// its back: a plain DeformationGrid driven by an osgTrilinear::UpdateAttachment (what new code
+// uses; the example's), or the deprecated osgTrilinear::Attachment (its tests). Shared by the
+// example, its tests and the benchmark.
 #pragma once
 
 #include <osgTrilinear/AnchorPlacement>
 #include <osgTrilinear/Attachment>
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/UpdateAttachment>
 
 #include <osg/Geode>
 #include <osg/Geometry>
@@ -38,6 +42,9 @@ struct Options
     bool hardware = false;    ///< RigTransformHardware instead of RigTransformSoftware
     int spheres = 8;          ///< in the attached chain
     unsigned int anchors = 8; ///< along the back (>= 2)
+    /** The chain under a DeformationGrid with an UpdateAttachment (Figure::grid and driver)
+     *  instead of the deprecated Attachment (Figure::attachment, which its tests check). */
+    bool updateAttachment = false;
 };
 
 struct Figure
@@ -47,7 +54,9 @@ struct Figure
     osg::ref_ptr<osgAnimation::RigGeometry> rig;
     osg::ref_ptr<osg::Geometry> source;
     std::vector<osg::ref_ptr<osgAnimation::StackedRotateAxisElement>> rotations;
-    osg::ref_ptr<osgTrilinear::Attachment> attachment;
+    osg::ref_ptr<osgTrilinear::Attachment> attachment;   ///< unless Options::updateAttachment
+    osg::ref_ptr<osgTrilinear::DeformationGrid> grid;    ///< with Options::updateAttachment
+    osg::ref_ptr<osgTrilinear::UpdateAttachment> driver; ///< grid's update callback
 
     /** The pose at time t (seconds): every bone bends the spine a little, with a phase. */
     void pose(double t)
@@ -197,14 +206,30 @@ inline Figure makeFigure(const Options& o)
     // the rig's update has run when the attachment reads the bones.
     const std::vector<osg::Vec3d> back = {osg::Vec3d(0.0, -1.5 * o.radius, 0.1 * o.height),
                                           osg::Vec3d(0.0, -1.5 * o.radius, 0.9 * o.height)};
+    const double length = 0.8 * o.height, w = length / o.spheres;
+    const osg::BoundingBoxd domain(0.0, -0.5 * w, 0.0, length, 0.5 * w, w);
+    if (o.updateAttachment)
+    {
+        f.driver = new osgTrilinear::UpdateAttachment;
+        f.driver->setHost(f.rig.get());
+        f.driver->setAnchors(osgTrilinear::placement::alongPolyline(*f.rig, back, o.anchors));
+        f.driver->setThickness(w);
+        f.driver->setWidth(w);
+        f.grid = new osgTrilinear::DeformationGrid;
+        f.grid->setName("back chain");
+        f.grid->setUpdateCallback(f.driver.get());
+        f.grid->setDomain(domain);
+        f.grid->addChild(makeChain(o.spheres, length).get());
+        f.root->addChild(f.grid.get());
+        return f;
+    }
     f.attachment = new osgTrilinear::Attachment;
     f.attachment->setName("back chain");
     f.attachment->setHost(f.rig.get());
     f.attachment->setAnchors(osgTrilinear::placement::alongPolyline(*f.rig, back, o.anchors));
-    const double length = 0.8 * o.height, w = length / o.spheres;
     f.attachment->setThickness(w);
     f.attachment->setWidth(w);
-    f.attachment->setDomain(osg::BoundingBoxd(0.0, -0.5 * w, 0.0, length, 0.5 * w, w));
+    f.attachment->setDomain(domain);
     f.attachment->addChild(makeChain(o.spheres, length).get());
     f.root->addChild(f.attachment.get());
     return f;

@@ -1,10 +1,11 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The paper's Figure 8 in spirit: an animated, skinned figure (built here with osgAnimation, or
 // the first RigGeometry of an osgAnimation model file) with a chain of spheres attached along
-// its back by anchors on the skinned mesh: the built-in figure's is an osgTrilinear::Attachment
-// (FigureScene.h, which the tests share), a model file's a plain DeformationGrid driven by an
-// osgTrilinear::UpdateAttachment, the way new code does it. Without a display (or with
-// --headless <folder>) five animation frames go to PNGs; with a display the viewer opens.
+// its back by anchors on the skinned mesh: a plain DeformationGrid driven by an
+// osgTrilinear::UpdateAttachment, its update callback (FigureScene.h builds the figure's, which
+// the tests share). Without a display (or with --headless <folder>) five animation frames, 0.6 s
+// of animation apart, go to PNGs, the camera framing the scene's bound; with a display the
+// viewer opens.
 //
 //   osgtrilinear_attach [--headless <folder>] [--size WxH] [model.osgt]
 #include "FigureScene.h"
@@ -19,6 +20,7 @@
 #include <osgAnimation/BasicAnimationManager>
 #include <osgDB/ReadFile>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -27,19 +29,16 @@
 namespace
 {
 
-// The animation time of the headless frames (>= 0), so that the PNGs do not depend on the render
-// speed; the viewer's simulation time otherwise.
-double headlessTime = -1.0;
-
-/** Poses the built figure from the frame's simulation time (a model file animates itself). */
+/** Poses the built figure from the frame's simulation time (a model file animates itself, from
+ *  the same time): the headless frames choose it, so that they do not depend on the render
+ *  speed. */
 class PoseCallback : public osg::NodeCallback
 {
 public:
     explicit PoseCallback(const figure::Figure& f) : _figure(f) {}
     void operator()(osg::Node* node, osg::NodeVisitor* nv) override
     {
-        const double t = nv->getFrameStamp() ? nv->getFrameStamp()->getSimulationTime() : 0.0;
-        _figure.pose(headlessTime >= 0.0 ? headlessTime : t);
+        _figure.pose(nv->getFrameStamp() ? nv->getFrameStamp()->getSimulationTime() : 0.0);
         traverse(node, nv);
     }
 
@@ -105,17 +104,31 @@ osg::ref_ptr<osg::Group> sceneFromFile(const std::string& file)
     return root;
 }
 
+/** A view of the whole scene from the front right, a little above (z up): the bound's sphere
+ *  with a margin fills the vertical field of view. */
+examples::View frameScene(const osg::Node& scene, double fovyDegrees)
+{
+    const osg::BoundingSphere bound = scene.getBound();
+    const double radius = bound.valid() && bound.radius() > 0.0 ? bound.radius() : 1.0;
+    const double distance = 1.15 * radius / std::sin(osg::DegreesToRadians(0.5 * fovyDegrees));
+    osg::Vec3d direction(9.0, -5.0, 1.0);
+    direction.normalize();
+    const osg::Vec3d centre = bound.valid() ? osg::Vec3d(bound.center()) : osg::Vec3d();
+    return examples::View{centre + direction * distance, centre, osg::Vec3d(0.0, 0.0, 1.0)};
+}
+
 int renderHeadless(osg::Node* scene, const std::string& folder, int width, int height)
 {
-    examples::View view{osg::Vec3d(9.0, -5.0, 3.0), osg::Vec3d(0, 0, 2.0), osg::Vec3d(0, 0, 1)};
     osgTrilinear::RenderOptions options;
     options.width = width;
     options.height = height;
-    options.viewMatrix = view.matrix();
+    options.viewMatrix = frameScene(*scene, options.fovy).matrix();
     std::vector<examples::Variant> frames;
     for (int i = 0; i < 5; ++i)
-        frames.push_back({"attach_" + std::to_string(i) + ".png", scene,
-                          [i]() { headlessTime = 0.6 * i; }}); // 0.6 s of animation between frames
+    {
+        frames.emplace_back("attach_" + std::to_string(i) + ".png", scene);
+        frames.back().time = 0.6 * i; // 0.6 s of animation between frames
+    }
     return examples::renderVariants("osgtrilinear_attach", options, folder, frames);
 }
 
@@ -142,7 +155,9 @@ int main(int argc, char** argv)
         scene = sceneFromFile(file);
     else
     {
-        const figure::Figure f = figure::makeFigure(figure::Options());
+        figure::Options o;
+        o.updateAttachment = true;
+        const figure::Figure f = figure::makeFigure(o);
         f.root->addUpdateCallback(new PoseCallback(f));
         scene = f.root;
     }

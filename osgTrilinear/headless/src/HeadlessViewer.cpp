@@ -92,6 +92,7 @@ public:
         FrameCapture capture;
         const osg::FrameStamp* stamp = renderInfo.getState()->getFrameStamp();
         capture.frameNumber = stamp ? stamp->getFrameNumber() : 0;
+        capture.simulationTime = stamp ? stamp->getSimulationTime() : 0.0;
         capture.drawn = true;
 
         const osg::Camera* camera = renderInfo.getCurrentCamera();
@@ -152,6 +153,13 @@ private:
 
 HeadlessViewer::HeadlessViewer(const RenderOptions& options) : _options(options)
 {
+    if (_options.frameTimeStep &&
+        !(std::isfinite(*_options.frameTimeStep) && *_options.frameTimeStep > 0.0))
+    {
+        OSG_WARN << "osgTrilinear::HeadlessViewer: frameTimeStep " << *_options.frameTimeStep
+                 << " is not a finite time above 0; the frames follow the clock" << std::endl;
+        _options.frameTimeStep.reset();
+    }
     osg::ref_ptr<osg::GraphicsContext::Traits> traits =
         HeadlessContext::createTraits(options.width, options.height);
     _context = new HeadlessContext(traits.get());
@@ -286,6 +294,24 @@ osg::Matrixd HeadlessViewer::computeHomeViewMatrix(const osg::BoundingSphere& bo
 
 FrameCapture HeadlessViewer::renderFrame()
 {
+    if (_options.frameTimeStep)
+        return render(*_options.frameTimeStep * double(_framesRendered));
+    return render(USE_REFERENCE_TIME);
+}
+
+FrameCapture HeadlessViewer::renderFrame(double simulationTime)
+{
+    if (!std::isfinite(simulationTime))
+    {
+        OSG_WARN << "osgTrilinear::HeadlessViewer::renderFrame: simulation time " << simulationTime
+                 << " is not finite; no frame rendered" << std::endl;
+        return FrameCapture();
+    }
+    return render(simulationTime);
+}
+
+FrameCapture HeadlessViewer::render(double simulationTime)
+{
     FrameCapture result;
     if (!_valid)
     {
@@ -297,7 +323,9 @@ FrameCapture HeadlessViewer::renderFrame()
     }
 
     _capture->request(_options.captureColor, _options.captureDepth);
-    _viewer->frame();
+    // (USE_REFERENCE_TIME: the simulation time is the viewer's clock.)
+    _viewer->frame(simulationTime);
+    ++_framesRendered;
     // In the threaded models frame() returns before the draw thread has finished the frame.
     const unsigned int frameNumber = _viewer->getFrameStamp()->getFrameNumber();
     if (!_capture->waitFor(frameNumber, _options.drawTimeoutSeconds, result))
