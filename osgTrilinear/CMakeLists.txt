@@ -1,6 +1,8 @@
 # What every library of the nodekit shares: its version, hidden symbols but the exported ones,
-# and an install rpath that finds the other libraries of the nodekit beside it.
+# an install rpath that finds the other libraries of the nodekit beside it, and C++17 for its
+# users too (the public headers use std::optional and the like).
 function(osgtrilinear_library_properties target)
+    target_compile_features(${target} PUBLIC cxx_std_17)
     set_target_properties(${target} PROPERTIES
         VERSION ${PROJECT_VERSION}
         SOVERSION ${PROJECT_VERSION_MAJOR}

@@ -8,8 +8,11 @@
 # blocks use the files and variables of earlier ones. A block opened with ```sh is shown but
 # not run (it installs packages, builds everything or needs a GPU); it is still parsed with
 # `bash -n`, so an unquoted parenthesis fails there too. No heredocs in ```bash blocks. A
-# ```cpp block with a main() is a whole program: it must compile (syntax only, with the
-# compiler in $DOC_CXX, default c++, and the nodekit's public headers).
+# ```cpp block with a main() is a whole program, and the next ```cmake block after it (before
+# the next program) is its CMakeLists.txt, the program being main.cpp: each program is built
+# with exactly those lines against this build installed into a scratch prefix (with the compiler
+# in $DOC_CXX, default c++), so that a doc whose program and CMake lines disagree (a library the
+# program calls and the lines do not link) fails. A program without CMake lines fails too.
 #
 # They run in <build>/doc-commands/, where `build` links to the build tree and `scripts` to the
 # source's scripts/, so the docs' paths are those of a checkout's root after
@@ -48,29 +51,75 @@ parse() {
 
 docs=("$src/README.md" "$src"/docs/*.md "$src/plugins/README.md")
 ran=0
-compiles=()
+programs_found=()
+
+# Each program is a project of its own: main.cpp and the doc's CMake lines as its
+# CMakeLists.txt, configured against the install prefix only (no package registry, no build
+# tree), built and linked. Built one after the other while the command lines run (they take
+# longer than the lines do).
+build_programs() {
+    local entry rel program at project
+    cmake --install "$build" --prefix "$work/prefix" > "$work/install.log" 2>&1 || {
+        cat "$work/install.log" >&2
+        echo "docs test: cmake --install of the build tree failed" >&2
+        return 1
+    }
+    for entry in "$@"; do
+        rel="${entry%%:*}"
+        program="${entry#*:}"
+        at="$(sed -n '1s/#line \([0-9]*\).*/\1/p' "$program")"
+        project="${program%.cpp}"
+        mkdir -p "$project"
+        cp "$program" "$project/main.cpp"
+        cp "${program%.cpp}.cmake" "$project/CMakeLists.txt"
+        if ! cmake -S "$project" -B "$project/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+            -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_BUILD_TYPE=Release \
+            -DCMAKE_CXX_COMPILER="${DOC_CXX:-c++}" > "$project/configure.log" 2>&1; then
+            cat "$project/configure.log" >&2
+            echo "docs test: the CMake lines after the C++ program at line $at of $rel do not" \
+                "configure" >&2
+            return 1
+        fi
+        if ! cmake --build "$project/build" > "$project/build.log" 2>&1; then
+            cat "$project/build.log" >&2
+            echo "docs test: the C++ program at line $at of $rel does not build with the CMake" \
+                "lines after it" >&2
+            return 1
+        fi
+        echo "docs test: built the C++ program at line $at of $rel"
+    done
+}
 for doc in "${docs[@]}"; do
     rel="${doc#"$src"/}"
     name="$(echo "$rel" | tr '/.' '__')"
     script="$work/$name.sh"
     # bash blocks into one script with a marker before each line (not after a line continued
     # with a backslash); sh blocks into a script only parsed; each cpp block with a main() into
-    # a file of its own.
+    # a file of its own, the next cmake block into its CMakeLists.txt beside it (a program
+    # without one is listed in the .missing file).
     awk -v rel="$rel" -v script="$script" -v checked="$work/$name.sh-only.sh" \
-        -v programs="$work/$name.program" '
+        -v programs="$work/$name.program" -v missing="$work/$name.missing" '
         BEGIN {
             print "set -eE" > script
             print "trap '\''echo \"docs test: $__doc_at failed (exit $?): $BASH_COMMAND\" >&2'\'' ERR" > script
             printf "" > checked
+            printf "" > missing
         }
         /^```/ {
             if (block == "") {
                 block = substr($0, 4); sub(/[ \t].*/, "", block); if (block == "") block = "other"
                 if (block == "bash") { blocks++; print "# " rel ":" NR > script }
-                if (block == "cpp") { code = "#line " (NR + 1) " \"" rel "\"\n" }
+                if (block == "cpp") { code = "#line " (NR + 1) " \"" rel "\"\n"; at = NR + 1 }
+                if (block == "cmake") { lists = "" }
             } else {
                 if (block == "cpp" && code ~ /int main\(/) {
+                    if (pending) print pending > missing
                     file = programs (++nprograms) ".cpp"; printf "%s", code > file; close(file)
+                    pending = at
+                }
+                if (block == "cmake" && pending) {
+                    file = programs nprograms ".cmake"; printf "%s", lists > file; close(file)
+                    pending = ""
                 }
                 block = ""
             }
@@ -84,27 +133,35 @@ for doc in "${docs[@]}"; do
         }
         block == "sh" { print > checked }
         block == "cpp" { code = code $0 "\n" }
-        END { print blocks + 0 > (script ".count") }' "$doc"
+        block == "cmake" { lists = lists $0 "\n" }
+        END {
+            if (pending) print pending > missing
+            print blocks + 0 > (script ".count")
+        }' "$doc"
+    while read -r at; do
+        echo "docs test: the C++ program at line $at of $rel has no \`\`\`cmake block after it" \
+            "(its CMakeLists.txt, before the next program)" >&2
+        exit 1
+    done < "$work/$name.missing"
     parse "$work/$name.sh-only.sh" "$doc" "$rel" sh
     for program in "$work/$name".program*.cpp; do
-        [ -e "$program" ] || continue
-        # Compiled while the command lines run (it takes longer than they do).
-        (
-            if ! "${DOC_CXX:-c++}" -std=c++17 -fsyntax-only -I"$src/osgTrilinear/include" \
-                -I"$src/osgTrilinear/math/include" -I"$src/osgTrilinear/lattice/include" \
-                -I"$src/osgTrilinear/attachment/include" -I"$src/osgTrilinear/headless/include" \
-                "$program"; then
-                echo "docs test: the C++ program at line $(sed -n '1s/#line \([0-9]*\).*/\1/p' \
-                    "$program") of $rel does not compile" >&2
-                exit 1
-            fi
-        ) &
-        compiles+=($!)
+        [ -e "$program" ] && programs_found+=("$rel:$program")
     done
+    parse "$work/$name.sh" "$doc" "$rel" bash
+done
+if [ "${#programs_found[@]}" -eq 0 ]; then
+    echo "docs test: no C++ program (a \`\`\`cpp block with main()) found" >&2
+    exit 1
+fi
+build_programs "${programs_found[@]}" &
+builder=$!
+trap 'kill "$builder" 2> /dev/null || true' EXIT # a failing command line ends the builds too
+for doc in "${docs[@]}"; do
+    rel="${doc#"$src"/}"
+    script="$work/$(echo "$rel" | tr '/.' '__').sh"
     count="$(cat "$script.count")"
     [ "$count" -gt 0 ] || continue
     echo "== $rel: $count block(s)"
-    parse "$script" "$doc" "$rel" bash
     (cd "$work" && bash "$script")
     ran=$((ran + count))
 done
@@ -112,13 +169,5 @@ if [ "$ran" -eq 0 ]; then
     echo "docs test: no \`\`\`bash block found" >&2
     exit 1
 fi
-programs=0
-for pid in "${compiles[@]}"; do
-    wait "$pid" || exit 1
-    programs=$((programs + 1))
-done
-if [ "$programs" -eq 0 ]; then
-    echo "docs test: no C++ program (a \`\`\`cpp block with main()) found" >&2
-    exit 1
-fi
-echo "docs test: $ran block(s) ran, $programs program(s) compiled"
+wait "$builder" || exit 1
+echo "docs test: $ran block(s) ran, ${#programs_found[@]} program(s) built"
