@@ -103,6 +103,10 @@ public:
                         return failure(fileName,
                                        "DeformMode '" + mode + "' is not PRECISE or HARDWARE");
                 }
+                else if (isOwnOption(token))
+                    return failure(fileName, "unknown option '" + token + "'; the options are " +
+                                                 ownOptions());
+                // Any other token is for the model's reader, which gets the same options.
             }
         }
 
@@ -134,6 +138,23 @@ public:
     }
 
 private:
+    // The pseudo-loader's options all begin with "Deform" (in any case, so that a misspelt
+    // "deformResolution" is ours too); the model's reader gets the others.
+    static bool isOwnOption(const std::string& token)
+    {
+        return osgDB::convertToLowerCase(token.substr(0, 6)) == "deform";
+    }
+
+    // The options as supportsOption() lists them (the kinds are not options of the string).
+    std::string ownOptions() const
+    {
+        std::string list;
+        for (const auto& option : supportedOptions())
+            if (isOwnOption(option.first))
+                list += (list.empty() ? "" : ", ") + option.first;
+        return list;
+    }
+
     // "<model>.bake.deform": the model's file name in model.
     static bool isBakeName(const std::string& fileName, std::string& model)
     {
