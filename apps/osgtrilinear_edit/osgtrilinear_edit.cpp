@@ -163,8 +163,14 @@ int runBatch(const osg::Node& scene, osg::Node* root, const std::string& out,
         !edit::viewMatrix(view, framing, *options.projectionMatrix, viewMatrix))
         fail("--view " + view + ": expected " + edit::viewNames());
     options.viewMatrix = viewMatrix;
-    if (!headless.empty() && rc == 0 && !osgTrilinear::renderToPNG(root, headless, options))
+    if (headless.empty() || rc != 0)
+        return rc;
+    // Rendering and writing apart: writePNG has said why a write failed.
+    osg::ref_ptr<osg::Image> image = osgTrilinear::renderToImage(root, options);
+    if (!image.valid())
         fail("could not render '" + headless + "'");
+    else if (!osgTrilinear::writePNG(image.get(), headless))
+        fail("could not write '" + headless + "'");
     return rc;
 }
 

@@ -131,10 +131,14 @@ inline int renderVariants(const char* program, const osgTrilinear::RenderOptions
         const osgTrilinear::FrameCapture frame =
             v.time ? viewer->renderFrame(*v.time) : viewer->renderFrame();
         const std::string path = folder + "/" + v.file;
-        if (!frame.drawn || !frame.color.valid() ||
-            !osgTrilinear::writePNG(frame.color.get(), path))
+        if (!frame.drawn || !frame.color.valid())
         {
             std::fprintf(stderr, "%s: could not render %s\n", program, path.c_str());
+            return 1;
+        }
+        if (!osgTrilinear::writePNG(frame.color.get(), path)) // which said why
+        {
+            std::fprintf(stderr, "%s: could not write %s\n", program, path.c_str());
             return 1;
         }
         if (images)

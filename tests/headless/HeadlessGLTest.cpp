@@ -7,6 +7,7 @@
 #include <osg/Geometry>
 #include <osg/Group>
 #include <osg/Material>
+#include <osg/Notify>
 #include <osg/ShapeDrawable>
 #include <osgDB/ReadFile>
 #include <osgUtil/LineSegmentIntersector>
@@ -16,9 +17,11 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 using namespace osgTrilinear;
@@ -370,6 +373,28 @@ TEST(HeadlessGLTest, PNGRoundTrip)
     EXPECT_TRUE(renderToPNG(createScene().get(), path, options()));
     EXPECT_TRUE(osgDB::readRefImageFile(path).valid());
     std::remove(path.c_str());
+}
+
+// Issue 33: OSG's png plugin fails without a message; writePNG gives the system's reason.
+TEST(HeadlessGLTest, WritePNGFailureGivesTheSystemsReason)
+{
+    osg::ref_ptr<osg::Image> image = new osg::Image;
+    image->allocateImage(4, 4, 1, GL_RGBA, GL_UNSIGNED_BYTE);
+    std::memset(image->data(), 200, image->getTotalSizeInBytes());
+    struct Capture : osg::NotifyHandler
+    {
+        void notify(osg::NotifySeverity, const char* message) override { text += message; }
+        std::string text;
+    };
+    osg::ref_ptr<Capture> capture = new Capture;
+    osg::setNotifyHandler(capture.get());
+    const std::string missing = testsupport::testOutputPath("no-such-folder") + "/x/frame.png";
+    const bool written = writePNG(image.get(), missing);
+    osg::setNotifyHandler(new osg::StandardNotifyHandler);
+    EXPECT_FALSE(written);
+    EXPECT_NE(capture->text.find("cannot write " + missing + ": " + std::strerror(ENOENT)),
+              std::string::npos)
+        << capture->text;
 }
 
 TEST(HeadlessGLTest, InvalidSizeFailsWithoutCrash)

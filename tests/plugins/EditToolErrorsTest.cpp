@@ -4,6 +4,8 @@
 #include "PluginTestUtil.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 using namespace plugintest;
 
@@ -65,4 +67,21 @@ TEST(EditTool, HelpPrintsTheUsage)
     EXPECT_EQ(run(editTool() + "--help", output), 0) << output;
     for (const char* option : {"--grid", "--twist", "--out", "--bake", "--headless", "--batch"})
         EXPECT_NE(output.find(option), std::string::npos) << option << " in:\n" << output;
+}
+
+// Issue 33: a PNG that cannot be written says why (the system's reason), and the editor does not
+// then claim that it could not render.
+TEST(EditTool, HeadlessIntoAMissingFolderSaysWhy)
+{
+    const std::string model = perTest("model.osgt");
+    ASSERT_TRUE(osgDB::writeNodeFile(*makeBoxGeode(osg::Vec3(1.0f, 1.0f, 1.0f), 1), model));
+    const std::string png = perTest("no-such-folder") + "/frame.png";
+    std::string output;
+    EXPECT_NE(run(editTool() + "'" + model + "' --headless '" + png + "' --size 64 48", output), 0)
+        << output;
+    EXPECT_NE(output.find("cannot write " + png + ": " + std::strerror(ENOENT)), std::string::npos)
+        << output;
+    EXPECT_NE(output.find("osgtrilinear_edit: could not write '" + png + "'"), std::string::npos)
+        << output;
+    EXPECT_EQ(output.find("could not render"), std::string::npos) << output;
 }

@@ -10,10 +10,15 @@
 #include <osgDB/DatabasePager>
 #include <osgDB/Registry>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <condition_variable>
 #include <mutex>
+
+#include <unistd.h>
 
 namespace
 {
@@ -377,6 +382,28 @@ bool renderToPNG(osg::Node* node, const std::string& path, const RenderOptions& 
     return image.valid() && writePNG(image.get(), path);
 }
 
+namespace
+{
+
+/** Why path cannot be written, in the system's words: OSG's png plugin fails without a
+ *  message. Opened for appending, so that an existing file is not truncated; a file this
+ *  creates is removed again. */
+std::string writeFailureReason(const std::string& path)
+{
+    const bool existed = ::access(path.c_str(), F_OK) == 0;
+    errno = 0;
+    if (std::FILE* file = std::fopen(path.c_str(), "ab"))
+    {
+        std::fclose(file);
+        if (!existed)
+            std::remove(path.c_str());
+        return "the png plugin failed to encode the image";
+    }
+    return std::strerror(errno);
+}
+
+} // namespace
+
 bool writePNG(const osg::Image* image, const std::string& path)
 {
     if (!image || !image->data())
@@ -393,7 +420,8 @@ bool writePNG(const osg::Image* image, const std::string& path)
     const osgDB::ReaderWriter::WriteResult result = png->writeImage(*image, path);
     if (!result.success())
     {
-        OSG_WARN << "osgTrilinear::writePNG: cannot write " << path << ": " << result.message()
+        OSG_WARN << "osgTrilinear::writePNG: cannot write " << path << ": "
+                 << (result.message().empty() ? writeFailureReason(path) : result.message())
                  << std::endl;
         return false;
     }
