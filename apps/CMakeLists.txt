@@ -1,2 +1,3 @@
 # Applications installed with the nodekit.
 add_subdirectory(osgtrilinear_edit)
+add_subdirectory(osgtrilinear_info)

@@ -190,6 +190,14 @@ if(TARGET osgtrilinear_attach)
         ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 endif()
 
+# osgtrilinear_info as a program: each value it prints against another source.
+if(TARGET osgtrilinear_info AND TARGET osgdb_serializers_osgtrilinear AND TARGET osgdb_deform)
+    add_test(NAME InfoApp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/info-app.sh
+        $<TARGET_FILE:osgtrilinear_info> ${PROJECT_VERSION}
+        $<TARGET_FILE:osgdb_serializers_osgtrilinear>)
+    set_tests_properties(InfoApp PROPERTIES TIMEOUT 120)
+endif()
+
 # Installs this build into a scratch prefix, then configures, builds and runs a tiny outside
 # project that uses find_package(osgTrilinear) and osgTrilinear::osgTrilinear.
 add_test(NAME InstallTest COMMAND ${CMAKE_COMMAND}
