@@ -73,3 +73,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/osgTrilinearConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/osgTrilinear)
 install(EXPORT osgTrilinearTargets NAMESPACE osgTrilinear::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/osgTrilinear)
+
+include(cmake/Packaging.cmake)
