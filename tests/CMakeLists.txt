@@ -194,7 +194,7 @@ endif()
 if(TARGET osgtrilinear_info AND TARGET osgdb_serializers_osgtrilinear AND TARGET osgdb_deform)
     add_test(NAME InfoApp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/info-app.sh
         $<TARGET_FILE:osgtrilinear_info> ${PROJECT_VERSION}
-        $<TARGET_FILE:osgdb_serializers_osgtrilinear>)
+        $<TARGET_FILE:osgdb_serializers_osgtrilinear> ${PROJECT_SOURCE_DIR}/shaders)
     set_tests_properties(InfoApp PROPERTIES TIMEOUT 120)
 endif()
 

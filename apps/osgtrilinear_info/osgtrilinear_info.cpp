@@ -22,6 +22,7 @@
 
 #include <glm/detail/setup.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -60,7 +61,9 @@ std::string links(osg::Program* program, osg::State& state)
     std::string log;
     if (pcp)
         pcp->getInfoLog(log);
-    const std::size_t end = log.find('\n');
+    // The log's first message (drivers join them without a line break).
+    std::size_t end = std::min(log.find('\n'), log.find("error", 1));
+    end = std::min<std::size_t>(end, 160);
     return "no (" + (log.empty() ? std::string("not linked") : log.substr(0, end)) + ")";
 }
 
@@ -101,17 +104,25 @@ bool printContext()
     const bool gpu = osgTrilinear::isGpuPathSupported(*ext);
     const bool forced = osgTrilinear::getCpuDeformationForced();
     line("GPU path (GL 3.0, GLSL 1.30, 3D textures)", gpu ? "supported" : "not supported");
+    bool linked = false;
     if (gpu)
     {
-        line("PRECISE program links",
-             links(osgTrilinear::getDefaultProgram(osgTrilinear::DeformationNode::PRECISE), state));
-        line("HARDWARE program links",
-             links(osgTrilinear::getDefaultProgram(osgTrilinear::DeformationNode::HARDWARE),
-                   state));
+        const std::string precise =
+            links(osgTrilinear::getDefaultProgram(osgTrilinear::DeformationNode::PRECISE), state);
+        const std::string hardware =
+            links(osgTrilinear::getDefaultProgram(osgTrilinear::DeformationNode::HARDWARE), state);
+        line("PRECISE program links", precise);
+        line("HARDWARE program links", hardware);
+        linked = precise == "yes" || hardware == "yes";
     }
-    line("non-linear deformations drawn by",
-         forced ? "the CPU (forced: OSGTRILINEAR_FORCE_CPU or setCpuDeformationForced)"
-                : (gpu ? "the GPU" : "the CPU (the context lacks the GPU path)"));
+    std::string drawnBy = "the GPU";
+    if (forced)
+        drawnBy = "the CPU (forced: OSGTRILINEAR_FORCE_CPU or setCpuDeformationForced)";
+    else if (!gpu)
+        drawnBy = "the CPU (the context lacks the GPU path)";
+    else if (!linked)
+        drawnBy = "the CPU (the nodekit's programs do not link here)";
+    line("non-linear deformations drawn by", drawnBy);
     line("linear deformations drawn by", "OpenSceneGraph's matrix path (no shader)");
     context->releaseContext();
     context->close();

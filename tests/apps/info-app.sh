@@ -3,13 +3,14 @@
 # a source other than the program: the nodekit's version against CMake's project version, OSG's
 # against OSG's own osgversion tool, the serializer plugin's file against the plugin target's
 # file (found with no OSG_LIBRARY_PATH: the nodekit puts its folder on osgDB's path), the GPU
-# path and both modes' programs on llvmpipe (OpenGL 4.5, docs/PLATFORM facts), and the settings
-# read back from the environment it was given.
-#   $1 the program, $2 the project version, $3 the serializer plugin's file
+# path and both modes' programs on llvmpipe (OpenGL 4.5), the programs refused when the shaders
+# are broken, and the settings read back from the environment it was given.
+#   $1 the program, $2 the project version, $3 the serializer plugin's file, $4 shaders/
 set -euo pipefail
 exe="$1"
 version="$2"
 plugin="$(realpath "$3")"
+shaders="$4"
 fail() { echo "info test: $*" >&2; echo "--- output:" >&2; cat "$out" >&2; exit 1; }
 out="$(mktemp)"
 trap 'rm -f "$out"' EXIT
@@ -40,6 +41,19 @@ env OSGTRILINEAR_FORCE_CPU=1 OSGTRILINEAR_SHADER_PATH=/nowhere OSGTRILINEAR_HEAD
 expect "  non-linear deformations drawn by: the CPU (forced"
 expect "  OSGTRILINEAR_FORCE_CPU: on (OSGTRILINEAR_FORCE_CPU=1)"
 expect "  OSGTRILINEAR_SHADER_PATH: OSGTRILINEAR_SHADER_PATH=/nowhere"
+
+# Shaders that do not compile (OSGTRILINEAR_SHADER_PATH overrides every file of shaders/): the
+# programs do not link, and the CPU draws.
+bad="$(mktemp -d)"
+for shader in "$shaders"/*; do
+    echo "this is not GLSL" > "$bad/$(basename "$shader")"
+done
+env OSGTRILINEAR_SHADER_PATH="$bad" OSGTRILINEAR_HEADLESS=osmesa "$exe" > "$out" 2>&1 ||
+    fail "exit status $? with broken shaders"
+rm -rf "$bad"
+expect "  PRECISE program links: no ("
+expect "  HARDWARE program links: no ("
+expect "  non-linear deformations drawn by: the CPU (the nodekit's programs do not link here)"
 
 # Without GL, and an unknown option refused.
 "$exe" --no-gl > "$out" 2>&1 || fail "exit status $? with --no-gl"
