@@ -279,7 +279,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{".twist(90).deform", "DeformResolution '2,2'", "DeformResolution=2,2"},
         BadSpec{".twist(90).deform", "exceeds the cap", "DeformResolution=5000,1,1"},
         BadSpec{".twist(90).deform", "DeformMode 'FAST'", "DeformMode=FAST"},
-        BadSpec{".twist(90).deform", "DeformSmooth 'QUINTIC'", "DeformSmooth=QUINTIC"}),
+        BadSpec{".twist(90).deform", "DeformSmooth 'QUINTIC'", "DeformSmooth=QUINTIC"},
+        // A misspelt option (issue 33) is refused, not ignored; in any case, after good ones.
+        BadSpec{".twist(90).deform", "unknown option 'DeformResolutoin=4,4,4'",
+                "DeformResolutoin=4,4,4"},
+        BadSpec{".twist(90).deform", "unknown option 'deformbake'", "DeformMode=PRECISE deformbake"},
+        BadSpec{".twist(90).deform", "unknown option 'DeformBake=1'", "DeformBake=1"}),
     [](const ::testing::TestParamInfo<BadSpec>& info)
     { return "Case" + std::to_string(info.index); });
 
@@ -290,6 +295,31 @@ TEST_F(DeformLoader, BadSpecMessageListsTheKinds)
         osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".wobble(1).deform").valid());
     for (const char* kind : {"twist(", "bend(", "taper(", "cylinder(", "torus("})
         EXPECT_TRUE(notes.contains(kind)) << kind;
+}
+
+TEST_F(DeformLoader, UnknownOptionMessageListsTheOptions)
+{
+    osg::ref_ptr<osgDB::Options> options = new osgDB::Options("DeformResolutoin=4,4,4");
+    NotifyCapture notes;
+    EXPECT_FALSE(osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".twist(90).deform",
+                                        options.get())
+                     .valid());
+    for (const char* option : {"DeformResolution=", "DeformMode=", "DeformBake", "DeformSmooth"})
+        EXPECT_TRUE(notes.contains(option)) << option << ": " << notes.text();
+    EXPECT_FALSE(notes.contains("twist(angle")) << "the kinds are not options: " << notes.text();
+}
+
+TEST_F(DeformLoader, OptionsOfOtherReadersPassThrough)
+{
+    // Not ours (no "Deform" prefix): for the model's reader, which ignores what it does not know.
+    osg::ref_ptr<osgDB::Options> options =
+        new osgDB::Options("noTriStripPolygons DeformResolution=3,3,3");
+    osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(
+        perTest("deform_model.osgt") + ".twist(90).deform", options.get());
+    ASSERT_TRUE(node.valid());
+    auto* grid = dynamic_cast<osgTrilinear::DeformationGrid*>(node.get());
+    ASSERT_NE(grid, nullptr);
+    EXPECT_EQ(grid->getResolution(), osg::Vec3i(3, 3, 3));
 }
 
 TEST_F(DeformLoader, ModelWithoutGeometryFails)
