@@ -162,7 +162,14 @@ for doc in "${docs[@]}"; do
     count="$(cat "$script.count")"
     [ "$count" -gt 0 ] || continue
     echo "== $rel: $count block(s)"
-    (cd "$work" && bash "$script")
+    # Shown as it runs, and kept: an example line whose lattice folds over (the nodekit's
+    # warning) fails the test, since a user copying it would get a model drawn inside out.
+    (cd "$work" && bash "$script") 2>&1 | tee "$script.out"
+    if grep -q "the lattice folds over" "$script.out"; then
+        echo "docs test: a command line of $rel deforms a model into a folded lattice:" >&2
+        grep "the lattice folds over" "$script.out" >&2
+        exit 1
+    fi
     ran=$((ran + count))
 done
 if [ "$ran" -eq 0 ]; then

@@ -75,6 +75,10 @@ TEST(FoldReportGLTest, FoldedLatticeIsReportedOnceAndCounted)
     EXPECT_TRUE(capture->mentions("folds over at control cell (1, 0, 0)"))
         << "the first folded cell named";
     EXPECT_TRUE(capture->mentions("\"lattice\"")) << "the node named";
+    // What to change (issue 33): the cell's lattice points, and the bend and wrap case.
+    EXPECT_TRUE(capture->mentions("To change: move the control points of that cell (lattice "
+                                  "points 1..2, 0..1, 0..1)"));
+    EXPECT_TRUE(capture->mentions("a smaller angle or a larger radius"));
     unsigned int warnings = 0;
     for (const std::string& m : capture->messages)
         warnings += m.find("folds over") != std::string::npos ? 1u : 0u;

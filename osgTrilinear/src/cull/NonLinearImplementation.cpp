@@ -272,9 +272,14 @@ void NonLinearImplementation::checkFold(const DeformationNode& node)
     _foldReported = true;
     OSG_WARN << "osgTrilinear::" << node.className() << " \"" << node.getName()
              << "\": the lattice folds over at control cell (" << cell.x << ", " << cell.y << ", "
-             << cell.z << ") (its Jacobian determinant changes sign); the model renders inside "
-             << "out there (said once per node; DeformationStatistics::foldedLattices counts)"
-             << std::endl;
+             << cell.z << ") (its Jacobian determinant changes sign), so the model renders "
+             << "inside out there. To change: move the control points of that cell (lattice "
+             << "points " << cell.x << ".." << cell.x + 1 << ", " << cell.y << ".." << cell.y + 1
+             << ", " << cell.z << ".." << cell.z + 1 << ") until none crosses the cell's "
+             << "opposite face; a bend or wrap folds where its radius is below the model's "
+             << "thickness towards the centre: a smaller angle or a larger radius (a .deform "
+             << "torus(major,minor,R,r) with R above r plus the model's z extent). Said once "
+             << "per node; DeformationStatistics::foldedLattices counts." << std::endl;
 }
 
 void NonLinearImplementation::updateOuterStage(const DeformationNode& node)
