@@ -63,3 +63,44 @@ message(STATUS "resolved: ${lib_line}")
 if(lib_line AND NOT lib_line MATCHES "${real_prefix}|${prefix}")
     message(FATAL_ERROR "the outside project loaded ${lib_line}, not the installed library")
 endif()
+
+# The same programs built with pkg-config alone (the .pc files of the prefix, found from their
+# own folder), as a Makefile user builds them: they must link and run against the prefix too.
+find_program(PKG_CONFIG pkg-config)
+if(NOT PKG_CONFIG)
+    message(FATAL_ERROR "pkg-config is missing: the install's .pc files cannot be checked")
+endif()
+file(GLOB pc_dir ${prefix}/lib*/pkgconfig ${prefix}/lib/*/pkgconfig)
+if(NOT pc_dir)
+    message(FATAL_ERROR "the install has no pkgconfig folder")
+endif()
+set(ENV{PKG_CONFIG_PATH} "${pc_dir}")
+set(ENV{PKG_CONFIG_LIBDIR} "${pc_dir}:/usr/lib/x86_64-linux-gnu/pkgconfig:/usr/lib/pkgconfig:/usr/share/pkgconfig")
+execute_process(COMMAND ${PKG_CONFIG} --modversion osgTrilinear OUTPUT_VARIABLE pc_version
+    OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+separate_arguments(extra_flags UNIX_COMMAND "${CXX_FLAGS} ${EXE_LINKER_FLAGS}")
+get_filename_component(pc_libdir "${pc_dir}" DIRECTORY)
+foreach(entry "main.cpp=osgTrilinear" "headless.cpp=osgTrilinearHeadless osgTrilinear"
+        "parts.cpp=osgTrilinearLattice osgTrilinearAttachment")
+    string(REPLACE "=" ";" entry "${entry}")
+    list(GET entry 0 source)
+    list(GET entry 1 modules)
+    separate_arguments(modules UNIX_COMMAND "${modules}")
+    execute_process(COMMAND ${PKG_CONFIG} --cflags --libs ${modules}
+        OUTPUT_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+        message(FATAL_ERROR "pkg-config ${modules}: ${err}")
+    endif()
+    separate_arguments(flags UNIX_COMMAND "${flags}")
+    set(exe ${WORK_DIR}/pc_${source}.bin)
+    run("pkg-config build of ${source}" ${CXX_COMPILER} ${extra_flags} -o ${exe}
+        "-DEXPECTED_VERSION=\"${pc_version}\"" ${CMAKE_CURRENT_LIST_DIR}/project/${source} ${flags}
+        "-Wl,-rpath,${pc_libdir}")
+    run("run the pkg-config build of ${source}" ${CMAKE_COMMAND} -E env --unset=OSG_LIBRARY_PATH
+        --unset=LD_LIBRARY_PATH ${exe})
+endforeach()
+file(READ ${CMAKE_CURRENT_LIST_DIR}/../../CMakeLists.txt top)
+string(REGEX MATCH "project\\(osgTrilinear VERSION ([0-9.]+)" _ "${top}")
+if(NOT pc_version STREQUAL CMAKE_MATCH_1)
+    message(FATAL_ERROR "pkg-config says version '${pc_version}', the project '${CMAKE_MATCH_1}'")
+endif()

@@ -9,12 +9,12 @@
 # OSG_LIBRARY_PATH loses it before the install (the empty-Group trap of docs/PLATFORM facts:
 # the check below can fail), installs the package with apt-get, converts the same scene with
 # osgconv and no OSG_LIBRARY_PATH (every property must survive), builds the README's program
-# with pkg-config, runs osgtrilinear_info, then removes the package and checks that its files
+# with pkg-config, runs osgtrilinear_info, then purges the package and checks that its files
 # are gone.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 [ "$(id -u)" = 0 ] || { echo "deb test: needs root (apt-get install)" >&2; exit 1; }
-if dpkg -s osgtrilinear > /dev/null 2>&1; then
+if [ -n "$(dpkg-query -W -f='${Status}' osgtrilinear 2> /dev/null)" ]; then
     echo "deb test: an osgtrilinear package is installed already; remove it first" >&2
     exit 1
 fi
@@ -28,15 +28,16 @@ echo "deb test: built $deb"
 # OpenSceneGraph's plugin folder, from OpenSceneGraph's own package.
 osgdir="$(dirname "$(dpkg -L libopenscenegraph161 | grep '/osgPlugins-[0-9.]*/osgdb_osg\.so$')")"
 [ -d "$osgdir" ] || fail "no OpenSceneGraph plugin folder found"
+contents="$(dpkg-deb -c "$deb")"
 for plugin in osgdb_serializers_osgtrilinear.so osgdb_deform.so; do
-    dpkg-deb -c "$deb" | grep -q " \./${osgdir#/}/$plugin\$" ||
+    grep -q " \./${osgdir#/}/$plugin\$" <<< "$contents" ||
         fail "the package does not put $plugin into $osgdir"
 done
 
 work="$(mktemp -d)"
 removed=0
 cleanup() {
-    [ "$removed" = 1 ] || apt-get remove -y osgtrilinear > /dev/null 2>&1 || true
+    [ "$removed" = 1 ] || apt-get purge -y osgtrilinear > /dev/null 2>&1 || true
     rm -rf "$work"
 }
 trap cleanup EXIT
@@ -81,9 +82,10 @@ env -u OSG_LIBRARY_PATH osgtrilinear_info --no-gl > "$work/info.txt" 2>&1 ||
 grep -qF "serializers (osgTrilinear::* in .osgt/.osgb/.osgx): $osgdir/osgdb_serializers_osgtrilinear.so" \
     "$work/info.txt" || { cat "$work/info.txt" >&2; fail "osgtrilinear_info names another plugin file"; }
 
-apt-get remove -y osgtrilinear > "$work/remove.log" 2>&1 ||
-    { cat "$work/remove.log" >&2; fail "apt-get remove failed"; }
+apt-get purge -y osgtrilinear > "$work/remove.log" 2>&1 ||
+    { cat "$work/remove.log" >&2; fail "apt-get purge failed"; }
 removed=1
 [ ! -e "$osgdir/osgdb_serializers_osgtrilinear.so" ] || fail "the plugin is still there after removal"
 [ ! -e /usr/bin/osgtrilinear_info ] || fail "osgtrilinear_info is still there after removal"
+[ -z "$(dpkg-query -W -f='${Status}' osgtrilinear 2> /dev/null)" ] || fail "dpkg still lists the package"
 echo "deb test: package built, installed, used without OSG_LIBRARY_PATH and removed"
