@@ -190,6 +190,10 @@ if(TARGET osgtrilinear_attach)
         ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 endif()
 
+# The public headers close their META_ macros with ';' (issue 33).
+add_test(NAME PublicHeadersCloseMetaMacros COMMAND bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/headers/meta-macros.sh ${PROJECT_SOURCE_DIR})
+
 # osgtrilinear_info as a program: each value it prints against another source.
 if(TARGET osgtrilinear_info AND TARGET osgdb_serializers_osgtrilinear AND TARGET osgdb_deform)
     add_test(NAME InfoApp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/info-app.sh
