@@ -52,7 +52,6 @@ set(OSGTRILINEAR_HEADERS
     include/osgTrilinear/Bake
     include/osgTrilinear/Capabilities
     include/osgTrilinear/Intersection
-    include/osgTrilinear/Units
 )
 set(OSGTRILINEAR_SOURCES
     src/Version.cpp

@@ -1,16 +1,20 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The unit convention (issue 22, docs/GUIDE.md "Units"): degrees in the .deform pseudo-loader,
-// radians in the math API, <osgTrilinear/Units> between them. The loader's grid for
-// "kind(degrees,axis)" is the API's Grid::sample of the same kind at degreesToRadians(degrees)
-// over the node's domain, bit for bit; the conversions against OSG's constants; the box helpers
-// of <osgTrilinear/Units> (deprecated) are <osgTrilinear/Convert>'s.
+// radians in the math API, math::degreesToRadians() (<osgTrilinear/math/Deformations>) between
+// them. The loader's grid for "kind(degrees,axis)" is the API's Grid::sample of the same kind at
+// degreesToRadians(degrees) over the node's domain, bit for bit; the conversions against OSG's
+// constants; the boxes of <osgTrilinear/Convert>.
 #include "PluginTestUtil.h"
 
-#include <osgTrilinear/Units>
+#include <osgTrilinear/Convert>
+#include <osgTrilinear/math/Deformations>
 #include <osgTrilinear/math/Grid>
 
 using namespace plugintest;
 using namespace osgTrilinear;
+using math::degreesToRadians;
+using math::parseAxis;
+using math::radiansToDegrees;
 
 TEST(Units, DegreesInTheLoaderAreRadiansInTheApi)
 {
@@ -63,10 +67,4 @@ TEST(Units, ConversionsAndBoxes)
     const osg::BoundingBoxd back = convert::toOsg(m);
     EXPECT_EQ(back._min, b._min);
     EXPECT_EQ(back._max, b._max);
-    // The old names, kept for users' code, give the same boxes.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-    EXPECT_EQ(toMathBox(b).max, m.max);
-    EXPECT_EQ(toBoundingBox(m)._min, b._min);
-#pragma GCC diagnostic pop
 }
