@@ -182,10 +182,16 @@ gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
 
 # The attachment example as a program: its headless frames differ from each other and do not
 # depend on the render speed.
+# Also with an animated osgAnimation model file, placed away from the origin (written by
+# osgTrilinearAttachFrameTool): the example frames that model and it animates.
 if(TARGET osgtrilinear_attach)
+    add_executable(osgTrilinearAttachFrameTool examples/AttachFrameTool.cpp)
+    target_include_directories(osgTrilinearAttachFrameTool PRIVATE
+        ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
+    target_link_libraries(osgTrilinearAttachFrameTool PRIVATE osgTrilinear::Attachment)
     add_test(NAME AttachExampleFrames COMMAND bash
         ${CMAKE_CURRENT_SOURCE_DIR}/examples/attach-frames.sh $<TARGET_FILE:osgtrilinear_attach>
-        ${CMAKE_CURRENT_BINARY_DIR}/attach-frames)
+        ${CMAKE_CURRENT_BINARY_DIR}/attach-frames $<TARGET_FILE:osgTrilinearAttachFrameTool>)
     set_tests_properties(AttachExampleFrames PROPERTIES TIMEOUT 300
         ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 endif()

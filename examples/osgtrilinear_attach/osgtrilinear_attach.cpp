@@ -4,7 +4,7 @@
 // its back by anchors on the skinned mesh: a plain DeformationGrid driven by an
 // osgTrilinear::UpdateAttachment, its update callback (FigureScene.h builds the figure's, which
 // the tests share). Without a display (or with --headless <folder>) five animation frames, 0.6 s
-// of animation apart, go to PNGs, the camera framing the scene's bound; with a display the
+// of animation apart, go to PNGs, the camera framing the model (or figure); with a display the
 // viewer opens.
 //
 //   osgtrilinear_attach [--headless <folder>] [--size WxH] [model.osgt]
@@ -104,11 +104,11 @@ osg::ref_ptr<osg::Group> sceneFromFile(const std::string& file)
     return root;
 }
 
-/** A view of the whole scene from the front right, a little above (z up): the bound's sphere
- *  with a margin fills the vertical field of view. */
-examples::View frameScene(const osg::Node& scene, double fovyDegrees)
+/** A view of the model from the front right, a little above (z up): the bound's sphere with a
+ *  margin fills the vertical field of view. */
+examples::View frameModel(const osg::Node& model, double fovyDegrees)
 {
-    const osg::BoundingSphere bound = scene.getBound();
+    const osg::BoundingSphere bound = model.getBound();
     const double radius = bound.valid() && bound.radius() > 0.0 ? bound.radius() : 1.0;
     const double distance = 1.15 * radius / std::sin(osg::DegreesToRadians(0.5 * fovyDegrees));
     osg::Vec3d direction(9.0, -5.0, 1.0);
@@ -117,12 +117,14 @@ examples::View frameScene(const osg::Node& scene, double fovyDegrees)
     return examples::View{centre + direction * distance, centre, osg::Vec3d(0.0, 0.0, 1.0)};
 }
 
-int renderHeadless(osg::Node* scene, const std::string& folder, int width, int height)
+int renderHeadless(osg::Group* scene, const std::string& folder, int width, int height)
 {
     osgTrilinear::RenderOptions options;
     options.width = width;
     options.height = height;
-    options.viewMatrix = frameScene(*scene, options.fovy).matrix();
+    // The model (the scene's first child): the chain's grid has its place only after the first
+    // update, and its bound before that (its domain at the origin) would widen the view.
+    options.viewMatrix = frameModel(*scene->getChild(0), options.fovy).matrix();
     std::vector<examples::Variant> frames;
     for (int i = 0; i < 5; ++i)
     {
