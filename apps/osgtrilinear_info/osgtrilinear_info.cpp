@@ -11,6 +11,7 @@
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/Version>
 
+#include <osg/ApplicationUsage>
 #include <osg/ArgumentParser>
 #include <osg/GLExtensions>
 #include <osg/Program>
@@ -182,6 +183,14 @@ int main(int argc, char** argv)
         glOk = printContext();
 
     std::cout << "Settings\n";
+    // Every environment variable the nodekit's libraries registered, as osgviewer --help-env
+    // lists them, with its value here.
+    for (const auto& entry : osg::ApplicationUsage::instance()->getEnvironmentalVariables())
+    {
+        const std::string name = entry.first.substr(0, entry.first.find(' '));
+        if (name.compare(0, 13, "OSGTRILINEAR_") == 0)
+            line("registered " + entry.first, environment(name.c_str()));
+    }
     line("OSGTRILINEAR_FORCE_CPU", std::string(osgTrilinear::getCpuDeformationForced()
                                                    ? "on"
                                                    : "off") +

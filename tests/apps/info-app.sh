@@ -35,6 +35,15 @@ expect "  non-linear deformations drawn by: the GPU"
 expect "  OSGTRILINEAR_FORCE_CPU: off (OSGTRILINEAR_FORCE_CPU unset)"
 expect "  OSG_LIBRARY_PATH: OSG_LIBRARY_PATH unset"
 
+# Every OSGTRILINEAR_ variable the libraries read (their sources' getenv calls) is registered
+# with osg::ApplicationUsage, and shown with its value.
+src="$(dirname "$shaders")"
+vars="$(grep -rhoE 'getenv\("OSGTRILINEAR_[A-Z_]+"\)' "$src/osgTrilinear" | sed 's/getenv("\(.*\)")/\1/' | sort -u)"
+[ -n "$vars" ] || fail "no getenv(\"OSGTRILINEAR_...\") in $src/osgTrilinear"
+for var in $vars; do
+    grep -q "^  registered $var .*: $var" "$out" || fail "$var is read but not registered"
+done
+
 # The settings follow the environment.
 env OSGTRILINEAR_FORCE_CPU=1 OSGTRILINEAR_SHADER_PATH=/nowhere OSGTRILINEAR_HEADLESS=osmesa \
     "$exe" > "$out" 2>&1 || fail "exit status $? with the CPU forced"

@@ -1,6 +1,7 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #include <osgTrilinear/HeadlessContext>
 
+#include <osg/ApplicationUsage>
 #include <osg/GL>
 #include <osg/Notify>
 #include <osg/State>
@@ -19,6 +20,10 @@ namespace osgTrilinear
 
 namespace
 {
+
+const osg::ApplicationUsageProxy backendUsage(
+    osg::ApplicationUsage::ENVIRONMENTAL_VARIABLE, "OSGTRILINEAR_HEADLESS <osmesa|egl|auto>",
+    "the backend of osgTrilinear's headless contexts (auto: EGL on a GPU, else OSMesa)");
 
 std::string glString(GLenum name)
 {

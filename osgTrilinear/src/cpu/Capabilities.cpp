@@ -1,5 +1,6 @@
 #include <osgTrilinear/Capabilities>
 
+#include <osg/ApplicationUsage>
 #include <osg/GLExtensions>
 
 #include <atomic>
@@ -11,6 +12,11 @@ namespace osgTrilinear
 
 namespace
 {
+
+// (osgviewer --help-env lists it, as OSG's own variables)
+const osg::ApplicationUsageProxy forceCpuUsage(
+    osg::ApplicationUsage::ENVIRONMENTAL_VARIABLE, "OSGTRILINEAR_FORCE_CPU <0|1>",
+    "1: osgTrilinear deforms on the CPU, never in a shader (read once per process)");
 
 bool forcedFromEnvironment()
 {

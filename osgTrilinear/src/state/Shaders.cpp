@@ -6,6 +6,7 @@
 #include "state/ProgramAdapter.h"
 #include "state/ProgramVariant.h"
 
+#include <osg/ApplicationUsage>
 #include <osg/ContextData>
 #include <osg/GLObjects>
 #include <osg/Notify>
@@ -22,6 +23,13 @@
 
 namespace osgTrilinear
 {
+
+namespace
+{
+const osg::ApplicationUsageProxy shaderPathUsage(
+    osg::ApplicationUsage::ENVIRONMENTAL_VARIABLE, "OSGTRILINEAR_SHADER_PATH <folder>",
+    "a folder whose files replace osgTrilinear's built-in shader files of the same names");
+} // namespace
 
 std::string getShaderSource(const std::string& name)
 {
