@@ -80,8 +80,8 @@ bool printContext()
                                  environment("OSGTRILINEAR_HEADLESS") + ")");
     if (!ok)
         return false;
-    osg::ref_ptr<osgTrilinear::HeadlessContext> context =
-        new osgTrilinear::HeadlessContext(osgTrilinear::HeadlessContext::createTraits(16, 16).get());
+    osg::ref_ptr<osgTrilinear::HeadlessContext> context = new osgTrilinear::HeadlessContext(
+        osgTrilinear::HeadlessContext::createTraits(16, 16).get());
     if (!context->valid() || !context->realize() || !context->makeCurrent())
     {
         line("context", "could not be created (see the warning above)");
@@ -160,13 +160,13 @@ int main(int argc, char** argv)
          std::to_string(OSGTRILINEAR_SERIALIZER_VERSION));
     line("OpenSceneGraph", osgGetVersion());
     line("OpenSceneGraph soversion", osgGetSOVersion());
-    line("GLM (built with)", std::to_string(GLM_VERSION_MAJOR) + "." +
-                                 std::to_string(GLM_VERSION_MINOR) + "." +
-                                 std::to_string(GLM_VERSION_PATCH) + "." +
-                                 std::to_string(GLM_VERSION_REVISION));
+    line("GLM (built with)",
+         std::to_string(GLM_VERSION_MAJOR) + "." + std::to_string(GLM_VERSION_MINOR) + "." +
+             std::to_string(GLM_VERSION_PATCH) + "." + std::to_string(GLM_VERSION_REVISION));
 
     std::cout << "Plugins\n";
-    line("serializers (osgTrilinear::* in .osgt/.osgb/.osgx)", pluginFile("serializers_osgtrilinear"));
+    line("serializers (osgTrilinear::* in .osgt/.osgb/.osgx)",
+         pluginFile("serializers_osgtrilinear"));
     line("wrapper osgTrilinear::DeformationGrid",
          osgDB::Registry::instance()->getObjectWrapperManager()->findWrapper(
              "osgTrilinear::DeformationGrid")
@@ -191,10 +191,9 @@ int main(int argc, char** argv)
         if (name.compare(0, 13, "OSGTRILINEAR_") == 0)
             line("registered " + entry.first, environment(name.c_str()));
     }
-    line("OSGTRILINEAR_FORCE_CPU", std::string(osgTrilinear::getCpuDeformationForced()
-                                                   ? "on"
-                                                   : "off") +
-                                       " (" + environment("OSGTRILINEAR_FORCE_CPU") + ")");
+    line("OSGTRILINEAR_FORCE_CPU",
+         std::string(osgTrilinear::getCpuDeformationForced() ? "on" : "off") + " (" +
+             environment("OSGTRILINEAR_FORCE_CPU") + ")");
     line("OSGTRILINEAR_SHADER_PATH", environment("OSGTRILINEAR_SHADER_PATH"));
     line("OSG_LIBRARY_PATH", environment("OSG_LIBRARY_PATH"));
     line("grid texture units", std::to_string(osgTrilinear::getGridTextureUnit()) + " (outer), " +

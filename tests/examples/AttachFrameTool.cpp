@@ -60,7 +60,8 @@ int write(const char* file)
     animation->setPlayMode(osgAnimation::Animation::LOOP);
     for (int i = 0; i < o.bones; ++i)
     {
-        osg::ref_ptr<osgAnimation::FloatLinearChannel> channel = new osgAnimation::FloatLinearChannel;
+        osg::ref_ptr<osgAnimation::FloatLinearChannel> channel =
+            new osgAnimation::FloatLinearChannel;
         channel->setName("rotate");
         channel->setTargetName("bone" + std::to_string(i));
         auto* keys = channel->getOrCreateSampler()->getOrCreateKeyframeContainer();

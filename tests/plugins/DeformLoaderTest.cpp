@@ -283,7 +283,8 @@ INSTANTIATE_TEST_SUITE_P(
         // A misspelt option (issue 33) is refused, not ignored; in any case, after good ones.
         BadSpec{".twist(90).deform", "unknown option 'DeformResolutoin=4,4,4'",
                 "DeformResolutoin=4,4,4"},
-        BadSpec{".twist(90).deform", "unknown option 'deformbake'", "DeformMode=PRECISE deformbake"},
+        BadSpec{".twist(90).deform", "unknown option 'deformbake'",
+                "DeformMode=PRECISE deformbake"},
         BadSpec{".twist(90).deform", "unknown option 'DeformBake=1'", "DeformBake=1"}),
     [](const ::testing::TestParamInfo<BadSpec>& info)
     { return "Case" + std::to_string(info.index); });
@@ -301,9 +302,9 @@ TEST_F(DeformLoader, UnknownOptionMessageListsTheOptions)
 {
     osg::ref_ptr<osgDB::Options> options = new osgDB::Options("DeformResolutoin=4,4,4");
     NotifyCapture notes;
-    EXPECT_FALSE(osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".twist(90).deform",
-                                        options.get())
-                     .valid());
+    EXPECT_FALSE(
+        osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".twist(90).deform", options.get())
+            .valid());
     for (const char* option : {"DeformResolution=", "DeformMode=", "DeformBake", "DeformSmooth"})
         EXPECT_TRUE(notes.contains(option)) << option << ": " << notes.text();
     EXPECT_FALSE(notes.contains("twist(angle")) << "the kinds are not options: " << notes.text();
@@ -314,8 +315,8 @@ TEST_F(DeformLoader, OptionsOfOtherReadersPassThrough)
     // Not ours (no "Deform" prefix): for the model's reader, which ignores what it does not know.
     osg::ref_ptr<osgDB::Options> options =
         new osgDB::Options("noTriStripPolygons DeformResolution=3,3,3");
-    osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(
-        perTest("deform_model.osgt") + ".twist(90).deform", options.get());
+    osg::ref_ptr<osg::Node> node =
+        osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".twist(90).deform", options.get());
     ASSERT_TRUE(node.valid());
     auto* grid = dynamic_cast<osgTrilinear::DeformationGrid*>(node.get());
     ASSERT_NE(grid, nullptr);

@@ -14,9 +14,9 @@ namespace
 {
 
 // (osgviewer --help-env lists it, as OSG's own variables)
-const osg::ApplicationUsageProxy forceCpuUsage(
-    osg::ApplicationUsage::ENVIRONMENTAL_VARIABLE, "OSGTRILINEAR_FORCE_CPU <0|1>",
-    "1: osgTrilinear deforms on the CPU, never in a shader (read once per process)");
+const osg::ApplicationUsageProxy
+    forceCpuUsage(osg::ApplicationUsage::ENVIRONMENTAL_VARIABLE, "OSGTRILINEAR_FORCE_CPU <0|1>",
+                  "1: osgTrilinear deforms on the CPU, never in a shader (read once per process)");
 
 bool forcedFromEnvironment()
 {
