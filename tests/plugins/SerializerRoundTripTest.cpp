@@ -5,10 +5,13 @@
 
 #include "PluginTestUtil.h"
 
+#include <osgTrilinear/Version>
+
 #include <osg/MatrixTransform>
 #include <osgDB/FileUtils>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 using namespace plugintest;
@@ -314,6 +317,39 @@ TEST(SerializerVersion, BinaryFilesKeepTheWritersDomain)
         EXPECT_EQ(grid->getMaxCompositionResolution(),
                   DeformationNode::DefaultMaxCompositionResolution);
         EXPECT_EQ(grid->getNormalMethod(), DeformationNode::TANGENT_SPACE) << domains;
+    }
+}
+
+// A version of the domain this build does not write (a future one, a typo) is refused, not
+// written into the file's header (issue 33): the write fails with the versions it writes.
+TEST(SerializerVersion, UnknownDomainVersionIsRefused)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Node> original = gridWith("CompositionSettings");
+    const std::string max = std::to_string(OSGTRILINEAR_SERIALIZER_VERSION);
+    const std::string tooNew = std::to_string(OSGTRILINEAR_SERIALIZER_VERSION + 1);
+    for (const std::string& version : {tooNew, std::string("x1"), std::string("")})
+        for (const char* ext : {"osgt", "osgb"})
+        {
+            const std::string file = perTest(std::string("refused.") + ext);
+            std::remove(file.c_str());
+            osg::ref_ptr<osgDB::Options> options =
+                new osgDB::Options("CustomDomains=osgTrilinear:" + version);
+            NotifyCapture notes;
+            EXPECT_FALSE(osgDB::writeNodeFile(*original, file, options.get())) << version;
+            EXPECT_TRUE(notes.contains("asks for version '" + version +
+                                       "' of the osgTrilinear domain; this build writes "
+                                       "versions 0 to " +
+                                       max))
+                << notes.text();
+            EXPECT_FALSE(osgDB::fileExists(file)) << file;
+        }
+    // The versions it writes still write.
+    for (int v = 0; v <= OSGTRILINEAR_SERIALIZER_VERSION; ++v)
+    {
+        osg::ref_ptr<osgDB::Options> options =
+            new osgDB::Options("CustomDomains=osgTrilinear:" + std::to_string(v));
+        EXPECT_TRUE(osgDB::writeNodeFile(*original, perTest("kept.osgb"), options.get())) << v;
     }
 }
 

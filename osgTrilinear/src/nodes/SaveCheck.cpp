@@ -92,6 +92,29 @@ bool namesDomain(const std::string& domains)
     return false;
 }
 
+// Empty when CustomDomains names no version of the nodekit's domain or one this build writes;
+// otherwise why not ("osgTrilinear:7": this build writes 0..1). OpenSceneGraph would write the
+// number into the file's header whatever it is.
+std::string badDomainVersion(const std::string& domains)
+{
+    std::istringstream in(domains);
+    std::string entry;
+    while (std::getline(in, entry, ';'))
+    {
+        const std::size_t colon = entry.find(':');
+        if (entry.compare(0, colon, Library) != 0)
+            continue;
+        const std::string version = colon == std::string::npos ? "" : entry.substr(colon + 1);
+        const bool digits = !version.empty() && version.size() < 6 &&
+                            version.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || std::stoi(version) > OSGTRILINEAR_SERIALIZER_VERSION)
+            return "the option CustomDomains=" + domains + " asks for version '" + version +
+                   "' of the osgTrilinear domain; this build writes versions 0 to " +
+                   std::to_string(OSGTRILINEAR_SERIALIZER_VERSION);
+    }
+    return "";
+}
+
 // The writer's options, with the nodekit's domain at `version` added to CustomDomains unless
 // they name it already. OpenSceneGraph 3.6.5 parses one domain of that option right (with
 // "a:1;b:2" it writes "a 2"): beside a domain of the writer's, the nodekit's stays at 0, with a
@@ -165,6 +188,12 @@ private:
         if (!node || !writtenBySerializers(fileName))
             return "";
         const std::set<std::string> classes = classesOf(*node);
+        if (!classes.empty() && options)
+        {
+            const std::string bad = badDomainVersion(options->getPluginStringData("CustomDomains"));
+            if (!bad.empty())
+                return bad;
+        }
         const std::string problem = missingWrappers(classes);
         if (problem.empty() && !classes.empty() && writtenInBinary(fileName))
             options = withDomainVersion(options.get(), OSGTRILINEAR_SERIALIZER_VERSION, fileName);
