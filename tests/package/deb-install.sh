@@ -6,9 +6,10 @@
 #   bash tests/package/deb-install.sh
 # It builds the package (scripts/deb.sh), checks that its plugins go to OpenSceneGraph's own
 # plugin folder, saves a deformed scene with the build's plugins, shows that osgconv without
-# OSG_LIBRARY_PATH loses it before the install (the empty-Group trap of docs/PLATFORM facts:
-# the check below can fail), installs the package with apt-get, converts the same scene with
-# osgconv and no OSG_LIBRARY_PATH (every property must survive), builds the README's program
+# OSG_LIBRARY_PATH loses it before the install (the empty-Group trap: the check below can
+# fail) and that osgviewer cannot read it, installs the package with apt-get, converts the same
+# scene with osgconv and no OSG_LIBRARY_PATH (every property must survive), opens it with
+# osgviewer (under Xvfb, a few frames), builds the README's program
 # with pkg-config, runs osgtrilinear_info, then purges the package and checks that its files
 # are gone.
 set -euo pipefail
@@ -52,6 +53,13 @@ grep -q 'ControlPoints' "$work/twisted.osgt" || fail "the saved scene has no con
 if grep -q 'ControlPoints' "$work/before.osgt" 2> /dev/null; then
     fail "osgconv found the plugins before the install (another copy on the system?)"
 fi
+viewer() { # osgviewer on the saved scene for a few frames, no OSG_LIBRARY_PATH
+    (cd "$work" && env -u OSG_LIBRARY_PATH OSG_RUN_FRAME_COUNT=3 \
+        xvfb-run -a osgviewer --window 0 0 160 120 twisted.osgt > "$1" 2>&1)
+}
+if viewer "$work/viewer-before.log" || ! grep -q 'Unsupported wrapper' "$work/viewer-before.log"; then
+    fail "osgviewer read the scene before the install (another copy on the system?)"
+fi
 
 apt-get install -y "$deb" > "$work/install.log" 2>&1 ||
     { cat "$work/install.log" >&2; fail "apt-get install failed"; }
@@ -62,6 +70,10 @@ echo "deb test: installed"
 diff <(grep -v '^#' "$work/twisted.osgt") <(grep -v '^#' "$work/after.osgt") > "$work/diff.txt" ||
     { head -20 "$work/diff.txt" >&2; fail "the converted scene differs from the saved one"; }
 echo "deb test: osgconv without OSG_LIBRARY_PATH kept the scene"
+viewer "$work/viewer-after.log" || { cat "$work/viewer-after.log" >&2; fail "osgviewer failed"; }
+! grep -q 'Unsupported wrapper' "$work/viewer-after.log" ||
+    { cat "$work/viewer-after.log" >&2; fail "osgviewer did not find the installed plugins"; }
+echo "deb test: osgviewer without OSG_LIBRARY_PATH opened the scene"
 # The pseudo-loader too.
 (cd "$work" && env -u OSG_LIBRARY_PATH osgconv 'cow.osgt.bend(30,x).deform' bent.osgt > bent.log 2>&1) ||
     { cat "$work/bent.log" >&2; fail "the installed .deform pseudo-loader did not load"; }
