@@ -10,8 +10,10 @@
 #include <osg/MatrixTransform>
 #include <osgDB/FileUtils>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 
 using namespace plugintest;
@@ -351,6 +353,26 @@ TEST(SerializerVersion, UnknownDomainVersionIsRefused)
             new osgDB::Options("CustomDomains=osgTrilinear:" + std::to_string(v));
         EXPECT_TRUE(osgDB::writeNodeFile(*original, perTest("kept.osgb"), options.get())) << v;
     }
+}
+
+// A file that cannot be opened gives the system's reason, not OSG's bare "write error", and
+// leaves nothing behind (issue 33).
+TEST(SerializerPlugin, WriteFailureGivesTheSystemsReason)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Node> original = gridWith("CompositionSettings");
+    for (const char* ext : {"osgt", "osgb"})
+    {
+        const std::string file = perTest("no-such-folder") + "/scene." + ext;
+        NotifyCapture notes;
+        EXPECT_FALSE(osgDB::writeNodeFile(*original, file));
+        EXPECT_TRUE(notes.contains(std::string("(") + std::strerror(ENOENT) + ")")) << notes.text();
+    }
+    // A file that can be written still is, and one that exists is written over.
+    const std::string file = perTest("written.osgt");
+    ASSERT_TRUE(osgDB::writeNodeFile(*original, file));
+    ASSERT_TRUE(osgDB::writeNodeFile(*original, file));
+    EXPECT_TRUE(sameScene(original.get(), osgDB::readRefNodeFile(file).get()));
 }
 
 // The plugin is found by name through OSG_LIBRARY_PATH=<build>/lib, as docs/PLATFORM.md says.

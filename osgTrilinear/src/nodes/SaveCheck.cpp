@@ -28,9 +28,14 @@
 #include <osg/Notify>
 #include <osg/Version>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <set>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 namespace
 {
@@ -154,8 +159,10 @@ public:
         const std::string problem = prepare(&node, fileName, versioned);
         if (!problem.empty())
             return refused(fileName, problem);
-        return _next.valid() ? _next->writeNode(node, fileName, versioned.get())
-                             : WriteFileCallback::writeNode(node, fileName, versioned.get());
+        return withReason(fileName,
+                          _next.valid()
+                              ? _next->writeNode(node, fileName, versioned.get())
+                              : WriteFileCallback::writeNode(node, fileName, versioned.get()));
     }
 
     osgDB::ReaderWriter::WriteResult writeObject(const osg::Object& object,
@@ -167,11 +174,35 @@ public:
             prepare(dynamic_cast<const osg::Node*>(&object), fileName, versioned);
         if (!problem.empty())
             return refused(fileName, problem);
-        return _next.valid() ? _next->writeObject(object, fileName, versioned.get())
-                             : WriteFileCallback::writeObject(object, fileName, versioned.get());
+        return withReason(fileName,
+                          _next.valid()
+                              ? _next->writeObject(object, fileName, versioned.get())
+                              : WriteFileCallback::writeObject(object, fileName, versioned.get()));
     }
 
 private:
+    // OSG's writers fail without a message where the file cannot be opened (osgDB then prints
+    // "write error"): the system's reason instead, found by opening the file for appending (an
+    // existing file is not truncated; one this creates is removed again).
+    static osgDB::ReaderWriter::WriteResult withReason(const std::string& fileName,
+                                                       const osgDB::ReaderWriter::WriteResult& r)
+    {
+        if (r.success() || !r.message().empty() ||
+            r.status() != osgDB::ReaderWriter::WriteResult::ERROR_IN_WRITING_FILE)
+            return r;
+        const bool existed = ::access(fileName.c_str(), F_OK) == 0;
+        errno = 0;
+        std::FILE* file = std::fopen(fileName.c_str(), "ab");
+        if (file)
+        {
+            std::fclose(file);
+            if (!existed)
+                std::remove(fileName.c_str());
+            return r;
+        }
+        return osgDB::ReaderWriter::WriteResult(std::string(std::strerror(errno)));
+    }
+
     // osgDB::writeNodeFile() prints the message ("Error writing file ...").
     static osgDB::ReaderWriter::WriteResult refused(const std::string& fileName,
                                                     const std::string& problem)
