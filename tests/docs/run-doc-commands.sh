@@ -50,6 +50,24 @@ parse() {
 }
 
 docs=("$src/README.md" "$src"/docs/*.md "$src/plugins/README.md")
+
+# Every header the docs name (<osgTrilinear/...>: GUIDE's "which class for what" table, the
+# programs, the prose) is a public header of the source tree; CHANGES.md names past ones too.
+for doc in "${docs[@]}"; do
+    [ "$(basename "$doc")" = CHANGES.md ] && continue
+    while read -r header; do
+        name="${header#<}"
+        name="${name%>}"
+        found=""
+        for dir in "$src"/osgTrilinear/include "$src"/osgTrilinear/*/include; do
+            [ -f "$dir/$name" ] && found=1
+        done
+        [ -n "$found" ] || {
+            echo "docs test: ${doc#"$src"/} names $header, which is no public header" >&2
+            exit 1
+        }
+    done < <(grep -oE '<osgTrilinear/[A-Za-z/]+>' "$doc" | sort -u)
+done
 ran=0
 programs_found=()
 
