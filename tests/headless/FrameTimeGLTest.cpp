@@ -195,6 +195,56 @@ TEST(FrameTimeGLTest, RenderFrameAtATimeGivesThatTimeAndItsPicture)
     }
 }
 
+/** Records the frame numbers the update traversal saw. */
+class FrameNumbers : public osg::NodeCallback
+{
+public:
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        numbers.push_back(nv->getFrameStamp()->getFrameNumber());
+        traverse(node, nv);
+    }
+    std::vector<unsigned int> numbers;
+};
+
+TEST(FrameTimeGLTest, RenderFrameAtATimeAndFrameNumber)
+{
+    for (ThreadingModel model : Models)
+    {
+        osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options(model));
+        ASSERT_TRUE(viewer->valid());
+        Scene scene = makeScene();
+        osg::ref_ptr<FrameNumbers> numbers = new FrameNumbers;
+        scene.root->addUpdateCallback(numbers.get());
+        viewer->setSceneData(scene.root.get());
+
+        const FrameCapture a = viewer->renderFrame(0.5, 10);
+        const FrameCapture b = viewer->renderFrame(1.5, 250);
+        const FrameCapture c = viewer->renderFrame(1.75); // counts on from 250
+        ASSERT_TRUE(a.drawn && b.drawn && c.drawn) << model;
+        EXPECT_EQ(a.frameNumber, 10u) << model;
+        EXPECT_EQ(b.frameNumber, 250u) << model;
+        EXPECT_EQ(c.frameNumber, 251u) << model;
+        EXPECT_EQ(b.simulationTime, 1.5) << model;
+        ASSERT_EQ(numbers->numbers.size(), 3u) << model;
+        EXPECT_EQ(numbers->numbers[0], 10u) << model;
+        EXPECT_EQ(numbers->numbers[1], 250u) << model;
+
+        // Backwards, or the same number again: refused, said, nothing rendered.
+        ScopedWarnings warnings;
+        EXPECT_FALSE(viewer->renderFrame(2.0, 251).drawn) << model;
+        EXPECT_FALSE(viewer->renderFrame(2.0, 5).drawn) << model;
+        EXPECT_NE(warnings.capture->text.find("frame number 5 is not above the last frame's 251"),
+                  std::string::npos)
+            << warnings.capture->text;
+        EXPECT_EQ(numbers->numbers.size(), 3u) << model;
+        EXPECT_FALSE(viewer->renderFrame(std::numeric_limits<double>::infinity(), 300).drawn);
+        const FrameCapture d = viewer->renderFrame(2.0, 252);
+        EXPECT_TRUE(d.drawn) << model;
+        EXPECT_EQ(d.frameNumber, 252u) << model;
+    }
+}
+
 TEST(FrameTimeGLTest, WithoutATimeTheFramesFollowTheClock)
 {
     osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options());

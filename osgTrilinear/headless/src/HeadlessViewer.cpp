@@ -315,7 +315,18 @@ FrameCapture HeadlessViewer::renderFrame(double simulationTime)
     return render(simulationTime);
 }
 
-FrameCapture HeadlessViewer::render(double simulationTime)
+FrameCapture HeadlessViewer::renderFrame(double simulationTime, unsigned int frameNumber)
+{
+    if (!std::isfinite(simulationTime))
+    {
+        OSG_WARN << "osgTrilinear::HeadlessViewer::renderFrame: simulation time " << simulationTime
+                 << " is not finite; no frame rendered" << std::endl;
+        return FrameCapture();
+    }
+    return render(simulationTime, &frameNumber);
+}
+
+FrameCapture HeadlessViewer::render(double simulationTime, const unsigned int* chosenNumber)
 {
     FrameCapture result;
     if (!_valid)
@@ -327,6 +338,21 @@ FrameCapture HeadlessViewer::render(double simulationTime)
         return result;
     }
 
+    if (chosenNumber)
+    {
+        // The viewer's advance() counts the stamp on by one: set the number before it. Going
+        // back would confuse what keeps state per frame (the database pager, the nodekit's
+        // per-path grace frames).
+        const unsigned int last = _viewer->getFrameStamp()->getFrameNumber();
+        if (*chosenNumber <= last)
+        {
+            OSG_WARN << "osgTrilinear::HeadlessViewer::renderFrame: frame number " << *chosenNumber
+                     << " is not above the last frame's " << last << "; no frame rendered"
+                     << std::endl;
+            return result;
+        }
+        _viewer->getFrameStamp()->setFrameNumber(*chosenNumber - 1);
+    }
     _capture->request(_options.captureColor, _options.captureDepth);
     // (USE_REFERENCE_TIME: the simulation time is the viewer's clock.)
     _viewer->frame(simulationTime);
