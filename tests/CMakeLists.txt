@@ -70,6 +70,7 @@ add_executable(osgTrilinearHeadlessGLTest
     headless/HeadlessGLTest.cpp
     headless/RepeatedRenderGLTest.cpp
     headless/ReplacedGeometryGLTest.cpp
+    headless/FrameTimeGLTest.cpp
 )
 target_link_libraries(osgTrilinearHeadlessGLTest PRIVATE
     osgTrilinear::Headless osgTrilinearTestSupport GTest::gtest_main)
@@ -187,6 +188,34 @@ target_link_libraries(osgTrilinearExamplesGLTest PRIVATE
     osgTrilinear::Headless osgTrilinear::osgTrilinear osgTrilinearTestSupport GTest::gtest_main)
 gtest_discover_tests(osgTrilinearExamplesGLTest DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+
+# The attachment example as a program: its headless frames differ from each other and do not
+# depend on the render speed.
+# Also with an animated osgAnimation model file, placed away from the origin (written by
+# osgTrilinearAttachFrameTool): the example frames that model and it animates.
+if(TARGET osgtrilinear_attach)
+    add_executable(osgTrilinearAttachFrameTool examples/AttachFrameTool.cpp)
+    target_include_directories(osgTrilinearAttachFrameTool PRIVATE
+        ${PROJECT_SOURCE_DIR}/examples/osgtrilinear_attach)
+    target_link_libraries(osgTrilinearAttachFrameTool PRIVATE osgTrilinear::Attachment)
+    add_test(NAME AttachExampleFrames COMMAND bash
+        ${CMAKE_CURRENT_SOURCE_DIR}/examples/attach-frames.sh $<TARGET_FILE:osgtrilinear_attach>
+        ${CMAKE_CURRENT_BINARY_DIR}/attach-frames $<TARGET_FILE:osgTrilinearAttachFrameTool>)
+    set_tests_properties(AttachExampleFrames PROPERTIES TIMEOUT 300
+        ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
+endif()
+
+# The public headers close their META_ macros with ';' (issue 33).
+add_test(NAME PublicHeadersCloseMetaMacros COMMAND bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/headers/meta-macros.sh ${PROJECT_SOURCE_DIR})
+
+# osgtrilinear_info as a program: each value it prints against another source.
+if(TARGET osgtrilinear_info AND TARGET osgdb_serializers_osgtrilinear AND TARGET osgdb_deform)
+    add_test(NAME InfoApp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/info-app.sh
+        $<TARGET_FILE:osgtrilinear_info> ${PROJECT_VERSION}
+        $<TARGET_FILE:osgdb_serializers_osgtrilinear> ${PROJECT_SOURCE_DIR}/shaders)
+    set_tests_properties(InfoApp PROPERTIES TIMEOUT 120)
+endif()
 
 # Installs this build into a scratch prefix, then configures, builds and runs a tiny outside
 # project that uses find_package(osgTrilinear) and osgTrilinear::osgTrilinear.

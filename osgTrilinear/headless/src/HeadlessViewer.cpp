@@ -10,10 +10,15 @@
 #include <osgDB/DatabasePager>
 #include <osgDB/Registry>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
+#include <cstring>
 #include <mutex>
+
+#include <unistd.h>
 
 namespace
 {
@@ -92,6 +97,7 @@ public:
         FrameCapture capture;
         const osg::FrameStamp* stamp = renderInfo.getState()->getFrameStamp();
         capture.frameNumber = stamp ? stamp->getFrameNumber() : 0;
+        capture.simulationTime = stamp ? stamp->getSimulationTime() : 0.0;
         capture.drawn = true;
 
         const osg::Camera* camera = renderInfo.getCurrentCamera();
@@ -152,6 +158,13 @@ private:
 
 HeadlessViewer::HeadlessViewer(const RenderOptions& options) : _options(options)
 {
+    if (_options.frameTimeStep &&
+        !(std::isfinite(*_options.frameTimeStep) && *_options.frameTimeStep > 0.0))
+    {
+        OSG_WARN << "osgTrilinear::HeadlessViewer: frameTimeStep " << *_options.frameTimeStep
+                 << " is not a finite time above 0; the frames follow the clock" << std::endl;
+        _options.frameTimeStep.reset();
+    }
     osg::ref_ptr<osg::GraphicsContext::Traits> traits =
         HeadlessContext::createTraits(options.width, options.height);
     _context = new HeadlessContext(traits.get());
@@ -286,6 +299,35 @@ osg::Matrixd HeadlessViewer::computeHomeViewMatrix(const osg::BoundingSphere& bo
 
 FrameCapture HeadlessViewer::renderFrame()
 {
+    if (_options.frameTimeStep)
+        return render(*_options.frameTimeStep * double(_framesRendered));
+    return render(USE_REFERENCE_TIME);
+}
+
+FrameCapture HeadlessViewer::renderFrame(double simulationTime)
+{
+    if (!std::isfinite(simulationTime))
+    {
+        OSG_WARN << "osgTrilinear::HeadlessViewer::renderFrame: simulation time " << simulationTime
+                 << " is not finite; no frame rendered" << std::endl;
+        return FrameCapture();
+    }
+    return render(simulationTime);
+}
+
+FrameCapture HeadlessViewer::renderFrame(double simulationTime, unsigned int frameNumber)
+{
+    if (!std::isfinite(simulationTime))
+    {
+        OSG_WARN << "osgTrilinear::HeadlessViewer::renderFrame: simulation time " << simulationTime
+                 << " is not finite; no frame rendered" << std::endl;
+        return FrameCapture();
+    }
+    return render(simulationTime, &frameNumber);
+}
+
+FrameCapture HeadlessViewer::render(double simulationTime, const unsigned int* chosenNumber)
+{
     FrameCapture result;
     if (!_valid)
     {
@@ -296,8 +338,25 @@ FrameCapture HeadlessViewer::renderFrame()
         return result;
     }
 
+    if (chosenNumber)
+    {
+        // The viewer's advance() counts the stamp on by one: set the number before it. Going
+        // back would confuse what keeps state per frame (the database pager, the nodekit's
+        // per-path grace frames).
+        const unsigned int last = _viewer->getFrameStamp()->getFrameNumber();
+        if (*chosenNumber <= last)
+        {
+            OSG_WARN << "osgTrilinear::HeadlessViewer::renderFrame: frame number " << *chosenNumber
+                     << " is not above the last frame's " << last << "; no frame rendered"
+                     << std::endl;
+            return result;
+        }
+        _viewer->getFrameStamp()->setFrameNumber(*chosenNumber - 1);
+    }
     _capture->request(_options.captureColor, _options.captureDepth);
-    _viewer->frame();
+    // (USE_REFERENCE_TIME: the simulation time is the viewer's clock.)
+    _viewer->frame(simulationTime);
+    ++_framesRendered;
     // In the threaded models frame() returns before the draw thread has finished the frame.
     const unsigned int frameNumber = _viewer->getFrameStamp()->getFrameNumber();
     if (!_capture->waitFor(frameNumber, _options.drawTimeoutSeconds, result))
@@ -349,6 +408,28 @@ bool renderToPNG(osg::Node* node, const std::string& path, const RenderOptions& 
     return image.valid() && writePNG(image.get(), path);
 }
 
+namespace
+{
+
+/** Why path cannot be written, in the system's words: OSG's png plugin fails without a
+ *  message. Opened for appending, so that an existing file is not truncated; a file this
+ *  creates is removed again. */
+std::string writeFailureReason(const std::string& path)
+{
+    const bool existed = ::access(path.c_str(), F_OK) == 0;
+    errno = 0;
+    if (std::FILE* file = std::fopen(path.c_str(), "ab"))
+    {
+        std::fclose(file);
+        if (!existed)
+            std::remove(path.c_str());
+        return "the png plugin failed to encode the image";
+    }
+    return std::strerror(errno);
+}
+
+} // namespace
+
 bool writePNG(const osg::Image* image, const std::string& path)
 {
     if (!image || !image->data())
@@ -365,7 +446,8 @@ bool writePNG(const osg::Image* image, const std::string& path)
     const osgDB::ReaderWriter::WriteResult result = png->writeImage(*image, path);
     if (!result.success())
     {
-        OSG_WARN << "osgTrilinear::writePNG: cannot write " << path << ": " << result.message()
+        OSG_WARN << "osgTrilinear::writePNG: cannot write " << path << ": "
+                 << (result.message().empty() ? writeFailureReason(path) : result.message())
                  << std::endl;
         return false;
     }

@@ -28,9 +28,14 @@
 #include <osg/Notify>
 #include <osg/Version>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <set>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 namespace
 {
@@ -92,6 +97,29 @@ bool namesDomain(const std::string& domains)
     return false;
 }
 
+// Empty when CustomDomains names no version of the nodekit's domain or one this build writes;
+// otherwise why not ("osgTrilinear:7": this build writes 0..1). OpenSceneGraph would write the
+// number into the file's header whatever it is.
+std::string badDomainVersion(const std::string& domains)
+{
+    std::istringstream in(domains);
+    std::string entry;
+    while (std::getline(in, entry, ';'))
+    {
+        const std::size_t colon = entry.find(':');
+        if (entry.compare(0, colon, Library) != 0)
+            continue;
+        const std::string version = colon == std::string::npos ? "" : entry.substr(colon + 1);
+        const bool digits = !version.empty() && version.size() < 6 &&
+                            version.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || std::stoi(version) > OSGTRILINEAR_SERIALIZER_VERSION)
+            return "the option CustomDomains=" + domains + " asks for version '" + version +
+                   "' of the osgTrilinear domain; this build writes versions 0 to " +
+                   std::to_string(OSGTRILINEAR_SERIALIZER_VERSION);
+    }
+    return "";
+}
+
 // The writer's options, with the nodekit's domain at `version` added to CustomDomains unless
 // they name it already. OpenSceneGraph 3.6.5 parses one domain of that option right (with
 // "a:1;b:2" it writes "a 2"): beside a domain of the writer's, the nodekit's stays at 0, with a
@@ -131,8 +159,10 @@ public:
         const std::string problem = prepare(&node, fileName, versioned);
         if (!problem.empty())
             return refused(fileName, problem);
-        return _next.valid() ? _next->writeNode(node, fileName, versioned.get())
-                             : WriteFileCallback::writeNode(node, fileName, versioned.get());
+        return withReason(fileName,
+                          _next.valid()
+                              ? _next->writeNode(node, fileName, versioned.get())
+                              : WriteFileCallback::writeNode(node, fileName, versioned.get()));
     }
 
     osgDB::ReaderWriter::WriteResult writeObject(const osg::Object& object,
@@ -144,11 +174,35 @@ public:
             prepare(dynamic_cast<const osg::Node*>(&object), fileName, versioned);
         if (!problem.empty())
             return refused(fileName, problem);
-        return _next.valid() ? _next->writeObject(object, fileName, versioned.get())
-                             : WriteFileCallback::writeObject(object, fileName, versioned.get());
+        return withReason(fileName,
+                          _next.valid()
+                              ? _next->writeObject(object, fileName, versioned.get())
+                              : WriteFileCallback::writeObject(object, fileName, versioned.get()));
     }
 
 private:
+    // OSG's writers fail without a message where the file cannot be opened (osgDB then prints
+    // "write error"): the system's reason instead, found by opening the file for appending (an
+    // existing file is not truncated; one this creates is removed again).
+    static osgDB::ReaderWriter::WriteResult withReason(const std::string& fileName,
+                                                       const osgDB::ReaderWriter::WriteResult& r)
+    {
+        if (r.success() || !r.message().empty() ||
+            r.status() != osgDB::ReaderWriter::WriteResult::ERROR_IN_WRITING_FILE)
+            return r;
+        const bool existed = ::access(fileName.c_str(), F_OK) == 0;
+        errno = 0;
+        std::FILE* file = std::fopen(fileName.c_str(), "ab");
+        if (file)
+        {
+            std::fclose(file);
+            if (!existed)
+                std::remove(fileName.c_str());
+            return r;
+        }
+        return osgDB::ReaderWriter::WriteResult(std::string(std::strerror(errno)));
+    }
+
     // osgDB::writeNodeFile() prints the message ("Error writing file ...").
     static osgDB::ReaderWriter::WriteResult refused(const std::string& fileName,
                                                     const std::string& problem)
@@ -165,6 +219,12 @@ private:
         if (!node || !writtenBySerializers(fileName))
             return "";
         const std::set<std::string> classes = classesOf(*node);
+        if (!classes.empty() && options)
+        {
+            const std::string bad = badDomainVersion(options->getPluginStringData("CustomDomains"));
+            if (!bad.empty())
+                return bad;
+        }
         const std::string problem = missingWrappers(classes);
         if (problem.empty() && !classes.empty() && writtenInBinary(fileName))
             options = withDomainVersion(options.get(), OSGTRILINEAR_SERIALIZER_VERSION, fileName);
