@@ -31,13 +31,19 @@ add_executable(osgTrilinearPluginsTest
     ToolsTest.cpp
     KeyframedLatticeTest.cpp
     UnitsTest.cpp
+    NameReaderTest.cpp
 )
 target_compile_definitions(osgTrilinearPluginsTest PRIVATE ${plugin_test_definitions})
+# NameReaderTest calls the serializers' (header-only) name reader directly.
+target_include_directories(osgTrilinearPluginsTest PRIVATE
+    ${PROJECT_SOURCE_DIR}/plugins/serializers/osgTrilinear)
 target_link_libraries(osgTrilinearPluginsTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
     GTest::gtest_main)
 add_dependencies(osgTrilinearPluginsTest osgdb_serializers_osgtrilinear osgdb_deform)
+# A time limit: a reader that loops at a truncated file (BadFileRead's unterminated name) fails
+# as a time-out instead of holding the suite (ctest's default limit is 1500 s).
 gtest_discover_tests(osgTrilinearPluginsTest DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "${plugin_test_env}")
+    PROPERTIES ENVIRONMENT "${plugin_test_env}" TIMEOUT 120)
 
 # An application linking the nodekit saves its nodes with no OSG_LIBRARY_PATH (nor
 # LD_LIBRARY_PATH): the nodekit finds its plugins; a write that would drop them fails.

@@ -12,6 +12,7 @@
 #include <osg/BoundingBox>
 #include <osg/Notify>
 #include <osg/Vec3d>
+#include <osg/Version>
 #include <osgDB/InputStream>
 #include <osgDB/OutputStream>
 #include <osgDB/Serializer>
@@ -209,19 +210,34 @@ inline bool readDomain(osgDB::InputStream& is, const std::string& where, osg::Bo
     return true;
 }
 
-/** The text stream under an ASCII (.osgt) InputStream, else null (binary; XML, whose iterator
- *  reads from its parsed tree). osgDB keeps the iterator protected: a member pointer formed in a
- *  derived class reaches it without casting the stream. */
+// The text reading below leans on internals of osgDB's osg plugin, checked against OpenSceneGraph
+// 3.6.5: the type name of its XML input iterator, which parses the whole stream when it is made
+// and reads a wrapped string from that parsed text (bounded), and its ASCII iterator, which reads
+// the stream itself (its wrapped-string reader loops for ever at a file end inside the quotes).
+static_assert(OPENSCENEGRAPH_MAJOR_VERSION == 3 && OPENSCENEGRAPH_MINOR_VERSION == 6,
+              "osgTrilinear's serializers were checked against OpenSceneGraph 3.6: re-check "
+              "InputIteratorAccess and readBoundedString (plugins/serializers/osgTrilinear/"
+              "SerializerUtil.h) against this version's src/osgPlugins/osg/AsciiStreamOperator.h "
+              "and XmlStreamOperator.h (the iterators' class names, which of them reads the "
+              "istream itself), then widen this check");
+
+/** The iterator under a text (.osgt, .osgx) InputStream. osgDB keeps it protected and its classes
+ *  in the osg plugin: a member pointer formed in a derived class reaches it without casting the
+ *  stream, and the XML iterator is known by its type name. Only that one, found by name, reads a
+ *  name itself; any other text iterator is read from its istream here, so that a class renamed in
+ *  another OpenSceneGraph version costs a failed read (an XML iterator's istream is at its end),
+ *  never a fall back to osgDB's ASCII reader and its endless loop. */
 struct InputIteratorAccess : osgDB::InputStream
 {
-    static std::istream* asciiStreamOf(osgDB::InputStream& is)
+    static osgDB::InputIterator* iteratorOf(osgDB::InputStream& is)
     {
         osg::ref_ptr<osgDB::InputIterator> osgDB::InputStream::*member = &InputIteratorAccess::_in;
-        osgDB::InputIterator* in = (is.*member).get();
-        if (is.isBinary() || !in ||
-            std::string(typeid(*in).name()).find("AsciiInputIterator") == std::string::npos)
-            return nullptr;
-        return in->getStream();
+        return (is.*member).get();
+    }
+
+    static bool isXml(const osgDB::InputIterator& in)
+    {
+        return std::string(typeid(in).name()).find("XmlInputIterator") != std::string::npos;
     }
 };
 
@@ -256,12 +272,17 @@ inline bool readBoundedString(osgDB::InputStream& is, const std::string& where, 
         }
         return true;
     }
-    std::istream* in = InputIteratorAccess::asciiStreamOf(is);
-    if (!in)
+    osgDB::InputIterator* iterator = InputIteratorAccess::iteratorOf(is);
+    if (iterator && InputIteratorAccess::isXml(*iterator))
     {
-        is.readWrappedString(s); // XML (not reached by bad sizes: its text is parsed already)
-        return !failedBefore(is);
+        is.readWrappedString(s); // from its parsed text, which bounds it
+        if (failedBefore(is))
+            return false;
+        return s.size() <= maxLength || fail(is, where, tooLong);
     }
+    std::istream* in = iterator ? iterator->getStream() : nullptr;
+    if (!in)
+        return fail(is, where, "no text stream to read a name from");
     char c = 0;
     do
         if (!in->get(c))
