@@ -214,7 +214,7 @@ if(TARGET osgtrilinear_info AND TARGET osgdb_serializers_osgtrilinear AND TARGET
     add_test(NAME InfoApp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/info-app.sh
         $<TARGET_FILE:osgtrilinear_info> ${PROJECT_VERSION}
         $<TARGET_FILE:osgdb_serializers_osgtrilinear> ${PROJECT_SOURCE_DIR}/shaders)
-    set_tests_properties(InfoApp PROPERTIES TIMEOUT 120)
+    set_tests_properties(InfoApp PROPERTIES TIMEOUT 120 ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV}")
 endif()
 
 # Installs this build into a scratch prefix, then configures, builds and runs a tiny outside
