@@ -145,8 +145,8 @@ public:
     {
         const osg::Viewport* vp = renderInfo.getCurrentCamera()->getViewport();
         image = new osg::Image;
-        image->readPixels(int(vp->x()), int(vp->y()), int(vp->width()), int(vp->height()),
-                          GL_RGBA, GL_UNSIGNED_BYTE);
+        image->readPixels(int(vp->x()), int(vp->y()), int(vp->width()), int(vp->height()), GL_RGBA,
+                          GL_UNSIGNED_BYTE);
     }
     mutable osg::ref_ptr<osg::Image> image;
 };
@@ -172,9 +172,8 @@ struct PlainViewer
         camera->setClearColor(osg::Vec4(0.1f, 0.1f, 0.2f, 1.0f));
         camera->setProjectionMatrixAsPerspective(30.0, double(Width) / Height, 1.0, 20.0);
         camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
-        camera->setViewMatrix(osg::Matrixd::lookAt(osg::Vec3d(0.5, -6.0, 2.0),
-                                                   osg::Vec3d(0.0, 0.0, 0.0),
-                                                   osg::Vec3d(0.0, 0.0, 1.0)));
+        camera->setViewMatrix(osg::Matrixd::lookAt(
+            osg::Vec3d(0.5, -6.0, 2.0), osg::Vec3d(0.0, 0.0, 0.0), osg::Vec3d(0.0, 0.0, 1.0)));
         camera->setFinalDrawCallback(capture.get());
         viewer->realize();
         return viewer->isRealized();
@@ -197,7 +196,7 @@ void bendGrid(DeformationGrid& grid, double bend)
             grid.setControlPoint(0, j, k, osg::Vec3d(-1.0, 2.0 * j - 1.0, 2.0 * k - 1.0 + bend));
             grid.setControlPoint(1, j, k, osg::Vec3d(0.0, 2.0 * j - 1.0, 2.0 * k - 1.0));
             grid.setControlPoint(2, j, k,
-                                  osg::Vec3d(1.0 + 0.5 * bend, 2.0 * j - 1.0, 2.0 * k - 1.0 + bend));
+                                 osg::Vec3d(1.0 + 0.5 * bend, 2.0 * j - 1.0, 2.0 * k - 1.0 + bend));
         }
 }
 
@@ -282,4 +281,3 @@ TEST(PlainViewerGLTest, CpuCopiesBakedAgainEveryFrameDrawTheirOwnArrays)
     EXPECT_TRUE(testsupport::imagesMatch(*alone, *after, 1, 0.0, "plain_viewer_cpu_every_frame"));
     EXPECT_GT(testsupport::compareImages(*otherAlone, *alone, 8).pixelsOverThreshold, 100u);
 }
-

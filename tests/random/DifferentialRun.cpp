@@ -13,10 +13,10 @@
 #include <osg/Geometry>
 #include <osg/LightSource>
 #include <osg/Texture2D>
+#include <osgDB/DatabasePager>
 #include <osgShadow/ShadowMap>
 #include <osgShadow/ShadowedScene>
 #include <osgShadow/ViewDependentShadowMap>
-#include <osgDB/DatabasePager>
 
 #include <chrono>
 #include <sstream>
@@ -151,9 +151,8 @@ struct Frame
         screen->setViewMatrix(osg::Matrix::identity());
         screen->setClearMask(0);
         osg::ref_ptr<osg::Geode> quad = new osg::Geode;
-        quad->addDrawable(osg::createTexturedQuadGeometry(osg::Vec3(0.0f, 0.0f, 0.0f),
-                                                          osg::Vec3(1.0f, 0.0f, 0.0f),
-                                                          osg::Vec3(0.0f, 1.0f, 0.0f)));
+        quad->addDrawable(osg::createTexturedQuadGeometry(
+            osg::Vec3(0.0f, 0.0f, 0.0f), osg::Vec3(1.0f, 0.0f, 0.0f), osg::Vec3(0.0f, 1.0f, 0.0f)));
         osg::StateSet* ss = quad->getOrCreateStateSet();
         ss->setTextureAttributeAndModes(0, texture.get(), osg::StateAttribute::ON);
         ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::PROTECTED);
@@ -179,7 +178,8 @@ struct Frame
         }
         // Below the content ball (radius 0.6 about the origin), facing the light.
         osg::ref_ptr<osg::Geometry> floor = osg::createTexturedQuadGeometry(
-            osg::Vec3(-2.0f, -2.0f, -0.8f), osg::Vec3(4.0f, 0.0f, 0.0f), osg::Vec3(0.0f, 4.0f, 0.0f));
+            osg::Vec3(-2.0f, -2.0f, -0.8f), osg::Vec3(4.0f, 0.0f, 0.0f),
+            osg::Vec3(0.0f, 4.0f, 0.0f));
         osg::ref_ptr<osg::Geode> geode = new osg::Geode;
         geode->addDrawable(floor.get());
         geode->setNodeMask(receives);

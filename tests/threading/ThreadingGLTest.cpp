@@ -248,9 +248,7 @@ private:
 class TurnInCull : public osg::NodeCallback
 {
 public:
-    TurnInCull(const osg::Vec3d& position, bool follows) : _position(position), _follows(follows)
-    {
-    }
+    TurnInCull(const osg::Vec3d& position, bool follows) : _position(position), _follows(follows) {}
     void operator()(osg::Node* node, osg::NodeVisitor* nv) override
     {
         osgUtil::CullVisitor* cv = nv->asCullVisitor();
@@ -259,8 +257,8 @@ public:
             traverse(node, nv);
             return;
         }
-        const osg::Vec3d d = _follows ? osg::Vec3d(cv->getViewPoint()) - _position
-                                      : osg::Vec3d(0.0, -1.0, 0.0);
+        const osg::Vec3d d =
+            _follows ? osg::Vec3d(cv->getViewPoint()) - _position : osg::Vec3d(0.0, -1.0, 0.0);
         osg::ref_ptr<osg::RefMatrix> m =
             new osg::RefMatrix(osg::Matrix::rotate(3.0 * std::atan2(d.x(), -d.y()), 0.0, 0.0, 1.0) *
                                osg::Matrix::translate(_position) * *cv->getModelViewMatrix());

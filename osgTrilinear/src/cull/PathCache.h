@@ -91,8 +91,9 @@ struct ReachedCaches
  * inner stage, version) without the parent's lock: a path's stage changes only in the first
  * cull step of a frame that reaches it (the graph changes between frames; a later step of the
  * frame that finds other inputs takes a per-view path instead, NonLinearImplementation::
- * enterPath()), and the thread's own step on the parent took the parent's lock after that. find() and forEach() are called with
- * mutex() held; the static members and the destructor take the locks they need.
+ * enterPath()), and the thread's own step on the parent took the parent's lock after that. find()
+ * and forEach() are called with mutex() held; the static members and the destructor take the locks
+ * they need.
  */
 class PathCache
 {
