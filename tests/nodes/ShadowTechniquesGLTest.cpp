@@ -133,8 +133,9 @@ struct Deformation
     /** The deformation above the model (the model added below its innermost node). */
     std::function<osg::ref_ptr<osgTrilinear::DeformationGrid>(osg::ref_ptr<osg::Group>& inner)>
         make;
-    bool cpu = false;      ///< drawn on the CPU path
-    bool animated = false; ///< the grid changes every frame (the oracle bakes the last)
+    bool cpu = false;              ///< drawn on the CPU path
+    bool animated = false;         ///< the grid changes every frame (the oracle bakes the last)
+    bool barCastsNoShadow = false; ///< the bar's node mask leaves out the casting bit
 };
 
 std::vector<Deformation> deformations()
@@ -175,6 +176,14 @@ std::vector<Deformation> deformations()
     animated.name = "bend_animated";
     animated.animated = true;
     d.push_back(animated);
+    // Nothing casts: the bar below the deformation only receives (the deformation's own mask
+    // casts, so the shadow cameras' traversals enter it and meet no drawable). (ShadowMap,
+    // SoftShadowMap and ShadowTexture with nothing to cast shade 83% of the picture, the bake's
+    // as well: OSG's own behaviour.)
+    Deformation receiver = d[0];
+    receiver.name = "bend120_receives_only";
+    receiver.barCastsNoShadow = true;
+    d.push_back(receiver);
     return d;
 }
 
@@ -264,6 +273,8 @@ BuiltScene buildScene(const Case& c, bool withTechnique)
 
     osg::ref_ptr<osg::Geode> bar = new osg::Geode;
     bar->addDrawable(makeBar().get());
+    if (c.deformation->barCastsNoShadow)
+        bar->setNodeMask(ReceivesShadow);
     bar->getOrCreateStateSet()->setAttributeAndModes(
         material(osg::Vec4(0.9f, 0.3f, 0.1f, 1), osg::Vec4(0.9f, 0.3f, 0.1f, 1)).get());
     osg::ref_ptr<osg::Group> inner;
@@ -466,6 +477,8 @@ void checkTechnique(const std::string& techniqueName)
     for (Light l : {Light::Directional, Light::Positional, Light::Spot})
         for (const Deformation& d : defs)
         {
+            if (d.barCastsNoShadow && l != Light::Directional)
+                continue; // (one light is enough to see what a receiver alone gives)
             const Case c{t, l, &d};
             if (only && caseName(c).find(only) == std::string::npos)
                 continue;

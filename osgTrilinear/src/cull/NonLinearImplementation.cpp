@@ -109,6 +109,15 @@ DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& ent
     return space;
 }
 
+// The render leaves below a state graph: what a cull step added below its StateSet.
+std::size_t leavesBelow(const osgUtil::StateGraph& graph)
+{
+    std::size_t n = graph._leaves.size();
+    for (const auto& child : graph._children)
+        n += leavesBelow(*child.second);
+    return n;
+}
+
 unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 {
     return cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
@@ -198,6 +207,8 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     if (programRoot)
         _programs.beginSubgraph(*programRoot);
     const DepthSortMark depthSorted = programRoot ? markDepthSorted(cv) : DepthSortMark();
+    // (A shadow camera's traversal mask may leave every drawable below out: no box then.)
+    const std::size_t leavesBefore = boundsLeaf && programRoot ? leavesBelow(*programRoot) : 0;
     {
         const ActivePath activePath(actives, active);
         const PositionalStateMark positional = markPositionalState(cv);
@@ -219,7 +230,8 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
         deformDepths(depthSorted, cv, *programRoot, active.space);
     cv.popModelViewMatrix();
     cv.popStateSet();
-    if (boundsLeaf) // where a shadow technique reading the leaves' boxes finds the content
+    // Where a shadow technique reading the leaves' boxes finds the content, if it drew any.
+    if (boundsLeaf && programRoot && leavesBelow(*programRoot) > leavesBefore)
         cv.addDrawableAndDepth(boundsLeaf.get(), const_cast<osg::RefMatrix*>(&modelView), 0.0f);
     if (!programsAdapted) // a program below cannot be adapted: this frame's leaves were removed
         cullOnCpu(node, cv, thread.reached);
