@@ -112,7 +112,8 @@ TEST(DifferentialGLTest, RandomGraphs)
         return;
     }
     unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
-    unsigned int attached = 0, paged = 0, pagerFrames = 0;
+    unsigned int attached = 0, paged = 0, pagerFrames = 0, twisted = 0, morphed = 0,
+                 shadowedTwisted = 0;
     double worstSilhouette = 0.0, worstColour = 0.0;
     for (long seed = first;; ++seed)
     {
@@ -129,6 +130,9 @@ TEST(DifferentialGLTest, RandomGraphs)
         nested += r.nestedPaths;
         attached += r.attachedPaths;
         paged += r.pagedPaths;
+        twisted += r.twistedPaths;
+        morphed += r.morphedPaths;
+        shadowedTwisted += r.shadowedTwistedPaths;
         pagerFrames += r.pagerFrames;
         worstSilhouette = std::max(worstSilhouette, r.worstSilhouette);
         worstColour = std::max(worstColour, r.worstMeanColour);
@@ -153,15 +157,18 @@ TEST(DifferentialGLTest, RandomGraphs)
     }
     std::printf("[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
                 "oracle), %u paths drawn (%u deformed, %u nested, %u below an attachment, %u "
+                "below a morph-hosted UpdateAttachment, %u below a twist, %u of them shadowed, %u "
                 "through a PagedLOD; %u frames waited for the pager), %u failed; worst passing "
                 "silhouette %.4f, mean colour %.4f\n",
-                graphs, frames, paths, deformed, nested, attached, paged, pagerFrames, failures,
-                worstSilhouette, worstColour);
+                graphs, frames, paths, deformed, nested, attached, morphed, twisted,
+                shadowedTwisted, paged, pagerFrames, failures, worstSilhouette, worstColour);
     EXPECT_EQ(failures, 0u);
     EXPECT_GT(deformed, 0u);
     EXPECT_GT(nested, 0u);
     EXPECT_GT(attached, 0u);
     EXPECT_GT(paged, 0u);
+    EXPECT_GT(morphed, 0u);
+    EXPECT_GT(shadowedTwisted, 0u);
 }
 
 // The comparison sees an ignored edit: the edit reaches the oracle's graph but not the rendered
@@ -282,6 +289,24 @@ TEST(DifferentialGLTest, Seed1PagedChildBelowAGridOnTheCpuPath)
     EXPECT_FALSE(r.failed) << explain(r);
     EXPECT_EQ(r.frames, 1u);
     EXPECT_GT(r.pagedPaths, 0u);
+}
+
+// Seed 77 (the first run with shadow casting masks): DeformationGrid > DeformationGrid > Switch >
+// sphere, through ViewDependentShadowMap; the sphere's node mask leaves out the ShadowedScene's
+// casting bit, so nothing casts. Plain OSG draws the floor and sphere lit; the nodekit drew both
+// black (mean colour 0.35): the outermost deformation's box-only leaf (which lets VDSM's
+// perspective fit read the deformed box) went into the shadow camera's render stage although the
+// traversal mask had left every drawable below out, VDSM fitted its shadow map to that box, and
+// every receiver lay beyond the fit's far plane. The leaf now goes in only when the step drew
+// something below (NonLinearImplementation.cpp).
+TEST(DifferentialGLTest, Seed77NoCasterBelowTwoGridsThroughVdsm)
+{
+    const Scenario s = regressionCase(77, 2, {0, 1, 2, 3, 4, 5, 18, 19, 31});
+    ASSERT_EQ(s.pass, Pass::ViewDependentShadowMap);
+    const RunResult r = runScenario(s);
+    EXPECT_FALSE(r.failed) << explain(r);
+    EXPECT_EQ(r.frames, 2u);
+    EXPECT_GT(r.deformedPaths, 0u);
 }
 
 // Seed 341 (the first long run with attachments): BentTrilinearTransform (linear) and an

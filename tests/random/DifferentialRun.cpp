@@ -163,7 +163,7 @@ struct Frame
 
     osg::ref_ptr<osg::Node> shadowed(osg::Node* scene, Pass pass) const
     {
-        const unsigned int receives = 0x1, casts = 0x2;
+        const unsigned int receives = ReceivesShadowMask, casts = CastsShadowMask;
         osg::ref_ptr<osgShadow::ShadowedScene> ss = new osgShadow::ShadowedScene;
         ss->setReceivesShadowTraversalMask(receives);
         ss->setCastsShadowTraversalMask(casts);
@@ -350,6 +350,10 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, bool bareVi
         r.nestedPaths += oracle.nestedPaths;
         r.attachedPaths += oracle.attachedPaths;
         r.pagedPaths += oracle.pagedPaths;
+        r.twistedPaths += oracle.twistedPaths;
+        r.morphedPaths += oracle.morphedPaths;
+        if (s.pass == Pass::ViewDependentShadowMap || s.pass == Pass::ShadowMap)
+            r.shadowedTwistedPaths += oracle.twistedPaths;
         for (const char* which : {"gpu", "cpu"})
         {
             const bool onCpu = which[0] == 'c';

@@ -9,6 +9,7 @@
 #include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/CullFace>
@@ -80,6 +81,49 @@ m::Function shapeFunction(std::uint32_t seed)
     };
 }
 
+// The twist of a shape seed: 0.8 times a turn about one of the domain's axes by 2.2 to 3.1
+// radians (either way) plus up to 0.25 radians per unit along that axis. A turn about an axis
+// through the origin keeps every distance to the origin, so the content stays inside 0.8 times
+// the ball; the map is linear across the axis, so the grid's interpolation departs from it only
+// along the axis, where a cell turns by at most 0.6 radians (a chord inside the arc). Content
+// off the axis lands on the far side of it: far from its own undeformed box.
+m::Function twistFunction(std::uint32_t seed)
+{
+    std::mt19937 rng(seed);
+    const int axis = int(rng() % 3);
+    const double sign = rng() % 2 ? 1.0 : -1.0;
+    const double base = sign * real(rng, 2.2, 3.1), rate = real(rng, -0.25, 0.25);
+    return [=](const m::Vec3& q)
+    {
+        const double c[3] = {q.x, q.y, q.z};
+        const double a = base + rate * c[axis];
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        double out[3];
+        out[axis] = c[axis];
+        out[u] = std::cos(a) * c[u] - std::sin(a) * c[v];
+        out[v] = std::sin(a) * c[u] + std::cos(a) * c[v];
+        return m::Vec3(0.8 * out[0], 0.8 * out[1], 0.8 * out[2]);
+    };
+}
+
+// A small sphere (radius 0.1) 0.4 off the axis of a twist's seed, on the side the twist turns
+// away from, with colours and texture coordinates: a leaf whose deformed box is far from its own.
+osg::ref_ptr<osg::Geode> offAxisLeaf(std::uint32_t seed)
+{
+    std::mt19937 rng(seed);
+    const int axis = int(rng() % 3);
+    std::mt19937 place(seed ^ 0x27d4eb2du);
+    osg::Vec3 c;
+    c[(axis + 1) % 3] = 0.4f;
+    c[axis] = float(real(place, -0.2, 0.2));
+    osg::ref_ptr<osg::Geometry> g = testsupport::makeLatLongSphere(0.1f, 14, 9);
+    for (osg::Vec3& p : *static_cast<osg::Vec3Array*>(g->getVertexArray()))
+        p += c;
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(g.get());
+    return geode;
+}
+
 osg::BoundingBoxd domainOf(const osg::Vec3d& half)
 {
     return osg::BoundingBoxd(-half, half);
@@ -118,11 +162,12 @@ void shapeCuboid(TrilinearTransform& t, NodeKind kind, std::uint32_t seed)
     t.setCorners(corners);
 }
 
-void shapeGrid(DeformationGrid& g, std::uint32_t seed)
+void shapeGrid(DeformationGrid& g, NodeKind kind, std::uint32_t seed)
 {
     m::Grid grid;
     const m::Grid& current = g.getGrid();
-    if (m::Grid::sample(current.resolution(), current.domain(), shapeFunction(seed),
+    if (m::Grid::sample(current.resolution(), current.domain(),
+                        kind == NodeKind::TwistGrid ? twistFunction(seed) : shapeFunction(seed),
                         current.interpolation(), grid)
             .ok())
         g.setGrid(grid);
@@ -292,6 +337,10 @@ void GraphBuilder::updateHostsAndRefresh(unsigned int frame)
     for (const auto& n : _nodes)
         if (Attachment* a = dynamic_cast<Attachment*>(n.second.get()))
             a->refresh();
+    for (const auto& i : _info)
+        if (i.second.driver.valid())
+            if (DeformationGrid* g = dynamic_cast<DeformationGrid*>(node(i.first)))
+                i.second.driver->refresh(*g);
 }
 
 // A small skinned figure (osgAnimation: three bones bending a tube, software skinning) below
@@ -326,6 +375,63 @@ osg::ref_ptr<osg::Node> GraphBuilder::makeAttachment(std::mt19937& rng, const os
     a->setInterpolation(
         DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
     return a;
+}
+
+// A morph host of its own below hosts(): a 0.5 x 0.3 plane (9 x 5 vertices) at z = -0.1, its
+// two targets a wave along x (amplitude 0.05) and a tilt along y of up to 0.075; and a
+// DeformationGrid driven by an UpdateAttachment (its update callback) on 3 to 5 anchors along the
+// plane's middle line. The attachment's space is the host's (setFollowHostTransforms(false)): its
+// grid, up to 0.2 off the plane, stays inside the content ball wherever it sits in the graph.
+osg::ref_ptr<osg::Node> GraphBuilder::makeMorphAttachment(std::mt19937& rng, const osg::Vec3d& half,
+                                                          Info& info)
+{
+    const int n = 8, m = 4;
+    auto plane = [&](const std::function<float(float, float)>& height)
+    {
+        osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+        osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+        for (int j = 0; j <= m; ++j)
+            for (int i = 0; i <= n; ++i)
+            {
+                const float x = -0.25f + 0.5f * float(i) / n, y = -0.15f + 0.3f * float(j) / m;
+                v->push_back(osg::Vec3(x, y, -0.1f + height(x, y)));
+            }
+        osg::ref_ptr<osg::DrawElementsUInt> t = new osg::DrawElementsUInt(GL_TRIANGLES);
+        for (int j = 0; j < m; ++j)
+            for (int i = 0; i < n; ++i)
+            {
+                const unsigned int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+                for (unsigned int e : {a, b, d, a, d, c})
+                    t->push_back(e);
+            }
+        g->setVertexArray(v.get());
+        g->addPrimitiveSet(t.get());
+        return g;
+    };
+    const float k = float(real(rng, 4.0, 8.0)), tilt = float(real(rng, -0.5, 0.5));
+    info.morph = new osgAnimation::MorphGeometry(*plane([](float, float) { return 0.0f; }));
+    info.morph->addMorphTarget(plane([k](float x, float) { return 0.05f * std::sin(k * x); }).get(),
+                               0.0f);
+    info.morph->addMorphTarget(plane([tilt](float, float y) { return tilt * y; }).get(), 0.0f);
+    info.morph->setWeight(0, float(real(rng, 0.0, 1.0)));
+    osg::ref_ptr<osg::Geode> host = new osg::Geode;
+    host->addDrawable(info.morph.get());
+    _hosts->addChild(host.get());
+
+    info.driver = new UpdateAttachment;
+    info.driver->setHost(info.morph.get());
+    info.driver->setAnchors(placement::alongPolyline(
+        *info.morph, {osg::Vec3d(-0.22, 0.0, -0.1), osg::Vec3d(0.22, 0.0, -0.1)},
+        unsigned(std::uniform_int_distribution<int>(3, 5)(rng))));
+    info.driver->setFollowHostTransforms(false);
+    info.driver->setThickness(real(rng, 0.12, 0.2));
+    info.driver->setWidth(real(rng, 0.15, 0.3));
+    osg::ref_ptr<DeformationGrid> grid = new DeformationGrid;
+    grid->setDomain(domainOf(half));
+    grid->setInterpolation(
+        DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
+    grid->setUpdateCallback(info.driver.get());
+    return grid;
 }
 
 void GraphBuilder::releaseGLObjects(osg::State* state) const
@@ -363,7 +469,7 @@ void GraphBuilder::makeNode(const Op& op)
 {
     std::mt19937 rng(op.seed);
     osg::ref_ptr<osg::Node> n;
-    Info info{op.kind, std::uint32_t(rng()), osg::Vec3d(), nullptr};
+    Info info{op.kind, std::uint32_t(rng()), osg::Vec3d(), nullptr, nullptr, nullptr};
     const osg::Vec3d half(real(rng, 0.7, 1.0), real(rng, 0.7, 1.0), real(rng, 0.7, 1.0));
     info.sampledHalf = half;
     switch (op.kind)
@@ -388,6 +494,7 @@ void GraphBuilder::makeNode(const Op& op)
         break;
     }
     case NodeKind::Grid:
+    case NodeKind::TwistGrid:
     {
         osg::ref_ptr<DeformationGrid> g = new DeformationGrid;
         std::uniform_int_distribution<int> res(1, 4);
@@ -395,7 +502,9 @@ void GraphBuilder::makeNode(const Op& op)
         g->setDomain(domainOf(half));
         g->setInterpolation(
             DeformationGrid::Interpolation(std::uniform_int_distribution<int>(0, 2)(rng)));
-        shapeGrid(*g, info.shape);
+        shapeGrid(*g, op.kind, info.shape);
+        if (op.kind == NodeKind::TwistGrid)
+            g->addChild(offAxisLeaf(info.shape).get());
         n = g;
         break;
     }
@@ -410,6 +519,9 @@ void GraphBuilder::makeNode(const Op& op)
         break;
     case NodeKind::Attachment:
         n = makeAttachment(rng, half, info);
+        break;
+    case NodeKind::MorphAttachment:
+        n = makeMorphAttachment(rng, half, info);
         break;
     case NodeKind::PagedLod:
     {
@@ -479,10 +591,25 @@ bool GraphBuilder::apply(const Op& op)
     case OpType::Pose:
     {
         auto it = _info.find(op.a);
-        if (it == _info.end() || !it->second.host)
+        if (it == _info.end() || (!it->second.host && !it->second.morph))
             return false;
         std::mt19937 rng(op.seed);
-        it->second.host->pose(real(rng, 0.0, 6.0));
+        if (it->second.morph)
+        {
+            it->second.morph->setWeight(0, float(real(rng, 0.0, 1.0)));
+            it->second.morph->setWeight(1, float(real(rng, 0.0, 1.0)));
+        }
+        else
+            it->second.host->pose(real(rng, 0.0, 6.0));
+        return true;
+    }
+    case OpType::CastsNoShadow:
+    {
+        osg::Node* n = node(op.a);
+        if (!n)
+            return false;
+        n->setNodeMask(op.seed & 1 ? n->getNodeMask() & ~CastsShadowMask
+                                   : n->getNodeMask() | CastsShadowMask);
         return true;
     }
     case OpType::SetNormalMethod:
@@ -538,7 +665,7 @@ bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
     TrilinearTransform* cuboid = dynamic_cast<TrilinearTransform*>(&d);
     // An attachment's anchors set its lattice: its domain, interpolation and mode are edited,
     // not its points or resolution.
-    if (info.kind == NodeKind::Attachment &&
+    if ((info.kind == NodeKind::Attachment || info.kind == NodeKind::MorphAttachment) &&
         (op.type == OpType::Reshape || op.type == OpType::MovePoint ||
          op.type == OpType::SetResolution))
         return false;
@@ -548,7 +675,7 @@ bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
         info.shape = std::uint32_t(rng());
         info.sampledHalf = d.getDomain()._max;
         if (grid)
-            shapeGrid(*grid, info.shape);
+            shapeGrid(*grid, info.kind, info.shape);
         else
             shapeCuboid(*cuboid, info.kind, info.shape);
         return true;
@@ -592,7 +719,7 @@ bool GraphBuilder::editDeformation(const Op& op, DeformationNode& d, Info& info)
         grid->setResolution(res(rng), res(rng), res(rng));
         // Left at the identity (linear: OSG's matrix path) a third of the time.
         if (rng() % 3 != 0)
-            shapeGrid(*grid, info.shape);
+            shapeGrid(*grid, info.kind, info.shape);
         info.sampledHalf = d.getDomain()._max;
         return true;
     }

@@ -19,8 +19,10 @@
 #include "RandomScenario.h"
 
 #include <osgTrilinear/DeformationNode>
+#include <osgTrilinear/UpdateAttachment>
 
 #include <osg/Group>
+#include <osgAnimation/MorphGeometry>
 
 #include <map>
 #include <memory>
@@ -42,6 +44,10 @@ constexpr double ContentRadius = 0.6;
  *  pictures' cull masks leave them out. */
 constexpr unsigned int HostMask = 0x40000000u;
 
+/** The node mask bits the shadowed passes' ShadowedScene reads: receivers and casters (a
+ *  CastsNoShadow operation clears the second). */
+constexpr unsigned int ReceivesShadowMask = 0x1u, CastsShadowMask = 0x2u;
+
 /** The folder of this process where PagedLOD children are written (made on first use, emptied
  *  and removed at exit). */
 const std::string& pagedFolder();
@@ -54,12 +60,13 @@ public:
     /** The scene: the root group of the scenario (parent -1). */
     osg::Group* root() const { return _root.get(); }
 
-    /** The skeletons (with their skinned figures) that the attachments take as hosts: updated
-     *  before the scene, drawn nowhere (HostMask). */
+    /** The skeletons (with their skinned figures) and the morph geometries that the
+     *  attachments take as hosts: updated before the scene, drawn nowhere (HostMask). */
     osg::Group* hosts() const { return _hosts.get(); }
 
     /** The oracle's update: the hosts' update traversal (skeletons, skinning), then every
-     *  attachment's refresh() through the public API, whether the graph reaches it or not. */
+     *  attachment's refresh() (and every UpdateAttachment's, on its grid) through the public API,
+     *  whether the graph reaches it or not. */
     void updateHostsAndRefresh(unsigned int frame);
 
     /** Runs one operation; false when it did nothing (its nodes gone, a cycle refused). */
@@ -78,12 +85,16 @@ private:
         std::uint32_t shape = 0;              ///< seed of the deformation's current shape
         osg::Vec3d sampledHalf;               ///< domain half extents the shape was sampled on
         std::shared_ptr<figure::Figure> host; ///< an attachment's skinned figure
+        osg::ref_ptr<osgAnimation::MorphGeometry> morph;     ///< a morph attachment's host
+        osg::ref_ptr<osgTrilinear::UpdateAttachment> driver; ///< and its grid's driver
     };
 
     osg::Node* node(int id) const;
     osg::Group* group(int id) const;
     void makeNode(const Op& op);
     osg::ref_ptr<osg::Node> makeAttachment(std::mt19937& rng, const osg::Vec3d& half, Info& info);
+    osg::ref_ptr<osg::Node> makeMorphAttachment(std::mt19937& rng, const osg::Vec3d& half,
+                                                Info& info);
     bool link(osg::Group* parent, osg::Node* child, std::uint32_t seed);
     bool edit(const Op& op);
     bool editDeformation(const Op& op, osgTrilinear::DeformationNode& d, Info& info);

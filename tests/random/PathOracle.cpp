@@ -1,6 +1,7 @@
 #include "PathOracle.h"
 
 #include <osgTrilinear/Attachment>
+#include <osgTrilinear/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/Geode>
@@ -21,6 +22,7 @@ namespace randomgraph
 
 using osgTrilinear::Attachment;
 using osgTrilinear::DeformationNode;
+using osgTrilinear::UpdateAttachment;
 namespace m = osgTrilinear::math;
 
 namespace
@@ -111,8 +113,13 @@ struct PathWalker
 
     void emit(const osg::Geode& geode)
     {
-        // The path's StateSets on a chain of plain groups (the geode's on the copy of it).
+        // The path's StateSets on a chain of plain groups (the geode's on the copy of it), its
+        // node masks and-ed on the top one (shadow casting).
         osg::ref_ptr<osg::Group> top = new osg::Group;
+        osg::Node::NodeMask mask = ~0u;
+        for (const osg::Node* n : path)
+            mask &= n->getNodeMask();
+        top->setNodeMask(mask);
         osg::Group* at = top.get();
         int nonLinear = 0;
         for (std::size_t i = 0; i + 1 < path.size(); ++i)
@@ -140,6 +147,13 @@ struct PathWalker
         out.pagedPaths += std::any_of(path.begin(), path.end(),
                                       [](const osg::Node* n)
                                       { return dynamic_cast<const osg::PagedLOD*>(n) != nullptr; });
+        out.twistedPaths += std::any_of(path.begin(), path.end(),
+                                        [](const osg::Node* n)
+                                        { return n->getName().rfind("TwistGrid#", 0) == 0; });
+        out.morphedPaths += std::any_of(
+            path.begin(), path.end(),
+            [](const osg::Node* n)
+            { return dynamic_cast<const UpdateAttachment*>(n->getUpdateCallback()) != nullptr; });
     }
 
     void walk(osg::Node* n)

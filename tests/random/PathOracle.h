@@ -23,6 +23,8 @@ struct OracleGraph
     unsigned int nestedPaths = 0;   ///< below two or more non-linear deformations
     unsigned int attachedPaths = 0; ///< below an attachment
     unsigned int pagedPaths = 0;    ///< through a PagedLOD
+    unsigned int twistedPaths = 0;  ///< below a twist grid (named "TwistGrid#...")
+    unsigned int morphedPaths = 0;  ///< below a grid an UpdateAttachment drives (a morph host)
 };
 
 /** The oracle of the graph below root (Switch values and LOD ranges of 0 included, other LOD

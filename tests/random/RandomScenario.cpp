@@ -15,7 +15,7 @@ namespace
 bool isDeformation(NodeKind k)
 {
     return k == NodeKind::LinearCuboid || k == NodeKind::BentCuboid || k == NodeKind::Grid ||
-           k == NodeKind::Attachment;
+           k == NodeKind::Attachment || k == NodeKind::TwistGrid || k == NodeKind::MorphAttachment;
 }
 
 struct Generator
@@ -227,6 +227,86 @@ void addHostedAndPaged(Generator& g, std::uint32_t seed)
     std::swap(g.rng, extra);
 }
 
+// Twist grids and morph-hosted attachments, from a stream of their own (see the header). In
+// about half of the scenarios a twist grid goes below the root or an inner node and one or two
+// nodes of the graph move below it (a move that would make a cycle is refused), its shape redrawn
+// at some frames; in about a third an UpdateAttachment's grid on a morph host goes below the root
+// or an inner node, over a leaf of its own, a shared leaf or an inner node, its morph's weights
+// changed at some frames.
+void addTwistedAndMorphed(Generator& g, std::uint32_t seed)
+{
+    std::mt19937 extra(seed ^ 0x85ebca6bu);
+    std::swap(g.rng, extra);
+    const bool twist = g.uniform(0, 1) == 0, morph = g.uniform(0, 2) == 0;
+    if (twist)
+    {
+        const std::vector<int> before = g.all;
+        // Some of the other nodes cast no shadow (an application's receivers), in half of these
+        // scenarios every other leaf: the casters' boxes a shadow technique frames are then the
+        // twisted content's own, far from where it is drawn.
+        std::vector<int> quiet;
+        if (g.uniform(0, 1) == 0)
+            quiet = g.geodes;
+        else
+            for (int i = g.uniform(0, 3); i > 0; --i)
+                quiet.push_back(g.pick(before));
+        for (int q : quiet)
+        {
+            Op op;
+            op.type = OpType::CastsNoShadow;
+            op.a = q;
+            op.seed = 2 * g.word() + 1;
+            g.add(op);
+        }
+        const int id = g.makeNode(NodeKind::TwistGrid);
+        g.link(g.uniform(0, 2) == 0 ? -1 : g.pick(g.groups), id);
+        const int moved = g.uniform(1, 2);
+        for (int i = 0; i < moved; ++i)
+        {
+            Op op;
+            op.type = OpType::Reparent;
+            op.a = id;
+            op.b = g.pick(before);
+            op.seed = g.word();
+            g.add(op);
+        }
+        for (int f = 1; f < g.s.frames; ++f)
+            if (g.uniform(0, 2) == 0)
+            {
+                Op op;
+                op.type = OpType::Reshape;
+                op.frame = f;
+                op.a = id;
+                op.seed = g.word();
+                g.add(op);
+            }
+    }
+    if (morph)
+    {
+        const int parent = g.uniform(0, 2) == 0 ? -1 : g.pick(g.groups);
+        const int id = g.makeNode(NodeKind::MorphAttachment);
+        g.link(parent, id);
+        const int what = g.uniform(0, 3);
+        if (what == 0)
+            g.link(id, g.pick(g.groups));
+        else if (what == 1)
+            g.link(id, g.pick(g.geodes));
+        else
+            g.link(id, g.makeNode(NodeKind::Geode));
+        for (int f = 1; f < g.s.frames; ++f)
+            if (g.uniform(0, 2) != 0)
+            {
+                Op op;
+                op.type = OpType::Pose;
+                op.frame = f;
+                op.a = id;
+                op.seed = g.word();
+                g.add(op);
+            }
+    }
+    std::swap(g.rng, extra);
+}
+
 } // namespace
 
 Scenario generateScenario(std::uint32_t seed)
@@ -241,6 +321,7 @@ Scenario generateScenario(std::uint32_t seed)
             g.edit(f);
     }
     addHostedAndPaged(g, seed);
+    addTwistedAndMorphed(g, seed);
     std::mt19937 passes(seed ^ 0x9e3779b9u);
     const int pass = std::uniform_int_distribution<int>(0, 4)(passes);
     g.s.pass = pass == 2   ? Pass::ViewDependentShadowMap
@@ -297,6 +378,8 @@ const char* name(OpType t)
         return "Toggle";
     case OpType::Pose:
         return "Pose";
+    case OpType::CastsNoShadow:
+        return "CastsNoShadow";
     }
     return "?";
 }
@@ -325,6 +408,10 @@ const char* name(NodeKind k)
         return "Attachment";
     case NodeKind::PagedLod:
         return "PagedLOD";
+    case NodeKind::TwistGrid:
+        return "TwistGrid";
+    case NodeKind::MorphAttachment:
+        return "MorphAttachment";
     }
     return "?";
 }

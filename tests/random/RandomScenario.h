@@ -22,10 +22,15 @@ enum class NodeKind
     BentCuboid,   ///< TrilinearTransform with non-linear corners
     Grid,         ///< DeformationGrid (trilinear, Catmull-Rom or B-spline, 1..4 cells an axis)
     Switch,
-    Lod,        ///< osg::LOD whose children are either always or never in range
-    Geode,      ///< a leaf: a sphere or a square, with colours and texture coordinates
-    Attachment, ///< osgTrilinear::Attachment on a small skinned figure of its own (a Rig host)
-    PagedLod,   ///< a leaf: osg::PagedLOD whose one child is a file (a Geode) the test wrote
+    Lod,             ///< osg::LOD whose children are either always or never in range
+    Geode,           ///< a leaf: a sphere or a square, with colours and texture coordinates
+    Attachment,      ///< osgTrilinear::Attachment on a small skinned figure of its own (a Rig host)
+    PagedLod,        ///< a leaf: osg::PagedLOD whose one child is a file (a Geode) the test wrote
+    TwistGrid,       ///< DeformationGrid turning its content about one of its axes by 2.2 to 3.1
+                     ///< radians, the angle varying along that axis, over a small sphere of its own
+                     ///< off the axis: content far from its own box
+    MorphAttachment, ///< DeformationGrid driven by an osgTrilinear::UpdateAttachment on an
+                     ///< osgAnimation::MorphGeometry host of its own
 };
 
 enum class OpType
@@ -44,7 +49,9 @@ enum class OpType
     AddChild,        ///< b below a as well (a shared child)
     RemoveChild,     ///< b leaves one of its parents
     Toggle,          ///< a switch or LOD: one child's value flipped
-    Pose,            ///< an attachment: its host figure posed at a time drawn from seed
+    CastsNoShadow,   ///< a: a node whose mask loses (seed odd) or regains the shadow casting bit
+    Pose, ///< an attachment: its host figure posed at a time drawn from seed, or its morph's
+          ///< weights drawn from seed
 };
 
 struct Op
@@ -79,10 +86,11 @@ struct Scenario
 };
 
 /** The scenario of a seed: 4 to 14 nodes, 3 to 8 frames of edits. Attachments and PagedLODs
- *  come from a second random stream of the seed, their operations after all others: the
- *  operations of the other kinds and their ids are those of the generator before them (the
- *  regression cases name operations by id). The pass comes from a third stream: two seeds in
- *  five plain, one in five through each shadow technique, one drawn to a texture. */
+ *  come from a second random stream of the seed, twist grids and morph-hosted attachments from
+ *  a third, their operations after all others: the operations of the other kinds and their ids
+ *  are those of the generator before them (the regression cases name operations by id). The
+ *  pass comes from a fourth stream: two seeds in five plain, one in five through each shadow
+ *  technique, one drawn to a texture. */
 Scenario generateScenario(std::uint32_t seed);
 
 /** The scenario with only the operations whose id is in keep. */
