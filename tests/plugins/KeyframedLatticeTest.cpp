@@ -87,7 +87,10 @@ TEST_P(KeyframedLatticeFile, RoundTripPlaysThePosesAtTheKeyedTimes)
     ASSERT_TRUE(osgDB::writeNodeFile(*original, file));
     const std::string text = readText(file);
     EXPECT_EQ(text.find("Unsupported wrapper"), std::string::npos);
-    EXPECT_NE(text.find("osgTrilinear::UpdateLattice"), std::string::npos);
+    // (.osgx spells "::" as "--".)
+    EXPECT_NE(text.find(GetParam() == "osgx" ? "osgTrilinear--UpdateLattice"
+                                             : "osgTrilinear::UpdateLattice"),
+              std::string::npos);
 
     osg::ref_ptr<osg::Group> root = dynamic_cast<osg::Group*>(osgDB::readRefNodeFile(file).get());
     ASSERT_TRUE(root);
@@ -124,9 +127,39 @@ TEST_P(KeyframedLatticeFile, RoundTripPlaysThePosesAtTheKeyedTimes)
     EXPECT_EQ(grid->getControlPoints(), pose(-2.0));
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, KeyframedLatticeFile, ::testing::Values("osgt", "osgb"),
+INSTANTIATE_TEST_SUITE_P(Formats, KeyframedLatticeFile, ::testing::Values("osgt", "osgb", "osgx"),
                          [](const ::testing::TestParamInfo<std::string>& info)
                          { return info.param; });
+
+// Text files written before each pose became a "Pose" property (the name first) read the same.
+TEST(KeyframedLattice, TextWithoutPosePropertiesReads)
+{
+    usePluginsOfThisBuild();
+    osg::ref_ptr<osg::Group> original = makeScene(new osgAnimation::BasicAnimationManager);
+    ASSERT_TRUE(osgDB::writeNodeFile(*original, perTest("keyed.osgt")));
+    std::string text = readText(perTest("keyed.osgt"));
+    int removed = 0;
+    for (std::size_t at = text.find("Pose \""); at != std::string::npos;
+         at = text.find("Pose \"", at))
+    {
+        text.erase(at, 5);
+        ++removed;
+    }
+    ASSERT_EQ(removed, 2);
+    writeText(perTest("old.osgt"), text);
+    NotifyCapture capture;
+    osg::ref_ptr<osg::Group> root =
+        dynamic_cast<osg::Group*>(osgDB::readRefNodeFile(perTest("old.osgt")).get());
+    ASSERT_TRUE(root) << capture.text();
+    DeformationGrid* grid = dynamic_cast<DeformationGrid*>(root->getChild(0));
+    ASSERT_TRUE(grid);
+    UpdateLattice* cb = dynamic_cast<UpdateLattice*>(grid->getUpdateCallback());
+    ASSERT_TRUE(cb);
+    ASSERT_EQ(cb->getPoses().size(), 2u);
+    EXPECT_EQ(cb->getPoses()[0].name, "bend");
+    EXPECT_EQ(cb->getPoses()[0].points, pose(1.0));
+    EXPECT_EQ(cb->getPoses()[1].points, pose(-2.0));
+}
 
 TEST(KeyframedLattice, BadPosesAreRefused)
 {

@@ -314,6 +314,42 @@ inline bool readBoundedString(osgDB::InputStream& is, const std::string& where, 
     }
 }
 
+/** Consumes the word `keyword` where it comes next in a text stream and says whether it did: a
+ *  list item that a later version introduces by a property name (binary streams hold no such
+ *  names; a text file written before reads on as it is). The .osgx reader has it from its
+ *  parsed elements; the .osgt one from its istream, never more than the word itself and the
+ *  space before it (a bad file's unterminated name stays for the name reader to report). */
+inline bool matchTextKeyword(osgDB::InputStream& is, const std::string& keyword)
+{
+    if (is.isBinary() || failedBefore(is))
+        return false;
+    osgDB::InputIterator* iterator = InputIteratorAccess::iteratorOf(is);
+    if (iterator && InputIteratorAccess::isXml(*iterator))
+        return is.matchString(keyword);
+    std::istream* in = iterator ? iterator->getStream() : nullptr;
+    if (!in)
+        return false;
+    auto space = [](int c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; };
+    while (space(in->peek()))
+        in->get();
+    const std::streampos start = in->tellg();
+    for (char k : keyword)
+    {
+        if (in->peek() != static_cast<unsigned char>(k))
+        {
+            in->clear();
+            in->seekg(start);
+            return false;
+        }
+        in->get();
+    }
+    if (space(in->peek()))
+        return true;
+    in->clear();
+    in->seekg(start);
+    return false;
+}
+
 /**
  * A property added after version 0 to a wrapper whose existing binary layout must hold: binary
  * streams carry it (presence flag and value, as osgDB's UserSerializer) only from version `since`

@@ -46,6 +46,9 @@ bool readPoses(osgDB::InputStream& is, UpdateLattice& cb)
     ser::BracketedList list(is);
     for (UpdateLattice::Pose& pose : poses)
     {
+        // Each pose is a "Pose" property (an element of its own in .osgx); files written before
+        // it have the name first.
+        ser::matchTextKeyword(is, "Pose");
         if (!ser::readBoundedString(is, where, pose.name, MaxNameLength))
             return false;
         const unsigned int points = is.readSize();
@@ -78,6 +81,9 @@ bool writePoses(osgDB::OutputStream& os, const UpdateLattice& cb)
     os << os.BEGIN_BRACKET << std::endl;
     for (const UpdateLattice::Pose& pose : cb.getPoses())
     {
+        // (A bracket inside a list opens on a property line: .osgx makes the property an element
+        // and the bracket's end closes it.)
+        os << os.PROPERTY("Pose");
         os.writeWrappedString(pose.name);
         os.writeSize(static_cast<unsigned int>(pose.points.size()));
         os << os.BEGIN_BRACKET << std::endl;
