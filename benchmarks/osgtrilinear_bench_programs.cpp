@@ -8,8 +8,8 @@
 // Each variant gets a fresh viewer (so its first frame compiles its program); frame times are
 // medians of interleaved rounds. Plain C++ timing loop; prints a markdown table.
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <osg/Geode>

@@ -1,8 +1,8 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #include "EditBatch.h"
 
-#include <osgTrilinear/LatticeCage>
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/lattice/LatticeCage>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <osgAnimation/Animation>
 #include <osgAnimation/Channel>

@@ -6,7 +6,7 @@
 #pragma once
 
 #include <osgTrilinear/DeformationNode>
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <osg/Node>
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/LatticeCage>
+#include <osgTrilinear/lattice/LatticeCage>
 
 #include <osg/Group>
 

@@ -1,7 +1,7 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #include "EditView.h"
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Depth>
 #include <osg/PolygonOffset>

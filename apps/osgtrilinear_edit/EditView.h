@@ -5,7 +5,7 @@
 // no more of the model than the cage's parts in front of it.
 #pragma once
 
-#include <osgTrilinear/LatticeCage>
+#include <osgTrilinear/lattice/LatticeCage>
 
 #include <osg/Matrixd>
 

@@ -5,9 +5,9 @@
 #include "EditScene.h"
 #include "EditView.h"
 
-#include <osgTrilinear/Headless>
-#include <osgTrilinear/LatticeEditor>
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/headless/Headless>
+#include <osgTrilinear/lattice/LatticeEditor>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <osg/ArgumentParser>
 #include <osgGA/TrackballManipulator>

@@ -6,10 +6,10 @@
 //
 //   osgtrilinear_info [--no-gl]
 #include <osgTrilinear/Capabilities>
-#include <osgTrilinear/HeadlessContext>
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/Version>
+#include <osgTrilinear/headless/HeadlessContext>
 
 #include <osg/ApplicationUsage>
 #include <osg/ArgumentParser>

@@ -3,7 +3,7 @@
 // interleaved rounds over them.
 #pragma once
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/BoundingSphere>
 #include <osg/Switch>

@@ -7,7 +7,7 @@
 #include "HelixScene.h"
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 #include <osgTrilinear/math/Grid>
 

@@ -9,8 +9,8 @@
 #include "BenchSupport.h"
 #include "FrameTiming.h"
 
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/LightSource>
 #include <osg/Switch>

@@ -8,7 +8,7 @@
 #include "MinimalDeformGroup.h"
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <osg/MatrixTransform>

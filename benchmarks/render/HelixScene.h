@@ -4,8 +4,8 @@
 
 #include "RenderBenchmark.h"
 
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Geometry>
 #include <osg/MatrixTransform>

@@ -13,7 +13,7 @@
 #include "BenchSupport.h"
 #include "FrameTiming.h"
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Stats>
 

@@ -4,7 +4,7 @@
 // ExampleSupport.h includes it.
 #pragma once
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <osg/LightSource>

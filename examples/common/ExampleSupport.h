@@ -5,7 +5,7 @@
 
 #include "ExampleScenes.h"
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Switch>
 #include <osgDB/FileUtils>

@@ -6,10 +6,10 @@
 // example, its tests and the benchmark.
 #pragma once
 
-#include <osgTrilinear/AnchorPlacement>
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/AnchorPlacement>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include <osg/Geode>
 #include <osg/Geometry>

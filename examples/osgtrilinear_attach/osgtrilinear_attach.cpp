@@ -13,7 +13,7 @@
 #include "../common/ExampleSupport.h"
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include <osg/ComputeBoundsVisitor>
 #include <osgAnimation/AnimationManagerBase>

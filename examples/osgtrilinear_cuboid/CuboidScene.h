@@ -6,8 +6,8 @@
 
 #include "../common/ExampleScenes.h"
 
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Geometry>
 #include <osg/Light>

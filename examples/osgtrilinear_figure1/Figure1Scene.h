@@ -6,7 +6,7 @@
 #include "../common/ExampleScenes.h"
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <osg/Geometry>

@@ -6,8 +6,8 @@
 #include "../common/ExampleScenes.h"
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <osg/Geometry>

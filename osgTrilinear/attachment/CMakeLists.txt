@@ -2,12 +2,12 @@
 # on deforming hosts (osgAnimation's rigs and morphs included) drive DeformationGrids. A library
 # of its own: it needs osgAnimation.
 set(OSGTRILINEAR_ATTACHMENT_HEADERS
-    include/osgTrilinear/AttachmentExport
-    include/osgTrilinear/Anchor
-    include/osgTrilinear/AttachmentHost
-    include/osgTrilinear/UpdateAttachment
-    include/osgTrilinear/Attachment
-    include/osgTrilinear/AnchorPlacement
+    include/osgTrilinear/attachment/Export
+    include/osgTrilinear/attachment/Anchor
+    include/osgTrilinear/attachment/AttachmentHost
+    include/osgTrilinear/attachment/UpdateAttachment
+    include/osgTrilinear/attachment/Attachment
+    include/osgTrilinear/attachment/AnchorPlacement
 )
 set(OSGTRILINEAR_ATTACHMENT_SOURCES
     src/Anchor.cpp

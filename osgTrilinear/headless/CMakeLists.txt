@@ -38,9 +38,9 @@ add_library(osgTrilinearHeadless SHARED
     src/HeadlessOSMesa.cpp
     src/HeadlessSurface.h
     src/HeadlessViewer.cpp
-    include/osgTrilinear/HeadlessExport
-    include/osgTrilinear/HeadlessContext
-    include/osgTrilinear/Headless
+    include/osgTrilinear/headless/Export
+    include/osgTrilinear/headless/HeadlessContext
+    include/osgTrilinear/headless/Headless
 )
 add_library(osgTrilinear::Headless ALIAS osgTrilinearHeadless)
 target_compile_definitions(osgTrilinearHeadless PRIVATE OSGTRILINEAR_HEADLESS_LIBRARY

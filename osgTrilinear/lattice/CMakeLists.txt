@@ -2,10 +2,10 @@
 # interactive editor (osgGA) and keyframed lattices (osgAnimation). A library of its own, so that
 # the nodes depend on osg, osgUtil and osgDB only.
 set(OSGTRILINEAR_LATTICE_HEADERS
-    include/osgTrilinear/LatticeExport
-    include/osgTrilinear/LatticeCage
-    include/osgTrilinear/LatticeEditor
-    include/osgTrilinear/UpdateLattice
+    include/osgTrilinear/lattice/Export
+    include/osgTrilinear/lattice/LatticeCage
+    include/osgTrilinear/lattice/LatticeEditor
+    include/osgTrilinear/lattice/UpdateLattice
 )
 set(OSGTRILINEAR_LATTICE_SOURCES
     src/LatticeCage.cpp

@@ -33,11 +33,11 @@
 //
 //   osgTrilinearSerializerFuzzer -max_total_time=60 corpus/ <build>/fuzz-seeds
 
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
-#include <osgTrilinear/UpdateAttachment>
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <osg/FrameStamp>
 #include <osg/Geode>

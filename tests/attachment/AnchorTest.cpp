@@ -2,8 +2,8 @@
 // Anchor frames: on a plane, on a curved analytic host (a cylinder), degenerate input.
 #include "AttachmentTestUtil.h"
 
-#include <osgTrilinear/Anchor>
-#include <osgTrilinear/AnchorPlacement>
+#include <osgTrilinear/attachment/Anchor>
+#include <osgTrilinear/attachment/AnchorPlacement>
 
 #include <cmath>
 #include <cstdio>

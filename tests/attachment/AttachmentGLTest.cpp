@@ -4,11 +4,11 @@
 // the grid that the issue defines from the anchors of the host's current vertices.
 #include "AttachmentTestUtil.h"
 
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Grid>
 
 #include <support/VertexReadback.h>

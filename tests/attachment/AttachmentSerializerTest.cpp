@@ -4,7 +4,7 @@
 // grid rebuilt from the read anchors equal to the original.
 #include "AttachmentSerializerTestUtil.h"
 
-#include <osgTrilinear/Attachment>
+#include <osgTrilinear/attachment/Attachment>
 
 #include <osg/Geode>
 #include <osgDB/FileUtils>

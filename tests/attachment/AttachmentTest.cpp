@@ -3,8 +3,8 @@
 // the next update, is rebuilt only when the host changes, and survives degenerate anchors.
 #include "AttachmentTestUtil.h"
 
-#include <osgTrilinear/AnchorPlacement>
-#include <osgTrilinear/Attachment>
+#include <osgTrilinear/attachment/AnchorPlacement>
+#include <osgTrilinear/attachment/Attachment>
 
 #include <osg/Geode>
 #include <osg/MatrixTransform>

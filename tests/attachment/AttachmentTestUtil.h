@@ -4,7 +4,7 @@
 // definition (never from the library's code paths).
 #pragma once
 
-#include <osgTrilinear/Attachment>
+#include <osgTrilinear/attachment/Attachment>
 
 #include <osg/FrameStamp>
 #include <osg/Geometry>

@@ -2,7 +2,7 @@
 // Placing anchors: nearest point, ray hit, evenly along a polyline, a texture-coordinate grid.
 #include "AttachmentTestUtil.h"
 
-#include <osgTrilinear/AnchorPlacement>
+#include <osgTrilinear/attachment/AnchorPlacement>
 
 using osgTrilinear::Anchor;
 using osgTrilinear::AnchorFrame;

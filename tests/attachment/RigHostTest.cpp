@@ -5,7 +5,7 @@
 
 #include "FigureScene.h"
 
-#include <osgTrilinear/AnchorPlacement>
+#include <osgTrilinear/attachment/AnchorPlacement>
 
 #include <osg/MatrixTransform>
 

@@ -7,9 +7,9 @@
 // read host's vertices); bad driver files fail with a message.
 #include "AttachmentSerializerTestUtil.h"
 
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include <osg/Geode>
 #include <osgDB/ReadFile>

@@ -7,9 +7,9 @@
 
 #include "FigureScene.h"
 
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include <osg/Geode>
 #include <osgAnimation/MorphGeometry>

@@ -4,9 +4,9 @@
 // paths (DeformationStatistics::cachedPaths) equal the deformed paths that exist, counted here
 // by walking the graph; resident memory after warm-up stays flat.
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 
 #include "ChurnTestUtil.h"
 

@@ -8,9 +8,9 @@
 
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Geode>
 #include <osg/Geometry>

@@ -11,8 +11,8 @@
 // OSGTRILINEAR_SOAK_FRAMES sets the count (scripts/soak.sh: 10,000). The memory check is made from
 // frame 2,000 on (a frame 1,000 mark and the last frame) in a build without sanitizers; shorter
 // runs print the figures only.
-#include <osgTrilinear/HeadlessContext>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/HeadlessContext>
 
 #include "ChurnTestUtil.h"
 #include "PagedScene.h"

@@ -12,8 +12,8 @@
 // (glIsProgram / glIsTexture over the names in use), not against fixed numbers: before and after.
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/HeadlessContext>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/HeadlessContext>
 #include <osgTrilinear/math/Deformations>
 
 #include "support/DropInOracle.h"

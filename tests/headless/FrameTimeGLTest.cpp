@@ -2,7 +2,7 @@
 // HeadlessViewer frames at chosen simulation times: renderFrame(time) and
 // RenderOptions::frameTimeStep give the update traversal the time asked for, whatever the clock
 // says, so that an animated scene renders the same frames however fast (or slowly) it draws.
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Geode>
 #include <osg/Geometry>

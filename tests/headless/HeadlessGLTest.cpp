@@ -1,5 +1,5 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include "support/ImageCompare.h"
 

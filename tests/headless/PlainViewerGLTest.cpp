@@ -13,8 +13,8 @@
 
 #include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
-#include <osgTrilinear/HeadlessContext>
+#include <osgTrilinear/headless/Headless>
+#include <osgTrilinear/headless/HeadlessContext>
 
 #include "support/ImageCompare.h"
 #include "support/TestScenes.h"

@@ -4,7 +4,7 @@
 // Texture::setUnRefImageDataAfterApply(true): after the first context has uploaded a texture,
 // its image is gone, and the next context would draw the texture empty.
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include "support/ImageCompare.h"
 

@@ -6,7 +6,7 @@
 // or the old geometry's picture. HeadlessViewer makes the state forget its arrays at the start of
 // each frame's draw.
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include "support/ImageCompare.h"
 

@@ -6,7 +6,7 @@
 
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>

@@ -4,8 +4,8 @@
 // tolerance, a coarser one and a cap that stops the refinement.
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include "StagedTestUtil.h"

@@ -3,10 +3,10 @@
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>

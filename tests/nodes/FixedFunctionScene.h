@@ -3,8 +3,8 @@
 #pragma once
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 
 #include <support/ImageCompare.h>
 #include <support/TestScenes.h>

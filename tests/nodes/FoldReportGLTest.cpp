@@ -5,8 +5,8 @@
 #include "NodeTestUtil.h"
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Geode>
 #include <osg/ShapeDrawable>

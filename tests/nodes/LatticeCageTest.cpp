@@ -6,7 +6,7 @@
 
 #include "../attachment/AttachmentTestUtil.h" // update traversals without a viewer
 
-#include <osgTrilinear/LatticeCage>
+#include <osgTrilinear/lattice/LatticeCage>
 
 #include <osg/MatrixTransform>
 

@@ -6,8 +6,8 @@
 // drag moves the neighbours by the falloff weights; axis drags keep the other coordinates.
 #include "NodeTestUtil.h"
 
-#include <osgTrilinear/Headless>
-#include <osgTrilinear/LatticeEditor>
+#include <osgTrilinear/headless/Headless>
+#include <osgTrilinear/lattice/LatticeEditor>
 
 #include <osg/Viewport>
 

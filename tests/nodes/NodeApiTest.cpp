@@ -3,10 +3,10 @@
 // accessors that mirror the setters, the per-node composition settings, fitting a domain to a
 // subgraph; the setters' answers and the getters' warnings (issue 33).
 
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/LatticeCage>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/lattice/LatticeCage>
 
 #include "NodeTestUtil.h"
 

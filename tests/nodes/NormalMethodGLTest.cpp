@@ -2,8 +2,8 @@
 // TANGENT_SPACE n' = cof(J) n against the math core's analytic Jacobian, orthogonality, and
 // continuity across a cell border.
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Camera>
 #include <osg/Geode>

@@ -2,8 +2,8 @@
 // the original drawable, the world point on the deformed surface and the local point before
 // deformation; rays through its rest pose, where nothing is drawn, miss.
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Intersection>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 #include <osgTrilinear/math/Inverse>
 

@@ -14,8 +14,8 @@
 #include <support/DropInOracle.h>
 #include <support/TestScenes.h>
 
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/AutoTransform>
 #include <osg/Billboard>

@@ -1,8 +1,8 @@
 // Reads the deformed vertex positions back from the GPU (one point per vertex into a float
 // render target) and compares them with the exact CPU evaluation.
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/VertexReadback.h>

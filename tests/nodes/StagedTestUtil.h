@@ -3,13 +3,13 @@
 // and the read-back of their deformed points from the GPU.
 #pragma once
 
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/Capabilities>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>

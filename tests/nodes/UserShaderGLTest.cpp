@@ -5,9 +5,9 @@
 // same toon fragment shader and a plain vertex shader.
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Shaders>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>

@@ -7,7 +7,7 @@
 
 #include "../attachment/AttachmentTestUtil.h" // update traversals without a viewer
 
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <fstream>
 

@@ -8,7 +8,7 @@
 
 #include <nodes/NodeTestUtil.h>
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/MatrixTransform>
 

@@ -7,7 +7,7 @@
 
 #include <nodes/NodeTestUtil.h>
 
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 using namespace plugintest;
 using namespace osgTrilinear;

@@ -7,8 +7,8 @@
 
 #include "PluginTestUtil.h"
 
-#include <osgTrilinear/Headless>
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/headless/Headless>
+#include <osgTrilinear/lattice/UpdateLattice>
 #include <osgTrilinear/math/Deformations>
 
 #include <support/ImageCompare.h>

@@ -4,8 +4,8 @@
 #include "PathOracle.h"
 
 #include <osgTrilinear/Capabilities>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/AlphaFunc>
 #include <osg/Camera>

@@ -5,11 +5,11 @@
 #include <FigureScene.h>
 #include <attachment/AttachmentTestUtil.h>
 
-#include <osgTrilinear/AnchorPlacement>
-#include <osgTrilinear/Attachment>
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/AnchorPlacement>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/CullFace>

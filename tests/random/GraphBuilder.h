@@ -19,7 +19,7 @@
 #include "RandomScenario.h"
 
 #include <osgTrilinear/DeformationNode>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include <osg/Group>
 #include <osgAnimation/MorphGeometry>

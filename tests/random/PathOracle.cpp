@@ -1,7 +1,7 @@
 #include "PathOracle.h"
 
-#include <osgTrilinear/Attachment>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/Attachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
 
 #include <osg/Geode>

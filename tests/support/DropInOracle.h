@@ -13,7 +13,7 @@
 //   both.
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Group>
 #include <osg/Image>

@@ -12,9 +12,9 @@
 // - the oracle of each: the single-threaded picture of the same final state.
 
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
 #include <osgTrilinear/Statistics>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/headless/Headless>
 
 #include "support/ImageCompare.h"
 #include "support/TestScenes.h"

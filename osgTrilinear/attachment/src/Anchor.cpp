@@ -1,5 +1,5 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include <osgTrilinear/Anchor>
+#include <osgTrilinear/attachment/Anchor>
 
 #include <osg/Notify>
 

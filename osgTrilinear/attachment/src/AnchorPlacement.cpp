@@ -1,6 +1,6 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include <osgTrilinear/AnchorPlacement>
-#include <osgTrilinear/AttachmentHost>
+#include <osgTrilinear/attachment/AnchorPlacement>
+#include <osgTrilinear/attachment/AttachmentHost>
 
 #include <osg/TriangleIndexFunctor>
 

@@ -1,5 +1,5 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include <osgTrilinear/Attachment>
+#include <osgTrilinear/attachment/Attachment>
 
 namespace osgTrilinear
 {

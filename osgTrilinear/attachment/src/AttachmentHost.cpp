@@ -1,5 +1,5 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include <osgTrilinear/AttachmentHost>
+#include <osgTrilinear/attachment/AttachmentHost>
 
 #include <osg/Notify>
 #include <osgAnimation/Bone>

@@ -1,6 +1,6 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include <osgTrilinear/math/Grid>
 #include <osgTrilinear/math/Types>

@@ -1,5 +1,5 @@
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
-#include <osgTrilinear/HeadlessContext>
+#include <osgTrilinear/headless/HeadlessContext>
 
 #include <osg/ApplicationUsage>
 #include <osg/GL>

@@ -2,7 +2,7 @@
 #ifndef OSGTRILINEAR_HEADLESS_SURFACE_H
 #define OSGTRILINEAR_HEADLESS_SURFACE_H 1
 
-#include <osgTrilinear/HeadlessContext>
+#include <osgTrilinear/headless/HeadlessContext>
 
 #include <functional>
 #include <string>

@@ -1,6 +1,6 @@
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/LatticeCage>
 #include <osgTrilinear/TrilinearTransform>
+#include <osgTrilinear/lattice/LatticeCage>
 #include <osgTrilinear/math/Inverse>
 
 #include <osgTrilinear/Convert>

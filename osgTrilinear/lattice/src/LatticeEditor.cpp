@@ -1,4 +1,4 @@
-#include <osgTrilinear/LatticeEditor>
+#include <osgTrilinear/lattice/LatticeEditor>
 
 #include <osg/Notify>
 #include <osg/Viewport>

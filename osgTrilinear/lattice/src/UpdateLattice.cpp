@@ -1,6 +1,6 @@
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <osg/Notify>
 #include <osgAnimation/Channel>

@@ -4,7 +4,7 @@
 // the same readers; this wrapper reads the nested Anchor objects of older attachment files and
 // anchors written on their own.)
 
-#include <osgTrilinear/Anchor>
+#include <osgTrilinear/attachment/Anchor>
 
 #include "AnchorValues.h"
 #include "SerializerUtil.h"

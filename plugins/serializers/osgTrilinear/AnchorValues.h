@@ -4,7 +4,7 @@
 // array itself (AnchorArray.cpp).
 #pragma once
 
-#include <osgTrilinear/Anchor>
+#include <osgTrilinear/attachment/Anchor>
 
 #include <osgDB/InputStream>
 #include <osgDB/OutputStream>

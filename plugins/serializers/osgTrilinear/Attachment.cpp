@@ -5,7 +5,7 @@
 // after reading. The node's update callback is the application's and is written by osg::Node's
 // wrapper, as for any node.
 
-#include <osgTrilinear/Attachment>
+#include <osgTrilinear/attachment/Attachment>
 
 #include "AttachmentProperties.h"
 

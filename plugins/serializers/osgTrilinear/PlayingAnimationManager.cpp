@@ -5,7 +5,7 @@
 #undef OBJECT_CAST
 #define OBJECT_CAST dynamic_cast
 
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/lattice/UpdateLattice>
 
 #include <osgDB/ObjectWrapper>
 #include <osgDB/Serializer>

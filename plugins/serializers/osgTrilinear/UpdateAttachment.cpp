@@ -9,7 +9,7 @@
 #undef OBJECT_CAST
 #define OBJECT_CAST dynamic_cast
 
-#include <osgTrilinear/UpdateAttachment>
+#include <osgTrilinear/attachment/UpdateAttachment>
 
 #include "AttachmentProperties.h"
 

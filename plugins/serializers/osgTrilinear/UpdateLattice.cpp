@@ -7,7 +7,7 @@
 #undef OBJECT_CAST
 #define OBJECT_CAST dynamic_cast
 
-#include <osgTrilinear/UpdateLattice>
+#include <osgTrilinear/lattice/UpdateLattice>
 #include <osgTrilinear/math/Grid>
 
 #include "SerializerUtil.h"

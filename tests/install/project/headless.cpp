@@ -2,7 +2,7 @@
 // Built against osgTrilinear::Headless and osgTrilinear::osgTrilinear: renders a deformed box
 // off-screen with the installed headless renderer and checks that it covers the image centre.
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/Headless>
+#include <osgTrilinear/headless/Headless>
 
 #include <osg/Geode>
 #include <osg/ShapeDrawable>

@@ -2,9 +2,9 @@
 // Built against osgTrilinear::Lattice and osgTrilinear::Attachment alone: a cage around a grid
 // and an anchor, each library reached through its own target (the OpenSceneGraph libraries
 // each one needs come with it).
-#include <osgTrilinear/Anchor>
 #include <osgTrilinear/DeformationGrid>
-#include <osgTrilinear/LatticeCage>
+#include <osgTrilinear/attachment/Anchor>
+#include <osgTrilinear/lattice/LatticeCage>
 
 #include <cstdio>
 #include <string>
