@@ -12,6 +12,7 @@ add_executable(osgTrilinearMathTest
     math/ComposeTest.cpp
     math/InverseTest.cpp
     math/CubicTest.cpp
+    math/BorderRuleTest.cpp
     math/DeformationsTest.cpp
 )
 # The math core alone: a math test that needs OpenSceneGraph or the nodes fails to build.

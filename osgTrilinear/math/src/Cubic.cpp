@@ -58,6 +58,19 @@ const char* interpolationName(Interpolation kind)
     }
 }
 
+const char* borderRuleName(BorderRule rule)
+{
+    switch (rule)
+    {
+    case BorderRule::Clamped:
+        return "clamped";
+    case BorderRule::Zero:
+        return "zero";
+    default:
+        return "linear";
+    }
+}
+
 const double (&cubicBasis(Interpolation kind))[4][4]
 {
     return kind == Interpolation::CatmullRom ? CatmullRomBasis : BSplineBasis;
@@ -204,6 +217,47 @@ void fitCubicBSpline(const IVec3& res, Vec3* points)
                         x -= c[i] * line[std::size_t(i + 1) * s];
                     line[std::size_t(i) * s] = x;
                 }
+            }
+    }
+}
+
+void fitCubicBSpline(const IVec3& res, Vec3* values, BorderRule rule)
+{
+    if (rule == BorderRule::Linear)
+    {
+        fitCubicBSpline(res, values);
+        return;
+    }
+    // The end rows b D[0] + D[1] = 6 g[0] (and the mirror at n), b = 5 (Clamped) or 4 (Zero).
+    const double end = rule == BorderRule::Clamped ? 5.0 : 4.0;
+    const std::size_t stride[3] = {1, std::size_t(res.x + 1),
+                                   std::size_t(res.x + 1) * std::size_t(res.y + 1)};
+    std::vector<double> cp;
+    std::vector<Vec3> dp;
+    for (int axis = 0; axis < 3; ++axis)
+    {
+        const int n = res[axis];
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        cp.assign(std::size_t(n + 1), 0.0);
+        dp.assign(std::size_t(n + 1), Vec3(0.0));
+        for (int v = 0; v <= res[a2]; ++v)
+            for (int w = 0; w <= res[a1]; ++w)
+            {
+                Vec3* line = values + std::size_t(w) * stride[a1] + std::size_t(v) * stride[a2];
+                const std::size_t s = stride[axis];
+                // Rows i = 0..n: sub a_i, diagonal b_i, super c_i (Thomas' elimination).
+                for (int i = 0; i <= n; ++i)
+                {
+                    const double a = i > 0 ? 1.0 : 0.0, c = i < n ? 1.0 : 0.0;
+                    const double b = (i == 0 || i == n) ? end : 4.0;
+                    const Vec3 rhs = 6.0 * line[std::size_t(i) * s];
+                    const double m = b - (i > 0 ? a * cp[i - 1] : 0.0);
+                    cp[i] = c / m;
+                    dp[i] = (rhs - (i > 0 ? a * dp[i - 1] : Vec3(0.0))) / m;
+                }
+                line[std::size_t(n) * s] = dp[n];
+                for (int i = n - 1; i >= 0; --i)
+                    line[std::size_t(i) * s] = dp[i] - cp[i] * line[std::size_t(i + 1) * s];
             }
     }
 }

@@ -239,8 +239,32 @@ math::Status parseSmooth(const std::string& text, math::Interpolation& kind)
     return math::Status();
 }
 
+math::Status parseBorderRule(const std::string& text, math::BorderRule& rule)
+{
+    if (text == "LINEAR")
+        rule = math::BorderRule::Linear;
+    else if (text == "CLAMPED")
+        rule = math::BorderRule::Clamped;
+    else if (text == "ZERO")
+        rule = math::BorderRule::Zero;
+    else
+        return math::Status::error("DeformBorder '" + text + "' is not LINEAR, CLAMPED or ZERO");
+    return math::Status();
+}
+
+math::Status parseStrength(const std::string& text, double& strength)
+{
+    // The whole text a number, in [0, 1] (NaN and infinities fail the range test).
+    char* end = nullptr;
+    const double value = text.empty() ? std::nan("") : std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(value >= 0.0 && value <= 1.0))
+        return math::Status::error("DeformStrength '" + text + "' is not a number in [0, 1]");
+    strength = value;
+    return math::Status();
+}
+
 math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3& res,
-                      math::Grid& grid, math::Interpolation kind)
+                      math::Grid& grid, math::Interpolation kind, math::BorderRule rule)
 {
     const std::vector<double>& n = spec.numbers;
     const math::Vec3 size = box.size();
@@ -266,7 +290,7 @@ math::Status makeGrid(const Spec& spec, const math::Box& box, const math::IVec3&
     }
     else
         return math::Status::error("unknown deformation '" + spec.kind + "'");
-    return math::Grid::sample(res, box, f, kind, grid);
+    return math::Grid::sample(res, box, f, kind, rule, grid);
 }
 
 } // namespace deform

@@ -1,6 +1,7 @@
 #include <osgTrilinear/math/Grid>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <sstream>
 
@@ -30,6 +31,15 @@ inline int locateAxis(double u, int n, double& t)
 inline Vec3 lerp(const Vec3& a, const Vec3& b, double t)
 {
     return a + (b - a) * t;
+}
+
+// Names the point, so that a caller setting many finds the bad one.
+Status badPoint(const IVec3& at, const Vec3& p)
+{
+    std::ostringstream msg;
+    msg << "control point (" << at.x << ", " << at.y << ", " << at.z << ") "
+        << (isFinite(p) ? "is beyond +-1e30 (math::MaxCoordinate)" : "is not finite");
+    return Status::error(msg.str());
 }
 
 } // namespace
@@ -78,6 +88,8 @@ Status Grid::create(const IVec3& res, const Box& domain, Grid& out)
     out._res = res;
     out._domain = domain;
     out._interp = Interpolation::Trilinear;
+    out._border = BorderRule::Linear;
+    out._base = Mat4(1.0);
     out.resetToIdentity();
     return Status();
 }
@@ -91,6 +103,8 @@ Status Grid::fromCuboid(const Cuboid& cuboid, const Box& domain, Grid& out)
     out._res = IVec3(1);
     out._domain = domain;
     out._interp = Interpolation::Trilinear;
+    out._border = BorderRule::Linear;
+    out._base = Mat4(1.0);
     out._points.assign(cuboid.corners().begin(), cuboid.corners().end());
     return Status();
 }
@@ -131,6 +145,64 @@ Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Inte
     return Status();
 }
 
+Status Grid::sample(const IVec3& res, const Box& domain, const Function& f, Interpolation kind,
+                    BorderRule rule, Grid& out)
+{
+    if (!isValidBorderRule(rule))
+        return Status::error("unknown border rule " + std::to_string(int(rule)));
+    if (rule == BorderRule::Linear || kind != Interpolation::CubicBSpline)
+    {
+        Grid g;
+        if (Status s = sample(res, domain, f, kind, g); !s)
+            return s;
+        g._border = rule;
+        out = std::move(g);
+        return Status();
+    }
+    Grid g;
+    if (Status s = sample(res, domain, f, g); !s)
+        return s;
+    // The rule is one on displacements: fit g = f - X, then add the lattice back.
+    std::vector<Vec3> d(g._points.size());
+    for (int k = 0; k <= res.z; ++k)
+        for (int j = 0; j <= res.y; ++j)
+            for (int i = 0; i <= res.x; ++i)
+                d[g.index(i, j, k)] = g._points[g.index(i, j, k)] - g.latticePoint(i, j, k);
+    fitCubicBSpline(res, d.data(), rule);
+    for (int k = 0; k <= res.z; ++k)
+        for (int j = 0; j <= res.y; ++j)
+            for (int i = 0; i <= res.x; ++i)
+            {
+                const Vec3 p = g.latticePoint(i, j, k) + d[g.index(i, j, k)];
+                if (!isInRange(p))
+                    return Status::error("the fitted B-spline control points leave +-1e30");
+                g._points[g.index(i, j, k)] = p;
+            }
+    g._interp = kind;
+    g._border = rule;
+    out = std::move(g);
+    return Status();
+}
+
+Status Grid::blendWithIdentity(double s)
+{
+    if (!std::isfinite(s))
+        return Status::error("the blend factor is not finite");
+    std::vector<Vec3> blended(_points.size());
+    for (int k = 0; k <= _res.z; ++k)
+        for (int j = 0; j <= _res.y; ++j)
+            for (int i = 0; i <= _res.x; ++i)
+            {
+                const std::size_t n = index(i, j, k);
+                const Vec3 x = latticePoint(i, j, k);
+                blended[n] = x + s * (_points[n] - x);
+                if (!isInRange(blended[n]))
+                    return badPoint(IVec3(i, j, k), blended[n]);
+            }
+    _points = std::move(blended);
+    return Status();
+}
+
 Status Grid::setDomain(const Box& domain)
 {
     if (Status s = domain.checkDomain(); !s)
@@ -159,6 +231,10 @@ void Grid::resetToIdentity()
 
 bool Grid::isIdentity(double relativeTolerance) const
 {
+    // The Clamped and Zero rules measure from the base map: lattice points are the identity
+    // only when that is (what transform() did not touch).
+    if (isCubic() && _border != BorderRule::Linear && _base != Mat4(1.0))
+        return false;
     const double tolerance = relativeTolerance * _domain.diagonal();
     for (int k = 0; k <= _res.z; ++k)
         for (int j = 0; j <= _res.y; ++j)
@@ -168,8 +244,32 @@ bool Grid::isIdentity(double relativeTolerance) const
     return true;
 }
 
+Vec3 Grid::baseLatticePoint(int i, int j, int k) const
+{
+    return transformPoint(_base, latticePoint(i, j, k));
+}
+
 Vec3 Grid::extendedPoint(int i, int j, int k) const
 {
+    if (_border == BorderRule::Zero)
+    {
+        // Any ghost index: no displacement, whatever the other indices.
+        if (!isValidIndex(i, j, k))
+            return baseLatticePoint(i, j, k);
+        return point(i, j, k);
+    }
+    if (_border == BorderRule::Clamped)
+    {
+        // The neighbour's point moved by the base lattice's step: D[-1] = D[0], one axis at a
+        // time (a ghost of a ghost keeps the corner's displacement).
+        IVec3 in(i, j, k);
+        for (int a = 0; a < 3; ++a)
+            in[a] = std::clamp(in[a], 0, _res[a]);
+        if (in == IVec3(i, j, k))
+            return point(i, j, k);
+        return point(in.x, in.y, in.z) + baseLatticePoint(i, j, k) -
+               baseLatticePoint(in.x, in.y, in.z);
+    }
     // One axis at a time: a ghost of a ghost is the tensor-product extension.
     if (i < 0)
         return 2.0 * extendedPoint(0, j, k) - extendedPoint(1, j, k);
@@ -190,20 +290,6 @@ Vec3 Grid::latticePoint(int i, int j, int k) const
 {
     return _domain.fromUnit(Vec3(double(i) / _res.x, double(j) / _res.y, double(k) / _res.z));
 }
-
-namespace
-{
-
-// Names the point, so that a caller setting many finds the bad one.
-Status badPoint(const IVec3& at, const Vec3& p)
-{
-    std::ostringstream msg;
-    msg << "control point (" << at.x << ", " << at.y << ", " << at.z << ") "
-        << (isFinite(p) ? "is beyond +-1e30 (math::MaxCoordinate)" : "is not finite");
-    return Status::error(msg.str());
-}
-
-} // namespace
 
 Status Grid::setPoint(int i, int j, int k, const Vec3& p)
 {
@@ -334,6 +420,17 @@ Box Grid::pointBounds() const
 
 Box Grid::bounds() const
 {
+    if (_interp == Interpolation::CubicBSpline && _border != BorderRule::Linear)
+    {
+        // The weights are non-negative and sum to one over the taps, ghosts included.
+        Box b = pointBounds();
+        for (int k = -1; k <= _res.z + 1; ++k)
+            for (int j = -1; j <= _res.y + 1; ++j)
+                for (int i = -1; i <= _res.x + 1; ++i)
+                    if (!isValidIndex(i, j, k))
+                        b.expand(extendedPoint(i, j, k));
+        return b;
+    }
     if (_interp != Interpolation::CatmullRom)
         return pointBounds();
     Box b = Box::empty();
@@ -365,6 +462,19 @@ bool Grid::isAffine(double relativeTolerance, Mat4* matrix) const
             for (int i = 0; i <= _res.x; ++i)
                 if (glm::length(transformPoint(m, latticePoint(i, j, k)) - point(i, j, k)) > tol)
                     return false;
+    if (isCubic() && _border != BorderRule::Linear)
+    {
+        // The ghosts keep (Clamped) or drop (Zero) the border's displacement: the map is
+        // affine only where that is the linear extrapolation, for a constant displacement
+        // (Clamped) or none (Zero).
+        const Vec3 d0 =
+            _border == BorderRule::Clamped ? point(0, 0, 0) - baseLatticePoint(0, 0, 0) : Vec3(0.0);
+        for (int k = 0; k <= _res.z; ++k)
+            for (int j = 0; j <= _res.y; ++j)
+                for (int i = 0; i <= _res.x; ++i)
+                    if (glm::length(point(i, j, k) - baseLatticePoint(i, j, k) - d0) > tol)
+                        return false;
+    }
     if (matrix)
         *matrix = m;
     return true;
@@ -428,6 +538,7 @@ void Grid::transform(const Mat4& m)
 {
     for (Vec3& p : _points)
         p = transformPoint(m, p);
+    _base = m * _base;
 }
 
 std::vector<IVec3> Grid::foldedCells() const
