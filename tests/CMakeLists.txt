@@ -28,6 +28,7 @@ add_executable(osgTrilinearNodesTest
     nodes/NonLinearBoundTest.cpp
     nodes/LatticeCageTest.cpp
     nodes/CubicNodeTest.cpp
+    nodes/BorderStrengthTest.cpp
     nodes/NodeApiTest.cpp
 )
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment

@@ -183,7 +183,7 @@ osgAnimation::FloatLinearChannel* weightChannel(const std::string& target, std::
 osg::ref_ptr<osg::Node> applyEdits(osg::Node* scene, osgTrilinear::DeformationNode& node,
                                    const std::vector<Edit>& edits, std::string& error)
 {
-    const osgTrilinear::math::IVec3 r = node.getGrid().resolution();
+    const osgTrilinear::math::IVec3 r = node.getControlGrid().resolution();
     std::vector<Edit> poses;
     osg::ref_ptr<osgTrilinear::UpdateLattice> cb =
         dynamic_cast<osgTrilinear::UpdateLattice*>(node.getUpdateCallback());
@@ -217,11 +217,11 @@ osg::ref_ptr<osg::Node> applyEdits(osg::Node* scene, osgTrilinear::DeformationNo
                     ")";
             return nullptr;
         }
-        const osgTrilinear::math::Vec3& p = node.getGrid().point(e.i, e.j, e.k);
+        const osgTrilinear::math::Vec3& p = node.getControlGrid().point(e.i, e.j, e.k);
         const osg::Vec3d d(e.x, e.y, e.z);
         const osg::Vec3d point = e.kind == Edit::SET ? d : osg::Vec3d(p.x, p.y, p.z) + d;
         const unsigned int index =
-            unsigned(node.getGrid().index(e.i, e.j, e.k)); // x fastest, as setControlPoint()
+            unsigned(node.getControlGrid().index(e.i, e.j, e.k)); // x fastest, as setControlPoint()
         if (!osgTrilinear::setControlPoint(node, index, point))
         {
             error = "could not set point " + std::to_string(index) + " of '" + node.getName() +

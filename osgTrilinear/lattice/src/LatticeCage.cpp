@@ -90,8 +90,8 @@ bool mapFromWorld(const osg::NodePath& path, const osg::Vec3d& world, osg::Vec3d
 
 bool setControlPoint(DeformationNode& node, unsigned int index, const osg::Vec3d& point)
 {
-    const math::IVec3 r = node.getGrid().resolution();
-    if (index >= node.getGrid().pointCount())
+    const math::IVec3 r = node.getControlGrid().resolution();
+    if (index >= node.getControlGrid().pointCount())
     {
         OSG_WARN << "osgTrilinear::setControlPoint: index " << index << " out of range"
                  << std::endl;
@@ -342,7 +342,7 @@ void LatticeCage::rebuild(const osg::NodePath& above, const osg::Matrixd& toCage
     osg::ref_ptr<DeformationNode> node;
     _node.lock(node);
     if (node)
-        for (const math::Vec3& p : node->getGrid().points())
+        for (const math::Vec3& p : node->getControlGrid().points())
             _world.push_back(mapToWorld(above, toOsg(p)));
 
     osg::Vec3Array* v = static_cast<osg::Vec3Array*>(_edges->getVertexArray());
@@ -352,7 +352,7 @@ void LatticeCage::rebuild(const osg::NodePath& above, const osg::Matrixd& toCage
     for (const osg::Vec3d& w : _world)
         v->push_back(osg::Vec3(w * toCage));
     if (node)
-        latticeEdges(node->getGrid().resolution(), *lines);
+        latticeEdges(node->getControlGrid().resolution(), *lines);
     setColor(*_edges, _edgeColor);
     finish(*_edges);
 

@@ -108,9 +108,9 @@ bool LatticeEditor::applyEdit(const std::map<unsigned int, osg::Vec3d>& position
     Edit edit;
     for (const auto& p : positions)
     {
-        if (p.first >= node->getGrid().pointCount())
+        if (p.first >= node->getControlGrid().pointCount())
             return false;
-        const math::Vec3& before = node->getGrid().points()[p.first];
+        const math::Vec3& before = node->getControlGrid().points()[p.first];
         edit.points[p.first] = {osg::Vec3d(before.x, before.y, before.z), p.second};
     }
     applyPositions(positions);
@@ -124,7 +124,7 @@ bool LatticeEditor::snapToRest()
     DeformationNode* node = _cage ? _cage->getDeformation() : nullptr;
     if (!node)
         return false;
-    const math::Grid& grid = node->getGrid();
+    const math::Grid& grid = node->getControlGrid();
     const math::IVec3 r = grid.resolution();
     std::map<unsigned int, osg::Vec3d> rest;
     for (int k = 0; k <= r.z; ++k)
@@ -193,7 +193,7 @@ bool LatticeEditor::press(const osgGA::GUIEventAdapter& ea, const osg::Camera& c
 
     // The points that move and their weights: the selection, and its neighbourhood.
     const std::vector<osg::Vec3d>& world = _cage->getWorldPoints();
-    const std::vector<math::Vec3>& local = _cage->getDeformation()->getGrid().points();
+    const std::vector<math::Vec3>& local = _cage->getDeformation()->getControlGrid().points();
     _weights.clear();
     _startWorld.clear();
     _startLocal.clear();
@@ -306,7 +306,7 @@ bool LatticeEditor::release()
     Edit edit;
     for (const auto& p : _startLocal)
     {
-        const math::Vec3& now = node->getGrid().points()[p.first];
+        const math::Vec3& now = node->getControlGrid().points()[p.first];
         edit.points[p.first] = {p.second, osg::Vec3d(now.x, now.y, now.z)};
     }
     _undo.push_back(edit);
@@ -338,7 +338,7 @@ bool LatticeEditor::key(const osgGA::GUIEventAdapter& ea, bool down)
     if (k == '[' || k == ']')
     {
         const double size =
-            _cage->getDeformation() ? _cage->getDeformation()->getGrid().size() : 1.0;
+            _cage->getDeformation() ? _cage->getDeformation()->getControlGrid().size() : 1.0;
         const double r = _falloff > 0.0 ? _falloff : 0.125 * size;
         setFalloffRadius(k == ']' ? r * 2.0 : (_falloff > 0.0 ? r * 0.5 : 0.0));
         OSG_NOTICE << "osgTrilinear::LatticeEditor: falloff radius " << _falloff << std::endl;

@@ -33,7 +33,7 @@ void UpdateLattice::addPose(const std::string& name, const std::vector<osg::Vec3
 void UpdateLattice::recordPose(const std::string& name, const DeformationNode& node)
 {
     std::vector<osg::Vec3d> points;
-    for (const math::Vec3& p : node.getGrid().points())
+    for (const math::Vec3& p : node.getControlGrid().points())
         points.emplace_back(p.x, p.y, p.z);
     addPose(name, points);
 }
@@ -69,7 +69,7 @@ bool UpdateLattice::link(osgAnimation::Channel* channel)
 
 bool UpdateLattice::blend(const DeformationNode& node, std::vector<osg::Vec3d>& points) const
 {
-    const math::Grid& grid = node.getGrid();
+    const math::Grid& grid = node.getControlGrid();
     const math::IVec3 r = grid.resolution();
     points.clear();
     for (int k = 0; k <= r.z; ++k)

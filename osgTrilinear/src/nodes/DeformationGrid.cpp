@@ -80,6 +80,16 @@ DeformationGrid::Interpolation DeformationGrid::getInterpolation() const
     return Interpolation(int(_grid.interpolation()));
 }
 
+bool DeformationGrid::setBorderRule(BorderRule rule)
+{
+    return editBorderRule("setBorderRule", math::BorderRule(int(rule)));
+}
+
+DeformationGrid::BorderRule DeformationGrid::getBorderRule() const
+{
+    return BorderRule(int(_grid.borderRule()));
+}
+
 bool DeformationGrid::setDomain(const osg::BoundingBoxd& domain)
 {
     return editDomain("setDomain", domain);

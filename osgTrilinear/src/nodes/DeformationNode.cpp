@@ -31,7 +31,8 @@ DeformationNode::DeformationNode(const DeformationNode& node, const osg::CopyOp&
     : osg::Transform(node, copyop), _grid(node._grid), _evaluationMode(node._evaluationMode),
       _normalMethod(node._normalMethod), _compositionTolerance(node._compositionTolerance),
       _maxCompositionResolution(node._maxCompositionResolution), _revision(node._revision),
-      _gridRevision(node._gridRevision), _nonLinear(std::make_shared<NonLinearImplementation>())
+      _gridRevision(node._gridRevision), _nonLinear(std::make_shared<NonLinearImplementation>()),
+      _strength(node._strength), _blended(node._blended)
 {
 }
 
@@ -78,7 +79,40 @@ void DeformationNode::assignGrid(const math::Grid& grid)
     gridChanged();
 }
 
+bool DeformationNode::setStrength(double strength)
+{
+    if (!(strength >= 0.0 && strength <= 1.0)) // NaN too
+    {
+        OSG_WARN << "osgTrilinear::" << className() << "::setStrength: " << strength
+                 << " is not in [0, 1]; node unchanged" << std::endl;
+        return false;
+    }
+    if (strength == _strength)
+        return true;
+    _strength = strength;
+    gridChanged();
+    return true;
+}
+
+void DeformationNode::blend()
+{
+    if (_strength == 1.0)
+    {
+        _blended = math::Grid();
+        return;
+    }
+    _blended = _grid;
+    // A convex combination of two points in range stays in range: never refused.
+    _blended.blendWithIdentity(_strength);
+}
+
 void DeformationNode::gridChanged()
+{
+    blend();
+    recordChange();
+}
+
+void DeformationNode::recordChange()
 {
     _derivedValid.store(false, std::memory_order_release);
     ++_revision;
@@ -90,7 +124,15 @@ bool DeformationNode::editPoint(const char* method, int i, int j, int k, const o
 {
     if (!report(method, _grid.setPoint(i, j, k, toMath(point))))
         return false;
-    gridChanged();
+    if (_strength == 1.0)
+    {
+        gridChanged();
+        return true;
+    }
+    // O(1) at any strength: only this point of the strength's grid changes.
+    const math::Vec3 x = _grid.latticePoint(i, j, k);
+    _blended.setPoint(i, j, k, x + _strength * (_grid.point(i, j, k) - x));
+    recordChange();
     return true;
 }
 
@@ -98,6 +140,21 @@ bool DeformationNode::editPoints(const char* method, const std::vector<math::Vec
 {
     if (!report(method, _grid.setPoints(points)))
         return false;
+    gridChanged();
+    return true;
+}
+
+bool DeformationNode::editBorderRule(const char* method, math::BorderRule rule)
+{
+    if (!math::isValidBorderRule(rule))
+    {
+        OSG_WARN << "osgTrilinear::" << className() << "::" << method << ": unknown border rule "
+                 << int(rule) << " (expected 0 to 2); node unchanged" << std::endl;
+        return false;
+    }
+    if (rule == _grid.borderRule())
+        return true;
+    _grid.setBorderRule(rule);
     gridChanged();
     return true;
 }
@@ -221,11 +278,14 @@ void DeformationNode::deriveLinearity() const
     if (_derivedValid.load(std::memory_order_acquire))
         return;
     math::Mat4 affine;
-    const math::Box& d = _grid.domain();
-    if (_grid.resolution() == math::IVec3(1))
+    const math::Grid& grid = getGrid();
+    const math::Box& d = grid.domain();
+    // One cuboid is one trilinear map under every interpolation only with the linear ghosts.
+    if (grid.resolution() == math::IVec3(1) &&
+        (!grid.isCubic() || grid.borderRule() == math::BorderRule::Linear))
     {
         // One cuboid: linear when its non-linear coefficients vanish relative to its largest edge.
-        const math::Cuboid c = _grid.cell(0, 0, 0);
+        const math::Cuboid c = grid.cell(0, 0, 0);
         _linear = c.isLinear();
         // Unit coordinates of the domain, then the cuboid's affine part.
         const math::Mat4 toUnit =
@@ -234,11 +294,11 @@ void DeformationNode::deriveLinearity() const
     }
     else
     {
-        _linear = _grid.isAffine(math::Cuboid::DefaultLinearTolerance, &affine);
+        _linear = grid.isAffine(math::Cuboid::DefaultLinearTolerance, &affine);
         if (!_linear)
         {
-            const math::Cuboid c = _grid.cell(0, 0, 0);
-            const math::Vec3 cellSize = d.size() / math::Vec3(_grid.resolution());
+            const math::Cuboid c = grid.cell(0, 0, 0);
+            const math::Vec3 cellSize = d.size() / math::Vec3(grid.resolution());
             affine = c.affineMatrix() * glm::scale(math::Mat4(1.0), 1.0 / cellSize) *
                      glm::translate(math::Mat4(1.0), -d.min);
         }
@@ -266,13 +326,13 @@ osg::BoundingBoxd DeformationNode::computeDeformedBound(const osg::BoundingBoxd&
             b.expandBy(local.corner(i) * _matrix);
         return b;
     }
-    const math::Box b = math::imageBounds(_grid, toMath(local));
+    const math::Box b = math::imageBounds(getGrid(), toMath(local));
     return b.isEmpty() ? osg::BoundingBoxd() : toOsg(b);
 }
 
 osg::Vec3d DeformationNode::deform(const osg::Vec3d& local) const
 {
-    return toOsg(_grid.evaluate(toMath(local)));
+    return toOsg(getGrid().evaluate(toMath(local)));
 }
 
 bool DeformationNode::computeLocalToWorldMatrix(osg::Matrix& matrix, osg::NodeVisitor*) const
