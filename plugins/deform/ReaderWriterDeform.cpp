@@ -42,6 +42,11 @@ public:
         supportsOption("DeformBake", "return the deformed scene baked into plain geometry");
         supportsOption("DeformSmooth[=CUBIC_BSPLINE|CATMULL_ROM|TRILINEAR]",
                        "a cubic grid (default of the bare option: the B-spline fit)");
+        supportsOption("DeformBorder=LINEAR|CLAMPED|ZERO",
+                       "ghost points of a cubic grid: linear extrapolation (default), the border "
+                       "points' displacements (Blender's lattices), none");
+        supportsOption("DeformStrength=<s>",
+                       "how much of the deformation applies, in [0, 1] (default 1)");
     }
 
     const char* className() const override { return "osgTrilinear deformation pseudo-loader"; }
@@ -76,6 +81,8 @@ public:
         math::IVec3 res = deform::defaultResolution(spec);
         std::string mode;
         math::Interpolation kind = math::Interpolation::Trilinear;
+        math::BorderRule rule = math::BorderRule::Linear;
+        double strength = 1.0;
         if (options)
         {
             std::istringstream tokens(options->getOptionString());
@@ -93,6 +100,18 @@ public:
                 else if (token == "DeformSmooth" || token.compare(0, 13, "DeformSmooth=") == 0)
                 {
                     s = deform::parseSmooth(token.size() > 13 ? token.substr(13) : "", kind);
+                    if (!s)
+                        return failure(fileName, s.message());
+                }
+                else if (token.compare(0, 13, "DeformBorder=") == 0)
+                {
+                    s = deform::parseBorderRule(token.substr(13), rule);
+                    if (!s)
+                        return failure(fileName, s.message());
+                }
+                else if (token.compare(0, 15, "DeformStrength=") == 0)
+                {
+                    s = deform::parseStrength(token.substr(15), strength);
                     if (!s)
                         return failure(fileName, s.message());
                 }
@@ -122,12 +141,13 @@ public:
                             math::Vec3(b.xMax(), b.yMax(), b.zMax()));
 
         math::Grid grid;
-        s = deform::makeGrid(spec, box, res, grid, kind);
+        s = deform::makeGrid(spec, box, res, grid, kind, rule);
         if (!s)
             return failure(fileName, s.message());
 
         osg::ref_ptr<osgTrilinear::DeformationGrid> node = new osgTrilinear::DeformationGrid;
         node->setGrid(grid);
+        node->setStrength(strength); // in [0, 1]: checked above
         if (mode == "HARDWARE")
             node->setEvaluationMode(osgTrilinear::DeformationNode::HARDWARE);
         node->setName(osgDB::getSimpleFileName(fileName));

@@ -117,7 +117,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "MaxCompositionResolution: 0 cells per axis is not in 1..1024"},
         BadFile{"settings-cap-negative.osgt", "MaxCompositionResolution: '-3' is not a cell count"},
         BadFile{"settings-cap-huge.osgb",
-                "MaxCompositionResolution: 4294967295 cells per axis is not in 1..1024"}),
+                "MaxCompositionResolution: 4294967295 cells per axis is not in 1..1024"},
+        // Strength outside [0, 1], border rules that do not exist or on a node without one.
+        BadFile{"strength-two.osgt", "Strength: 2 is not in [0, 1]"},
+        BadFile{"strength-nan.osgt", "Strength: a value is not finite"},
+        BadFile{"strength-negative.osgb", "Strength: -0.25 is not in [0, 1]"},
+        BadFile{"border-unknown.osgt", "unknown border rule 'MIRROR'"},
+        BadFile{"border-unknown.osgb", "unknown border rule 5 (expected 0 to 2)"},
+        BadFile{"border-on-transform.osgt", "a TrilinearTransform has no border rule"}),
     [](const ::testing::TestParamInfo<BadFile>& info)
     {
         std::string name = info.param.file;

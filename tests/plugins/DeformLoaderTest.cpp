@@ -305,9 +305,71 @@ TEST_F(DeformLoader, UnknownOptionMessageListsTheOptions)
     EXPECT_FALSE(
         osgDB::readRefNodeFile(perTest("deform_model.osgt") + ".twist(90).deform", options.get())
             .valid());
-    for (const char* option : {"DeformResolution=", "DeformMode=", "DeformBake", "DeformSmooth"})
+    for (const char* option : {"DeformResolution=", "DeformMode=", "DeformBake", "DeformSmooth",
+                               "DeformBorder=", "DeformStrength="})
         EXPECT_TRUE(notes.contains(option)) << option << ": " << notes.text();
     EXPECT_FALSE(notes.contains("twist(angle")) << "the kinds are not options: " << notes.text();
+}
+
+// DeformBorder and DeformStrength: the grid's border rule (the B-spline fit follows it: the
+// spline passes through the bend at the lattice under each rule) and the node's strength (the
+// map (1 - s) id + s f, against the same spec read at full strength).
+TEST_F(DeformLoader, BorderAndStrengthOptionsSetTheNode)
+{
+    const std::string spec = perTest("deform_model.osgt") + ".bend(120,x).deform";
+    const char* rules[3] = {"LINEAR", "CLAMPED", "ZERO"};
+    for (int r = 0; r < 3; ++r)
+    {
+        const std::string base =
+            std::string("DeformResolution=6,2,2 DeformSmooth DeformBorder=") + rules[r];
+        osg::ref_ptr<osgDB::Options> full = new osgDB::Options(base);
+        osg::ref_ptr<osgDB::Options> half = new osgDB::Options(base + " DeformStrength=0.25");
+        osg::ref_ptr<osg::Node> a = osgDB::readRefNodeFile(spec, full.get());
+        osg::ref_ptr<osg::Node> b = osgDB::readRefNodeFile(spec, half.get());
+        auto* ga = dynamic_cast<DeformationGrid*>(a.get());
+        auto* gb = dynamic_cast<DeformationGrid*>(b.get());
+        ASSERT_TRUE(ga && gb) << rules[r];
+        EXPECT_EQ(int(ga->getBorderRule()), r);
+        EXPECT_EQ(int(gb->getBorderRule()), r);
+        EXPECT_EQ(ga->getStrength(), 1.0);
+        EXPECT_EQ(gb->getStrength(), 0.25);
+        EXPECT_FALSE(ga->isLinear());
+        const osg::BoundingBoxd d = ga->getDomain();
+        // The fit: at every lattice point the grid is the analytic bend (sampled by the loader
+        // itself at the lattice of the same domain, so compare two rules' grids there: equal).
+        osg::ref_ptr<osgDB::Options> linear =
+            new osgDB::Options("DeformResolution=6,2,2 DeformSmooth=CATMULL_ROM");
+        osg::ref_ptr<osg::Node> c = osgDB::readRefNodeFile(spec, linear.get());
+        auto* samples = dynamic_cast<DeformationGrid*>(c.get()); // the samples themselves
+        ASSERT_TRUE(samples);
+        for (int k = 0; k <= 2; ++k)
+            for (int j = 0; j <= 2; ++j)
+                for (int i = 0; i <= 6; ++i)
+                {
+                    const osg::Vec3d q(d.xMin() + (d.xMax() - d.xMin()) * i / 6.0,
+                                       d.yMin() + (d.yMax() - d.yMin()) * j / 2.0,
+                                       d.zMin() + (d.zMax() - d.zMin()) * k / 2.0);
+                    EXPECT_LE((ga->deform(q) - samples->getControlPoint(i, j, k)).length(), 1e-9)
+                        << rules[r];
+                }
+        for (int n = 0; n <= 20; ++n)
+        {
+            const osg::Vec3d q(d.xMin() + (d.xMax() - d.xMin()) * (n / 10.0 - 0.5), d.center().y(),
+                               d.yMax());
+            const osg::Vec3d expected = q * 0.75 + ga->deform(q) * 0.25;
+            EXPECT_LE((gb->deform(q) - expected).length(), 1e-9) << rules[r];
+        }
+    }
+    for (const char* bad :
+         {"DeformBorder=MIRROR", "DeformBorder=", "DeformStrength=1.5", "DeformStrength=-0.1",
+          "DeformStrength=nan", "DeformStrength=0.5x", "DeformStrength="})
+    {
+        osg::ref_ptr<osgDB::Options> options = new osgDB::Options(bad);
+        NotifyCapture notes;
+        EXPECT_FALSE(osgDB::readRefNodeFile(spec, options.get()).valid()) << bad;
+        const std::string word = std::string(bad).substr(0, std::string(bad).find('='));
+        EXPECT_TRUE(notes.contains(word + " '")) << bad << ": " << notes.text();
+    }
 }
 
 TEST_F(DeformLoader, OptionsOfOtherReadersPassThrough)

@@ -164,8 +164,16 @@ inline ::testing::AssertionResult sameDeformation(const osgTrilinear::Deformatio
         return ::testing::AssertionFailure()
                << "composition cap differs: " << a->getMaxCompositionResolution() << " vs "
                << b->getMaxCompositionResolution();
-    const osgTrilinear::math::Grid& ga = a->getGrid();
-    const osgTrilinear::math::Grid& gb = b->getGrid();
+    if (a->getStrength() != b->getStrength())
+        return ::testing::AssertionFailure()
+               << "strength differs: " << a->getStrength() << " vs " << b->getStrength();
+    // The authored control points (the files hold them, not the strength's blend).
+    const osgTrilinear::math::Grid& ga = a->getControlGrid();
+    const osgTrilinear::math::Grid& gb = b->getControlGrid();
+    if (ga.borderRule() != gb.borderRule())
+        return ::testing::AssertionFailure()
+               << "border rule differs: " << osgTrilinear::math::borderRuleName(ga.borderRule())
+               << " vs " << osgTrilinear::math::borderRuleName(gb.borderRule());
     if (ga.resolution() != gb.resolution())
         return ::testing::AssertionFailure() << "resolution differs";
     if (ga.interpolation() != gb.interpolation())

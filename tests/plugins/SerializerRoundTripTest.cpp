@@ -50,6 +50,11 @@ osg::ref_ptr<osg::Node> transformWith(const std::string& property)
         t->setNormalMethod(DeformationNode::TANGENT_SPACE);
     else if (property == "CompositionSettings")
         setCompositionSettings(*t);
+    else if (property == "Strength")
+    {
+        t->setCorner(5, t->getCorner(5) + Odd);
+        t->setStrength(1.0 / 3.0);
+    }
     else if (property == "All")
     {
         t->setDomain(osg::BoundingBoxd(-1.0, -1.0, -1.0, 2.0, 3.0, 4.0));
@@ -97,6 +102,20 @@ osg::ref_ptr<osg::Node> gridWith(const std::string& property)
         g->setControlPoint(1, 1, 1, Odd);
         g->setInterpolation(DeformationGrid::CATMULL_ROM);
     }
+    else if (property == "BorderRule" || property == "Strength")
+    {
+        g->setResolution(3, 2, 2);
+        g->setControlPoint(1, 1, 1, Odd);
+        g->setControlPoint(0, 2, 0, Odd * 2.0);
+        g->setInterpolation(DeformationGrid::CUBIC_BSPLINE);
+        if (property == "BorderRule")
+            g->setBorderRule(DeformationGrid::CLAMPED);
+        else
+        {
+            g->setBorderRule(DeformationGrid::ZERO);
+            g->setStrength(0.1 + 1.0 / 7.0);
+        }
+    }
     else if (property == "BSplineOneCell") // written although the resolution is the default
         g->setInterpolation(DeformationGrid::CUBIC_BSPLINE);
     else if (property == "All")
@@ -142,11 +161,11 @@ std::vector<Case> allCases()
     for (const char* format : {"osgt", "osgb", "osgx"})
     {
         for (const char* p : {"Default", "Domain", "Corners", "EvaluationMode", "NormalMethod",
-                              "CompositionSettings", "All"})
+                              "CompositionSettings", "Strength", "All"})
             cases.push_back({"TrilinearTransform", p, format});
-        for (const char* p :
-             {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode", "NormalMethod",
-              "CompositionSettings", "CatmullRom", "BSplineOneCell", "All"})
+        for (const char* p : {"Default", "Domain", "Resolution", "ControlPoints", "EvaluationMode",
+                              "NormalMethod", "CompositionSettings", "CatmullRom", "BSplineOneCell",
+                              "BorderRule", "Strength", "All"})
             cases.push_back({"DeformationGrid", p, format});
     }
     return cases;
@@ -288,6 +307,33 @@ TEST(SerializerVersion, Version0FilesReadTheCompositionDefaults)
             EXPECT_TRUE(sameScene(expected.get(), back.get())) << file << notes.text();
             EXPECT_EQ(notes.text(), "") << file;
         }
+    }
+}
+
+// Files of version 1 (tests/data/plugins/v1/cubic-grid.*, a cubic B-spline grid with a
+// composition tolerance, written by the plugin of main d7a7ad1 before the border rule and the
+// strength existed) read with today's defaults: the linear ghost points and strength 1, and the
+// same map as before (the linear ghost rule's evaluation, from the points in the file).
+TEST(SerializerVersion, Version1FilesReadTheLinearBorderAndFullStrength)
+{
+    usePluginsOfThisBuild();
+    for (const char* ext : {"osgt", "osgb", "osgx"})
+    {
+        NotifyCapture notes;
+        const std::string file = dataDir() + "/v1/cubic-grid." + ext;
+        osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(file);
+        auto* grid = dynamic_cast<DeformationGrid*>(node.get());
+        ASSERT_TRUE(grid) << file << notes.text();
+        EXPECT_EQ(notes.text(), "") << file;
+        EXPECT_EQ(grid->getBorderRule(), DeformationGrid::LINEAR) << file;
+        EXPECT_EQ(grid->getStrength(), 1.0) << file;
+        EXPECT_EQ(grid->getInterpolation(), DeformationGrid::CUBIC_BSPLINE) << file;
+        EXPECT_EQ(grid->getCompositionTolerance(), 0.002) << file;
+        EXPECT_EQ(grid->getResolution(), osg::Vec3i(3, 2, 2)) << file;
+        // At a corner of the domain the B-spline with linear ghosts is the corner control point
+        // (the weights 1/6, 4/6, 1/6 on P[-1] = 2 P[0] - P[1], P[0], P[1] sum to P[0]).
+        const osg::Vec3d corner = grid->getControlPoint(0, 0, 0);
+        EXPECT_LE((grid->deform(osg::Vec3d(0, 0, 0)) - corner).length(), 1e-12) << file;
     }
 }
 

@@ -17,6 +17,7 @@
 // CustomDomains option asks for it; the nodekit's write callback asks for it in binary writes
 // (src/nodes/SaveCheck.cpp).
 
+#include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/DeformationNode>
 
 #include "SerializerUtil.h"
@@ -27,6 +28,7 @@
 namespace
 {
 
+using osgTrilinear::DeformationGrid;
 using osgTrilinear::DeformationNode;
 namespace ser = osgTrilinear::serializers;
 
@@ -163,6 +165,84 @@ bool writeMaxCompositionResolution(osgDB::OutputStream& os, const DeformationNod
     return true;
 }
 
+// Version 2: the strength of every deformation node (default 1) and the border rule of a
+// DeformationGrid's cubic ghost points (default LINEAR), each written only where not the default
+// (a file from before reads the defaults, today's behaviour).
+bool checkStrength(const DeformationNode& node)
+{
+    return node.getStrength() != 1.0;
+}
+
+bool readStrength(osgDB::InputStream& is, DeformationNode& node)
+{
+    const char* where = "DeformationNode::Strength";
+    double strength = 0.0;
+    if (ser::failedBefore(is) || !ser::readDouble(is, where, strength))
+        return false;
+    if (!(strength >= 0.0 && strength <= 1.0)) // NaN too
+        return ser::fail(is, where, ser::formatDouble(strength) + " is not in [0, 1]");
+    node.setStrength(strength);
+    return true;
+}
+
+bool writeStrength(osgDB::OutputStream& os, const DeformationNode& node)
+{
+    ser::writeDouble(os, node.getStrength());
+    os << std::endl;
+    return true;
+}
+
+const char* const BorderRuleNames[3] = {"LINEAR", "CLAMPED", "ZERO"};
+
+bool checkBorderRule(const DeformationNode& node)
+{
+    const auto* grid = dynamic_cast<const DeformationGrid*>(&node);
+    return grid && grid->getBorderRule() != DeformationGrid::LINEAR;
+}
+
+// ASCII/XML: the rule's name; binary: its integer. Only a DeformationGrid has one.
+bool readBorderRule(osgDB::InputStream& is, DeformationNode& node)
+{
+    const char* where = "DeformationGrid::BorderRule";
+    if (ser::failedBefore(is))
+        return false;
+    int rule = -1;
+    if (is.isBinary())
+        is >> rule;
+    else
+    {
+        std::string word;
+        is >> word;
+        for (int r = 0; r < 3; ++r)
+            if (word == BorderRuleNames[r])
+                rule = r;
+        if (rule < 0 && !ser::failedBefore(is))
+            return ser::fail(
+                is, where, "unknown border rule '" + word + "' (expected LINEAR, CLAMPED or ZERO)");
+    }
+    if (ser::failedBefore(is))
+        return false;
+    if (rule < DeformationGrid::LINEAR || rule > DeformationGrid::ZERO)
+        return ser::fail(is, where,
+                         "unknown border rule " + std::to_string(rule) + " (expected 0 to 2)");
+    auto* grid = dynamic_cast<DeformationGrid*>(&node);
+    if (!grid)
+        return ser::fail(is, where, std::string("a ") + node.className() + " has no border rule");
+    grid->setBorderRule(DeformationGrid::BorderRule(rule));
+    return true;
+}
+
+bool writeBorderRule(osgDB::OutputStream& os, const DeformationNode& node)
+{
+    const int rule = int(dynamic_cast<const DeformationGrid&>(node).getBorderRule());
+    if (os.isBinary())
+        os << rule;
+    else
+        os << BorderRuleNames[rule];
+    os << std::endl;
+    return true;
+}
+
 } // namespace
 
 REGISTER_CUSTOM_OBJECT_WRAPPER(osgTrilinear, osgTrilinear_DeformationNode, nullptr,
@@ -193,5 +273,13 @@ REGISTER_CUSTOM_OBJECT_WRAPPER2(osgTrilinear, osgTrilinear_DeformationNodeSettin
     wrapper->addSerializer(new ser::AddedUserSerializer<MyClass>(
                                "MaxCompositionResolution", &checkMaxCompositionResolution,
                                &readMaxCompositionResolution, &writeMaxCompositionResolution, 1),
+                           osgDB::BaseSerializer::RW_USER);
+    // Version 2 (issue 32), after the version-1 settings for the same reason.
+    wrapper->addSerializer(new ser::AddedUserSerializer<MyClass>("Strength", &checkStrength,
+                                                                 &readStrength, &writeStrength, 2),
+                           osgDB::BaseSerializer::RW_USER);
+    wrapper->addSerializer(new ser::AddedUserSerializer<MyClass>("BorderRule", &checkBorderRule,
+                                                                 &readBorderRule, &writeBorderRule,
+                                                                 2),
                            osgDB::BaseSerializer::RW_USER);
 }

@@ -4,7 +4,8 @@ write (osgTrilinearPluginsTest, in <build>/tests/plugins/roundtrip_*) and, for a
 anchors, from the committed samples tests/data/plugins/v0/attachment-{inline,nested}.*. Run once
 when the format changes:  python3 tests/data/plugins/make_bad_samples.py <build>/tests/plugins
 [out folder] (default: bad/ beside this script) [settings: only the composition settings
-samples, from the files of a build whose serializers write them]."""
+samples, from the files of a build whose serializers write them; strength: only the strength and
+border rule samples, likewise]."""
 import os
 import struct
 import sys
@@ -60,8 +61,34 @@ def settings_samples():
           replace_unique(settings_b, tolerance_b + cap_b, tolerance_b + b"\x01" + struct.pack("<I", 0xFFFFFFFF)))
 
 
+# The strength and the border rule (version 2): a strength past 1, NaN, a border rule that does
+# not exist (ASCII and binary: the strength's 8 bytes, the rule's int after its presence flag),
+# a border rule on a TrilinearTransform (which has none).
+def strength_samples():
+    grid_t = read("DeformationGrid_Strength.osgt")
+    strength_t = b"Strength 0.24285714285714285"
+    write("strength-two.osgt", replace_unique(grid_t, strength_t, b"Strength 2"))
+    write("strength-nan.osgt", replace_unique(grid_t, strength_t, b"Strength nan"))
+    write("border-unknown.osgt", replace_unique(grid_t, b"BorderRule ZERO", b"BorderRule MIRROR"))
+    transform_t = read("TrilinearTransform_Strength.osgt")
+    write("border-on-transform.osgt",
+          replace_unique(transform_t, b"  Strength 0.33333333333333331 \n",
+                         b"  Strength 0.33333333333333331 \n  BorderRule CLAMPED \n"))
+    grid_b = read("DeformationGrid_Strength.osgb")
+    strength_b = b"\x01" + struct.pack("<d", 0.1 + 1.0 / 7.0)
+    rule_b = b"\x01" + struct.pack("<i", 2)
+    write("strength-negative.osgb",
+          replace_unique(grid_b, strength_b + rule_b, b"\x01" + struct.pack("<d", -0.25) + rule_b))
+    write("border-unknown.osgb",
+          replace_unique(grid_b, strength_b + rule_b, strength_b + b"\x01" + struct.pack("<i", 5)))
+
+
 if len(sys.argv) > 3 and sys.argv[3] == "settings":
     settings_samples()
+    sys.exit(0)
+
+if len(sys.argv) > 3 and sys.argv[3] == "strength":
+    strength_samples()
     sys.exit(0)
 
 
@@ -228,4 +255,5 @@ at = keyed_t.index(b'"bend"', keyed_t.index(b"osgTrilinear::UpdateLattice"))
 write("pose-name-unterminated.osgt", keyed_t[: at + 4])
 
 settings_samples()
+strength_samples()
 print("wrote", len(os.listdir(out)), "samples into", out)
