@@ -104,6 +104,7 @@ gtest_discover_tests(osgTrilinearFoldReportGLTest DISCOVERY_TIMEOUT 60
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp
     nodes/PositionReadbackGLTest.cpp
+    nodes/BorderStrengthGLTest.cpp
     nodes/NormalMethodGLTest.cpp
     nodes/PickingGLTest.cpp
     nodes/FixedFunctionScene.h
