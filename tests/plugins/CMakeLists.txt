@@ -94,3 +94,23 @@ if(OSGTRILINEAR_BUILD_APPS AND NOT tool_preload)
     set_tests_properties(DocCommandLines PROPERTIES
         ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};DOC_CXX=${CMAKE_CXX_COMPILER}" TIMEOUT 300)
 endif()
+
+# Blender's Lattice modifier against the nodekit (issue 32): scripts/blender-lattice-export.py
+# run inside Blender on random lattices, the nodekit's bake against Blender's evaluated vertices.
+# Registered only where Blender is found at configure time, so that a machine without it has no
+# such test (rather than a skipped test counted as passing).
+find_program(OSGTRILINEAR_BLENDER blender)
+if(OSGTRILINEAR_BLENDER)
+    add_executable(osgTrilinearBlenderLatticeCompare ../blender/BlenderLatticeCompare.cpp)
+    target_link_libraries(osgTrilinearBlenderLatticeCompare PRIVATE osgTrilinear::osgTrilinear
+        osgTrilinear::Headless
+        osgTrilinearTestSupport)
+    add_dependencies(osgTrilinearBlenderLatticeCompare osgdb_serializers_osgtrilinear)
+    add_test(NAME BlenderLattice
+        COMMAND sh ${PROJECT_SOURCE_DIR}/tests/blender/run.sh ${OSGTRILINEAR_BLENDER}
+            ${PROJECT_SOURCE_DIR} $<TARGET_FILE:osgTrilinearBlenderLatticeCompare>
+            ${CMAKE_CURRENT_BINARY_DIR}/blender-lattice)
+    set_tests_properties(BlenderLattice PROPERTIES
+        ENVIRONMENT "${OSGTRILINEAR_GLTEST_ENV};OSGTRILINEAR_HEADLESS=osmesa;${plugin_test_env}"
+        TIMEOUT 300)
+endif()
