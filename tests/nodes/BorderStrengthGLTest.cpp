@@ -300,3 +300,72 @@ TEST(BorderStrengthGLTest, PictureMatchesTheBakedCopy)
             EXPECT_GT(other.fractionOverThreshold, 0.01);
         }
 }
+
+// A cubic grid with a border rule and a strength nested below another non-linear deformation:
+// the inner stage composes it (refined into trilinear cells within the composition tolerance,
+// DESIGN.md section 4); the GPU follows the nested bake within that tolerance, and the rule
+// moves the result by more than it (the same nesting under the linear rule is farther).
+TEST(BorderStrengthGLTest, NestedCubicGridKeepsItsRuleAndStrength)
+{
+    std::mt19937 rng(11);
+    for (int r = 1; r < 3; ++r)
+    {
+        osg::ref_ptr<DeformationGrid> outer =
+            randomGrid(rng, DeformationGrid::TRILINEAR, DeformationGrid::LINEAR, 1.0, 0.15);
+        osg::ref_ptr<DeformationGrid> inner =
+            randomGrid(rng, DeformationGrid::CATMULL_ROM, Rules[r], 0.8, 0.15);
+        const osg::BoundingBoxd d = inner->getDomain();
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+        for (int c = 0; c < 8; ++c)
+            v->push_back(osg::Vec3(d.corner(c)));
+        while (int(v->size()) < Side * Side)
+            v->push_back(osg::Vec3(d.xMin() + u(rng) * (d.xMax() - d.xMin()),
+                                   d.yMin() + u(rng) * (d.yMax() - d.yMin()),
+                                   d.zMin() + u(rng) * (d.zMax() - d.zMin())));
+        osg::ref_ptr<osg::Geometry> geometry = new osg::Geometry;
+        geometry->setVertexArray(v.get());
+        geometry->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, GLsizei(v->size())));
+        geometry->setCullingActive(false);
+        geometry->getOrCreateStateSet()->setAttributeAndModes(
+            testsupport::makeReadbackProgram(DeformationNode::PRECISE,
+                                             testsupport::ReadbackValue::Position, Side)
+                .get());
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(geometry.get());
+        inner->addChild(geode.get());
+        outer->addChild(inner.get());
+        osg::ref_ptr<osg::Image> image;
+        osg::ref_ptr<osg::Camera> camera = testsupport::makeReadbackCamera(image, Side);
+        camera->addChild(outer.get());
+        RenderOptions o;
+        o.width = 32;
+        o.height = 32;
+        osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(o);
+        ASSERT_TRUE(viewer->valid());
+        viewer->setSceneData(camera.get());
+        viewer->renderFrame();
+        viewer->renderFrame();
+
+        osg::ref_ptr<DeformationGrid> innerLinear = new DeformationGrid(*inner);
+        ASSERT_TRUE(innerLinear->setBorderRule(DeformationGrid::LINEAR));
+        const double diag = (d._max - d._min).length();
+        const float* data = reinterpret_cast<const float*>(image->data());
+        double worst = 0.0, ruleEffect = 0.0;
+        for (std::size_t i = 0; i < v->size(); ++i)
+        {
+            const osg::Vec3d q((*v)[i]);
+            const osg::Vec3d exact = outer->deform(inner->deform(q));
+            const osg::Vec3d got(data[4 * i], data[4 * i + 1], data[4 * i + 2]);
+            worst = std::max(worst, (got - exact).length() / diag);
+            ruleEffect = std::max(ruleEffect,
+                                  (outer->deform(innerLinear->deform(q)) - exact).length() / diag);
+        }
+        std::printf("nested catmull-rom %s at 0.8 below a trilinear grid: GPU vs exact %.3g of "
+                    "the diagonal (the linear rule would move it by %.3g)\n",
+                    RuleNames[r], worst, ruleEffect);
+        // The default composition tolerance: 1e-3 of the composed grid's size.
+        EXPECT_LE(worst, 2e-3);
+        EXPECT_GT(ruleEffect, 5.0 * worst);
+    }
+}
