@@ -12,6 +12,7 @@ add_executable(osgTrilinearMathTest
     math/ComposeTest.cpp
     math/InverseTest.cpp
     math/CubicTest.cpp
+    math/BorderRuleTest.cpp
     math/DeformationsTest.cpp
 )
 # The math core alone: a math test that needs OpenSceneGraph or the nodes fails to build.
@@ -27,6 +28,7 @@ add_executable(osgTrilinearNodesTest
     nodes/NonLinearBoundTest.cpp
     nodes/LatticeCageTest.cpp
     nodes/CubicNodeTest.cpp
+    nodes/BorderStrengthTest.cpp
     nodes/NodeApiTest.cpp
 )
 target_link_libraries(osgTrilinearNodesTest PRIVATE osgTrilinear::Lattice osgTrilinear::Attachment
@@ -102,6 +104,7 @@ gtest_discover_tests(osgTrilinearFoldReportGLTest DISCOVERY_TIMEOUT 60
 add_executable(osgTrilinearNodesGLTest
     nodes/DeformationGLTest.cpp
     nodes/PositionReadbackGLTest.cpp
+    nodes/BorderStrengthGLTest.cpp
     nodes/NormalMethodGLTest.cpp
     nodes/PickingGLTest.cpp
     nodes/FixedFunctionScene.h
