@@ -113,7 +113,7 @@ TEST(DifferentialGLTest, RandomGraphs)
     }
     unsigned int graphs = 0, frames = 0, paths = 0, deformed = 0, nested = 0, failures = 0;
     unsigned int attached = 0, paged = 0, pagerFrames = 0, twisted = 0, morphed = 0,
-                 shadowedTwisted = 0;
+                 shadowedTwisted = 0, controlled = 0;
     double worstSilhouette = 0.0, worstColour = 0.0;
     for (long seed = first;; ++seed)
     {
@@ -132,6 +132,7 @@ TEST(DifferentialGLTest, RandomGraphs)
         paged += r.pagedPaths;
         twisted += r.twistedPaths;
         morphed += r.morphedPaths;
+        controlled += r.controlledPaths;
         shadowedTwisted += r.shadowedTwistedPaths;
         pagerFrames += r.pagerFrames;
         worstSilhouette = std::max(worstSilhouette, r.worstSilhouette);
@@ -155,13 +156,15 @@ TEST(DifferentialGLTest, RandomGraphs)
                       << describe(shrunk) << "regression case: seed " << seed << ", frames "
                       << shrunk.frames << ", ops " << idList(shrunk);
     }
-    std::printf("[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
-                "oracle), %u paths drawn (%u deformed, %u nested, %u below an attachment, %u "
-                "below a morph-hosted UpdateAttachment, %u below a twist, %u of them shadowed, %u "
-                "through a PagedLOD; %u frames waited for the pager), %u failed; worst passing "
-                "silhouette %.4f, mean colour %.4f\n",
-                graphs, frames, paths, deformed, nested, attached, morphed, twisted,
-                shadowedTwisted, paged, pagerFrames, failures, worstSilhouette, worstColour);
+    std::printf(
+        "[differential] %u graphs, %u frames (each: GPU and CPU pictures against the "
+        "oracle), %u paths drawn (%u deformed, %u nested, %u below an attachment, %u "
+        "below a morph-hosted UpdateAttachment, %u below a twist, %u of them shadowed, %u below a "
+        "strength or border rule, %u "
+        "through a PagedLOD; %u frames waited for the pager), %u failed; worst passing "
+        "silhouette %.4f, mean colour %.4f\n",
+        graphs, frames, paths, deformed, nested, attached, morphed, twisted, shadowedTwisted,
+        controlled, paged, pagerFrames, failures, worstSilhouette, worstColour);
     EXPECT_EQ(failures, 0u);
     EXPECT_GT(deformed, 0u);
     EXPECT_GT(nested, 0u);
@@ -169,6 +172,7 @@ TEST(DifferentialGLTest, RandomGraphs)
     EXPECT_GT(paged, 0u);
     EXPECT_GT(morphed, 0u);
     EXPECT_GT(shadowedTwisted, 0u);
+    EXPECT_GT(controlled, 0u);
 }
 
 // The comparison sees an ignored edit: the edit reaches the oracle's graph but not the rendered

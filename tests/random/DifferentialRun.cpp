@@ -352,6 +352,7 @@ void runFrames(const Scenario& s, int oracleOnly, bool releaseAtEnd, bool bareVi
         r.pagedPaths += oracle.pagedPaths;
         r.twistedPaths += oracle.twistedPaths;
         r.morphedPaths += oracle.morphedPaths;
+        r.controlledPaths += oracle.controlledPaths;
         if (s.pass == Pass::ViewDependentShadowMap || s.pass == Pass::ShadowMap)
             r.shadowedTwistedPaths += oracle.twistedPaths;
         for (const char* which : {"gpu", "cpu"})

@@ -27,6 +27,7 @@ struct RunResult
     unsigned int paths = 0, deformedPaths = 0, nestedPaths = 0; ///< summed over frames
     unsigned int attachedPaths = 0, pagedPaths = 0;             ///< summed over frames
     unsigned int twistedPaths = 0, morphedPaths = 0;            ///< summed over frames
+    unsigned int controlledPaths = 0;                           ///< summed over frames
     unsigned int shadowedTwistedPaths = 0; ///< twisted paths drawn in a shadowed pass
     unsigned int opsRun = 0, opsRefused = 0;
     unsigned int pagerFrames = 0; ///< frames drawn while the pager loaded PagedLOD children

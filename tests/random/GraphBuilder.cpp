@@ -603,6 +603,17 @@ bool GraphBuilder::apply(const Op& op)
             it->second.host->pose(real(rng, 0.0, 6.0));
         return true;
     }
+    case OpType::SetStrength:
+    {
+        DeformationNode* d = dynamic_cast<DeformationNode*>(node(op.a));
+        std::mt19937 rng(op.seed);
+        return d && d->setStrength(rng() % 4 == 0 ? 1.0 : real(rng, 0.2, 1.0));
+    }
+    case OpType::SetBorderRule:
+    {
+        DeformationGrid* grid = dynamic_cast<DeformationGrid*>(node(op.a));
+        return grid && grid->setBorderRule(DeformationGrid::BorderRule(op.seed % 3));
+    }
     case OpType::CastsNoShadow:
     {
         osg::Node* n = node(op.a);

@@ -1,5 +1,6 @@
 #include "PathOracle.h"
 
+#include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/attachment/Attachment>
 #include <osgTrilinear/attachment/UpdateAttachment>
 #include <osgTrilinear/math/Grid>
@@ -150,6 +151,17 @@ struct PathWalker
         out.twistedPaths += std::any_of(path.begin(), path.end(),
                                         [](const osg::Node* n)
                                         { return n->getName().rfind("TwistGrid#", 0) == 0; });
+        out.controlledPaths += std::any_of(
+            path.begin(), path.end(),
+            [](const osg::Node* n)
+            {
+                const DeformationNode* d = dynamic_cast<const DeformationNode*>(n);
+                const osgTrilinear::DeformationGrid* g =
+                    dynamic_cast<const osgTrilinear::DeformationGrid*>(n);
+                return (d && d->getStrength() < 1.0) ||
+                       (g && g->getInterpolation() != osgTrilinear::DeformationGrid::TRILINEAR &&
+                        g->getBorderRule() != osgTrilinear::DeformationGrid::LINEAR);
+            });
         out.morphedPaths += std::any_of(
             path.begin(), path.end(),
             [](const osg::Node* n)

@@ -18,13 +18,14 @@ namespace randomgraph
 struct OracleGraph
 {
     osg::ref_ptr<osg::Group> root;
-    unsigned int paths = 0;         ///< root-to-drawable paths drawn
-    unsigned int deformedPaths = 0; ///< of those, paths below a non-linear deformation
-    unsigned int nestedPaths = 0;   ///< below two or more non-linear deformations
-    unsigned int attachedPaths = 0; ///< below an attachment
-    unsigned int pagedPaths = 0;    ///< through a PagedLOD
-    unsigned int twistedPaths = 0;  ///< below a twist grid (named "TwistGrid#...")
-    unsigned int morphedPaths = 0;  ///< below a grid an UpdateAttachment drives (a morph host)
+    unsigned int paths = 0;           ///< root-to-drawable paths drawn
+    unsigned int deformedPaths = 0;   ///< of those, paths below a non-linear deformation
+    unsigned int nestedPaths = 0;     ///< below two or more non-linear deformations
+    unsigned int attachedPaths = 0;   ///< below an attachment
+    unsigned int pagedPaths = 0;      ///< through a PagedLOD
+    unsigned int twistedPaths = 0;    ///< below a twist grid (named "TwistGrid#...")
+    unsigned int morphedPaths = 0;    ///< below a grid an UpdateAttachment drives (a morph host)
+    unsigned int controlledPaths = 0; ///< below a strength under 1 or a cubic grid's other rule
 };
 
 /** The oracle of the graph below root (Switch values and LOD ranges of 0 included, other LOD

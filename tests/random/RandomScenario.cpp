@@ -307,6 +307,29 @@ void addTwistedAndMorphed(Generator& g, std::uint32_t seed)
     std::swap(g.rng, extra);
 }
 
+// The deformer controls, from a stream of their own: each deformation gets a strength in about a
+// third of the scenarios, and a border rule likewise (a no-op on cuboids), at the build or at a
+// frame.
+void addControls(Generator& g, std::uint32_t seed)
+{
+    std::mt19937 extra(seed ^ 0xc2b2ae35u);
+    std::swap(g.rng, extra);
+    const std::vector<int> deformations = g.deformations;
+    for (int id : deformations)
+        for (OpType type : {OpType::SetStrength, OpType::SetBorderRule})
+        {
+            if (g.uniform(0, 2) != 0)
+                continue;
+            Op op;
+            op.type = type;
+            op.frame = g.uniform(0, 1) == 0 || g.s.frames < 2 ? -1 : g.uniform(1, g.s.frames - 1);
+            op.a = id;
+            op.seed = g.word();
+            g.add(op);
+        }
+    std::swap(g.rng, extra);
+}
+
 } // namespace
 
 Scenario generateScenario(std::uint32_t seed)
@@ -322,6 +345,7 @@ Scenario generateScenario(std::uint32_t seed)
     }
     addHostedAndPaged(g, seed);
     addTwistedAndMorphed(g, seed);
+    addControls(g, seed);
     std::mt19937 passes(seed ^ 0x9e3779b9u);
     const int pass = std::uniform_int_distribution<int>(0, 4)(passes);
     g.s.pass = pass == 2   ? Pass::ViewDependentShadowMap
@@ -380,6 +404,10 @@ const char* name(OpType t)
         return "Pose";
     case OpType::CastsNoShadow:
         return "CastsNoShadow";
+    case OpType::SetStrength:
+        return "SetStrength";
+    case OpType::SetBorderRule:
+        return "SetBorderRule";
     }
     return "?";
 }

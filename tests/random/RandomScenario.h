@@ -50,6 +50,8 @@ enum class OpType
     RemoveChild,     ///< b leaves one of its parents
     Toggle,          ///< a switch or LOD: one child's value flipped
     CastsNoShadow,   ///< a: a node whose mask loses (seed odd) or regains the shadow casting bit
+    SetStrength,     ///< a deformation: a strength in [0.2, 1] (one in four: 1) from seed
+    SetBorderRule,   ///< a grid: LINEAR, CLAMPED or ZERO ghost points from seed
     Pose, ///< an attachment: its host figure posed at a time drawn from seed, or its morph's
           ///< weights drawn from seed
 };
@@ -87,10 +89,11 @@ struct Scenario
 
 /** The scenario of a seed: 4 to 14 nodes, 3 to 8 frames of edits. Attachments and PagedLODs
  *  come from a second random stream of the seed, twist grids and morph-hosted attachments from
- *  a third, their operations after all others: the operations of the other kinds and their ids
- *  are those of the generator before them (the regression cases name operations by id). The
- *  pass comes from a fourth stream: two seeds in five plain, one in five through each shadow
- *  technique, one drawn to a texture. */
+ *  a third, the deformer controls (strengths, border rules) from a fourth, their operations
+ *  after all others: the operations of the other kinds and their ids are those of the generator
+ *  before them (the regression cases name operations by id). The pass comes from a stream of
+ *  its own: two seeds in five plain, one in five through each shadow technique, one drawn to a
+ *  texture. */
 Scenario generateScenario(std::uint32_t seed);
 
 /** The scenario with only the operations whose id is in keep. */
