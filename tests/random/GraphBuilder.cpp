@@ -385,27 +385,15 @@ osg::ref_ptr<osg::Node> GraphBuilder::makeAttachment(std::mt19937& rng, const os
 osg::ref_ptr<osg::Node> GraphBuilder::makeMorphAttachment(std::mt19937& rng, const osg::Vec3d& half,
                                                           Info& info)
 {
-    const int n = 8, m = 4;
-    auto plane = [&](const std::function<float(float, float)>& height)
+    // attachtest::makePlane(8, 4) (4 x 2 at z = 0) moved into the ball, heights added.
+    auto plane = [](const std::function<float(float, float)>& height)
     {
-        osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-        osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-        for (int j = 0; j <= m; ++j)
-            for (int i = 0; i <= n; ++i)
-            {
-                const float x = -0.25f + 0.5f * float(i) / n, y = -0.15f + 0.3f * float(j) / m;
-                v->push_back(osg::Vec3(x, y, -0.1f + height(x, y)));
-            }
-        osg::ref_ptr<osg::DrawElementsUInt> t = new osg::DrawElementsUInt(GL_TRIANGLES);
-        for (int j = 0; j < m; ++j)
-            for (int i = 0; i < n; ++i)
-            {
-                const unsigned int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-                for (unsigned int e : {a, b, d, a, d, c})
-                    t->push_back(e);
-            }
-        g->setVertexArray(v.get());
-        g->addPrimitiveSet(t.get());
+        osg::ref_ptr<osg::Geometry> g = attachtest::makePlane(8, 4);
+        for (osg::Vec3& p : *static_cast<osg::Vec3Array*>(g->getVertexArray()))
+        {
+            const float x = -0.25f + p.x() / 8.0f, y = -0.15f + p.y() * 0.15f;
+            p.set(x, y, -0.1f + height(x, y));
+        }
         return g;
     };
     const float k = float(real(rng, 4.0, 8.0)), tilt = float(real(rng, -0.5, 0.5));

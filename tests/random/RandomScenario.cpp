@@ -76,6 +76,40 @@ struct Generator
         add(op);
     }
 
+    // Operation type on node a at each frame after the first, in two of three frames or in one.
+    void atFrames(OpType type, int a, bool twoInThree)
+    {
+        for (int f = 1; f < s.frames; ++f)
+        {
+            const bool at = twoInThree ? uniform(0, 2) != 0 : uniform(0, 2) == 0;
+            if (!at)
+                continue;
+            Op op;
+            op.type = type;
+            op.frame = f;
+            op.a = a;
+            op.seed = word();
+            add(op);
+        }
+    }
+
+    // A node with a host of its own (an attachment) below the root or an inner node, over an
+    // inner node, a shared leaf or a leaf of its own, posed in two of three frames.
+    void addHosted(NodeKind kind)
+    {
+        const int parent = uniform(0, 2) == 0 ? -1 : pick(groups);
+        const int id = makeNode(kind);
+        link(parent, id);
+        const int what = uniform(0, 3);
+        if (what == 0)
+            link(id, pick(groups));
+        else if (what == 1)
+            link(id, pick(geodes));
+        else
+            link(id, makeNode(NodeKind::Geode));
+        atFrames(OpType::Pose, id, true);
+    }
+
     NodeKind randomGroupKind()
     {
         // Deformations are the subject: half of the inner nodes, grids the most.
@@ -186,26 +220,7 @@ void addHostedAndPaged(Generator& g, std::uint32_t seed)
     const bool attachment = g.uniform(0, 2) == 0, paged = g.uniform(0, 2) == 0;
     if (attachment)
     {
-        const int parent = g.uniform(0, 2) == 0 ? -1 : g.pick(g.groups);
-        const int id = g.makeNode(NodeKind::Attachment);
-        g.link(parent, id);
-        const int what = g.uniform(0, 3);
-        if (what == 0)
-            g.link(id, g.pick(g.groups));
-        else if (what == 1)
-            g.link(id, g.pick(g.geodes));
-        else
-            g.link(id, g.makeNode(NodeKind::Geode));
-        for (int f = 1; f < g.s.frames; ++f)
-            if (g.uniform(0, 2) != 0)
-            {
-                Op op;
-                op.type = OpType::Pose;
-                op.frame = f;
-                op.a = id;
-                op.seed = g.word();
-                g.add(op);
-            }
+        g.addHosted(NodeKind::Attachment);
     }
     if (paged)
     {
@@ -270,39 +285,11 @@ void addTwistedAndMorphed(Generator& g, std::uint32_t seed)
             op.seed = g.word();
             g.add(op);
         }
-        for (int f = 1; f < g.s.frames; ++f)
-            if (g.uniform(0, 2) == 0)
-            {
-                Op op;
-                op.type = OpType::Reshape;
-                op.frame = f;
-                op.a = id;
-                op.seed = g.word();
-                g.add(op);
-            }
+        g.atFrames(OpType::Reshape, id, false);
     }
     if (morph)
     {
-        const int parent = g.uniform(0, 2) == 0 ? -1 : g.pick(g.groups);
-        const int id = g.makeNode(NodeKind::MorphAttachment);
-        g.link(parent, id);
-        const int what = g.uniform(0, 3);
-        if (what == 0)
-            g.link(id, g.pick(g.groups));
-        else if (what == 1)
-            g.link(id, g.pick(g.geodes));
-        else
-            g.link(id, g.makeNode(NodeKind::Geode));
-        for (int f = 1; f < g.s.frames; ++f)
-            if (g.uniform(0, 2) != 0)
-            {
-                Op op;
-                op.type = OpType::Pose;
-                op.frame = f;
-                op.a = id;
-                op.seed = g.word();
-                g.add(op);
-            }
+        g.addHosted(NodeKind::MorphAttachment);
     }
     std::swap(g.rng, extra);
 }
