@@ -23,7 +23,7 @@ bool DeformationGrid::setResolution(int nx, int ny, int nz)
 
 osg::Vec3i DeformationGrid::getResolution() const
 {
-    const math::IVec3 r = _grid.resolution();
+    const math::IVec3 r = getControlGrid().resolution();
     return osg::Vec3i(r.x, r.y, r.z);
 }
 
@@ -42,15 +42,15 @@ osg::Vec3d DeformationGrid::getControlPoint(int i, int j, int k) const
 
 bool DeformationGrid::getControlPoint(int i, int j, int k, osg::Vec3d& point) const
 {
-    if (!_grid.isValidIndex(i, j, k))
+    if (!getControlGrid().isValidIndex(i, j, k))
     {
-        const math::IVec3 r = _grid.resolution();
+        const math::IVec3 r = getControlGrid().resolution();
         OSG_WARN << "osgTrilinear::" << className() << "::getControlPoint: point " << i << "," << j
                  << "," << k << " is outside the lattice (indices up to " << r.x << "," << r.y
                  << "," << r.z << ")" << std::endl;
         return false;
     }
-    point = toOsg(_grid.point(i, j, k));
+    point = toOsg(getControlGrid().point(i, j, k));
     return true;
 }
 
@@ -64,9 +64,9 @@ bool DeformationGrid::setControlPoints(const std::vector<osg::Vec3d>& points)
 
 std::vector<osg::Vec3d> DeformationGrid::getControlPoints() const
 {
-    std::vector<osg::Vec3d> pts(_grid.pointCount());
+    std::vector<osg::Vec3d> pts(getControlGrid().pointCount());
     for (std::size_t n = 0; n < pts.size(); ++n)
-        pts[n] = toOsg(_grid.points()[n]);
+        pts[n] = toOsg(getControlGrid().points()[n]);
     return pts;
 }
 
@@ -77,7 +77,7 @@ bool DeformationGrid::setInterpolation(Interpolation kind)
 
 DeformationGrid::Interpolation DeformationGrid::getInterpolation() const
 {
-    return Interpolation(int(_grid.interpolation()));
+    return Interpolation(int(getControlGrid().interpolation()));
 }
 
 bool DeformationGrid::setBorderRule(BorderRule rule)
@@ -87,7 +87,7 @@ bool DeformationGrid::setBorderRule(BorderRule rule)
 
 DeformationGrid::BorderRule DeformationGrid::getBorderRule() const
 {
-    return BorderRule(int(_grid.borderRule()));
+    return BorderRule(int(getControlGrid().borderRule()));
 }
 
 bool DeformationGrid::setDomain(const osg::BoundingBoxd& domain)

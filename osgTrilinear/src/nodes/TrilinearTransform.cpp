@@ -59,7 +59,7 @@ bool TrilinearTransform::getCorner(unsigned int i, osg::Vec3d& corner) const
                  << " is outside 0..7" << std::endl;
         return false;
     }
-    corner = toOsg(_grid.points()[i]);
+    corner = toOsg(getControlGrid().points()[i]);
     return true;
 }
 
@@ -79,7 +79,7 @@ bool TrilinearTransform::setCorners(const osg::Vec3d corners[8])
 void TrilinearTransform::getCorners(osg::Vec3d corners[8]) const
 {
     for (int i = 0; i < 8; ++i)
-        corners[i] = toOsg(_grid.points()[i]);
+        corners[i] = toOsg(getControlGrid().points()[i]);
 }
 
 bool TrilinearTransform::setDomain(const osg::BoundingBoxd& domain)
