@@ -28,7 +28,7 @@ target_link_libraries(osgtrilinear_bench_math PRIVATE osgTrilinear::osgTrilinear
 # Release and read the markdown table it prints.
 add_executable(osgtrilinear_bench_render osgtrilinear_bench_render.cpp
     render/FrameExperiment.cpp render/CullExperiment.cpp render/HelixScene.cpp
-    render/TwoCamerasExperiment.cpp)
+    render/TwoCamerasExperiment.cpp render/HiddenExperiment.cpp)
 target_include_directories(osgtrilinear_bench_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render)
 find_package(osgShadow REQUIRED)
 target_include_directories(osgtrilinear_bench_render SYSTEM PRIVATE ${OSGSHADOW_INCLUDE_DIR})
@@ -38,6 +38,10 @@ if(OSGTRILINEAR_BUILD_TESTS)
     # Only that it runs: a few frames of small scenes, exit status 0.
     add_test(NAME RenderBenchmarkSmoke COMMAND osgtrilinear_bench_render --quick --shadowed)
     set_tests_properties(RenderBenchmarkSmoke PROPERTIES TIMEOUT 120 LABELS benchmark
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
+    add_test(NAME RenderBenchmarkHiddenSmoke
+        COMMAND osgtrilinear_bench_render --quick --hidden 100 --memory 100)
+    set_tests_properties(RenderBenchmarkHiddenSmoke PROPERTIES TIMEOUT 120 LABELS benchmark
         ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan-mesa.supp")
 endif()
 

@@ -13,11 +13,16 @@
 //    again in a ViewDependentShadowMap scene lit by a directional sun.
 // 3. --two-cameras: the cull of the non-linear row of 2 by two cameras on two threads
 //    (CullThreadPerCameraDrawThreadPerContext) against one camera.
+// 4. --hidden N: the cull of the helix's rows M and GN with N more objects of the row's kind
+//    beside it, hidden by a Switch after they were seen (their paths kept for the grace
+//    period), against the helix alone. (Alone, or with --cull-only etc.)
+// 5. --memory N: resident memory per object of N objects under MatrixTransforms and under
+//    non-linear TrilinearTransforms below a grid, each kind in a process of its own.
 //
 // The experiments are in render/ (FrameExperiment.cpp, CullExperiment.cpp,
-// TwoCamerasExperiment.cpp; the helix scene of 2 and 3 in HelixScene.cpp), what the benchmarks
-// share in common/. Not a test: run it in Release. --quick (a few frames, small scenes) is what the
-// smoke test runs.
+// TwoCamerasExperiment.cpp, HiddenExperiment.cpp; the helix scene in HelixScene.cpp), what the
+// benchmarks share in common/. Not a test: run it in Release. --quick (a few frames, small scenes)
+// is what the smoke test runs.
 #include "RenderBenchmark.h"
 
 #include "BenchSupport.h"
@@ -40,6 +45,7 @@ int main(int argc, char** argv)
         "  [--rounds N]\n"
         "  [--frames N] [--spheres-grid NX NZ] [--sphere-tessellation RINGS SEGMENTS]\n"
         "  [--frame-size W H] [--helix N] [--cull-size W H] [--grace FRAMES] [--shadowed]\n"
+        "  [--hidden N [--hidden-frames N]] [--memory N]   (parts 4 and 5; only these when given)\n"
         "  [--variant KEY] [--warmup N]   (frame part: only that variant, e.g. under callgrind)\n"
         "  [--profile M|MU|GM|GL|GN]   (cull part: steady frames of one variant for\n"
         "                               valgrind --tool=callgrind --instr-atstart=no)");
@@ -76,6 +82,19 @@ int main(int argc, char** argv)
                 cfg.runTwoCameras = true;
                 return true;
             }
+            if (a == "--hidden" || a == "--memory")
+            {
+                // (Only the parts asked for, unless others are asked for too.)
+                if (!cfg.runHidden && !cfg.runMemory && !cfg.runTwoCameras)
+                    cfg.runFrame = cfg.runCull = false;
+                if (a == "--hidden")
+                    cfg.runHidden = true;
+                else
+                    cfg.runMemory = true;
+                return line.integer(a == "--hidden" ? cfg.hiddenCount : cfg.memoryCount);
+            }
+            if (a == "--hidden-frames")
+                return line.integer(cfg.hiddenFrames);
             if (a == "--rounds")
             {
                 const bool read = line.integer(cfg.frameRounds);
@@ -121,12 +140,16 @@ int main(int argc, char** argv)
     std::printf("# osgTrilinear rendering benchmark%s\n\n", cfg.quick ? " (--quick)" : "");
     std::printf("malloc: %s (set before the first frame).\n\n", benchsupport::MallocSettingsNote);
     bool ok = true;
+    if (cfg.runMemory) // (first: its processes are forked before this one makes a context)
+        ok = renderbench::runMemoryBenchmark(cfg) && ok;
     if (cfg.runFrame)
         ok = renderbench::runFrameBenchmark(cfg) && ok;
     if (cfg.runCull)
         ok = renderbench::runCullBenchmark(cfg) && ok;
     if (cfg.runTwoCameras)
         ok = renderbench::runTwoCamerasBenchmark(cfg) && ok;
+    if (cfg.runHidden)
+        ok = renderbench::runHiddenBenchmark(cfg) && ok;
     if (!ok)
     {
         std::fprintf(stderr, "error: some frames were not drawn\n");

@@ -1,6 +1,7 @@
 // The experiments of osgtrilinear_bench_render (see its main file): the frame time of a lit
 // scene (FrameExperiment.cpp), the cull time of a helix of small spheres (CullExperiment.cpp) and
-// that of two cameras culling the helix on two threads (TwoCamerasExperiment.cpp).
+// that of two cameras culling the helix on two threads (TwoCamerasExperiment.cpp), hidden paths
+// beside the helix and the memory per object (HiddenExperiment.cpp).
 #pragma once
 
 #include <string>
@@ -30,6 +31,13 @@ struct Config
     bool shadowed = false;
     /** The cull variant whose steady frames callgrind instruments (--profile KEY). */
     std::string profileVariant;
+    // Part 4 (--hidden N): N objects hidden by a Switch beside the visible helix.
+    bool runHidden = false;
+    int hiddenCount = 20000;
+    int hiddenFrames = 20; ///< per round (within the grace period)
+    // Part 5 (--memory N): resident memory of N objects, each kind in a process of its own.
+    bool runMemory = false;
+    int memoryCount = 22500;
 };
 
 /** Part 1: prints its tables; false when a frame was not drawn or the setup failed. */
@@ -37,6 +45,13 @@ bool runFrameBenchmark(const Config& cfg);
 
 /** Part 2: prints its tables; false when a frame was not drawn or the setup failed. */
 bool runCullBenchmark(const Config& cfg);
+
+/** Part 4 (--hidden N): prints its tables; false when a frame was not drawn or the setup failed. */
+bool runHiddenBenchmark(const Config& cfg);
+
+/** Part 5 (--memory N): forks a process per kind; false when one failed. Runs before any viewer
+ *  of this process. */
+bool runMemoryBenchmark(const Config& cfg);
 
 /** Part 3 (--two-cameras): prints its tables; false when a frame was not drawn, the setup failed
  *  or the viewer does not cull per camera. */

@@ -1,0 +1,264 @@
+// Parts 4 and 5 of osgtrilinear_bench_render: what hidden paths cost (--hidden N) and what a
+// deformed object holds in memory (--memory N).
+//
+// 4. The cull of the visible helix (non-linear TrilinearTransforms below the global grid, GN;
+//    MatrixTransforms, M, as the control) with N more objects of the same kind beside it under
+//    an osg::Switch that was on for two frames and is off since (their paths kept for the grace
+//    period), against the same helix without them: rounds alternate the two, the hidden objects
+//    added again for each round (and removed after it, so their paths go). The mean over the
+//    frames is compared (a sweep that visits hidden paths every few frames shows in the mean,
+//    not in the median).
+// 5. Resident memory (VmRSS) of a process holding N objects of one kind (M, GN) after its first
+//    frames, less the same process before the scene was made: each kind in a process of its own
+//    (forked before any GL context of this process exists).
+#include "RenderBenchmark.h"
+
+#include "HelixScene.h"
+
+#include "BenchSupport.h"
+#include "FrameTiming.h"
+
+#include <osgTrilinear/DeformationGrid>
+#include <osgTrilinear/Headless>
+#include <osgTrilinear/Statistics>
+#include <osgTrilinear/math/Deformations>
+
+#include <osg/Switch>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+#include <vector>
+
+namespace renderbench
+{
+
+namespace
+{
+
+using namespace benchsupport;
+
+double mean(const std::vector<double>& v)
+{
+    return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+}
+
+// count objects of the kind (GN: below a grid of their own, M: in a group) on the helix's
+// centres, repeated as needed.
+osg::ref_ptr<osg::Group> makeObjects(const HelixScene& helix, bool deformed, int count)
+{
+    HelixScene scene;
+    scene.sphere = helix.sphere;
+    for (int i = 0; i < count; ++i)
+        scene.centres.push_back(helix.centres[std::size_t(i) % helix.centres.size()]);
+    osg::ref_ptr<osg::Group> g;
+    if (deformed)
+    {
+        // The global grid of the helix (child GridN of its switch), copied: the same twist.
+        const auto* global =
+            dynamic_cast<const osgTrilinear::DeformationGrid*>(helix.sw->getChild(GridN));
+        osg::ref_ptr<osgTrilinear::DeformationGrid> grid = new osgTrilinear::DeformationGrid;
+        if (global)
+            grid->setGrid(global->getGrid());
+        scene.addTrilinearHelix(grid.get(), true);
+        g = grid;
+    }
+    else
+    {
+        g = new osg::Group;
+        scene.addMatrixHelix(g.get());
+    }
+    return g;
+}
+
+struct HiddenRow
+{
+    const char* key = "";
+    std::vector<double> without, with;
+    unsigned int cachedWith = 0, cachedAfter = 0;
+};
+
+bool measureHidden(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, const HelixScene& scene,
+                   HiddenRow& row, unsigned int child)
+{
+    const bool deformed = child == GridN;
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->setStateSet(scene.sw->getStateSet());
+    root->addChild(scene.sw->getChild(child));
+    viewer.setSceneData(root.get());
+    bool ok = true;
+    for (int i = 0; i < 3; ++i)
+        ok = renderTimed(viewer).ok && ok;
+    const int frames = cfg.quick ? 2 : cfg.hiddenFrames;
+    for (int round = 0; round < cfg.cullRounds; ++round)
+    {
+        for (int i = 0; i < frames; ++i)
+        {
+            const FrameSample s = renderTimed(viewer);
+            ok = s.ok && ok;
+            row.without.push_back(s.cullMs);
+        }
+        osg::ref_ptr<osg::Switch> hidden = new osg::Switch;
+        hidden->addChild(makeObjects(scene, deformed, cfg.hiddenCount).get());
+        root->addChild(hidden.get());
+        // Seen in two frames, hidden since: their paths are kept for the grace period.
+        ok = renderTimed(viewer).ok && ok;
+        ok = renderTimed(viewer).ok && ok;
+        hidden->setAllChildrenOff();
+        ok = renderTimed(viewer).ok && ok;
+        ok = renderTimed(viewer).ok && ok;
+        for (int i = 0; i < frames; ++i)
+        {
+            const FrameSample s = renderTimed(viewer);
+            ok = s.ok && ok;
+            row.with.push_back(s.cullMs);
+        }
+        row.cachedWith = osgTrilinear::getDeformationStatistics().cachedPaths;
+        // Out of the graph (and released): their paths go.
+        root->removeChild(hidden.get());
+        hidden = nullptr;
+        for (int i = 0; i < 10; ++i)
+            ok = renderTimed(viewer).ok && ok;
+        row.cachedAfter = osgTrilinear::getDeformationStatistics().cachedPaths;
+    }
+    return ok;
+}
+
+long residentKiB()
+{
+    FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f)
+        return -1;
+    char line[256];
+    long kib = -1;
+    while (std::fgets(line, sizeof line, f))
+        if (std::strncmp(line, "VmRSS:", 6) == 0)
+            kib = std::strtol(line + 6, nullptr, 10);
+    std::fclose(f);
+    return kib;
+}
+
+// In a child process: the resident growth (KiB) of a scene of count objects of the kind after
+// its first frames; -1 on failure.
+long residentGrowthInChild(const Config& cfg, bool deformed, int count)
+{
+    int fds[2];
+    if (pipe(fds) != 0)
+        return -1;
+    const pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0)
+    {
+        close(fds[0]);
+        long growth = -1;
+        {
+            Config small = cfg;
+            small.helixCount = 2500;
+            HelixScene scene = buildHelix(small);
+            osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
+                makeHelixViewer(small, scene, osgViewer::ViewerBase::SingleThreaded);
+            if (viewer)
+            {
+                // The viewer's own first frame (context, programs) before the baseline.
+                osg::ref_ptr<osg::Group> root = new osg::Group;
+                root->setStateSet(scene.sw->getStateSet());
+                viewer->setSceneData(root.get());
+                renderTimed(*viewer);
+                renderTimed(*viewer);
+                const long before = residentKiB();
+                root->addChild(makeObjects(scene, deformed, count).get());
+                bool ok = true;
+                for (int i = 0; i < 4; ++i)
+                    ok = renderTimed(*viewer).ok && ok;
+                const long after = residentKiB();
+                if (ok && before >= 0 && after >= 0)
+                    growth = after - before;
+            }
+        }
+        const ssize_t written = write(fds[1], &growth, sizeof growth);
+        (void)written;
+        close(fds[1]);
+        _exit(0); // (no teardown: the figure is taken)
+    }
+    close(fds[1]);
+    long growth = -1;
+    if (read(fds[0], &growth, sizeof growth) != ssize_t(sizeof growth))
+        growth = -1;
+    close(fds[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return growth;
+}
+
+} // namespace
+
+bool runMemoryBenchmark(const Config& cfg)
+{
+    const int count = cfg.quick ? 200 : cfg.memoryCount;
+    const long m = residentGrowthInChild(cfg, false, count);
+    const long gn = residentGrowthInChild(cfg, true, count);
+    std::printf("## 5. Resident memory per object\n\n");
+    std::printf("Scene: %d spheres of the helix's geometry (one shared), each under a "
+                "MatrixTransform (M) or under a non-linear TrilinearTransform below one global "
+                "grid (GN); each kind in a process of its own (forked): VmRSS after 4 frames "
+                "less VmRSS before the objects were added (the viewer's first frames drawn).\n\n",
+                count);
+    std::printf("| row | resident growth KiB | per object KiB |\n|---|---:|---:|\n");
+    std::printf("| M | %ld | %.3f |\n", m, double(m) / count);
+    std::printf("| GN | %ld | %.3f |\n", gn, double(gn) / count);
+    const double over = double(gn - m) / count;
+    std::printf("\n| memory figure | value | note |\n|---|---:|---|\n");
+    std::printf("| (GN - M) per object | %.3f KiB | goal <= 2 KiB: %s |\n\n", over,
+                m >= 0 && gn >= 0 && over <= 2.0 ? "met" : "NOT met");
+    return m >= 0 && gn >= 0;
+}
+
+bool runHiddenBenchmark(const Config& cfg)
+{
+    HelixScene scene = buildHelix(cfg);
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer =
+        makeHelixViewer(cfg, scene, osgViewer::ViewerBase::SingleThreaded);
+    if (!viewer)
+        return false;
+    HiddenRow rows[2];
+    rows[0].key = "M";
+    rows[1].key = "GN";
+    bool ok = true;
+    ok = measureHidden(cfg, *viewer, scene, rows[0], PlainM) && ok;
+    ok = measureHidden(cfg, *viewer, scene, rows[1], GridN) && ok;
+    const int frames = cfg.quick ? 2 : cfg.hiddenFrames;
+    std::printf("## 4. Hidden paths beside the visible helix\n\n");
+    std::printf("Scene: the helix of %d spheres (row M: MatrixTransforms; row GN: non-linear "
+                "TrilinearTransforms below the global grid), alone, then with %d more objects of "
+                "the same kind under an osg::Switch that was on for two frames and is off since "
+                "(grace period %u frames), %d rounds x %d frames each, alternating; the hidden "
+                "objects are made anew for each round and removed after it. Cull = osgViewer "
+                "camera stats, mean over the frames.\n\n",
+                cfg.helixCount, cfg.hiddenCount, osgTrilinear::getPathGraceFrames(), cfg.cullRounds,
+                frames);
+    std::printf("| row | mean cull ms alone | mean cull ms with %d hidden | median alone | "
+                "median with hidden | with / alone (mean) | cached paths with, after |\n",
+                cfg.hiddenCount);
+    std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+    for (const HiddenRow& r : rows)
+    {
+        const double alone = mean(r.without);
+        std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %u, %u |\n", r.key, alone,
+                    mean(r.with), median(r.without), median(r.with),
+                    alone > 0.0 ? mean(r.with) / alone : 0.0, r.cachedWith, r.cachedAfter);
+    }
+    const double gnAlone = mean(rows[1].without);
+    const double ratio = gnAlone > 0.0 ? mean(rows[1].with) / gnAlone : 0.0;
+    std::printf("\n| hidden figure | value | note |\n|---|---:|---|\n");
+    std::printf("| (GN) cull with %d hidden / alone | %.3f | goal <= 1.10: %s |\n\n",
+                cfg.hiddenCount, ratio, ratio > 0.0 && ratio <= 1.10 ? "met" : "NOT met");
+    releaseDefaultPrograms(*viewer);
+    return ok;
+}
+
+} // namespace renderbench
