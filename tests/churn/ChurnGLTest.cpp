@@ -438,8 +438,10 @@ TEST(ChurnGLTest, HiddenPathsComeBackWithinTheGracePeriodWithoutComposing)
     viewer->renderFrame();
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
 
-    // Hidden, then removed from the graph while hidden: gone within eight frames (its nodes are
-    // checked again every eighth frame), long before the grace period ends.
+    // Hidden, then removed from the graph while hidden (the test still holds its nodes): a
+    // hidden path is not looked at again before its grace period ends (it costs no frame
+    // anything), then it goes; a grace period of 12 frames here.
+    setPathGraceFrames(12);
     sw->setValue(0, true);
     viewer->renderFrame();
     viewer->renderFrame();
@@ -449,9 +451,10 @@ TEST(ChurnGLTest, HiddenPathsComeBackWithinTheGracePeriodWithoutComposing)
         viewer->renderFrame();
     sw->removeChild(nested.get());
     sw->insertChild(0, new osg::Group, false); // the cuboid keeps its place
-    for (int i = 0; i < 9; ++i)
+    for (int i = 0; i < 11; ++i)
         viewer->renderFrame();
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+    setPathGraceFrames(DefaultPathGraceFrames);
     sw->removeChild(0u);
     sw->insertChild(0, nested.get(), true);
     viewer->renderFrame();
@@ -464,4 +467,95 @@ TEST(ChurnGLTest, HiddenPathsComeBackWithinTheGracePeriodWithoutComposing)
     viewer->renderFrame();
     viewer->renderFrame();
     EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+
+    // Hidden, then released while hidden: its paths go with its nodes.
+    sw->insertChild(0, nested.get(), true);
+    viewer->renderFrame();
+    viewer->renderFrame();
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, 3u);
+    sw->setValue(0, false);
+    for (int i = 0; i < 3; ++i)
+        viewer->renderFrame();
+    sw->removeChild(nested.get());
+    nested = nullptr;
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 1u);
+}
+
+// Issue 31, point 4: a frame's cost follows what it draws. Many paths hidden by a Switch are
+// looked at by the frames' sweeps twice (in the first frame that misses them, and when their
+// grace period ends), not in the frames between; within the grace period they are kept (and
+// come back with no composition), after it they go.
+TEST(ChurnGLTest, HiddenPathsCostTheSweepsNothingUntilTheirGraceEnds)
+{
+    RenderOptions options;
+    options.width = options.height = 16;
+    options.captureColor = false;
+    osg::ref_ptr<HeadlessViewer> viewer = new HeadlessViewer(options);
+    ASSERT_TRUE(viewer->valid());
+    const unsigned int grace = 30;
+    setPathGraceFrames(grace);
+    osg::ref_ptr<osg::Switch> sw = new osg::Switch;
+    osg::ref_ptr<osg::Group> hidden = new osg::Group;
+    const unsigned int scenes = 20; // 2 paths each
+    for (unsigned int i = 0; i < scenes; ++i)
+        hidden->addChild(nestedScene().get());
+    sw->addChild(hidden.get(), false);
+    sw->addChild(nestedScene().get()); // always on: 2 paths culled in every frame
+    viewer->setSceneData(sw.get());
+    viewer->renderFrame();
+    viewer->renderFrame();
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, 2u);
+
+    // What the sweeps look at over 10 frames of the visible paths alone.
+    resetDeformationStatistics();
+    for (int i = 0; i < 10; ++i)
+        viewer->renderFrame();
+    const unsigned int visibleOnly = getDeformationStatistics().sweptPaths;
+
+    // Seen in two frames, then hidden: after the sweep of the frame that first misses them,
+    // 10 frames in which the hidden paths cost the sweeps nothing.
+    sw->setValue(0, true);
+    viewer->renderFrame();
+    viewer->renderFrame();
+    const unsigned int all = 2 * scenes + 2;
+    ASSERT_EQ(getDeformationStatistics().cachedPaths, all);
+    sw->setValue(0, false);
+    viewer->renderFrame();
+    viewer->renderFrame();
+    viewer->renderFrame();
+    resetDeformationStatistics();
+    for (int i = 0; i < 10; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().sweptPaths, visibleOnly);
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, all);
+
+    // To the end of the grace period (frames missed, those before the one that begins: 13 so
+    // far): kept; shown again in the last frame of it, nothing composes.
+    for (unsigned int i = 13; i < grace; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, all);
+    sw->setValue(0, true);
+    resetDeformationStatistics();
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().compositions, 0u);
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, all);
+
+    // Hidden once more, beyond the grace period: gone (their memory with them), and looked at
+    // once more in all, when they went.
+    viewer->renderFrame();
+    sw->setValue(0, false);
+    for (unsigned int i = 0; i < grace + 1; ++i)
+        viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, all);
+    resetDeformationStatistics();
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, 2u);
+    EXPECT_GE(getDeformationStatistics().sweptPaths, 2 * scenes);
+    // Shown again: composed again.
+    sw->setValue(0, true);
+    resetDeformationStatistics();
+    viewer->renderFrame();
+    EXPECT_EQ(getDeformationStatistics().compositions, scenes);
+    EXPECT_EQ(getDeformationStatistics().cachedPaths, all);
+    setPathGraceFrames(DefaultPathGraceFrames);
 }

@@ -18,6 +18,7 @@ std::atomic<unsigned int> g_capped{0};
 std::atomic<double> g_largestError{0.0};
 std::atomic<int> g_views{0};
 std::atomic<unsigned int> g_folds{0};
+std::atomic<unsigned int> g_swept{0};
 
 } // namespace
 
@@ -55,6 +56,11 @@ void countPaths(int delta)
     g_paths += delta;
 }
 
+void countSweptPaths(unsigned int n)
+{
+    g_swept.fetch_add(n, std::memory_order_relaxed);
+}
+
 void countViews(int delta)
 {
     g_views += delta;
@@ -72,6 +78,7 @@ DeformationStatistics getDeformationStatistics()
     s.cachedPaths = static_cast<unsigned int>(std::max(0, g_paths.load()));
     s.cachedViews = static_cast<unsigned int>(std::max(0, g_views.load()));
     s.foldedLattices = g_folds.load();
+    s.sweptPaths = g_swept.load();
     return s;
 }
 
@@ -82,6 +89,7 @@ void resetDeformationStatistics()
     g_capped = 0;
     g_largestError = 0.0;
     g_folds = 0;
+    g_swept = 0;
 }
 
 } // namespace osgTrilinear

@@ -14,6 +14,8 @@ void countUpload();
 void countFold();
 /** Paths kept by every deformation's cache: +1 when one is made, -1 when one is dropped. */
 void countPaths(int delta);
+/** Paths a frame's sweep looked at. */
+void countSweptPaths(unsigned int n);
 /** Per-view states kept on outermost paths: +1 made, -1 dropped. */
 void countViews(int delta);
 

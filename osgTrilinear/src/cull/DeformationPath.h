@@ -277,8 +277,8 @@ public:
     }
     void markStageChecked(const FrameMark& frame) { _stageChecked = frame; }
 
-    // When a cull last reached the path, and the check of its nodes in the graph for that
-    // sighting (a hidden path is checked when it is first missed, then every eighth frame).
+    // When a cull last reached the path, and whether its nodes were checked to be in the graph
+    // since (a hidden path is checked once, in the first frame that misses it).
     const FrameMark& lastSeen() const { return _lastSeen; }
     void markSeen(const FrameMark& frame) { _lastSeen = frame; }
     /** Whether its nodes were checked to be in the graph since it was last seen. */
@@ -287,13 +287,7 @@ public:
         return _graphCheckedFor.counter == _lastSeen.counter &&
                _graphCheckedFor.frame == _lastSeen.frame;
     }
-    /** The frame (of the viewer that last saw it) of that check. */
-    unsigned int graphCheckedAt() const { return _graphCheckedAt; }
-    void markGraphChecked(unsigned int frame)
-    {
-        _graphCheckedFor = _lastSeen;
-        _graphCheckedAt = frame;
-    }
+    void markGraphChecked() { _graphCheckedFor = _lastSeen; }
 
     // The CPU path: the children deformed on the CPU, and the subgraph signature they were
     // baked for.
@@ -351,7 +345,6 @@ private:
     FrameMark _lastSeen;
     FrameMark _stageChecked{nullptr, ~0u}; ///< the frame a step last checked the inner stage in
     FrameMark _graphCheckedFor;
-    unsigned int _graphCheckedAt = 0;
 
     osg::ref_ptr<osg::Node> _baked;
     std::size_t _bakedSignature = 0;

@@ -93,7 +93,8 @@ struct KeepRule
     const PathRegistry& registry;
     FrameMark previous; ///< the starting viewer's frame before (none: nothing of it is kept)
     bool hasPrevious;
-    unsigned int graceFrames; ///< of the starting viewer, for paths (views get none)
+    unsigned int graceFrames;       ///< of the starting viewer, for paths (views get none)
+    mutable unsigned int swept = 0; ///< the paths looked at (DeformationStatistics::sweptPaths)
 
     /** Whether state last seen in seen was seen in the starting viewer's frame before. */
     bool seenBefore(const FrameMark& seen) const
@@ -118,8 +119,8 @@ struct KeepRule
     }
 
     /** Whether a path goes: unseen past its grace, or its nodes no longer in the graph (checked
-     *  when it is first missed, a subgraph removed, then every eighth frame, what was hidden and
-     *  then removed). */
+     *  once per sighting, in the first frame that misses it: a subgraph removed goes at once;
+     *  a hidden one is not looked at again before its grace ends). */
     bool dropsPath(DeformationPath& p) const
     {
         const FrameMark& seen = p.lastSeen();
@@ -132,21 +133,18 @@ struct KeepRule
         // (unsigned: a frame count that went back reads as far in the past)
         if (previous.frame - seen.frame > graceFrames)
             return true;
-        const bool checkedForThis = p.graphCheckedForLastSighting();
-        if (checkedForThis && previous.frame - p.graphCheckedAt() < GraphCheckFrames)
+        if (p.graphCheckedForLastSighting())
             return false;
-        p.markGraphChecked(previous.frame);
+        p.markGraphChecked();
         return !inGraph(p.nodePath());
     }
 
-    /** The frame whose end makes a hidden path of the starting viewer due. */
+    /** The frame whose end makes a hidden path of the starting viewer due: the one it was first
+     *  missed in (its graph check), then the last of its grace. */
     unsigned int due(const DeformationPath& p) const
     {
-        const FrameMark& seen = p.lastSeen();
-        const bool checkedForThis = p.graphCheckedForLastSighting();
-        const unsigned int check =
-            checkedForThis ? p.graphCheckedAt() + GraphCheckFrames : seen.frame + 1;
-        return std::min(check, seen.frame + graceFrames + 1);
+        const unsigned int seen = p.lastSeen().frame;
+        return p.graphCheckedForLastSighting() ? seen + graceFrames + 1 : seen + 1;
     }
 
     /** Whether each node of the path is still a child of the one before it, and its root still
@@ -168,8 +166,6 @@ struct KeepRule
         // any more was taken out of its view (setSceneData() of another scene).
         return path.empty() || path[0]->getNumParents() > 0;
     }
-
-    static const unsigned int GraphCheckFrames = 8;
 };
 
 FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
@@ -408,6 +404,8 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     PathRegistry::Counter& c = r.counters[frame.counter];
     c.frame = frame.frame;
     c.generation = r.framesStarted;
+    if (keep.swept)
+        counters::countSweptPaths(keep.swept);
 }
 
 void PathCache::sweep(const KeepRule& keep, Entries& dropped)
@@ -420,6 +418,7 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
         if (!p.hasViews() && keep.seenBefore(p.lastSeen()))
             return;
     }
+    keep.swept += unsigned(_paths.size());
     for (auto it = _paths.begin(); it != _paths.end();)
     {
         DeformationPath& p = *it->second;
