@@ -66,11 +66,43 @@ struct PathRegistry
          *  path's grace). */
         std::map<unsigned int, std::vector<Filed>> due;
     };
-    std::unordered_set<PathCache*> caches;
     std::unordered_map<const void*, Counter> counters;
     unsigned int framesStarted = 0; ///< by all viewers
+    /** Caches destroyed while the lists above may name them: taken out of the lists when the
+     *  next frame begins (purge()), so that the lists name live caches only and a frame reads
+     *  no set of every cache. Empty in steady frames. */
+    std::unordered_set<PathCache*> gone;
 
-    bool holds(PathCache* cache) const { return caches.count(cache) != 0; }
+    /** Takes the caches destroyed since out of every list. */
+    void purge()
+    {
+        auto dead = [this](PathCache* c) { return gone.count(c) != 0; };
+        auto dropFrom = [&](std::vector<PathCache*>& list)
+        { list.erase(std::remove_if(list.begin(), list.end(), dead), list.end()); };
+        for (auto& counter : counters)
+        {
+            Counter& c = counter.second;
+            dropFrom(c.reached);
+            dropFrom(c.reachedBefore);
+            for (auto it = c.due.begin(); it != c.due.end();)
+            {
+                std::vector<Filed>& bucket = it->second;
+                bucket.erase(std::remove_if(bucket.begin(), bucket.end(),
+                                            [&](const Filed& f) { return dead(f.cache); }),
+                             bucket.end());
+                it = bucket.empty() ? c.due.erase(it) : std::next(it);
+            }
+        }
+        gone.clear();
+    }
+    /** A cache that is put into a list is alive: a cache made at the address of one destroyed
+     *  since is not taken out by purge(). */
+    void listed(PathCache* cache)
+    {
+        cache->_listed = true;
+        if (!gone.empty())
+            gone.erase(cache);
+    }
 };
 
 namespace
@@ -210,7 +242,8 @@ PathCache::~PathCache()
     decltype(_paths) paths;
     {
         const Lock scheduleLock(Registry::instance().cullMutex());
-        registry().caches.erase(this);
+        if (_listed)
+            registry().gone.insert(this);
         const Lock lock(_mutex);
         paths.swap(_paths);
         _last.reset();
@@ -231,11 +264,7 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
     }
     std::shared_ptr<DeformationPath>& p = _paths[PathKey{path, cullView}];
     if (!p)
-    {
-        if (_paths.size() == 1)
-            reached.madePaths.push_back(this);
         p = std::make_shared<DeformationPath>(path, cullView);
-    }
     if (newlyReached)
         reached.add(frame.counter, this);
     p->markSeen(frame);
@@ -266,7 +295,10 @@ void PathCache::file(ReachedCaches& reached)
         {
             PathRegistry::Counter& counter = r.counters[reached.counter];
             for (PathCache* c : reached.caches)
+            {
                 c->_filed = FrameMark{reached.counter, counter.frame};
+                r.listed(c);
+            }
             // (Most often the first list of the frame: taken over, its buffer given back.)
             std::vector<PathCache*>& list = counter.reached;
             if (list.empty())
@@ -278,13 +310,12 @@ void PathCache::file(ReachedCaches& reached)
         {
             PathRegistry::Counter& counter = r.counters[c.first];
             c.second->_filed = FrameMark{c.first, counter.frame};
+            r.listed(c.second);
             counter.reached.push_back(c.second);
         }
-        r.caches.insert(reached.madePaths.begin(), reached.madePaths.end());
     }
     reached.caches.clear();
     reached.ofOthers.clear();
-    reached.madePaths.clear();
 }
 
 unsigned int PathCache::touchedFrame(const void* counter) const
@@ -315,15 +346,15 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     if (known != r.counters.end() && known->second.frame == frame.frame)
         return;
     ++r.framesStarted;
+    if (!r.gone.empty())
+        r.purge();
     // A frame count that went back starts the viewer anew: what it reached goes.
     const bool hasPrevious = known != r.counters.end() && known->second.frame < frame.frame;
     const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
                         hasPrevious, getPathGraceFrames()};
-    // Sweeps a cache the registry still holds.
+    // (The lists name live caches only: purge().)
     auto visit = [&](PathCache* cache)
     {
-        if (!r.holds(cache))
-            return;
         const Lock lock(cache->_mutex);
         cache->sweep(keep, dropped);
     };
@@ -353,18 +384,15 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
             // Reached in the frame before: per-view state of views that did not reach them, and
             // their other paths (nothing goes of a quiet cache, see updateQuiet()).
             for (PathCache* cache : c.reached)
-                if (r.holds(cache) && !cache->_quiet.load(std::memory_order_relaxed))
+                if (!cache->_quiet.load(std::memory_order_relaxed))
                 {
                     const Lock lock(cache->_mutex);
                     cache->sweep(keep, dropped);
                 }
             // Reached in the frame before that, and not since: first missed; then filed by the
-            // frame they fall due in (a cache whose paths are gone has nothing due). Caches the
-            // registry holds only: a cache released since is not read.
+            // frame they fall due in (a cache whose paths are gone has nothing due).
             auto sweepMissed = [&](PathCache* cache, unsigned int reached)
             {
-                if (!r.holds(cache))
-                    return;
                 if (cache->_filed.counter == frame.counter && cache->_filed.frame != reached)
                     return; // reached since (filed with that frame): no need of its lock
                 const Lock lock(cache->_mutex);
@@ -374,7 +402,10 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
                 cache->sweep(keep, dropped);
                 const unsigned int due = cache->nextDue(keep);
                 if (due != ~0u)
+                {
                     c.due[due].push_back(PathRegistry::Filed{cache, touched});
+                    r.listed(cache);
+                }
             };
             for (PathCache* cache : c.reachedBefore)
                 sweepMissed(cache, c.reachedBeforeFrame);
@@ -434,9 +465,7 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
         p.dropViews([&keep](const FrameMark& seen) { return keep.dropsView(seen); });
         ++it;
     }
-    if (_paths.empty())
-        registry().caches.erase(this);
-    else
+    if (!_paths.empty())
         updateQuiet();
     // Viewers that were forgotten are forgotten here too.
     if (_touched.size() > 1)

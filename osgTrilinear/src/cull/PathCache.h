@@ -41,16 +41,14 @@ const void* viewKey(const osgUtil::CullVisitor& cv);
 struct KeepRule;
 class PathCache;
 
-/** The caches a thread's cull steps reached for the first time in a frame of their viewer, and
- *  those in which they made the first path: what the registry is told at the end of the
- *  thread's outermost cull step (PathCache::file()), so that no step takes the registry's lock
- *  under its own. */
+/** The caches a thread's cull steps reached for the first time in a frame of their viewer: what
+ *  the registry is told at the end of the thread's outermost cull step (PathCache::file()), so
+ *  that no step takes the registry's lock under its own. */
 struct ReachedCaches
 {
     const void* counter = nullptr; ///< the viewer of caches
     std::vector<PathCache*> caches;
     std::vector<std::pair<const void*, PathCache*>> ofOthers; ///< of other viewers (rare)
-    std::vector<PathCache*> madePaths;
 
     void add(const void* viewer, PathCache* cache)
     {
@@ -61,7 +59,7 @@ struct ReachedCaches
         else
             ofOthers.emplace_back(viewer, cache);
     }
-    bool empty() const { return caches.empty() && ofOthers.empty() && madePaths.empty(); }
+    bool empty() const { return caches.empty() && ofOthers.empty(); }
 };
 
 /**
@@ -182,6 +180,9 @@ private:
     /** The frame of a viewer the cache was last filed as reached in (file()): guarded by the
      *  registry's lock, so that the sweep tells a cache reached since without taking its lock. */
     FrameMark _filed;
+    /** Whether the registry's lists ever named the cache (guarded by the registry's lock): its
+     *  destructor then has it taken out of them. */
+    bool _listed = false;
 };
 
 } // namespace osgTrilinear
