@@ -28,6 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -45,6 +46,15 @@ using namespace benchsupport;
 double mean(const std::vector<double>& v)
 {
     return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+}
+
+// The mean without the slowest 5% of the frames (a frame the shared machine took the core from;
+// work done every few frames stays in it).
+double trimmedMean(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    v.resize(v.size() - v.size() / 20);
+    return mean(v);
 }
 
 // count objects of the kind (GN: below a grid of their own, M: in a group) on the helix's
@@ -124,6 +134,13 @@ bool measureHidden(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, cons
         for (int i = 0; i < 10; ++i)
             ok = renderTimed(viewer).ok && ok;
         row.cachedAfter = osgTrilinear::getDeformationStatistics().cachedPaths;
+    }
+    // Alone once more after the last round: each phase with hidden objects lies between two alone.
+    for (int i = 0; i < frames; ++i)
+    {
+        const FrameSample s = renderTimed(viewer);
+        ok = s.ok && ok;
+        row.without.push_back(s.cullMs);
     }
     return ok;
 }
@@ -238,22 +255,28 @@ bool runHiddenBenchmark(const Config& cfg)
                 "the same kind under an osg::Switch that was on for two frames and is off since "
                 "(grace period %u frames), %d rounds x %d frames each, alternating; the hidden "
                 "objects are made anew for each round and removed after it. Cull = osgViewer "
-                "camera stats, mean over the frames.\n\n",
+                "camera stats; mean: over the frames without the slowest 5%% (what the shared "
+                "machine took; "
+                "work done every few frames stays in it).\n\n",
                 cfg.helixCount, cfg.hiddenCount, osgTrilinear::getPathGraceFrames(), cfg.cullRounds,
                 frames);
-    std::printf("| row | mean cull ms alone | mean cull ms with %d hidden | median alone | "
-                "median with hidden | with / alone (mean) | cached paths with, after |\n",
+    std::printf("| row | mean cull ms alone | mean cull ms with %d hidden | with / alone (mean) | "
+                "median alone | median with | with / alone (median) | untrimmed mean alone, "
+                "with | cached paths with, after |\n",
                 cfg.hiddenCount);
-    std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const HiddenRow& r : rows)
     {
-        const double alone = mean(r.without);
-        std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %u, %u |\n", r.key, alone,
-                    mean(r.with), median(r.without), median(r.with),
-                    alone > 0.0 ? mean(r.with) / alone : 0.0, r.cachedWith, r.cachedAfter);
+        const double alone = trimmedMean(r.without);
+        const double medAlone = median(r.without);
+        std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f, %.3f | %u, %u |\n",
+                    r.key, alone, trimmedMean(r.with),
+                    alone > 0.0 ? trimmedMean(r.with) / alone : 0.0, medAlone, median(r.with),
+                    medAlone > 0.0 ? median(r.with) / medAlone : 0.0, mean(r.without), mean(r.with),
+                    r.cachedWith, r.cachedAfter);
     }
-    const double gnAlone = mean(rows[1].without);
-    const double ratio = gnAlone > 0.0 ? mean(rows[1].with) / gnAlone : 0.0;
+    const double gnAlone = trimmedMean(rows[1].without);
+    const double ratio = gnAlone > 0.0 ? trimmedMean(rows[1].with) / gnAlone : 0.0;
     std::printf("\n| hidden figure | value | note |\n|---|---:|---|\n");
     std::printf("| (GN) cull with %d hidden / alone | %.3f | goal <= 1.10: %s |\n\n",
                 cfg.hiddenCount, ratio, ratio > 0.0 && ratio <= 1.10 ? "met" : "NOT met");
