@@ -27,6 +27,7 @@
 #include <osg/MatrixTransform>
 #include <osg/PagedLOD>
 #include <osg/Viewport>
+#include <osgUtil/CullVisitor>
 
 #include <gtest/gtest.h>
 
@@ -359,3 +360,83 @@ TEST(PlacedNodesGLTest, NestedDeformationsPlaceThroughTheInnerStage)
 }
 
 } // namespace
+
+namespace
+{
+
+// Records the cull visitor's view points where it is culled.
+struct ViewPointProbe : public osg::NodeCallback
+{
+    osg::Vec3 viewPointLocal, reference, eyeLocal;
+    bool culled = false;
+
+    void operator()(osg::Node* node, osg::NodeVisitor* nv) override
+    {
+        if (osgUtil::CullVisitor* cv = nv->asCullVisitor())
+        {
+            viewPointLocal = cv->getViewPointLocal();
+            reference = cv->getReferenceViewPoint();
+            eyeLocal = cv->getEyeLocal();
+            culled = true;
+        }
+        traverse(node, nv);
+    }
+};
+
+} // namespace
+
+// Issue 31, point 2: below a non-linear deformation the cull sees the view point it would see
+// beside it (the undeformed eye, for OSG's LOD and paging distances of nodes the placement does
+// not handle), with the local origin pushed as model-view matrix: its eye is the domain's centre
+// and the reference view point is the view point through the translation to that centre (what
+// osg::Transform::ABSOLUTE_RF_INHERIT_VIEWPOINT gives).
+TEST(PlacedNodesGLTest, TheViewPointBelowADeformationIsTheOneBesideIt)
+{
+    osgTrilinear::RenderOptions options;
+    options.width = options.height = 32;
+    options.captureColor = false;
+    osg::ref_ptr<osgTrilinear::HeadlessViewer> viewer = new osgTrilinear::HeadlessViewer(options);
+    ASSERT_TRUE(viewer->valid());
+    const osg::BoundingBoxd box(1.0, -0.5, 0.25, 2.0, 0.5, 1.25);
+    osg::ref_ptr<osgTrilinear::TrilinearTransform> deformed = bentCuboid(box, 0.5);
+    ASSERT_FALSE(deformed->isLinear());
+    osg::ref_ptr<osg::Group> below = new osg::Group;
+    osg::ref_ptr<ViewPointProbe> probeBelow = new ViewPointProbe;
+    below->setCullCallback(probeBelow.get());
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(new osg::Geometry);
+    below->addChild(geode.get());
+    deformed->addChild(below.get());
+    osg::ref_ptr<osg::Group> beside = new osg::Group;
+    osg::ref_ptr<ViewPointProbe> probeBeside = new ViewPointProbe;
+    beside->setCullCallback(probeBeside.get());
+    beside->addChild(geode.get());
+    osg::ref_ptr<osg::MatrixTransform> carrier = new osg::MatrixTransform(turnedAround());
+    carrier->addChild(deformed.get());
+    carrier->addChild(beside.get());
+    // (Culled whatever their bounds: the probes are asked, not the pixels.)
+    carrier->setCullingActive(false);
+    deformed->setCullingActive(false);
+    below->setCullingActive(false);
+    beside->setCullingActive(false);
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->addChild(carrier.get());
+    viewer->setSceneData(root.get());
+    viewer->setViewMatrix(
+        osg::Matrixd::lookAt(osg::Vec3d(0.5, -6.0, 2.0), osg::Vec3d(0, 0, 0), osg::Vec3d(0, 0, 1)));
+    viewer->renderFrame();
+    ASSERT_TRUE(probeBelow->culled);
+    ASSERT_TRUE(probeBeside->culled);
+    // The eye in the carrier's frame, from the view and carrier matrices.
+    const osg::Vec3d eyeWorld(0.5, -6.0, 2.0);
+    const osg::Vec3d expected = eyeWorld * osg::Matrixd::inverse(turnedAround());
+    const osg::Vec3d origin = box.center();
+    const float tolerance = 1e-4f;
+    for (int i = 0; i < 3; ++i)
+    {
+        EXPECT_NEAR(probeBeside->viewPointLocal[i], expected[i], tolerance) << i;
+        EXPECT_NEAR(probeBelow->viewPointLocal[i], expected[i], tolerance) << i;
+        EXPECT_NEAR(probeBelow->reference[i], expected[i] - origin[i], tolerance) << i;
+        EXPECT_NEAR(probeBelow->eyeLocal[i], origin[i], tolerance) << i;
+    }
+}

@@ -109,6 +109,33 @@ DeformedSpace spaceBelow(const DeformationNode& node, const DeformationPath& ent
     return space;
 }
 
+// The view point stacks of the cull visitor (osg::CullStack's, protected), reached through a
+// class derived from it.
+struct ViewPointStacks : osgUtil::CullVisitor
+{
+    static void setBack(osgUtil::CullVisitor& cv, const osg::Vec3& reference,
+                        const osg::Vec3& viewPoint)
+    {
+        (cv.*(&ViewPointStacks::_referenceViewPoints)).back() = reference;
+        (cv.*(&ViewPointStacks::_viewPointStack)).back() = viewPoint;
+    }
+};
+
+// Pushes the translation to the local origin as the model-view matrix below, keeping the view
+// point (what ABSOLUTE_RF_INHERIT_VIEWPOINT does) without OSG's inversion of the model-view
+// matrix above: the cull stack keeps the local view point (the reference view point through
+// the inverse model-view matrix) for every matrix pushed, so the reference view point below is
+// that point through the translation.
+void pushLocalOrigin(osgUtil::CullVisitor& cv, osg::RefMatrix* toLocalOrigin,
+                     const math::Vec3& origin)
+{
+    const osg::Vec3d viewPoint(cv.getViewPointLocal());
+    cv.pushModelViewMatrix(toLocalOrigin, osg::Transform::ABSOLUTE_RF);
+    const osg::Vec3d o(origin.x, origin.y, origin.z);
+    const osg::Vec3 reference(viewPoint - o);
+    ViewPointStacks::setBack(cv, reference, osg::Vec3(osg::Vec3d(reference) + o));
+}
+
 unsigned int frameNumber(const osgUtil::CullVisitor& cv)
 {
     return cv.getFrameStamp() ? cv.getFrameStamp()->getFrameNumber() : 0;
@@ -192,7 +219,7 @@ void NonLinearImplementation::cull(DeformationNode& node, osgUtil::CullVisitor& 
     cv.pushStateSet(stateSet);
     // The view point below is the undeformed eye (OSG's LOD and paging distances of nodes the
     // placement below does not handle), the eye point the domain origin.
-    cv.pushModelViewMatrix(entry->toLocalOrigin(), osg::Transform::ABSOLUTE_RF_INHERIT_VIEWPOINT);
+    pushLocalOrigin(cv, entry->toLocalOrigin(), entry->domainOrigin());
     // Application programs below the outermost deformation draw with derived programs.
     osgUtil::StateGraph* programRoot = entry->isNested() ? nullptr : cv.getCurrentStateGraph();
     if (programRoot)
