@@ -64,7 +64,10 @@ for key in "${keys[@]}"; do
             n = $1; gsub(",", "", n); sum += n
         }
         END { printf "%.0f", sum }')
-    cull=$(callgrind_annotate "$work/cull.$key" | awk '/PROGRAM TOTALS/ { n = $1; gsub(",", "", n); print n; exit }')
+    # (Reads to the end: an awk that exits early fails the pipe, set -o pipefail, once
+    # callgrind_annotate writes more than a pipe holds.)
+    cull=$(callgrind_annotate "$work/cull.$key" |
+        awk '/PROGRAM TOTALS/ && !done { n = $1; gsub(",", "", n); print n; done = 1 }')
     awk -v k="$key" -v h="$host" -v c="$cull" -v f="$frames" -v o="$helix" \
         'BEGIN { printf "| %s | %.0f | %.0f |\n", k, h / f / o, c / f / o }'
 done
