@@ -240,12 +240,14 @@ std::size_t PathCache::PathHash::operator()(const PathKey& key) const
 PathCache::~PathCache()
 {
     decltype(_paths) paths;
+    std::shared_ptr<DeformationPath> first;
     {
         const Lock scheduleLock(Registry::instance().cullMutex());
         if (_listed)
             registry().gone.insert(this);
         const Lock lock(_mutex);
         paths.swap(_paths);
+        first.swap(_first);
         _last.reset();
     }
     // (The paths are released here, without the locks.)
@@ -262,7 +264,17 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
             reached.add(frame.counter, this);
         return _last;
     }
-    std::shared_ptr<DeformationPath>& p = _paths[PathKey{path, cullView}];
+    std::shared_ptr<DeformationPath>* found = nullptr;
+    if (_first && _first->cullView() == cullView && _first->nodePath() == path)
+        found = &_first;
+    else if (!_first && _paths.empty())
+    {
+        _first = std::make_shared<DeformationPath>(path, cullView);
+        found = &_first;
+    }
+    else
+        found = &_paths[PathKey{path, cullView}];
+    std::shared_ptr<DeformationPath>& p = *found;
     if (!p)
         p = std::make_shared<DeformationPath>(path, cullView);
     if (newlyReached)
@@ -329,12 +341,13 @@ unsigned int PathCache::touchedFrame(const void* counter) const
 unsigned int PathCache::nextDue(const KeepRule& keep) const
 {
     unsigned int due = ~0u;
-    for (const auto& p : _paths)
-    {
-        const FrameMark& seen = p.second->lastSeen();
-        if (seen.counter == keep.previous.counter && seen.frame != keep.previous.frame)
-            due = std::min(due, keep.due(*p.second));
-    }
+    forEach(
+        [&](const DeformationPath& p)
+        {
+            const FrameMark& seen = p.lastSeen();
+            if (seen.counter == keep.previous.counter && seen.frame != keep.previous.frame)
+                due = std::min(due, keep.due(p));
+        });
     return due;
 }
 
@@ -443,29 +456,28 @@ void PathCache::sweep(const KeepRule& keep, Entries& dropped)
 {
     // Most nodes have one path with no per-view state (nested paths): seen in the frame before,
     // nothing of it goes.
-    if (_paths.size() == 1)
+    if (_first && _paths.empty() && !_first->hasViews() && keep.seenBefore(_first->lastSeen()))
+        return;
+    // Whether the path goes (into dropped); else the state of the views (cull visitors) that did
+    // not push it in that frame goes.
+    auto drops = [&](std::shared_ptr<DeformationPath>& p)
     {
-        const DeformationPath& p = *_paths.begin()->second;
-        if (!p.hasViews() && keep.seenBefore(p.lastSeen()))
-            return;
-    }
-    keep.swept += unsigned(_paths.size());
-    for (auto it = _paths.begin(); it != _paths.end();)
-    {
-        DeformationPath& p = *it->second;
-        if (keep.dropsPath(p))
+        ++keep.swept;
+        if (keep.dropsPath(*p))
         {
-            if (_last == it->second)
+            if (_last == p)
                 _last.reset();
-            dropped.push_back(std::move(it->second));
-            it = _paths.erase(it);
-            continue;
+            dropped.push_back(std::move(p));
+            return true;
         }
-        // The state of views (cull visitors) that did not push the path in that frame.
-        p.dropViews([&keep](const FrameMark& seen) { return keep.dropsView(seen); });
-        ++it;
-    }
-    if (!_paths.empty())
+        p->dropViews([&keep](const FrameMark& seen) { return keep.dropsView(seen); });
+        return false;
+    };
+    if (_first)
+        drops(_first);
+    for (auto it = _paths.begin(); it != _paths.end();)
+        it = drops(it->second) ? _paths.erase(it) : std::next(it);
+    if (_first || !_paths.empty())
         updateQuiet();
     // Viewers that were forgotten are forgotten here too.
     if (_touched.size() > 1)

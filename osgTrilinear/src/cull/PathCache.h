@@ -66,13 +66,14 @@ struct ReachedCaches
  * The paths of one node, found by their node path, and the node's cull lock.
  *
  * A path that no cull traversal reached in a frame keeps its state for the grace period
- * (getPathGraceFrames()); its per-view state, and a path whose nodes left the graph, go when
- * the next frame's cull begins (beginFrame()). Every cache that holds paths is in a registry,
- * and each viewer's frames schedule the caches they have to look at: the caches reached in the
- * frame before and the one before that, and the hidden caches whose next check or end of grace
- * falls due. A frame's sweep costs what the culled paths cost plus the hidden ones that fall
- * due, never what all cached paths do. Frames are those of the viewer that last reached a path
- * (frameMarkOf()): viewers that count their frames each on their own do not drop each other's
+ * (getPathGraceFrames()); its per-view state, and a path whose nodes left the graph (checked
+ * once, in the first frame that misses it), go when the next frame's cull begins
+ * (beginFrame()). Each viewer's frames schedule the caches they have to look at: the caches
+ * reached in the frame before and the one before that, and the hidden caches whose grace ends.
+ * A frame's sweep costs what the culled paths cost plus the hidden ones whose grace ends, never
+ * what all cached paths do; the schedule's lists name live caches only (a cache destroyed is
+ * taken out of them when the next frame begins). Frames are those of the viewer that last reached a
+ * path (frameMarkOf()): viewers that count their frames each on their own do not drop each other's
  * paths, and what a viewer that stopped drawing reached goes after a few frames of the others.
  *
  * Locks (docs/ARCHITECTURE.md, "Threads and locks"): each cache has its own (mutex()), held by the
@@ -121,6 +122,8 @@ public:
 
     template <typename F> void forEach(F f) const
     {
+        if (_first)
+            f(*_first);
         for (const auto& p : _paths)
             f(*p.second);
     }
@@ -165,15 +168,19 @@ private:
      *  by the sweep without the lock, so that it passes most caches over. */
     void updateQuiet()
     {
-        const bool quiet = _paths.size() == 1 && !_paths.begin()->second->hasViews();
+        const bool quiet = _first && _paths.empty() && !_first->hasViews();
         if (_quiet.load(std::memory_order_relaxed) != quiet)
             _quiet.store(quiet, std::memory_order_relaxed);
     }
 
     mutable OpenThreads::Mutex _mutex;
     std::atomic<bool> _quiet{false};
+    /** The first path made while the cache held none: most nodes are reached by one path, kept
+     *  here without a hash table's entry (nor a second copy of its node path as a key). */
+    std::shared_ptr<DeformationPath> _first;
+    /** The other paths. */
     std::unordered_map<PathKey, std::shared_ptr<DeformationPath>, PathHash> _paths;
-    /** The path found last: most nodes are reached by one path, found again without a hash. */
+    /** The path found last, found again without a hash (nor a look at _first's path). */
     std::shared_ptr<DeformationPath> _last;
     /** The frame each viewer last reached the cache in (most caches know one viewer). */
     std::vector<FrameMark> _touched;
