@@ -25,6 +25,7 @@
 
 #include <osg/Switch>
 
+#include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +34,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <numeric>
+#include <string>
 #include <vector>
 
 namespace renderbench
@@ -145,6 +147,13 @@ bool measureHidden(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, cons
     return ok;
 }
 
+// The heap in use (malloc's arenas and its mmapped blocks), KiB.
+long heapKiB()
+{
+    const struct mallinfo2 m = mallinfo2();
+    return long((m.uordblks + m.hblkhd) / 1024);
+}
+
 long residentKiB()
 {
     FILE* f = std::fopen("/proc/self/status", "r");
@@ -159,20 +168,25 @@ long residentKiB()
     return kib;
 }
 
-// In a child process: the resident growth (KiB) of a scene of count objects of the kind after
-// its first frames; -1 on failure.
-long residentGrowthInChild(const Config& cfg, bool deformed, int count)
+struct Growth
 {
+    long resident = -1, heap = -1; ///< KiB
+};
+
+// In a child process: the resident and heap growth of a scene of count objects of the kind
+// after its first frames; -1 on failure.
+Growth growthInChild(const Config& cfg, bool deformed, int count)
+{
+    Growth growth;
     int fds[2];
     if (pipe(fds) != 0)
-        return -1;
+        return growth;
     const pid_t pid = fork();
     if (pid < 0)
-        return -1;
+        return growth;
     if (pid == 0)
     {
         close(fds[0]);
-        long growth = -1;
         {
             Config small = cfg;
             small.helixCount = 2500;
@@ -188,13 +202,17 @@ long residentGrowthInChild(const Config& cfg, bool deformed, int count)
                 renderTimed(*viewer);
                 renderTimed(*viewer);
                 const long before = residentKiB();
+                const long heapBefore = heapKiB();
                 root->addChild(makeObjects(scene, deformed, count).get());
                 bool ok = true;
                 for (int i = 0; i < 4; ++i)
                     ok = renderTimed(*viewer).ok && ok;
                 const long after = residentKiB();
                 if (ok && before >= 0 && after >= 0)
-                    growth = after - before;
+                {
+                    growth.resident = after - before;
+                    growth.heap = heapKiB() - heapBefore;
+                }
             }
         }
         const ssize_t written = write(fds[1], &growth, sizeof growth);
@@ -203,9 +221,8 @@ long residentGrowthInChild(const Config& cfg, bool deformed, int count)
         _exit(0); // (no teardown: the figure is taken)
     }
     close(fds[1]);
-    long growth = -1;
     if (read(fds[0], &growth, sizeof growth) != ssize_t(sizeof growth))
-        growth = -1;
+        growth = Growth();
     close(fds[0]);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -217,22 +234,43 @@ long residentGrowthInChild(const Config& cfg, bool deformed, int count)
 bool runMemoryBenchmark(const Config& cfg)
 {
     const int count = cfg.quick ? 200 : cfg.memoryCount;
-    const long m = residentGrowthInChild(cfg, false, count);
-    const long gn = residentGrowthInChild(cfg, true, count);
+    // Three processes of each kind in turn; the medians (resident memory varies from process to
+    // process by what the driver's threads hold at the moment it is read).
+    std::vector<double> resident[2], heap[2];
+    bool ok = true;
+    for (int run = 0; run < (cfg.quick ? 1 : 3); ++run)
+        for (int kind = 0; kind < 2; ++kind)
+        {
+            const Growth g = growthInChild(cfg, kind == 1, count);
+            ok = ok && g.resident >= 0 && g.heap >= 0;
+            resident[kind].push_back(double(g.resident));
+            heap[kind].push_back(double(g.heap));
+        }
     std::printf("## 5. Resident memory per object\n\n");
     std::printf("Scene: %d spheres of the helix's geometry (one shared), each under a "
                 "MatrixTransform (M) or under a non-linear TrilinearTransform below one global "
-                "grid (GN); each kind in a process of its own (forked): VmRSS after 4 frames "
-                "less VmRSS before the objects were added (the viewer's first frames drawn).\n\n",
-                count);
-    std::printf("| row | resident growth KiB | per object KiB |\n|---|---:|---:|\n");
-    std::printf("| M | %ld | %.3f |\n", m, double(m) / count);
-    std::printf("| GN | %ld | %.3f |\n", gn, double(gn) / count);
-    const double over = double(gn - m) / count;
+                "grid (GN); each kind in processes of its own (forked, %d of each, in turn): "
+                "VmRSS and the heap in use (mallinfo2) after 4 frames less before the objects "
+                "were added (the viewer's first frames drawn); medians.\n\n",
+                count, cfg.quick ? 1 : 3);
+    std::printf("| row | resident growth KiB (each process) | resident per object KiB | heap per "
+                "object KiB |\n|---|---|---:|---:|\n");
+    const char* keys[2] = {"M", "GN"};
+    for (int kind = 0; kind < 2; ++kind)
+    {
+        std::string each;
+        for (double r : resident[kind])
+            each += (each.empty() ? "" : ", ") + std::to_string(long(r));
+        std::printf("| %s | %s | %.3f | %.3f |\n", keys[kind], each.c_str(),
+                    median(resident[kind]) / count, median(heap[kind]) / count);
+    }
+    const double over = (median(resident[1]) - median(resident[0])) / count;
+    const double overHeap = (median(heap[1]) - median(heap[0])) / count;
     std::printf("\n| memory figure | value | note |\n|---|---:|---|\n");
-    std::printf("| (GN - M) per object | %.3f KiB | goal <= 2 KiB: %s |\n\n", over,
-                m >= 0 && gn >= 0 && over <= 2.0 ? "met" : "NOT met");
-    return m >= 0 && gn >= 0;
+    std::printf("| (GN - M) resident per object | %.3f KiB | goal <= 2 KiB: %s |\n", over,
+                ok && over <= 2.0 ? "met" : "NOT met");
+    std::printf("| (GN - M) heap per object | %.3f KiB | |\n\n", overHeap);
+    return ok;
 }
 
 bool runHiddenBenchmark(const Config& cfg)
