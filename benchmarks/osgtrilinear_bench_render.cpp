@@ -48,7 +48,9 @@ int main(int argc, char** argv)
         "  [--hidden N [--hidden-frames N]] [--memory N]   (parts 4 and 5; only these when given)\n"
         "  [--variant KEY] [--warmup N]   (frame part: only that variant, e.g. under callgrind)\n"
         "  [--profile M|MU|GM|GL|GN]   (cull part: steady frames of one variant for\n"
-        "                               valgrind --tool=callgrind --instr-atstart=no)");
+        "                               valgrind --tool=callgrind --instr-atstart=no;\n"
+        "                               with --hidden: M-alone|M-with|GN-alone|GN-with, the\n"
+        "                               frames of that phase of the first round)");
     const int status = line.parse(
         [&](const std::string& a)
         {

@@ -25,6 +25,8 @@
 
 #include <osg/Switch>
 
+#include <valgrind/callgrind.h>
+
 #include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -106,13 +108,25 @@ bool measureHidden(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, cons
     for (int i = 0; i < 3; ++i)
         ok = renderTimed(viewer).ok && ok;
     const int frames = cfg.quick ? 2 : cfg.hiddenFrames;
+    // --profile KEY-alone, KEY-with: the frames of the first round's phase, the only ones
+    // callgrind instruments (valgrind --tool=callgrind --instr-atstart=no).
+    const std::string key = row.key;
+    auto profiled = [&](const char* phase, int round)
+    { return round == 0 && cfg.profileVariant == key + "-" + phase; };
     for (int round = 0; round < cfg.cullRounds; ++round)
     {
+        if (profiled("alone", round))
+            CALLGRIND_START_INSTRUMENTATION;
         for (int i = 0; i < frames; ++i)
         {
             const FrameSample s = renderTimed(viewer);
             ok = s.ok && ok;
             row.without.push_back(s.cullMs);
+        }
+        if (profiled("alone", round))
+        {
+            CALLGRIND_STOP_INSTRUMENTATION;
+            std::printf("Profiled %d frames of %s alone\n\n", frames, row.key);
         }
         osg::ref_ptr<osg::Switch> hidden = new osg::Switch;
         hidden->addChild(makeObjects(scene, deformed, cfg.hiddenCount).get());
@@ -123,11 +137,19 @@ bool measureHidden(const Config& cfg, osgTrilinear::HeadlessViewer& viewer, cons
         hidden->setAllChildrenOff();
         ok = renderTimed(viewer).ok && ok;
         ok = renderTimed(viewer).ok && ok;
+        if (profiled("with", round))
+            CALLGRIND_START_INSTRUMENTATION;
         for (int i = 0; i < frames; ++i)
         {
             const FrameSample s = renderTimed(viewer);
             ok = s.ok && ok;
             row.with.push_back(s.cullMs);
+        }
+        if (profiled("with", round))
+        {
+            CALLGRIND_STOP_INSTRUMENTATION;
+            std::printf("Profiled %d frames of %s with %d hidden\n\n", frames, row.key,
+                        cfg.hiddenCount);
         }
         row.cachedWith = osgTrilinear::getDeformationStatistics().cachedPaths;
         // Out of the graph (and released): their paths go.
