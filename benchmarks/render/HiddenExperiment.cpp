@@ -306,8 +306,12 @@ bool runHiddenBenchmark(const Config& cfg)
     rows[0].key = "M";
     rows[1].key = "GN";
     bool ok = true;
-    ok = measureHidden(cfg, *viewer, scene, rows[0], PlainM) && ok;
-    ok = measureHidden(cfg, *viewer, scene, rows[1], GridN) && ok;
+    // (--profile of one row's phase: that row only.)
+    const std::string& profile = cfg.profileVariant;
+    if (profile.empty() || profile.compare(0, 2, "M-") == 0)
+        ok = measureHidden(cfg, *viewer, scene, rows[0], PlainM) && ok;
+    if (profile.empty() || profile.compare(0, 3, "GN-") == 0)
+        ok = measureHidden(cfg, *viewer, scene, rows[1], GridN) && ok;
     const int frames = cfg.quick ? 2 : cfg.hiddenFrames;
     std::printf("## 4. Hidden paths beside the visible helix\n\n");
     std::printf("Scene: the helix of %d spheres (row M: MatrixTransforms; row GN: non-linear "
