@@ -66,11 +66,43 @@ struct PathRegistry
          *  path's grace). */
         std::map<unsigned int, std::vector<Filed>> due;
     };
-    std::unordered_set<PathCache*> caches;
     std::unordered_map<const void*, Counter> counters;
     unsigned int framesStarted = 0; ///< by all viewers
+    /** Caches destroyed while the lists above may name them: taken out of the lists when the
+     *  next frame begins (purge()), so that the lists name live caches only and a frame reads
+     *  no set of every cache. Empty in steady frames. */
+    std::unordered_set<PathCache*> gone;
 
-    bool holds(PathCache* cache) const { return caches.count(cache) != 0; }
+    /** Takes the caches destroyed since out of every list. */
+    void purge()
+    {
+        auto dead = [this](PathCache* c) { return gone.count(c) != 0; };
+        auto dropFrom = [&](std::vector<PathCache*>& list)
+        { list.erase(std::remove_if(list.begin(), list.end(), dead), list.end()); };
+        for (auto& counter : counters)
+        {
+            Counter& c = counter.second;
+            dropFrom(c.reached);
+            dropFrom(c.reachedBefore);
+            for (auto it = c.due.begin(); it != c.due.end();)
+            {
+                std::vector<Filed>& bucket = it->second;
+                bucket.erase(std::remove_if(bucket.begin(), bucket.end(),
+                                            [&](const Filed& f) { return dead(f.cache); }),
+                             bucket.end());
+                it = bucket.empty() ? c.due.erase(it) : std::next(it);
+            }
+        }
+        gone.clear();
+    }
+    /** A cache that is put into a list is alive: a cache made at the address of one destroyed
+     *  since is not taken out by purge(). */
+    void listed(PathCache* cache)
+    {
+        cache->_listed = true;
+        if (!gone.empty())
+            gone.erase(cache);
+    }
 };
 
 namespace
@@ -93,7 +125,8 @@ struct KeepRule
     const PathRegistry& registry;
     FrameMark previous; ///< the starting viewer's frame before (none: nothing of it is kept)
     bool hasPrevious;
-    unsigned int graceFrames; ///< of the starting viewer, for paths (views get none)
+    unsigned int graceFrames;       ///< of the starting viewer, for paths (views get none)
+    mutable unsigned int swept = 0; ///< the paths looked at (DeformationStatistics::sweptPaths)
 
     /** Whether state last seen in seen was seen in the starting viewer's frame before. */
     bool seenBefore(const FrameMark& seen) const
@@ -118,8 +151,8 @@ struct KeepRule
     }
 
     /** Whether a path goes: unseen past its grace, or its nodes no longer in the graph (checked
-     *  when it is first missed, a subgraph removed, then every eighth frame, what was hidden and
-     *  then removed). */
+     *  once per sighting, in the first frame that misses it: a subgraph removed goes at once;
+     *  a hidden one is not looked at again before its grace ends). */
     bool dropsPath(DeformationPath& p) const
     {
         const FrameMark& seen = p.lastSeen();
@@ -132,21 +165,18 @@ struct KeepRule
         // (unsigned: a frame count that went back reads as far in the past)
         if (previous.frame - seen.frame > graceFrames)
             return true;
-        const bool checkedForThis = p.graphCheckedForLastSighting();
-        if (checkedForThis && previous.frame - p.graphCheckedAt() < GraphCheckFrames)
+        if (p.graphCheckedForLastSighting())
             return false;
-        p.markGraphChecked(previous.frame);
+        p.markGraphChecked();
         return !inGraph(p.nodePath());
     }
 
-    /** The frame whose end makes a hidden path of the starting viewer due. */
+    /** The frame whose end makes a hidden path of the starting viewer due: the one it was first
+     *  missed in (its graph check), then the last of its grace. */
     unsigned int due(const DeformationPath& p) const
     {
-        const FrameMark& seen = p.lastSeen();
-        const bool checkedForThis = p.graphCheckedForLastSighting();
-        const unsigned int check =
-            checkedForThis ? p.graphCheckedAt() + GraphCheckFrames : seen.frame + 1;
-        return std::min(check, seen.frame + graceFrames + 1);
+        const unsigned int seen = p.lastSeen().frame;
+        return p.graphCheckedForLastSighting() ? seen + graceFrames + 1 : seen + 1;
     }
 
     /** Whether each node of the path is still a child of the one before it, and its root still
@@ -168,8 +198,6 @@ struct KeepRule
         // any more was taken out of its view (setSceneData() of another scene).
         return path.empty() || path[0]->getNumParents() > 0;
     }
-
-    static const unsigned int GraphCheckFrames = 8;
 };
 
 FrameMark frameMarkOf(osgUtil::CullVisitor& cv)
@@ -212,11 +240,14 @@ std::size_t PathCache::PathHash::operator()(const PathKey& key) const
 PathCache::~PathCache()
 {
     decltype(_paths) paths;
+    std::shared_ptr<DeformationPath> first;
     {
         const Lock scheduleLock(Registry::instance().cullMutex());
-        registry().caches.erase(this);
+        if (_listed)
+            registry().gone.insert(this);
         const Lock lock(_mutex);
         paths.swap(_paths);
+        first.swap(_first);
         _last.reset();
     }
     // (The paths are released here, without the locks.)
@@ -233,13 +264,19 @@ std::shared_ptr<DeformationPath> PathCache::find(const osg::NodePath& path, cons
             reached.add(frame.counter, this);
         return _last;
     }
-    std::shared_ptr<DeformationPath>& p = _paths[PathKey{path, cullView}];
-    if (!p)
+    std::shared_ptr<DeformationPath>* found = nullptr;
+    if (_first && _first->cullView() == cullView && _first->nodePath() == path)
+        found = &_first;
+    else if (!_first && _paths.empty())
     {
-        if (_paths.size() == 1)
-            reached.madePaths.push_back(this);
-        p = std::make_shared<DeformationPath>(path, cullView);
+        _first = std::make_shared<DeformationPath>(path, cullView);
+        found = &_first;
     }
+    else
+        found = &_paths[PathKey{path, cullView}];
+    std::shared_ptr<DeformationPath>& p = *found;
+    if (!p)
+        p = std::make_shared<DeformationPath>(path, cullView);
     if (newlyReached)
         reached.add(frame.counter, this);
     p->markSeen(frame);
@@ -270,7 +307,10 @@ void PathCache::file(ReachedCaches& reached)
         {
             PathRegistry::Counter& counter = r.counters[reached.counter];
             for (PathCache* c : reached.caches)
+            {
                 c->_filed = FrameMark{reached.counter, counter.frame};
+                r.listed(c);
+            }
             // (Most often the first list of the frame: taken over, its buffer given back.)
             std::vector<PathCache*>& list = counter.reached;
             if (list.empty())
@@ -282,13 +322,12 @@ void PathCache::file(ReachedCaches& reached)
         {
             PathRegistry::Counter& counter = r.counters[c.first];
             c.second->_filed = FrameMark{c.first, counter.frame};
+            r.listed(c.second);
             counter.reached.push_back(c.second);
         }
-        r.caches.insert(reached.madePaths.begin(), reached.madePaths.end());
     }
     reached.caches.clear();
     reached.ofOthers.clear();
-    reached.madePaths.clear();
 }
 
 unsigned int PathCache::touchedFrame(const void* counter) const
@@ -302,12 +341,13 @@ unsigned int PathCache::touchedFrame(const void* counter) const
 unsigned int PathCache::nextDue(const KeepRule& keep) const
 {
     unsigned int due = ~0u;
-    for (const auto& p : _paths)
-    {
-        const FrameMark& seen = p.second->lastSeen();
-        if (seen.counter == keep.previous.counter && seen.frame != keep.previous.frame)
-            due = std::min(due, keep.due(*p.second));
-    }
+    forEach(
+        [&](const DeformationPath& p)
+        {
+            const FrameMark& seen = p.lastSeen();
+            if (seen.counter == keep.previous.counter && seen.frame != keep.previous.frame)
+                due = std::min(due, keep.due(p));
+        });
     return due;
 }
 
@@ -319,15 +359,15 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     if (known != r.counters.end() && known->second.frame == frame.frame)
         return;
     ++r.framesStarted;
+    if (!r.gone.empty())
+        r.purge();
     // A frame count that went back starts the viewer anew: what it reached goes.
     const bool hasPrevious = known != r.counters.end() && known->second.frame < frame.frame;
     const KeepRule keep{r, FrameMark{frame.counter, hasPrevious ? known->second.frame : 0},
                         hasPrevious, getPathGraceFrames()};
-    // Sweeps a cache the registry still holds.
+    // (The lists name live caches only: purge().)
     auto visit = [&](PathCache* cache)
     {
-        if (!r.holds(cache))
-            return;
         const Lock lock(cache->_mutex);
         cache->sweep(keep, dropped);
     };
@@ -357,18 +397,15 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
             // Reached in the frame before: per-view state of views that did not reach them, and
             // their other paths (nothing goes of a quiet cache, see updateQuiet()).
             for (PathCache* cache : c.reached)
-                if (r.holds(cache) && !cache->_quiet.load(std::memory_order_relaxed))
+                if (!cache->_quiet.load(std::memory_order_relaxed))
                 {
                     const Lock lock(cache->_mutex);
                     cache->sweep(keep, dropped);
                 }
             // Reached in the frame before that, and not since: first missed; then filed by the
-            // frame they fall due in (a cache whose paths are gone has nothing due). Caches the
-            // registry holds only: a cache released since is not read.
+            // frame they fall due in (a cache whose paths are gone has nothing due).
             auto sweepMissed = [&](PathCache* cache, unsigned int reached)
             {
-                if (!r.holds(cache))
-                    return;
                 if (cache->_filed.counter == frame.counter && cache->_filed.frame != reached)
                     return; // reached since (filed with that frame): no need of its lock
                 const Lock lock(cache->_mutex);
@@ -378,7 +415,10 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
                 cache->sweep(keep, dropped);
                 const unsigned int due = cache->nextDue(keep);
                 if (due != ~0u)
+                {
                     c.due[due].push_back(PathRegistry::Filed{cache, touched});
+                    r.listed(cache);
+                }
             };
             for (PathCache* cache : c.reachedBefore)
                 sweepMissed(cache, c.reachedBeforeFrame);
@@ -408,36 +448,36 @@ void PathCache::beginFrame(const FrameMark& frame, Entries& dropped)
     PathRegistry::Counter& c = r.counters[frame.counter];
     c.frame = frame.frame;
     c.generation = r.framesStarted;
+    if (keep.swept)
+        counters::countSweptPaths(keep.swept);
 }
 
 void PathCache::sweep(const KeepRule& keep, Entries& dropped)
 {
     // Most nodes have one path with no per-view state (nested paths): seen in the frame before,
     // nothing of it goes.
-    if (_paths.size() == 1)
+    if (_first && _paths.empty() && !_first->hasViews() && keep.seenBefore(_first->lastSeen()))
+        return;
+    // Whether the path goes (into dropped); else the state of the views (cull visitors) that did
+    // not push it in that frame goes.
+    auto drops = [&](std::shared_ptr<DeformationPath>& p)
     {
-        const DeformationPath& p = *_paths.begin()->second;
-        if (!p.hasViews() && keep.seenBefore(p.lastSeen()))
-            return;
-    }
-    for (auto it = _paths.begin(); it != _paths.end();)
-    {
-        DeformationPath& p = *it->second;
-        if (keep.dropsPath(p))
+        ++keep.swept;
+        if (keep.dropsPath(*p))
         {
-            if (_last == it->second)
+            if (_last == p)
                 _last.reset();
-            dropped.push_back(std::move(it->second));
-            it = _paths.erase(it);
-            continue;
+            dropped.push_back(std::move(p));
+            return true;
         }
-        // The state of views (cull visitors) that did not push the path in that frame.
-        p.dropViews([&keep](const FrameMark& seen) { return keep.dropsView(seen); });
-        ++it;
-    }
-    if (_paths.empty())
-        registry().caches.erase(this);
-    else
+        p->dropViews([&keep](const FrameMark& seen) { return keep.dropsView(seen); });
+        return false;
+    };
+    if (_first)
+        drops(_first);
+    for (auto it = _paths.begin(); it != _paths.end();)
+        it = drops(it->second) ? _paths.erase(it) : std::next(it);
+    if (_first || !_paths.empty())
         updateQuiet();
     // Viewers that were forgotten are forgotten here too.
     if (_touched.size() > 1)

@@ -41,16 +41,14 @@ const void* viewKey(const osgUtil::CullVisitor& cv);
 struct KeepRule;
 class PathCache;
 
-/** The caches a thread's cull steps reached for the first time in a frame of their viewer, and
- *  those in which they made the first path: what the registry is told at the end of the
- *  thread's outermost cull step (PathCache::file()), so that no step takes the registry's lock
- *  under its own. */
+/** The caches a thread's cull steps reached for the first time in a frame of their viewer: what
+ *  the registry is told at the end of the thread's outermost cull step (PathCache::file()), so
+ *  that no step takes the registry's lock under its own. */
 struct ReachedCaches
 {
     const void* counter = nullptr; ///< the viewer of caches
     std::vector<PathCache*> caches;
     std::vector<std::pair<const void*, PathCache*>> ofOthers; ///< of other viewers (rare)
-    std::vector<PathCache*> madePaths;
 
     void add(const void* viewer, PathCache* cache)
     {
@@ -61,20 +59,21 @@ struct ReachedCaches
         else
             ofOthers.emplace_back(viewer, cache);
     }
-    bool empty() const { return caches.empty() && ofOthers.empty() && madePaths.empty(); }
+    bool empty() const { return caches.empty() && ofOthers.empty(); }
 };
 
 /**
  * The paths of one node, found by their node path, and the node's cull lock.
  *
  * A path that no cull traversal reached in a frame keeps its state for the grace period
- * (getPathGraceFrames()); its per-view state, and a path whose nodes left the graph, go when
- * the next frame's cull begins (beginFrame()). Every cache that holds paths is in a registry,
- * and each viewer's frames schedule the caches they have to look at: the caches reached in the
- * frame before and the one before that, and the hidden caches whose next check or end of grace
- * falls due. A frame's sweep costs what the culled paths cost plus the hidden ones that fall
- * due, never what all cached paths do. Frames are those of the viewer that last reached a path
- * (frameMarkOf()): viewers that count their frames each on their own do not drop each other's
+ * (getPathGraceFrames()); its per-view state, and a path whose nodes left the graph (checked
+ * once, in the first frame that misses it), go when the next frame's cull begins
+ * (beginFrame()). Each viewer's frames schedule the caches they have to look at: the caches
+ * reached in the frame before and the one before that, and the hidden caches whose grace ends.
+ * A frame's sweep costs what the culled paths cost plus the hidden ones whose grace ends, never
+ * what all cached paths do; the schedule's lists name live caches only (a cache destroyed is
+ * taken out of them when the next frame begins). Frames are those of the viewer that last reached a
+ * path (frameMarkOf()): viewers that count their frames each on their own do not drop each other's
  * paths, and what a viewer that stopped drawing reached goes after a few frames of the others.
  *
  * Locks (docs/ARCHITECTURE.md, "Threads and locks"): each cache has its own (mutex()), held by the
@@ -123,6 +122,8 @@ public:
 
     template <typename F> void forEach(F f) const
     {
+        if (_first)
+            f(*_first);
         for (const auto& p : _paths)
             f(*p.second);
     }
@@ -167,21 +168,28 @@ private:
      *  by the sweep without the lock, so that it passes most caches over. */
     void updateQuiet()
     {
-        const bool quiet = _paths.size() == 1 && !_paths.begin()->second->hasViews();
+        const bool quiet = _first && _paths.empty() && !_first->hasViews();
         if (_quiet.load(std::memory_order_relaxed) != quiet)
             _quiet.store(quiet, std::memory_order_relaxed);
     }
 
     mutable OpenThreads::Mutex _mutex;
     std::atomic<bool> _quiet{false};
+    /** The first path made while the cache held none: most nodes are reached by one path, kept
+     *  here without a hash table's entry (nor a second copy of its node path as a key). */
+    std::shared_ptr<DeformationPath> _first;
+    /** The other paths. */
     std::unordered_map<PathKey, std::shared_ptr<DeformationPath>, PathHash> _paths;
-    /** The path found last: most nodes are reached by one path, found again without a hash. */
+    /** The path found last, found again without a hash (nor a look at _first's path). */
     std::shared_ptr<DeformationPath> _last;
     /** The frame each viewer last reached the cache in (most caches know one viewer). */
     std::vector<FrameMark> _touched;
     /** The frame of a viewer the cache was last filed as reached in (file()): guarded by the
      *  registry's lock, so that the sweep tells a cache reached since without taking its lock. */
     FrameMark _filed;
+    /** Whether the registry's lists ever named the cache (guarded by the registry's lock): its
+     *  destructor then has it taken out of them. */
+    bool _listed = false;
 };
 
 } // namespace osgTrilinear
