@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Benchmarks (Google Benchmark); not part of the tests. Build them in Release.
 
 # What the benchmark programs share (common/): the command line, the malloc settings, frame

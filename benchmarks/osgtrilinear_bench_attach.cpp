@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Cost per frame of updating attachments on an animated RigGeometry host (N = 1, 10, 100, 1000
 // anchors; one strip of N anchors, and N attachments of one anchor each), against the cost of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Throughput of the math core: one million points through a 16x16x16 grid against the same
 // points through a 4x4 matrix (the baseline a scene graph's transform node costs), and
 // composition of grids (control points composed per second). Prints the grid/matrix ratio.

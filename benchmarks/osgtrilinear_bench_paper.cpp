@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's experiments on this machine (llvmpipe), in one run:
 //
 // 1. The experiment table: the paper's three scenes, spheres (185 objects, 1.5M triangles),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // What an application's own program costs below a non-linear deformation, per frame and in the
 // first frame (derivation and compilation), on the headless renderer: the same mesh drawn

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Rendering benchmarks of the nodekit on the headless renderer (llvmpipe), in one run:
 //
 // 1. Frame time of a ~300k-triangle lit scene under linear transforms (MatrixTransform), under one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The per-frame cost of following the fixed-function state below a deformation: the signature
 // of a subgraph's StateSets that NonLinearImplementation takes at every cull of an outermost
 // deformation (FixedFunctionState.cpp, compiled in), against mirroring the defines again, for

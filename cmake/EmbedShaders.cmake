@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Embeds GLSL files into a C++ source as raw string literals, so that a program carries its
 # shaders and they stay reviewable as real files.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Generates the GL entry points of osgTrilinearGL (see osgTrilinear/headless/src/GLDispatch.cpp):
 # one exported function per GL entry point that libOSMesa defines, each a single indirect jump
 # through a slot that the headless backend fills (OSMesa's function or GLVND's). Reads the names

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # pkg-config files (one per library, as the CMake targets) and the Debian package.
 #
 # The .pc files find their prefix from their own folder (${pcfiledir}), so that a relocated

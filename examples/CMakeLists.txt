@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 add_subdirectory(osgtrilinear_points)
 add_subdirectory(osgtrilinear_figure1)
 add_subdirectory(osgtrilinear_normals)

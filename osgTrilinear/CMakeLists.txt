@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # What every library of the nodekit shares: its version, hidden symbols but the exported ones,
 # an install rpath that finds the other libraries of the nodekit beside it, and C++17 for its
 # users too (the public headers use std::optional and the like).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The osgDB plugins: the serializers of the nodes (osgdb_serializers_osgtrilinear, for .osgt,
 # .osgb and .osgx) and the .deform pseudo-loader (osgdb_deform).
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # osgTrilinear - trilinear deformations for OpenSceneGraph.
 """Writes a Blender mesh's Lattice modifier as an osgTrilinear DeformationGrid in .osgt.
 

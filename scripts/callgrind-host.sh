@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The host's instructions per object and frame of the cull benchmark's rows, counted by callgrind
 # (deterministic, unlike wall clock on a shared machine): the steady frames of one row of
 # osgtrilinear_bench_render's part 2 (the helix of small spheres), instrumented alone.
@@ -27,7 +28,7 @@ while (($#)); do
     --helix) helix="$2"; shift 2 ;;
     --frames) frames="$2"; shift 2 ;;
     --shadowed) shadowed=(--shadowed); shift ;;
-    -h | --help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h | --help) sed -n '3,16p' "$0"; exit 0 ;;
     -*) echo "callgrind-host.sh: unknown option $1" >&2; exit 2 ;;
     *) keys+=("$1"); shift ;;
     esac

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the Debian package of osgTrilinear: the nodekit's libraries, headers, CMake and
 # pkg-config files, the osgDB plugins in OpenSceneGraph's own plugin folder (where osgviewer and
 # osgconv look with no OSG_LIBRARY_PATH) and the programs osgtrilinear_edit and

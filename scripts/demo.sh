@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The main job: installs missing Debian packages, builds what the demo programs listed below
 # need (the nodekit, the examples and the osgDB plugins, no tests or benchmarks) and runs them.
 # scripts/test.sh builds everything (in the same build folder too).

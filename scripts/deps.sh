@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # shellcheck shell=bash
 # Sourced by demo.sh and test.sh: installs the Debian 12 packages the build needs, when any is
 # missing (apt-get, with sudo when not root). Set OSGTRILINEAR_SKIP_DEPS=1 to skip the check.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The randomized differential test of whole graphs for a long run: random scene graphs edited
 # frame after frame, every frame's GPU and CPU pictures against the exact evaluation of every
 # path drawn by plain OSG (tests/random/). CI runs 104 graphs (seeds 1-104); this runs more.

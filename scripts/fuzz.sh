@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the libFuzzer target of the serializers in build-fuzz/ (clang, libFuzzer + ASan +
 # UBSan) and runs it for a bounded time (default 60 s) from the seeds the plugin tests wrote
 # (<test build>/fuzz-seeds, OSGTRILINEAR_BUILD_DIR or build/), the committed samples and the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The paper's benchmark and the render benchmark on a GPU, through the EGL backend, on a machine
 # without package registries: everything the two benchmarks need is packed here into one folder
 # that travels, and run there.
@@ -118,7 +119,7 @@ check)
     GPU_BENCH_QUICK=1 run "$bundle" "${2:-gpu-out}"
     ;;
 *)
-    sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+    sed -n '3,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac

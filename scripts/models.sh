@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Writes stand-ins for OpenSceneGraph's sample models into a folder (default: the current one),
 # for the commands of README.md and docs/: Debian ships no OpenSceneGraph data. Files that exist
 # are kept (OpenSceneGraph-Data's cow.osgt is the better model).

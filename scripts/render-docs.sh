@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Renders the pictures of README.md and docs/GUIDE.md into docs/images/ with the demo programs (headless, OSMesa).
 #   OSGTRILINEAR_BUILD_DIR   build folder (default: build), built beforehand (scripts/demo.sh)
 set -euo pipefail

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # shellcheck shell=bash
 # Sourced by .ci/run and soak-asan.sh: the sanitizer builds' settings, in one place.
 #   osgtrilinear_sanitizer_opt          CMake arguments of every sanitizer build (-O1 -g1)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The full soak (scripts/soak.sh: 10,000 frames, or $1) under AddressSanitizer and
 # UndefinedBehaviorSanitizer, in .ci/run's sanitizer build (build-asan/, configured here as there;
 # only the soak's program is built), on OSMesa as .ci/run's sanitizer pass. Fails on any ASan or

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The full soak (tests/churn/SoakGLTest.cpp): 10,000 frames (or $1) of two views over paged tiles
 # below animated deformations with random edits; the resident memory every 1,000 frames, and the
 # check that it changed by at most 5 % over the second half of the run (builds without

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds osgTrilinear (Release) and runs every test. Installs missing Debian packages first.
 #   OSGTRILINEAR_BUILD_DIR   build folder (default: build)
 #   OSGTRILINEAR_CMAKE_ARGS  extra arguments for the CMake configure step

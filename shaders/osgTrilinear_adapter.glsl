@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: the matrices an application's vertex shader sees below a non-linear deformation
 // when the nodekit derives a program from it (the shader never calls osgTrilinear_deformVertex).
 // The derived shader runs the application's main() twice per vertex:

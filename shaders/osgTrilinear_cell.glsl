@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: one cell of a grid stored in a float 3D texture (texel (i,j,k) = control point
 // (i,j,k)), evaluated exactly (design contract, sections 1-3): eight texelFetch and the trilinear
 // polynomial, extrapolating outside the domain with the boundary cell's polynomial. Both stages

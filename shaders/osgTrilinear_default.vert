@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: the default program's vertex shader, used where the scene has no program of
 // its own: deform, then do what the fixed pipeline's vertex stage does (normals, lighting,
 // texture coordinates, fog coordinate, point size). The fixed-function fragment stage stays

@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: the functions a vertex shader calls to deform its vertex. Link this with one of
 // the outer evaluation files (precise or hardware), osgTrilinear_cell.glsl and
 // osgTrilinear_inner.glsl (addDeformationShaders() adds them all).

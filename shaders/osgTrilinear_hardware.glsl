@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: HARDWARE evaluation of the composed grid, as in the paper: one filtered fetch
 // of the control-point texture (LINEAR filtering). Real GPUs interpolate with few bits of
 // weight precision, and the texture clamps outside the domain (no extrapolation). The Jacobian

@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: the inner stage of a path nested below the outermost non-linear deformation: the
 // local space of the innermost deformation mapped into the outermost one's local space.
 // OSGTRILINEAR_INNER (set by the nodekit per path): 1 one trilinear transformation in uniforms

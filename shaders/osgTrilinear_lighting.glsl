@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: OpenGL's fixed-function vertex lighting (compatibility profile built-ins), for
 // deformed drawables whose vertex shader replaces the fixed pipeline. The lighting state the
 // shader cannot query (which lights are enabled, colour material, the light model's options)

@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: PRECISE evaluation of the outer stage (the outermost non-linear deformation's
 // grid): exact to float rounding, extrapolating outside the domain (osgTrilinear_cell.glsl).
 // A cubic grid (osgTrilinear_interpolation 1 or 2) takes its 4x4x4 neighbourhood.

@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // osgTrilinear: the fixed pipeline's texture coordinates for the default program, on units 0-7:
 // osg::TexGen (per coordinate, all five modes) and the texture matrix. The nodekit tells which
 // units have a texture enabled (only those are computed) and the TexGen modes and enables in

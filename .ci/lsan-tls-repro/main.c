@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* LeakSanitizer's tracer crash of GCC 12's sanitizer runtime, without the project: threads that
  * use a dlopen'd library's thread-local block are alive when the process exits (as Mesa's and
  * osgDB's threads are), and the exit-time leak check scans a range the __tls_get_addr

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # LeakSanitizer's "Tracer caught signal 11" with GCC 12's sanitizer runtime (Debian 12: GCC
 # 12.2, glibc 2.36), reproduced without the project. The runtime's __tls_get_addr interceptor
 # sizes a new dynamic TLS block from a glibc <= 2.24 header it assumes before the block when the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* A library with a thread-local block. Loaded with dlopen, each thread's copy of the block is
  * allocated by glibc with malloc (AddressSanitizer's) on the thread's first use, through
  * __tls_get_addr, which the sanitizer runtime intercepts. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # osgtrilinear_edit: see and edit the lattices of a scene, save, bake. Its --twist and the other
 # kinds are the .deform pseudo-loader's specifications (<osgTrilinear/math/DeformSpec>, in the
 # math core), so they work without the plugin.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The batch edits of osgtrilinear_edit: control points moved by index (--move), set (--set), and
 // named poses keyed at times (--pose) that become an osgTrilinear::UpdateLattice animation

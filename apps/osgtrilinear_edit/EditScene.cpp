@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "EditScene.h"
 
 #include <osgTrilinear/Bake>

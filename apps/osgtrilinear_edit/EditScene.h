@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The scene work of osgtrilinear_edit: loading, new lattices around a model, the cages, saving
 // and baking. No display here: the program's main() adds the viewer.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The headless picture of osgtrilinear_edit: where the camera looks from (--view) and how the
 // cages are drawn (--cage). With the model, the cages are depth-tested against it (hidden

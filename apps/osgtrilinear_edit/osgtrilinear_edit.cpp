@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // osgtrilinear_edit: opens a model (or a file with deformations), shows the cages of its lattices,
 // edits them with the mouse (osgTrilinear::LatticeEditor), saves, bakes, renders headless.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # osgtrilinear_info: versions, the GL renderer, the evaluation paths a headless context has,
 # where the plugins are found and the settings in effect.
 add_executable(osgtrilinear_info osgtrilinear_info.cpp)

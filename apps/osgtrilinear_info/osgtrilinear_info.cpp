@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // osgtrilinear_info: what this installation and this machine give the nodekit, as
 // `osgearth_version --caps` does for osgEarth: the versions, the GL renderer of a headless

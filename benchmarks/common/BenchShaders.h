@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The GLSL files of benchmarks/shaders/, compiled into the benchmark support library by
 // cmake/EmbedShaders.cmake (as the nodekit embeds shaders/).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the benchmark programs share besides their command line and frame timing: the malloc
 // settings, medians, and the meshes, materials and boxes of their scenes.
 #pragma once

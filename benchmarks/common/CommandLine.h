@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The command line of the benchmark programs: options with whole, real or text values, --help,
 // and a clear message for anything else.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "FrameTiming.h"
 
 #include "BenchSupport.h"

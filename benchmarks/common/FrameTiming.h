@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Frame timing on the headless renderer, shared by the frame and cull benchmarks: one timed
 // frame, the variants of a scene (the children of an osg::Switch) with their samples, and
 // interleaved rounds over them.

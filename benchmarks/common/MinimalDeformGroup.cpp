@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "MinimalDeformGroup.h"
 
 #include "BenchShaders.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The bare minimal trilinear shader of the benchmarks (benchmarks/shaders/bench_minimal.vert):
 // eight texelFetch and the polynomial, position only, set up outside the nodekit. It is the
 // limit any implementation can reach on the same mesh (issues 6 and 7), so the frame benchmarks

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Part 2 of osgtrilinear_bench_paper: one mesh below a chain of nested non-linear
 // DeformationGrids, the nodekit's frame against a naive CPU deformation of every level, and the
 // chart of it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The parts of osgtrilinear_bench_paper (see its main file): the experiment table
 // (TableExperiment.cpp), the depth sweep and its chart (DepthSweep.cpp) and the markdown report
 // (PaperReport.cpp).

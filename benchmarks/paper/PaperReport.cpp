@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The markdown report of osgtrilinear_bench_paper: what emit() writes goes to stdout and into
 // <out>/paper_table.md.
 #include "PaperBenchmark.h"

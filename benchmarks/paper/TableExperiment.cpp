@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Part 1 of osgtrilinear_bench_paper: the paper's experiment table (the helix example's scenes,
 // static and animated, against linear transforms and the minimal shader) and its attachment
 // case.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Part 2 of osgtrilinear_bench_render: the cull time of a helix of small spheres, each under its
 // own transform (MatrixTransform, linear TrilinearTransform, non-linear TrilinearTransform)
 // below one global non-linear DeformationGrid, against plain MatrixTransforms (bare, and with a

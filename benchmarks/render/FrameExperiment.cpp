@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Part 1 of osgtrilinear_bench_render: the frame time of a ~300k-triangle lit scene under
 // linear transforms, under one non-linear DeformationGrid and under the bare minimal trilinear
 // shader, lit and unlit, and the per-vertex cost of each interpolation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "HelixScene.h"
 
 #include "BenchSupport.h"

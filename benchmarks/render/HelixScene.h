@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The helix of small spheres the cull experiments draw (CullExperiment.cpp,
 // TwoCamerasExperiment.cpp): the variants as the children of one osg::Switch.
 #pragma once

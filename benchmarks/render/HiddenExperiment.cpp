@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Parts 4 and 5 of osgtrilinear_bench_render: what hidden paths cost (--hidden N) and what a
 // deformed object holds in memory (--memory N).
 //

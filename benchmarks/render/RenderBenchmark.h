@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The experiments of osgtrilinear_bench_render (see its main file): the frame time of a lit
 // scene (FrameExperiment.cpp), the cull time of a helix of small spheres (CullExperiment.cpp) and
 // that of two cameras culling the helix on two threads (TwoCamerasExperiment.cpp), hidden paths

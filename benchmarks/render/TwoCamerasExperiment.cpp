@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Part 3 of osgtrilinear_bench_render (--two-cameras): the cull of row GN of part 2 (non-linear
 // TrilinearTransforms below the global grid) by two cameras culled on two threads at once
 // (CullThreadPerCameraDrawThreadPerContext, a slave camera on the master's context) against one

@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // Eight texelFetch and the trilinear polynomial, position only: nothing else.
 uniform sampler3D bench_grid;
 uniform ivec3 bench_resolution;

@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // One filtered fetch (the paper's way, the HARDWARE mode's): the texture unit's trilinear
 // filter does the interpolation, inside the domain only.
 uniform sampler3D bench_grid;

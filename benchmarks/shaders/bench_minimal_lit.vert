@@ -1,4 +1,5 @@
 #version 130
+// SPDX-License-Identifier: MIT
 // The least a lit trilinear deformation can do for this scene (the frame benchmark's one
 // directional light, one material, non-local viewer): eight texelFetch, the polynomial and its
 // Jacobian, the normal J n, one light's ambient, diffuse and specular terms. What the default

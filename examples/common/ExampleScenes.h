@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the examples' scene headers share (so do the tests that render those scenes): the key
 // light and the material of their lit scenes, the linearization of a deformation for their
 // linear variants, and the view for the headless renderer and the interactive viewer alike.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the examples share: their command line, the headless rendering of their variants into
 // PNG files, the interactive viewer, and a key that switches between the variants of an
 // osg::Switch.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // A skinned figure built with osgAnimation: a tessellated body along z, bent by a chain of bones
 // that each rotate about x (a creature bowing and swaying), and a chain of spheres attached along

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The paper's Figure 8 in spirit: an animated, skinned figure (built here with osgAnimation, or
 // the first RigGeometry of an osgAnimation model file) with a chain of spheres attached along

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scenes of the paper's Figures 3 and 4: a checkered unit cube warped by one trilinear
 // transformation, once into a general cuboid (non-linear corners, the shader path) and once
 // into a parallelepiped (affine corners, OpenSceneGraph's matrix path). Shared by the example

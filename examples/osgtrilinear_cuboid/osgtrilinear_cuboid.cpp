@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's Figures 3 and 4: one TrilinearTransform warps all content of its domain (here a
 // checkered unit cube) into the cuboid of its eight corners. General corners give a curved,
 // non-linear warp evaluated in the vertex shader; corners of a parallelepiped give an affine

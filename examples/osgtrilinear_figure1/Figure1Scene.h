@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene of the paper's Figure 1: a flat grid of tubes standing on a base plate, wrapped
 // around a torus by the scene graph alone, once with one linear transform per tube and once
 // with one deformation grid over the whole flat layout. Shared by the example and its test.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's Figure 1: a flat grid of tubes wrapped around a torus by the scene graph alone.
 // With one linear transform per tube the tubes stay straight and stick out, losing contact;
 // under one deformation grid they bend and stay in contact.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene of the first part of the paper's Figure 7: a helix of many small, low-resolution
 // spheres, each under its own (non-linear) TrilinearTransform, all below one global
 // DeformationGrid that bends the whole helix. Shared by the example and its test.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's Figure 7 (first part): a helix of many small, low-resolution spheres, each under
 // its own TrilinearTransform (a tapered, turned cuboid), all below one global DeformationGrid
 // that bends the helix. The nodekit composes each sphere's cuboid with the global grid during

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene of the paper's Figure 5: one finely tessellated, rippled sheet bent into a tapered
 // half-cylinder by a coarse deformation grid, its normals deformed by either method. Shared by
 // the example and its test.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's Figure 5: the two normal methods on the same deformed, finely tessellated sheet.
 // A coarse grid bends it around a cylinder with a chord per cell. DIRECT (n' = J n) shades it
 // smoothly across the cell borders; TANGENT_SPACE (n' = cof(J) n, orthogonal to the deformed

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Deforms a set of points with grids sampled from analytic deformations and prints what
 // happened to them: the math core alone, no scene graph.
 #include <osgTrilinear/math/Compose>

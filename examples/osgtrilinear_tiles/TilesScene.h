@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene of the paper's Figure 9: one geometric tile (a floor, a column and the arches that
 // join it to the columns of the neighbouring tiles) repeated around a torus, each copy under its
 // own DeformationGrid sampled from the torus wrap of its place in the flat layout, so that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paper's Figure 9: a geometric tile (a floor, a column and the arches that join it to its
 // neighbours) repeated around a torus. Each copy is the same geometry under its own
 // DeformationGrid, sampled from the torus wrap of the tile's place in the flat layout:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Attachments (osgTrilinear::UpdateAttachment, and the Attachment node that holds one): anchors
 # on deforming hosts (osgAnimation's rigs and morphs included) drive DeformationGrids. A library
 # of its own: it needs osgAnimation.

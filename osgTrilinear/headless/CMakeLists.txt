@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The headless renderer (OSMesa or EGL) of the tests, examples and benchmarks, installed for
 # users' own programs (osgTrilinear::Headless): a library of its own, so that the nodekit never
 # links a GL backend.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The lattice (osgTrilinear::Lattice): the cage that draws a deformation's control points, the
 # interactive editor (osgGA) and keyframed lattices (osgAnimation). A library of its own, so that
 # the nodes depend on osg, osgUtil and osgDB only.

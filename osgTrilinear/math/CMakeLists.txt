@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The math core (osgTrilinear::math): cuboids, grids, composition, bounds, inverse and the
 # analytic deformations (and their text form, DeformSpec), in double precision, on GLM and the
 # standard library only.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The FNV-1a hash the nodekit's signatures and path keys mix their values into (internal).
 #pragma once
 

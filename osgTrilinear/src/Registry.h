@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The one owner of the nodekit's process-wide state (internal): its locks and the notices it
 // says once. Made on first use and never destroyed (nodes may be released by static
 // destructors after this unit's own).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The .deform pseudo-loader: "model.osgt.twist(180).deform" loads model.osgt and wraps it in an
 // osgTrilinear::DeformationGrid fitted to the model's bounding box. The kinds, their arguments

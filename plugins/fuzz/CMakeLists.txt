@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "OSGTRILINEAR_BUILD_FUZZERS needs clang (libFuzzer)")
 endif()

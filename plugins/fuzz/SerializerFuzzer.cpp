@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // libFuzzer target of the osgTrilinear wrappers: each input is a whole .osgb or .osgt file (the
 // seeds are the files the plugin tests write), read by osgDB's own reader (the osgdb_osg plugin)

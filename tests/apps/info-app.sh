@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The test "InfoApp": osgtrilinear_info prints what it is asked for, each value checked against
 # a source other than the program: the nodekit's version against CMake's project version, OSG's
 # against OSG's own osgversion tool, the serializer plugin's file against the plugin target's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Anchor frames: on a plane, on a curved analytic host (a cylinder), degenerate input.
 #include "AttachmentTestUtil.h"

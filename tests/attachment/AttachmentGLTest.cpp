@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The attached geometry's deformed vertex positions, read back from the GPU (one point per vertex
 // into a float render target, as in PositionReadbackGLTest), against an exact CPU evaluation of

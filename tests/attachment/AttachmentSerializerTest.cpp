@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Attachments and anchors through the serializer plugin (.osgt, .osgb, .osgx): every property
 // read back, the host shared with the scene (one object, referenced by its unique ID), and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // What the serializer tests of attachments share: the 3 x 2 anchor patch of their scenes, the
 // children of a read root, whole files, and the check that mutated files fail with a message.

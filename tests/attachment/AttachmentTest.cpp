@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The Attachment node on plain Geometry and MorphGeometry hosts: the grid follows the host in
 // the next update, is rebuilt only when the host changes, and survives degenerate anchors.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the attachment tests: update traversals without a viewer, a capture of
 // osg::notify, analytic hosts (a waving plane), and reference frames written from the issue's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Placing anchors: nearest point, ray hit, evenly along a polyline, a texture-coordinate grid.
 #include "AttachmentTestUtil.h"

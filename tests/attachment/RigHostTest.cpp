@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // RigGeometry hosts: the anchor triangles skinned on the CPU from the bone matrices and weights
 // (hardware skinning: no mesh on the CPU) equal OSG's own software skinning over an animation.

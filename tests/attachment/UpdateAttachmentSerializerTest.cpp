@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // A plain DeformationGrid driven by an UpdateAttachment through the serializer plugin (.osgt,
 // .osgb, .osgx): the driver read back as the grid's update callback with every property, the host

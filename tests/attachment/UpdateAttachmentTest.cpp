@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // UpdateAttachment, the driver of a plain DeformationGrid: the grid follows a waving, a skinned
 // and a morphed host as an Attachment does (oracle: the anchor frames written out from the host's

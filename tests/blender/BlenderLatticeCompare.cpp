@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The nodekit's side of the BlenderLattice test (tests/blender/run.sh): reads each caseN.osgt
 // that scripts/blender-lattice-export.py wrote from a Blender Lattice modifier, bakes it
 // (osgTrilinear's exact CPU evaluation) and compares the baked vertices, in the mesh's space,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # osgTrilinear - trilinear deformations for OpenSceneGraph.
 """The Blender side of the BlenderLattice test (run by tests/blender/run.sh):
 

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The BlenderLattice test: Blender builds and exports random Lattice modifiers
 # (tests/blender/lattice_cases.py with scripts/blender-lattice-export.py), the nodekit bakes them
 # and compares with Blender's evaluated vertices (BlenderLatticeCompare).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Churn (issue 14): thousands of frames in which random subgraphs are added below, shared
 // between, moved between and removed from nested deformations while the deformations animate.
 // The per-path state the nodekit keeps must follow the graph: at sampled frames the cached

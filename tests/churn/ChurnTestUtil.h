@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Helpers of the churn tests (issue 14): the deformed paths of a graph counted by walking it,
 // resident memory, and the frame counts under sanitizers.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Paged content (issue 14): tiles written by the test as .osgb files, loaded and expired by the
 // DatabasePager while the camera flies over them: PagedLODs whose tiles hold a deformation, and
 // a PagedLOD tree below a DeformationGrid. Sampled frames match the CPU bake of exactly the tiles

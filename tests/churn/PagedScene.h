@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The paged scene of the churn tests (issue 14) and the soak (issue 24): tiles written as .osgb
 // files and loaded by the DatabasePager, PagedLODs whose tiles hold a deformation and a PagedLOD

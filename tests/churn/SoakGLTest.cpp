@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The soak (issue 24, point 5): a CompositeViewer with two views flying over the paged scene
 // (tiles streamed by the DatabasePager, loaded and expired all along), below an animated grid,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Views and contexts (issue 14, point 3): a CompositeViewer with four views on two headless
 // contexts draws one scene with nested non-linear deformations (per-context GL state: the grid

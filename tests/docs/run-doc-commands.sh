@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs every command line of the docs (README.md, docs/*.md, plugins/README.md) against a build
 # tree, as a user pastes them, and compiles their C++ programs: the test "DocCommandLines"
 # (tests/plugins/CMakeLists.txt).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The helper of the test "AttachExampleFrames":
 //   osgTrilinearAttachFrameTool write <file.osgt>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The scenes of examples/osgtrilinear_cuboid: the cuboid (Figure 3) is non-linear, the
 // parallelepiped (Figure 4) linear and drawn exactly like the same cube under a MatrixTransform;

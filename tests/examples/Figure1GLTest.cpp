@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The scenes of examples/osgtrilinear_figure1: both variants render, differ from each other and
 // from the undeformed layout, and only the deformation grid keeps the tubes in contact.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The scene of examples/osgtrilinear_helix, with fewer spheres: every sphere under its own
 // non-linear TrilinearTransform below the global bend, placed where the bend puts its centre;

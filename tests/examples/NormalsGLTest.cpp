@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The scene of examples/osgtrilinear_normals: both normal methods render the bent sheet, the
 // images differ, and along scanlines crossing the projected cell borders the tangent-space

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The scene of examples/osgtrilinear_tiles: the tiles join seamlessly under their deformation
 // grids (shared boundary points of neighbouring tiles map to the same world points, checked on

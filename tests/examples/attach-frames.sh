@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The test "AttachExampleFrames": osgtrilinear_attach --headless writes five animation frames
 # that differ from each other (the figure moves between them) and that do not depend on the
 # render speed (a second run, slowed down by a busy neighbour or not, writes the same bytes).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The test "PublicHeadersCloseMetaMacros": every META_Object / META_Node / META_Deformation line
 # of a public header ends with ';', so that clang-format (and a reader) does not take the next
 # declaration as the macro's continuation and indent it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // HeadlessViewer frames at chosen simulation times: renderFrame(time) and
 // RenderOptions::frameTimeStep give the update traversal the time asked for, whatever the clock

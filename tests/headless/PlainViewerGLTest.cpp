@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The nodekit's own drawables in an application's plain osgViewer::Viewer that renders one scene,
 // frees and makes geometry (issue 34, point 5; docs/PLATFORM.md). OSG 3.6's

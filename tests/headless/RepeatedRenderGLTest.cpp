@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Rendering the same scene again, in a new HeadlessViewer (a new context) or through
 // renderToImage() called twice, gives the same picture, textures included. OSG's loaders set

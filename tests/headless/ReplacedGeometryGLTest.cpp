@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Geometry replaced between frames draws as new geometry. OSG 3.6's VertexArrayState skips
 // setting an array whose address and modified count equal those of the array it set last; a new

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Installs a build tree into a fresh prefix, then configures, builds and runs the outside
 # project of project/ against that prefix only. Run with cmake -P and:
 #   BUILD_DIR  the osgTrilinear build tree to install

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The border rules of cubic grids (docs/DESIGN.md section 3a) and the strength's blend with the
 // identity, against an oracle written here from the definitions: the displacement D = P - X of
 // each control point from its lattice point X, per axis an index beyond the lattice taking the

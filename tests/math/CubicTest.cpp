@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Cubic grids (docs/DESIGN.md section 3a) against reference formulas written out here: the
 // Catmull-Rom and B-spline weights and their derivatives spelled out per tap, the ghost points

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The grid's setters and factories: what they keep, and bad input refused without change.
 #include <osgTrilinear/math/Grid>

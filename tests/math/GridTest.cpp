@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The grid: identity, indexing, evaluation, sampling, refinement, Jacobians, folds, bounds and
 // the affine test. Refused input and its messages are in GridInputTest.cpp.

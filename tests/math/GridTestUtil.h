@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // What the grid tests share (GridTest.cpp, GridInputTest.cpp).
 #pragma once

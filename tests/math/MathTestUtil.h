@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the math tests: a fixed-seed RNG and independent reference formulas
 // written from docs/DESIGN.md (never from the library's code paths).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Application programs written for plain OpenSceneGraph below non-linear deformations (issue 10
 // point 3): they are drawn deformed by a program the nodekit derives from them. References are
 // independent of the GPU path: the CPU bake of the same scene (bakeDeformations()) drawn with the

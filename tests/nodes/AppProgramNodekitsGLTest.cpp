@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Nodekits that bring their own programs, below non-linear deformations (issue 10 points 3 and
 // 4): osgText labels, osgAnimation's hardware skinning and morphing, osgParticle. They are drawn,
 // deformed: against plain OpenSceneGraph under a near-identity deformation, against the software

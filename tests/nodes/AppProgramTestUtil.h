@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the application-program GL tests: plain-OSG shaders, the test content, the
 // bent and near-identity grids, rendering, and the comparison with the thresholds of issue 10

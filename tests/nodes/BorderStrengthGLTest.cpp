@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The border rules and the strength on the GPU (issue 32): deformed vertex positions read back
 // from the vertex shader against the bake (the nodekit's exact CPU evaluation, the oracle of the
 // GL tests) for every border rule x cubic interpolation x strength, on random grids displaced far

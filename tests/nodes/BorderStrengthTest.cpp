@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A DeformationGrid's border rule and every deformation node's strength (issue 32) through the
 // node API: refused input, the map (1 - s) id + s f on the CPU consumers (deform(), bounds,
 // linearity, picking, the bake), the authored control points kept, copies keeping both.

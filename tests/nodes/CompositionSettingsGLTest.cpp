@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The per-node composition settings (issue 15) reach the cull step's composition, and what it
 // reached is readable in DeformationStatistics: nested non-linear grids composed with the default

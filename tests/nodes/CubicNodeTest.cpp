@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // DeformationGrid's interpolation (docs/DESIGN.md section 3a) at the node level: the edit
 // protocol (revision, bound, linearity), the matrix path of affine cubic grids, deform() and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // GL tests of the deformation nodes: rendering through the vertex shader against exact CPU
 // evaluation, the linear fast path, culling and near/far, threading models, uploads.
 #include <osgTrilinear/Bake>

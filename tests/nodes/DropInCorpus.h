@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The case table of the drop-in fidelity corpus (DropInCorpusGLTest.cpp is its harness): each
 // case builds a scene the way OpenSceneGraph's plugins and exporters build it, with one
 // fixed-function feature on or off. The table is in DropInCorpusTextureCases.cpp and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Drop-in fidelity (issue 10): a corpus of scenes built the way OpenSceneGraph's plugins and
 // exporters build them, one fixed-function feature each, checked with the identity oracle
 // (support/DropInOracle.h): the scene drawn by plain OSG against the same scene with its model

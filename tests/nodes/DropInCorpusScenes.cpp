@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene helpers of the drop-in corpus (DropInCorpus.h).
 #include "DropInCorpus.h"
 

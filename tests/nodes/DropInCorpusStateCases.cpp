@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The state cases of the drop-in corpus: normals, arrays, points, clip planes, lights, materials.
 #include "DropInCorpus.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The texture cases of the drop-in corpus: TexGen (modes and nodes), texture units, targets.
 #include "DropInCorpus.h"
 

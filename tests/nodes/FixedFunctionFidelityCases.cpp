@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The case table of the fixed-function fidelity test (FixedFunctionFidelityGLTest.cpp runs it
 // with the harness of FixedFunctionScene.h): each case builds its scene with the feature on or
 // off.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fixed-function fidelity (docs/DESIGN.md section 6, issue 4 point 2): under a deformation that is
 // the identity on the drawn content but not linear (so it takes the vertex-shader path with the
 // default program), a scene renders like the same scene without the deformation.

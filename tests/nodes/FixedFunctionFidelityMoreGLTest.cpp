@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fixed-function fidelity, the cases outside the parameterised list (see
 // FixedFunctionFidelityGLTest.cpp): LightModels below the deformation, state changed below it
 // after the first frames, separate specular colour.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The scene, the renders and the check of the fixed-function fidelity tests
 // (FixedFunctionFidelityGLTest.cpp, FixedFunctionFidelityMoreGLTest.cpp): see the first.
 #pragma once

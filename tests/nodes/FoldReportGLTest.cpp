@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // A lattice that folds over (a control cell turned inside out) is reported when culled: one
 // osg::notify warning per node naming the first folded cell, and DeformationStatistics::

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Everything OpenSceneGraph frames from bounds, with deformed content that leaves its undeformed
 // box far behind (issue 30, point 2): near/far of the main, slave and render-to-texture cameras
 // in both modes, small-feature culling, osg::ComputeBoundsVisitor, osg::OcclusionQueryNode,

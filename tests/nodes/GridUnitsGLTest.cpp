@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The grid texture units are the application's to move (issue 15): content that textures unit 7
 // (the grid's default unit) draws as plain OSG draws it, on the GPU path, once the grids use

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // GL tests of deformations far from the origin (simulation and geospatial worlds): read-back
 // positions, images against the origin case, and picking, with the helpers of the staged
 // evaluation tests (StagedTestUtil.h).

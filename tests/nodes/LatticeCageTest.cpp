@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // LatticeCage (issue 13): the cage's vertices are the control points of each node in world space,
 // computed here with the trilinear formula of docs/DESIGN.md and the matrices of the path, never

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // LatticeEditor (issue 13) driven by synthetic events through the viewer's osgGA::EventQueue:
 // a press on a control point's screen position selects it; a drag of N pixels moves it by the

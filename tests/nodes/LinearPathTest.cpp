@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The linear fast path: a parallelepiped TrilinearTransform and an affine DeformationGrid behave
 // like an osg::MatrixTransform with the matrix that takes the domain corners to the cuboid's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The node API in OSG's dialect (issue 15): the order of setResolution() and setDomain(), the
 // accessors that mirror the setters, the per-node composition settings, fitting a domain to a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the node tests (no GL context): a fixed-seed RNG, a capture of osg::notify,
 // a snapshot of a node's whole state, test geometry and reference formulas written from

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Bounds of non-linear deformations: they must hold the CPU-deformed vertices of the children
 // (inside and outside the domain, nested), and be tight enough to be worth culling with.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The normal methods of docs/DESIGN.md section 5, read back from the GPU: DIRECT n' = J n and
 // TANGENT_SPACE n' = cof(J) n against the math core's analytic Jacobian, orthogonality, and
 // continuity across a cell border.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Picking deformed content: rays through pixels where the deformed object is drawn hit it, with
 // the original drawable, the world point on the deformed surface and the local point before
 // deformation; rays through its rest pose, where nothing is drawn, miss.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Nodes that OpenSceneGraph places during cull from the model-view matrix, below a non-linear
 // deformation (issue 10, point 5): osg::LOD and osg::PagedLOD choose their children by the
 // distance of their deformed centre, osg::Billboard and osg::AutoTransform face the eye where the

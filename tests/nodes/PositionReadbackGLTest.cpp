@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reads the deformed vertex positions back from the GPU (one point per vertex into a float
 // render target) and compares them with the exact CPU evaluation.
 #include <osgTrilinear/DeformationGrid>

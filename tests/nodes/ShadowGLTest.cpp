@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Deformed content below osgShadow::ShadowedScene (issue 10, point 6): with ShadowMap and with
 // ViewDependentShadowMap, a deformed model casts the shadow of its deformed shape (onto an
 // undeformed floor) and receives shadows, as the CPU bake of the same deformation drawn by plain

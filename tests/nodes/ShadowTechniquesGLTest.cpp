@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Deformed content through every shadow technique of osgShadow (issue 30): a bar over a floor,
 // deformed far beyond its undeformed box, drawn by the nodekit and, as the oracle, its CPU bake
 // drawn by plain OSG through the same technique, light and settings. Two measures per case: the

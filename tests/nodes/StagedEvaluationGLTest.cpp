@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // GL tests of the staged evaluation (the outermost non-linear deformation's own grid shared by
 // every path below it, a per-path inner stage for nested ones): GPU read-back against the exact
 // nested evaluation for depths 1-4, the cost of animating the shared grid and inner nodes, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the staged-evaluation GL tests share (StagedEvaluationGLTest.cpp,
 // LargeCoordinatesGLTest.cpp): chains of nested deformations with their exact nested evaluation,
 // and the read-back of their deformed points from the GPU.

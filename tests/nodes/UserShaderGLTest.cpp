@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The application's own shaders under a deformation (issue 4 point 3): a subtree with its own
 // osg::Program, a toon shader whose vertex shader calls osgTrilinear_deformVertex() and
 // osgTrilinear_deformNormal() (added with addDeformationShaders()), renders deformed and with the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The Debian package, installed as a user installs it (issue 33): NOT part of ctest, since it
 # needs root and changes the system (it installs the package into /usr and removes it again).
 # Run it by hand or in CI, as root, on a machine where no other osgtrilinear package is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Every class of bad file has a committed sample (tests/data/plugins/bad/, made from valid
 // files by tests/data/plugins/make_bad_samples.py): each is a failed read with an osg::notify

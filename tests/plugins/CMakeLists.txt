@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Tests of the osgDB plugins (plugins/): serializers, the .deform pseudo-loader, a reader that
 # survives bad files, OSG's own tools (osgconv; osgviewer under Xvfb in the GL test).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The .deform pseudo-loader: each kind makes the grid of its analytic function over the model's
 // bounding box (checked against formulas written here from the documentation), and bad

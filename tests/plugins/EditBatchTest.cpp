@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // osgtrilinear_edit --batch run as a program (issue 22): --move and --set land where asked (the
 // file read back against the unedited file's points plus the displacements, in double), an

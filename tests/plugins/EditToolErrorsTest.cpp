@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // osgtrilinear_edit's mistakes: each gives one line that names it and a failing exit status;
 // the usage only on --help.

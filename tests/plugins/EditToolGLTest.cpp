@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // osgtrilinear_edit (issue 13) run as a program on files the tests write: --bake writes plain
 // geometry whose vertices are the exact nested evaluation (written here from docs/DESIGN.md),

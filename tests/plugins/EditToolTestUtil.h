@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // What the tests of osgtrilinear_edit share: running the program, the bound of a model, the
 // centre of a cage point's blob in a picture.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The headless pictures of osgtrilinear_edit (issue 22): --view puts the camera on the side it
 // names (the cage's points where that camera projects the control points), and the model stays

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Keyframed lattices (issue 13): an osgAnimation::BasicAnimationManager plays weight channels that
 // UpdateLattice blends into a DeformationGrid's control points; the whole scene goes through a

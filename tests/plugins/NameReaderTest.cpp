@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The serializers' name reader (readBoundedString, plugins/serializers/osgTrilinear/) under a text
 // iterator of a class it does not know by name, as another OpenSceneGraph version's ASCII

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // OpenSceneGraph's own osgviewer shows a scene file written by the nodekit deformed, with no
 // application code: osgviewer runs under Xvfb (OSG_RUN_FRAME_COUNT ends it), the Xvfb screen is

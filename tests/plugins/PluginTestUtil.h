@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared helpers of the plugin tests: this build's plugins first on osgDB's library path, a
 // capture of osg::notify, writing and reading through osgDB, comparison of every property of

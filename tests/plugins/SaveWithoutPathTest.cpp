@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // An application that links the nodekit saves and reads its nodes with OSG_LIBRARY_PATH and
 // LD_LIBRARY_PATH unset (ctest unsets them): the nodekit puts its own folder on osgDB's library

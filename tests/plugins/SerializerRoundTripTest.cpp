@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Every property of every node class, written and read back in .osgt, .osgb and .osgx and
 // compared value by value (a missing wrapper still "writes" an empty node: only the read-back

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // OpenSceneGraph's own osgconv converts scenes with the nodes between .osgt, .osgb and .osgx
 // with nothing lost, finding the plugin through OSG_LIBRARY_PATH=<build>/lib alone.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The unit convention (issue 22, docs/GUIDE.md "Units"): degrees in the .deform pseudo-loader,
 // radians in the math API, math::degreesToRadians() (<osgTrilinear/math/Deformations>) between

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The randomized differential test of whole graphs (issue 24, point 1): random DAGs of
 // transforms, deformations (cuboids, trilinear, Catmull-Rom and B-spline grids), Switches and
 // LODs with shared children and the drop-in corpus's state, edited frame after frame, against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "DifferentialRun.h"
 
 #include "GraphBuilder.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Runs a scenario frame by frame and compares every frame's pictures with the path oracle:
 // the GPU path (each deformation in its own evaluation mode, PRECISE or HARDWARE) and the CPU
 // path (setCpuDeformationForced), each in its own headless viewer that keeps the graph across

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "GraphBuilder.h"
 
 #include <support/TestScenes.h>

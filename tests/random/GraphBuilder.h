@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Runs a scenario's operations on a real graph (RandomScenario.h): the nodes, their StateSets
 // from the drop-in corpus's vocabulary, and the edits.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "PathOracle.h"
 
 #include <osgTrilinear/DeformationGrid>

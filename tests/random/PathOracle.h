@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The oracle of the differential test: every root-to-leaf path of a graph evaluated exactly by
 // the math core (the nested evaluation N1(N2(...Nk(x))) of every vertex, matrices included;
 // normals by the product of the nodes' Jacobians: the non-linear deformations and what lies

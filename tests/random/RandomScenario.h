@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The randomized differential test of whole graphs (issue 24): a scenario is a list of
 // operations, drawn from one seed, that builds a random DAG of OpenSceneGraph groups and
 // osgTrilinear deformations and then edits it frame after frame. Every operation carries its

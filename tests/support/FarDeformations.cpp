@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "support/FarDeformations.h"
 
 #include <osg/Math>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The threading contract (issue 14, point 4), written to run under ThreadSanitizer (.ci/run's
 // build-tsan/) as well as in the plain builds:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #ifndef OSGTRILINEAR_HEADLESS_GLDISPATCH_H
 #define OSGTRILINEAR_HEADLESS_GLDISPATCH_H 1

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 #ifndef OSGTRILINEAR_HEADLESS_SURFACE_H
 #define OSGTRILINEAR_HEADLESS_SURFACE_H 1

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <osgTrilinear/DeformationGrid>
 #include <osgTrilinear/TrilinearTransform>
 #include <osgTrilinear/lattice/LatticeCage>

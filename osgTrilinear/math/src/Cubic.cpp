@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <osgTrilinear/math/Cubic>
 #include <osgTrilinear/math/Grid>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <osgTrilinear/math/Grid>
 
 #include <algorithm>

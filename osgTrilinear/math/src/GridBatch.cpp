@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "GridBatch.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The batch evaluation of a trilinear grid (internal): the scalar loop and, on x86-64 with GCC
 // or Clang, an AVX2 kernel chosen at run time. Grid::evaluate(in, out, count) calls them.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <osgTrilinear/Bake>
 #include <osgTrilinear/DeformationNode>
 

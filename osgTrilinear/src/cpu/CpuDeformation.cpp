@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cpu/CpuDeformation.h"
 
 #include "Registry.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The CPU path of a non-linear deformation: where the context cannot run the GPU path, and for
 // picking, the subgraph is deformed on the CPU into a plain copy (internal).
 #pragma once

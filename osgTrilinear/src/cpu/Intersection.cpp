@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <osgTrilinear/Intersection>
 
 #include <osg/Geometry>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cpu/SubgraphSignature.h"
 
 #include <osgTrilinear/DeformationNode>

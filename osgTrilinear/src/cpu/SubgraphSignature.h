@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What a subgraph's CPU-deformed copy depends on (internal).
 #pragma once
 

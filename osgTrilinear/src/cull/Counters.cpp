@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/Counters.h"
 
 #include <osgTrilinear/Statistics>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/DeformationPath.h"
 
 #include <cstring>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One path from the scene root to a non-linear deformation node, and what it needs to be drawn
 // (internal).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/DeformedCulling.h"
 
 #include <osgUtil/CullVisitor>

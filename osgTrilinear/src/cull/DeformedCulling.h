@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Culling and near/far below an outermost non-linear deformation (internal).
 #pragma once
 

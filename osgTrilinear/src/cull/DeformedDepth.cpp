@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/DeformedDepth.h"
 
 #include <osgTrilinear/Convert>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Depth sorting below a non-linear deformation by the deformed depth of each drawable (internal).
 #pragma once
 

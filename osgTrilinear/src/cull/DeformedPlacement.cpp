@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/DeformedPlacement.h"
 
 #include <osg/AutoTransform>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // LODs, billboards and AutoTransforms below a non-linear deformation, placed where the
 // deformation puts them (internal).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/DeformedSpace.h"
 
 #include <osgTrilinear/Convert>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Where the frames below an active non-linear deformation land in eye space, evaluated on the
 // CPU during cull (internal): the nodes that OpenSceneGraph places from the model-view matrix
 // (LODs, billboards, AutoTransforms, depth-sorted drawables) are placed with it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/FoldCheck.h"
 
 namespace osgTrilinear

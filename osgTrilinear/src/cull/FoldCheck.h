@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Whether a lattice folds over (internal): reported once per node, counted in the statistics.
 #pragma once
 

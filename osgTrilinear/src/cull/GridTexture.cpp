@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/GridTexture.h"
 
 #include <osgTrilinear/Convert>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A grid's control points as a float 3D texture, with the uniforms that place it (internal).
 #pragma once
 

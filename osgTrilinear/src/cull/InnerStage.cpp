@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/InnerStage.h"
 
 #include <osgTrilinear/Convert>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The inner stage of a nested path: its node's local space mapped into the outermost
 // deformation's local space (internal).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/NonLinearImplementation.h"
 
 #include <osgTrilinear/Convert>

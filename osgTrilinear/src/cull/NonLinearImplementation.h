@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What a deformation node does while it is not linear (internal): its cull step (the GPU path,
 // or the CPU path's deformed copy), its picking, and the GL objects it holds for them: paths,
 // its grid on the GPU, the CPU copies. DeformationNode hands these over when its grid is not

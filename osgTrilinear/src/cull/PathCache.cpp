@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/PathCache.h"
 
 #include "Registry.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paths that reach one non-linear deformation node, and what each needs to be drawn
 // (internal).
 #pragma once

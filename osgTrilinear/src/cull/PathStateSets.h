@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The StateSets a non-linear deformation pushes during cull (internal).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "cull/PositionalState.h"
 
 #include <osgTrilinear/Convert>

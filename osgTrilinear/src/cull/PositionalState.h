@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Positional state below a non-linear deformation (lights, clip planes): placed at its deformed
 // position (internal).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <osgTrilinear/DeformationNode>
 
 #include <osgTrilinear/Convert>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "nodes/DeformedBounds.h"
 
 #include <osgTrilinear/DeformationNode>

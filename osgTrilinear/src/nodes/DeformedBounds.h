@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What bounds visitors see below a non-linear deformation (internal).
 #pragma once
 

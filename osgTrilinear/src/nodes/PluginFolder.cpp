@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Lets an application that links the nodekit save and read its nodes without OSG_LIBRARY_PATH.
 // The wrappers live in the serializer plugin (OSG's layout: osgdb_serializers_<library>), which

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // A write that would lose the nodekit's objects fails instead. When osgDB finds no wrapper for a
 // class, OutputStream writes only "osgTrilinear::DeformationGrid { UniqueID 1 }", warns

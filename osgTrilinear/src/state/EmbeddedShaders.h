@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The shader files of shaders/, compiled into the library (internal).
 #pragma once
 

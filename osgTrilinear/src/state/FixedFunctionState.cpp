@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "state/FixedFunctionState.h"
 
 #include "Fnv1a.h"

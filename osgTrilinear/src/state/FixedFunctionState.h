@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fixed-function vertex state that the default program cannot query (enables, colour
 // material, light model, normal rescaling, texture units and TexGen, fog coordinates, point
 // attenuation), as shader defines (internal).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "state/ProgramAdapter.h"
 
 #include "state/ProgramVariant.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Application programs below a non-linear deformation: the cache of the programs derived from
 // them with their vertex shaders rewritten (state/ShaderRewrite.h), and the shared shaders
 // (internal; the public entry is getDeformingProgram() in <osgTrilinear/Shaders>).

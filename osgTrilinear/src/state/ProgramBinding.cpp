@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "state/ProgramBinding.h"
 
 #include "Registry.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The cull side of application programs below a non-linear deformation (internal): which program
 // the deformation's StateSet carries, the derived programs for programs set on StateSets below
 // it, and the CPU fallback for programs that cannot be adapted.

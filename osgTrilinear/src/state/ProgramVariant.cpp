@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "state/ProgramVariant.h"
 
 #include <osg/Notify>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The draw-time half of the nodekit's programs (the default programs and the programs derived
 // from the application's): applying one again only when the defines select another of its
 // variants.

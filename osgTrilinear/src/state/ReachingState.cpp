@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "state/ReachingState.h"
 
 #include <algorithm>

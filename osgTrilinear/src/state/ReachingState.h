@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fixed-function state that reaches a non-linear deformation, and its shader defines for the
 // default program (internal).
 #pragma once

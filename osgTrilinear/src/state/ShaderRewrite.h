@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The vertex-shader rewrite that makes a program written for plain OpenSceneGraph deform
 // (internal; ProgramAdapter derives programs with it).
 #pragma once

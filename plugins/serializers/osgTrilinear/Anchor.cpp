@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Anchor: the triangle's three host vertex indices and the barycentric coordinates of the
 // position and of the tangent point. (An Attachment writes its anchors as plain numbers, with

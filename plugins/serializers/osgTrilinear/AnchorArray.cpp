@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The anchor array of an attachment's driver (UpdateAttachment, and the Attachment node that
 // holds one). Written inline, as plain numbers: a marker (binary: the unsigned int InlineAnchors;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The values of an Anchor as plain numbers (internal): the readers and writers that the Anchor
 // wrapper's properties and the attachments' inline anchor array share (Anchor.cpp), and that

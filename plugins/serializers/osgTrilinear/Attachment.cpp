@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Attachment: the DeformationGrid properties first (its wrapper), then its driver's (host,
 // anchors, thickness, offset, width, host-transform flag: AttachmentProperties.h), as the files

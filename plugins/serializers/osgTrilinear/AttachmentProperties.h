@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The properties of an attachment's driver (internal), for the two wrappers that write them: the
 // UpdateAttachment callback's and the Attachment node's (which forwards them to its own driver,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // DeformationGrid: the domain box, the resolution and the control points (x fastest).
 //

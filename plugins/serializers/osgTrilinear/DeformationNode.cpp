@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The common base of the deformation nodes: the evaluation mode and the normal method. Not
 // instantiable from a file (no prototype); TrilinearTransform and DeformationGrid list it as an

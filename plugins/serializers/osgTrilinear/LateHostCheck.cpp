@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // LateHostCheck: the cull callback an UpdateAttachment adds to its grid. No properties: after
 // reading, the grid's driver takes the check over at its first update instead of adding another.

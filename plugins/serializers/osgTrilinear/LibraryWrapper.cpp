@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // The wrappers of osgdb_serializers_osgtrilinear, for static linking
 // (USE_SERIALIZER_WRAPPER_LIBRARY(osgtrilinear)).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // PlayingAnimationManager: a BasicAnimationManager that plays its animations by itself.
 

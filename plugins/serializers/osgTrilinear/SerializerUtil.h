@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Shared reading and writing helpers of the osgTrilinear serializers (internal).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // UpdateAttachment: the driver of a plain DeformationGrid, written as the grid's update callback
 // by osg::Node's wrapper; its properties are the Attachment's (AttachmentProperties.h). The grid

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // UpdateLattice: the named lattice poses. The weight channels are osgAnimation's (an
 // Animation's FloatLinearChannels in the BasicAnimationManager), written by OSG's wrappers.

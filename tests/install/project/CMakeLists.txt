@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A tiny outside project: what a user of the installed nodekit writes.
 cmake_minimum_required(VERSION 3.25)
 project(osgTrilinearInstallCheck LANGUAGES CXX)

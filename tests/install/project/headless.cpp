@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Built against osgTrilinear::Headless and osgTrilinear::osgTrilinear: renders a deformed box
 // off-screen with the installed headless renderer and checks that it covers the image centre.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Built against an installed osgTrilinear: the math core, a node and the version must all be
 // usable through find_package(osgTrilinear) alone; a node saved and read back through osgDB with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Built against osgTrilinear::math alone (no OpenSceneGraph on its include or link line):
 // evaluates a sampled bend and its inverse. Exits non-zero on any mismatch.

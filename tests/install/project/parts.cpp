@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 /* osgTrilinear - trilinear deformations for OpenSceneGraph. */
 // Built against osgTrilinear::Lattice and osgTrilinear::Attachment alone: a cage around a grid
 // and an anchor, each library reached through its own target (the OpenSceneGraph libraries
