@@ -107,6 +107,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"grid-without-points.osgb", "resolution 2x832x1024 without its control points"},
         BadFile{"pose-name-huge.osgb", "UpdateLattice::Poses: a name of 2147483632 bytes"},
         BadFile{"pose-name-unterminated.osgt", "UpdateLattice::Poses: the file ends inside a name"},
+        // The serializer fuzzer's find (a hang): poses without their brackets, read to the end of
+        // the file; the look for a "Pose" word there left the stream failed but not at its end,
+        // and osgDB's skip to the end bracket looped for ever.
+        BadFile{"poses-without-bracket.osgt", "UpdateLattice::Poses: the file ends before a name"},
         // Composition settings out of the setters' ranges (which would keep the default).
         BadFile{"settings-tolerance-negative.osgt", "CompositionTolerance: -0.5 is not in (0, 1)"},
         BadFile{"settings-tolerance-nan.osgt", "CompositionTolerance: a value is not finite"},

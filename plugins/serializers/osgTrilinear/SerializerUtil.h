@@ -333,7 +333,14 @@ inline bool matchTextKeyword(osgDB::InputStream& is, const std::string& keyword)
     auto space = [](int c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; };
     while (space(in->peek()))
         in->get();
+    // At the end of the file (the reader reports it) or where no position can be taken, nothing
+    // is read: a seek to no position would leave the stream failed but not at its end, and
+    // osgDB's skip to the end bracket after a failed read loops until the end is seen.
+    if (in->peek() == std::char_traits<char>::eof())
+        return false;
     const std::streampos start = in->tellg();
+    if (start == std::streampos(-1))
+        return false;
     for (char k : keyword)
     {
         if (in->peek() != static_cast<unsigned char>(k))
